@@ -2,6 +2,7 @@
 // alpha_r with its standard error (autocorrelation allowed for), roughness, the decay length of the
 // velocity profile at L/4 (exp fit, and the best model by BIC), the magnetic cancellation in the bulk,
 // and the event counts. Reads a dem.run file; writes nothing.
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 
@@ -51,12 +52,46 @@ void run(const Opts& o) {
       j["failure_depth_best_d"] = b.failure_depth;
     }
   }
-  // Events.
+  // Events. The kinds are told apart by their numeric columns (docs/dem.md): a stop has a finite
+  // /events/depth, a start has no fourth data column (NaN), an insertion has the grain diameter there.
   const H5Reader& rr = r;
-  std::vector<std::size_t> dims;
   if (rr.exists("/events/time")) {
-    const auto t = rr.doubles("/events/time", &dims);
+    const auto t = rr.doubles("/events/time");
+    const auto data = rr.doubles("/events/data");
+    const auto depth = rr.doubles("/events/depth");
+    const auto dur = rr.doubles("/events/duration");
+    if (data.size() != 4 * t.size() || depth.size() != t.size() || dur.size() != t.size())
+      throw InputError(o.file + ": /events datasets of inconsistent length");
+    std::size_t n_ins = 0, n_start = 0;
+    std::vector<double> drop, reach, mass, length;
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      const double* row = &data[4 * k];
+      if (std::isfinite(depth[k])) {
+        if (std::isfinite(row[0]) && std::isfinite(row[1])) drop.push_back(row[0] - row[1]);
+        reach.push_back(row[2]);
+        mass.push_back(row[3]);
+        length.push_back(dur[k]);
+      } else if (std::isnan(row[3])) {
+        ++n_start;
+      } else {
+        ++n_ins;
+      }
+    }
+    const double span = rr.exists("/series/time") ? [&] {
+      const auto ts = rr.doubles("/series/time");
+      return ts.size() > 1 ? ts.back() - ts.front() : 0.0;
+    }() : 0.0;
     j["events"] = t.size();
+    j["insertions"] = n_ins;
+    j["avalanche_starts"] = n_start;
+    j["avalanches"] = reach.size();  // completed: start and stop
+    j["avalanches_per_s"] = span > 0 ? double(reach.size()) / span : NAN;
+    j["avalanche_alpha_drop_mean_deg"] = finite_mean(drop);
+    j["avalanche_alpha_drop_positive_fraction"] =
+        drop.empty() ? NAN : double(std::count_if(drop.begin(), drop.end(), [](double x) { return x > 0; })) / double(drop.size());
+    j["avalanche_depth_mean_d"] = finite_mean(reach);
+    j["avalanche_mass_mean_kg"] = finite_mean(mass);
+    j["avalanche_duration_mean_s"] = finite_mean(length);
   }
   j["steps"] = rr.attr_int("/summary", "steps");
   j["time_s"] = rr.attr_double("/summary", "time_s");

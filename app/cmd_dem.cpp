@@ -3,6 +3,8 @@
 //               --resume, progress on stderr
 //   dem settle  fast mode: a block of grains collapses into a heap (tests, benchmark configurations)
 //   dem forces  one force evaluation (and optionally N timed steps) on a frozen configuration
+//   pile        the name issue 3 gives the run command: `dem run` under another name (same options,
+//               same function)
 #include <chrono>
 #include <iostream>
 
@@ -105,20 +107,26 @@ void forces(const ForceOpts& o) {
   else std::cout << j.dump(2) << "\n";
 }
 
-const RegisterCommand reg("dem", [](CLI::App& root) {
-  auto* dem_cmd = root.add_subcommand("dem", "2D DEM pile simulator (thesis §2.5, §4.2)");
-  dem_cmd->require_subcommand(1);
-
+// The options and callback of the pile run, shared by `dem run` and `pile`.
+void add_run_command(CLI::App* parent, const std::string& name, const std::string& help) {
   auto ro = std::make_shared<RunOpts>();
-  auto* run_cmd = dem_cmd->add_subcommand("run", "build a pile by inserting grains; observables to HDF5");
+  auto* run_cmd = parent->add_subcommand(name, help);
   add_param_options(run_cmd, ro->p);
-  run_cmd->add_option("--output,-o", ro->output, "output HDF5 file (kind dem.run)")->capture_default_str();
+  run_cmd->add_option("--output,--out,-o", ro->output, "output HDF5 file (kind dem.run)")->capture_default_str();
   run_cmd->add_option("--checkpoint", ro->checkpoint, "checkpoint file (default <output>.ckpt.h5)");
   run_cmd->add_option("--resume", ro->resume, "continue from this checkpoint");
   run_cmd->add_option("--initial", ro->initial, "start from the /final configuration of this HDF5 file");
   run_cmd->add_flag("--json", ro->json, "one JSON summary on stdout");
   run_cmd->add_flag("--quiet,-q", ro->quiet, "no progress on stderr");
   run_cmd->callback([ro] { run(*ro); });
+}
+
+const RegisterCommand reg("dem", [](CLI::App& root) {
+  auto* dem_cmd = root.add_subcommand("dem", "2D DEM pile simulator (thesis §2.5, §4.2)");
+  dem_cmd->require_subcommand(1);
+
+  add_run_command(dem_cmd, "run", "build a pile by inserting grains; observables to HDF5");
+  add_run_command(&root, "pile", "2D DEM pile run (thesis §2.5.4, §4.2): the same as `magpile dem run`");
 
   auto so = std::make_shared<SettleOpts>();
   auto* settle_cmd = dem_cmd->add_subcommand("settle", "fast mode: release a block of grains and let it settle");

@@ -50,9 +50,14 @@ void declare_dem_parameters(ParamSchema& s) {
       .integer("observables.height_bins", 20, 1, 10000, "bins of normalised height (0 base, 1 surface)", "Figs 4.10, 4.12, 4.13")
       .real("observables.average_from", 0.0, "s", 0, 1e7, "time averages start after this time", "§4.2.4")
       .boolean("observables.wait_for_outflow", true, "time averages start only once grains leave at the open edge (pile spans L)")
-      .real("observables.avalanche_on", 0.05, "sqrt(g d)", 0, 1e3, "avalanche starts when the mean grain speed exceeds this", "§4.2.7", true)
-      .real("observables.avalanche_off", 0.02, "sqrt(g d)", 0, 1e3, "avalanche stops when the mean grain speed falls below this", "§4.2.7", true)
-      .real("observables.avalanche_moving", 0.02, "sqrt(g d)", 0, 1e3, "a grain faster than this takes part in an avalanche", "§4.2.7", true)
+      .real("observables.avalanche_on", 3.0, "m g d", 0, 1e6,
+            "avalanche starts when the kinetic energy of the moving grains (per m g d of a mean grain) exceeds this", "§4.2.7", true)
+      .real("observables.avalanche_off", 1.0, "m g d", 0, 1e6,
+            "avalanche stops when the kinetic energy of the moving grains falls below this", "§4.2.7", true)
+      .real("observables.avalanche_moving", 0.05, "sqrt(g d)", 0, 1e3,
+            "a grain in contact, on the fitted slope (skip_left to L - skip_right), faster than this is moving (signal, depth, mass)", "§4.2.7", true)
+      .real("observables.avalanche_min_duration", 0.01, "s", 0, 1e3,
+            "a threshold crossing must hold this long before an avalanche starts or stops (shorter blips are dropped)", "§4.2.7")
       .integer("checkpoint.every", 1000000, 0, 1e12, "steps between checkpoints (0: none)")
       .integer("settle.n", 300, 1, 1e7, "`dem settle`: grains released as a block against the left wall")
       .real("settle.width", 10, "d", 1, 1e4, "`dem settle`: width of the released block", "", true)
@@ -160,3 +165,4 @@ DemConfig DemConfig::from(const Params& p) {
 }
 
 }  // namespace magpile::dem
+  c.aval_min_duration = p.real("observables.avalanche_min_duration");

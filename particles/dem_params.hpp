@@ -50,7 +50,9 @@ struct DemConfig {
   std::int64_t height_bins = 20;
   double average_from = 0;  // s
   bool wait_for_outflow = true;
-  double aval_on = 0.05, aval_off = 0.02, aval_moving = 0.02;  // in sqrt(g d)
+  double aval_on = 3.0, aval_off = 1.0;  // moving-grain kinetic energy, in m g d of a mean grain
+  double aval_moving = 0.05;             // in sqrt(g d)
+  double aval_min_duration = 0.01;       // s
   // checkpoints
   std::int64_t checkpoint_every = 0;
   std::int64_t progress_every = 20000;

@@ -72,10 +72,11 @@ Observer::Observer(const DemConfig& c)
 std::vector<std::pair<std::string, std::vector<double>*>> Observer::fields() {
   scalars_ = {avg_start_};
   return {{"t", &t}, {"alpha", &alpha}, {"rough", &rough}, {"ke", &ke}, {"n_grains", &n_grains}, {"n_ins", &n_ins},
-          {"n_rem", &n_rem}, {"z_mean", &z_mean}, {"speed", &speed}, {"ev_t", &ev_t}, {"ev_kind", &ev_kind},
+          {"n_rem", &n_rem}, {"z_mean", &z_mean}, {"speed", &speed}, {"aval_signal", &aval_signal}, {"aval_count", &aval_count}, {"ev_t", &ev_t}, {"ev_kind", &ev_kind},
           {"ev_data", &ev_data}, {"pd_bin", &pd_bin_}, {"pd_speed", &pd_speed_}, {"pd_vx", &pd_vx_},
           {"ph_bin", &ph_bin_}, {"ph_speed", &ph_speed_}, {"ph_vx", &ph_vx_}, {"pm_bin", &pm_bin_},
           {"pm_total", &pm_total_}, {"pm_net", &pm_net_}, {"aval", &aval_}, {"moved_ids", &moved_ids_},
+          {"fresh_ids", &fresh_ids_},
           {"scalars", &scalars_}, {"sn_t", &sn_t_}, {"sn_n", &sn_n_}, {"sn_x", &sn_x_}, {"sn_y", &sn_y_},
           {"sn_vx", &sn_vx_}, {"sn_vy", &sn_vy_}, {"sn_w", &sn_w_}, {"sn_r", &sn_r_}, {"sn_fixed", &sn_fixed_},
           {"sn_id", &sn_id_}, {"sn_fnet", &sn_fnet_}};
@@ -83,6 +84,7 @@ std::vector<std::pair<std::string, std::vector<double>*>> Observer::fields() {
 
 void Observer::after_restore() {
   avg_start_ = scalars_.empty() ? kNaN : scalars_[0];
+  aval_.resize(7, 0.0);
   moved_.clear();
   for (double id : moved_ids_) {
     const auto k = std::size_t(id);
@@ -98,22 +100,18 @@ void Observer::sample(Simulation& sim) {
     ev_t.push_back(e.time);
     ev_kind.push_back(kInsert);
     ev_data.insert(ev_data.end(), {double(e.id), e.x, e.y, e.d});
+    fresh_ids_.push_back(double(e.id));
   }
   const SurfaceFit s = fit_surface(g.x, g.y, c_);
-  // The avalanche signal is the mean speed of the grains in the pile (touching something):
-  // freshly inserted grains in free fall would otherwise dominate it in a small pile.
-  double v_sum = 0, z_sum = 0, v_pile = 0;
-  std::size_t mobile = 0, in_pile = 0;
+  double v_sum = 0, z_sum = 0;
+  std::size_t mobile = 0;
   for (std::size_t i = 0; i < g.size(); ++i) {
     if (g.fixed[i]) continue;
     ++mobile;
-    const double v = std::hypot(g.vx[i], g.vy[i]);
-    v_sum += v;
+    v_sum += std::hypot(g.vx[i], g.vy[i]);
     z_sum += g.contacts[i];
-    if (g.contacts[i] > 0) { v_pile += v; ++in_pile; }
   }
   const double mean_speed = mobile ? v_sum / double(mobile) : 0.0;
-  const double pile_speed = in_pile ? v_pile / double(in_pile) : 0.0;
   t.push_back(now);
   alpha.push_back(s.alpha_deg);
   rough.push_back(s.roughness_d);
@@ -123,7 +121,7 @@ void Observer::sample(Simulation& sim) {
   n_rem.push_back(double(sim.removed()));
   z_mean.push_back(mobile ? z_sum / double(mobile) : 0.0);
   speed.push_back(mean_speed);
-  detect_avalanche(sim, s, pile_speed);
+  detect_avalanche(sim, s);
   if (c_.snapshot_every > 0 && sim.steps() % c_.snapshot_every == 0) take_snapshot(sim);
   if (!averaging() && now >= c_.average_from && (!c_.wait_for_outflow || sim.removed() > 0)) avg_start_ = now;
   if (averaging() && std::isfinite(s.alpha_deg) && sim.steps() % c_.profile_every == 0) {
@@ -132,24 +130,51 @@ void Observer::sample(Simulation& sim) {
   }
 }
 
-void Observer::detect_avalanche(const Simulation& sim, const SurfaceFit& s, double mean_speed) {
+void Observer::detect_avalanche(const Simulation& sim, const SurfaceFit& s) {
   const Grains& g = sim.grains();
-  const double vscale = std::sqrt(c_.g * c_.d_mean);
-  const double sig = vscale > 0 ? mean_speed / vscale : 0.0;
-  bool active = aval_[0] != 0;
-  if (!active && sig > c_.aval_on) {
-    aval_ = {1, sim.time(), s.alpha_deg, 0, 0};
+  const double now = sim.time();
+  const double vmove = c_.aval_moving * std::sqrt(c_.g * c_.d_mean);
+  const double escale = c_.mass_of(c_.d_mean) * c_.g * c_.d_mean;
+  // The slope the alpha fit sees: the insertion zone (impacts) and the rim at the open edge
+  // (grains tipping over it into free fall) are not avalanches of the slope.
+  const double x_lo = c_.skip_left * c_.d_mean, x_hi = c_.length - c_.skip_right * c_.d_mean;
+  // A grain just inserted falls and then usually rolls down the slope on its own: that is the
+  // feeding of §4.2.7, not an avalanche. It joins the signal once it has been at rest once.
+  std::vector<std::uint8_t> fresh(g.size(), 0);
+  std::vector<double> still_fresh;
+  for (double id : fresh_ids_) {
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      if (double(g.id[i]) != id) continue;
+      const bool rests = g.contacts[i] > 0 && std::hypot(g.vx[i], g.vy[i]) <= vmove;
+      if (!rests) { fresh[i] = 1; still_fresh.push_back(id); }
+      break;
+    }  // a grain no longer present has left at the open edge
+  }
+  fresh_ids_ = std::move(still_fresh);
+  // The moving layer: fast grains in contact with the pile, on the fitted part of the slope.
+  std::vector<std::size_t> moving;
+  double sig = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if (g.fixed[i] || fresh[i] || g.contacts[i] == 0 || g.x[i] < x_lo || g.x[i] > x_hi) continue;
+    const double v2 = g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i];
+    if (v2 <= vmove * vmove) continue;
+    moving.push_back(i);
+    sig += 0.5 * g.mass[i] * v2 / escale;
+  }
+  aval_signal.push_back(sig);
+  aval_count.push_back(double(moving.size()));
+
+  int phase = int(aval_[0]);
+  if (phase == kQuiet) {
+    if (!(sig > c_.aval_on)) return;
+    // alpha before: the surface of the previous sample, before this motion reshaped it
+    const double before = alpha.size() >= 2 && std::isfinite(alpha[alpha.size() - 2]) ? alpha[alpha.size() - 2] : s.alpha_deg;
+    aval_ = {kStarting, now, before, 0, 0, 0, sig};
     moved_ids_.clear();
     moved_.clear();
-    ev_t.push_back(sim.time());
-    ev_kind.push_back(kAvalancheStart);
-    ev_data.insert(ev_data.end(), {s.alpha_deg, sig, kNaN, kNaN});
-    active = true;
+    phase = kStarting;
   }
-  if (!active) return;
-  const double vmove = c_.aval_moving * vscale;
-  for (std::size_t i = 0; i < g.size(); ++i) {
-    if (g.fixed[i] || std::hypot(g.vx[i], g.vy[i]) <= vmove) continue;
+  for (std::size_t i : moving) {
     const auto id = std::size_t(g.id[i]);
     if (id >= moved_.size()) moved_.resize(id + 1, 0);
     if (!moved_[id]) {
@@ -159,14 +184,43 @@ void Observer::detect_avalanche(const Simulation& sim, const SurfaceFit& s, doub
     }
     if (std::isfinite(s.line.a)) aval_[3] = std::max(aval_[3], (s.line.a + s.line.b * g.x[i] - g.y[i]) / c_.d_mean);
   }
-  if (sig < c_.aval_off) {
-    ev_t.push_back(sim.time());
-    ev_kind.push_back(kAvalancheStop);
-    ev_data.insert(ev_data.end(), {aval_[2], s.alpha_deg, aval_[3], aval_[4]});
-    aval_ = {0, 0, 0, 0, 0};
-    moved_ids_.clear();
-    moved_.clear();
+  aval_[6] = std::max(aval_[6], sig);
+  if (phase == kStarting) {
+    if (sig < c_.aval_off) {  // a blip shorter than the minimum duration
+      aval_ = {kQuiet, 0, 0, 0, 0, 0, 0};
+      moved_ids_.clear();
+      moved_.clear();
+      return;
+    }
+    if (now - aval_[1] < c_.aval_min_duration) return;
+    // Recorded at its start time once confirmed, so it may follow insertions of later time.
+    ev_t.push_back(aval_[1]);
+    ev_kind.push_back(kAvalancheStart);
+    ev_data.insert(ev_data.end(), {aval_[2], aval_[6], double(moving.size()), kNaN});
+    aval_[0] = phase = kMoving;
   }
+  if (phase == kMoving) {
+    if (!(sig < c_.aval_off)) return;
+    aval_[0] = phase = kStopping;
+    aval_[5] = now;
+  }
+  if (phase == kStopping) {
+    if (!(sig < c_.aval_off)) {
+      aval_[0] = kMoving;
+      return;
+    }
+    // alpha after: the surface once it has stayed quiet for the minimum duration
+    if (now - aval_[5] >= c_.aval_min_duration) close_avalanche(aval_[5], s.alpha_deg);
+  }
+}
+
+void Observer::close_avalanche(double t_stop, double alpha_after) {
+  ev_t.push_back(t_stop);
+  ev_kind.push_back(kAvalancheStop);
+  ev_data.insert(ev_data.end(), {aval_[2], alpha_after, aval_[3], aval_[4]});
+  aval_ = {kQuiet, 0, 0, 0, 0, 0, 0};
+  moved_ids_.clear();
+  moved_.clear();
 }
 
 void Observer::sample_profile(const Simulation& sim, const SurfaceFit& s) {
@@ -322,6 +376,10 @@ void Observer::write(H5Writer& w) const {
   w.dataset("/series/n_removed", n_rem, "1", "grains removed at the open edge so far");
   w.dataset("/series/contacts_per_grain", z_mean, "1", "mean touching neighbours of mobile grains (walls included)");
   w.dataset("/series/mean_speed", speed, "m s^-1", "mean speed of mobile grains");
+  w.dataset("/series/avalanche_signal", aval_signal, "m g d",
+            "kinetic energy of the moving grains (faster than avalanche_moving, in contact, out of the insertion zone, "
+            "not freshly inserted), per m g d of a mean grain");
+  w.dataset("/series/avalanche_grains", aval_count, "1", "grains counted in /series/avalanche_signal");
 
   const auto a = alpha_average();
   w.dataset("/repose/time", t, "s", "sample times");
@@ -373,7 +431,7 @@ void Observer::write(H5Writer& w) const {
   w.dataset("/events/time", ev_t, "s", "event times");
   w.dataset_strings("/events/kind", kinds, "insert, avalanche_start, avalanche_stop");
   w.dataset("/events/data", ev_data, {ev_t.size(), 4}, "mixed",
-            "insert: id, x (m), y (m), d (m); avalanche_start: alpha (deg), mean speed (sqrt(g d)), -, -; "
+            "insert: id, x (m), y (m), d (m); avalanche_start: alpha_before (deg), peak signal (m g d), moving grains, -; "
             "avalanche_stop: alpha_before (deg), alpha_after (deg), depth reached (d), mass moved (kg)");
   w.attr("/events", "columns", "see /events/data@description");
   // The columns the continuum solver's events use too (app/cmd_continuum.cpp), so both streams

@@ -9,9 +9,14 @@
 //    neighbouring particles" but then notes F_total / F_net ~ 4.5, the mean contact number:
 //    we divide by the contact number, which is what that ratio says was done;
 //  * kinetic energy, grains present / inserted / removed, contacts per grain;
-//  * events: insertions and avalanche start/stop (mean speed of the grains in contact against
-//    thresholds with hysteresis); a stop records alpha before and after, the depth motion reached and the mass
-//    moved.
+//  * events: insertions and avalanche start/stop. The signal (§4.2.7: the motion of a pile fed
+//    slowly is intermittent surface and bulk slips) is the kinetic energy of the moving grains
+//    only, in units of m g d: grains faster than avalanche_moving sqrt(g d), touching something,
+//    outside the insertion zone, and not a freshly inserted grain that has not yet come to rest
+//    once. The mean speed of all grains does not do: in an L = 50 d pile a surface avalanche
+//    moves a few percent of ~1000 grains. Start above avalanche_on, stop below avalanche_off
+//    (hysteresis), each crossing held for avalanche_min_duration (shorter blips are dropped);
+//    a stop records alpha before and after, the depth motion reached and the mass moved.
 // All state is plain named vectors so a checkpoint can store and restore it exactly.
 #pragma once
 #include <cstdint>
@@ -57,6 +62,7 @@ class Observer {
 
   // Time series (one entry per sample).
   std::vector<double> t, alpha, rough, ke, n_grains, n_ins, n_rem, z_mean, speed;
+  std::vector<double> aval_signal, aval_count;  // moving-grain kinetic energy (m g d) and number
   // Events: time, kind, and four numbers whose meaning depends on the kind (see docs).
   std::vector<double> ev_t, ev_kind, ev_data;
 
@@ -68,17 +74,22 @@ class Observer {
   void sample_profile(const Simulation& sim, const SurfaceFit& s);
   void sample_magnetic(const Simulation& sim, const SurfaceFit& s);
   void take_snapshot(const Simulation& sim);
-  void detect_avalanche(const Simulation& sim, const SurfaceFit& s, double mean_speed);
+  void detect_avalanche(const Simulation& sim, const SurfaceFit& s);
+  void close_avalanche(double t_stop, double alpha_after);
 
   DemConfig c_;
   std::size_t nd_, nh_;
   double avg_start_ = std::numeric_limits<double>::quiet_NaN();
   // per-sample bin means, as (bin, value) pairs, so they serialise as flat vectors
   std::vector<double> pd_bin_, pd_speed_, pd_vx_, ph_bin_, ph_speed_, ph_vx_, pm_bin_, pm_total_, pm_net_;
-  // avalanche state: active, t_start, alpha_before, max_depth, mass
-  std::vector<double> aval_{0, 0, 0, 0, 0};
+  // avalanche state: phase (AvalPhase), t_start, alpha_before, max_depth (d), mass (kg),
+  // time of the pending crossing, peak signal
+  enum AvalPhase { kQuiet = 0, kStarting = 1, kMoving = 2, kStopping = 3 };
+  std::vector<double> aval_{0, 0, 0, 0, 0, 0, 0};
   std::vector<double> moved_ids_;
   std::vector<std::uint8_t> moved_;
+  // ids of inserted grains that have not yet been at rest once (excluded from the signal)
+  std::vector<double> fresh_ids_;
   std::vector<double> scalars_;  // avg_start (serialised)
   // snapshots, flattened: per snapshot its time and grain count; per grain the fields below
   std::vector<double> sn_t_, sn_n_, sn_x_, sn_y_, sn_vx_, sn_vy_, sn_w_, sn_r_, sn_fixed_, sn_id_, sn_fnet_;
