@@ -13,6 +13,14 @@ void declare_continuum_parameters(ParamSchema& s) {
       .choice("continuum.initial", "rest", {"rest", "steady"},
               "initial state of a flow run: at rest under the static stress, or the steady flow at alpha", "issue 5")
       .real("continuum.tilt_rate", 0.0, "deg s^-1", -1e3, 1e3, "rate d alpha/dt of a slow tilt (flow runs)", "issue 5")
+      .real("continuum.feed_rate", 0.0, "m s^-1", 0, 1,
+            "feeding (flow runs): rate at which grains added on top raise the column height H while nothing flows; "
+            "the heap stays a plane through its foot at container.length (alpha = atan(H / lever)) and the flux "
+            "out of the column lowers H (continuum/feeding.hpp). 0: off", "§4.2.7; Restagno et al. 2004")
+      .boolean("continuum.static_hold", false,
+               "flow runs: hold the column rigid at rest until the static Mohr-Coulomb margin (friction.mu, as in "
+               "continuum failure) fails, and again after each arrest; with friction.mu > mu_s a slow drive gives "
+               "stick-slip cycles", "§1.4, §4.2.8")
       .real("continuum.min_layer", 1.0, "1", 0, 1e6,
             "thinnest layer that can slide, in grain diameters (0: down to the surface limit)", "§4.2.8 layers")
       // Cohesion laws (slipmodel/cohesion_laws.hpp).

@@ -6,6 +6,7 @@
 #include <Eigen/Sparse>
 #include <Eigen/SparseLU>
 
+#include "continuum/feeding.hpp"
 #include "core/errors.hpp"
 #include "core/params.hpp"
 
@@ -18,6 +19,13 @@ double FlowSpec::pressure(double z, double alpha) const {
 double FlowSpec::damping_time() const {
   const double w1 = std::numbers::pi * std::sqrt(modulus / col.unit_stress() * col.g) / (2.0 * col.H);
   return 2.0 * damping_ratio / w1;
+}
+FlowSpec FlowSpec::at_height(double H) const {
+  FlowSpec s = *this;
+  s.col.H = H;
+  s.alpha0 = alpha_at(0.0, H);
+  s.tilt_rate = 0;
+  return s;
 }
 double FlowSpec::velocity_scale() const { return std::sqrt(col.g * col.d); }
 double FlowSpec::fluidity_scale() const { return std::sqrt(col.g / col.d); }
@@ -33,6 +41,10 @@ void validate(const FlowSpec& s) {
   if (!(s.t_g > 0)) bad("continuum.relax_time", s.t_g, "must be > 0");
   if (!(s.v_reg > 0)) bad("continuum.wall_v_reg", s.v_reg, "must be > 0");
   if (s.rheology == Rheology::MuI && !(s.mi.mu_2 > s.mi.mu_s)) bad("continuum.mui.mu_2", s.mi.mu_2, "must exceed continuum.mui.mu_s");
+  if (!(s.feed_rate >= 0) || !std::isfinite(s.feed_rate)) bad("continuum.feed_rate", s.feed_rate, "must be >= 0");
+  if (s.feeding() && s.tilt_rate != 0)
+    bad("continuum.tilt_rate", s.tilt_rate * 180 / std::numbers::pi, "feeding drives the slope itself: set the tilt rate to 0 or continuum.feed_rate = 0");
+  if (s.feeding() && !(s.feed_lever > 0 && s.feed_upstream > 0)) bad("continuum.feed_rate", s.feed_rate, "feeding needs the heap geometry (feed_geometry)");
 }
 
 FlowSpec flow_from_params(const Params& p) {
@@ -43,6 +55,8 @@ FlowSpec flow_from_params(const Params& p) {
   s.fl.A = p.real("continuum.fluidity.A");
   s.mi = {p.real("continuum.mui.mu_s"), p.real("continuum.mui.mu_2"), p.real("continuum.mui.I0")};
   s.col = column_from_params(p);
+  s.hold = s.col;
+  s.static_hold = p.boolean("continuum.static_hold");
   s.col.mu = s.mu_yield();
   s.col.cohesion = slip::cohesion_law_from_params(p, s.col.mu, s.col.phi);
   s.alpha0 = p.real("continuum.alpha") * std::numbers::pi / 180.0;
@@ -52,6 +66,12 @@ FlowSpec flow_from_params(const Params& p) {
   s.modulus = p.real("continuum.modulus");
   s.damping_ratio = p.real("continuum.damping_ratio");
   s.t_g = p.real("continuum.relax_time");
+  s.feed_rate = p.real("continuum.feed_rate");
+  if (s.feeding()) {
+    const auto geo = feed_geometry(s.col.H, s.alpha0, p.real("container.length"));
+    s.feed_lever = geo.lever;
+    s.feed_upstream = geo.upstream;
+  }
   validate(s);
   return s;
 }
@@ -63,7 +83,7 @@ double local_g(const FlowSpec& s, double mu, double p) {
 }
 }  // namespace
 
-void flow_rhs(const FlowSpec& s, double t, const double* y, long gs, long xs, long xm, double* f) {
+void flow_rhs(const FlowSpec& s, double t, const double* y, long gs, long xs, long xm, double* f, double Hdot, bool held) {
   const long N = s.cells;
   const double a = s.alpha(t), dz = s.dz(), G = s.modulus, td = s.damping_time();
   const double drive = s.col.unit_stress() * std::sin(a);
@@ -98,6 +118,12 @@ void flow_rhs(const FlowSpec& s, double t, const double* y, long gs, long xs, lo
     const double wall = s.col.wall_density(zc, a) * v / std::sqrt(v * v + s.v_reg * s.v_reg);
     fi[kV] = -(T_i - T_up) / dz + drive - wall;
     fi[kTau] = rate_i;
+    if (Hdot != 0) {  // the stretched grid: material points keep their height above the base
+      const double uc = (1 - zc / s.col.H) * Hdot, uf = (1 - s.z_face(static_cast<int>(i)) / s.col.H) * Hdot;
+      const double vu = i == 0 ? v : Y(i - 1, kV), vl = i == N - 1 ? -v : Y(i + 1, kV);
+      fi[kV] -= s.col.unit_stress() / s.col.g * uc * (vl - vu) / (2 * dz);
+      if (i < N - 1) fi[kTau] -= uf * (Y(i + 1, kTau) - (i == 0 ? 0.0 : Y(i - 1, kTau))) / (2 * dz * G);
+    }
     const double tau_c = 0.5 * ((i == 0 ? 0.0 : Y(i - 1, kTau)) + Y(i, kTau));
     const double pc = s.pressure(zc, a);
     const double mu = std::fabs(tau_c) / pc;
@@ -105,9 +131,9 @@ void flow_rhs(const FlowSpec& s, double t, const double* y, long gs, long xs, lo
     if (s.rheology == Rheology::Nonlocal) {
       const double gu = i == 0 ? g : Y(i - 1, kG);
       const double gl = i == N - 1 ? g : Y(i + 1, kG);
-      fi[kG] = A2 * (gu - 2 * g + gl) - slip::yield_distance(s.fl, mu) * (g - local_g(s, mu, pc));
+      fi[kG] = A2 * (gu - 2 * g + gl) - slip::yield_distance(s.fl, mu) * (g - (held ? 0.0 : local_g(s, mu, pc)));
     } else {
-      fi[kG] = local_g(s, mu, pc) - g;
+      fi[kG] = (held ? 0.0 : local_g(s, mu, pc)) - g;
     }
   }
 }

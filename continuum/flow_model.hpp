@@ -24,6 +24,7 @@
 // DAE form (IDA): v, tau differential, g algebraic. ODE form (CVODE, ARKODE): the fluidity relaxes,
 // t_g dg/dt = A^2 d^2 g'' - |mu - mu_s| (g - g_loc)  (local law: t_g dg/dt = g_loc - g).
 #pragma once
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,12 @@ enum class Rheology { Nonlocal, MuI };
 
 struct FlowSpec {
   ColumnSpec col;  // col.mu is the rheology's mu_s, and the cohesion law is built with it
+  // Static hold (continuum.static_hold): at rest the column is held rigid (no plastic flow) until the static
+  // Mohr-Coulomb margin of `hold` (friction.mu, its cohesion law, the walls' static resistance: column_static)
+  // fails, and it is held again at each arrest. friction.mu > mu_s is the static/dynamic friction hysteresis
+  // (mu_start > mu_stop, Pouliquen) that turns a slow drive into stick-slip cycles between alpha_m and alpha_r.
+  ColumnSpec hold;
+  bool static_hold = false;
   Rheology rheology = Rheology::Nonlocal;
   slip::FluidityConstants fl;
   slip::MuIConstants mi;
@@ -46,9 +53,18 @@ struct FlowSpec {
   double modulus = 1e6;          // G, Pa
   double damping_ratio = 1.0;    // zeta of the slowest elastic mode
   double t_g = 1e-3;             // s, ODE-form fluidity relaxation time
+  // Feeding (continuum/feeding.hpp): H is then an unknown, raised at feed_rate and lowered by the flux out,
+  // and the slope follows it, alpha = atan(H / feed_lever). 0: off (fixed H, tilt driving).
+  double feed_rate = 0;      // m/s
+  double feed_lever = 0;     // m, distance of the column from the heap's foot
+  double feed_upstream = 0;  // m, heap area upstream of the column per unit height
 
   double mu_yield() const { return rheology == Rheology::Nonlocal ? fl.mu_s : mi.mu_s; }
   double alpha(double t) const { return alpha0 + tilt_rate * t; }
+  bool feeding() const { return feed_rate > 0; }
+  double alpha_at(double t, double H) const { return feeding() ? std::atan(H / feed_lever) : alpha(t); }
+  // The column of height H at the angle of the fed heap (grid stretched to H, no tilt).
+  FlowSpec at_height(double H) const;
   double dz() const { return col.H / cells; }
   double z_cell(int i) const { return (i + 0.5) * dz(); }
   double z_face(int i) const { return (i + 1.0) * dz(); }
@@ -66,7 +82,11 @@ enum Dof { kV = 0, kTau = 1, kG = 2 };
 
 // M dy/dt = f(t, y). y is a ghosted local array: cell j's values at y[kDof (j - gs) + q]. f is written for the
 // owned cells xs .. xs + xm - 1 at f[kDof (i - xs) + q]. The damping term uses the Maxwell rate of tau.
-void flow_rhs(const FlowSpec& s, double t, const double* y, long gs, long xs, long xm, double* f);
+// Hdot != 0 (feeding): the grid is stretched with H(t), so the material derivatives of v and tau gain the
+// advection u d/dz, u = (1 - z/H) dH/dt (central differences; ghosts v = v_0 above the surface, -v at the base).
+// held: the column is held (static hold), the local fluidity is 0 so the stress stays elastic.
+void flow_rhs(const FlowSpec& s, double t, const double* y, long gs, long xs, long xm, double* f, double Hdot = 0,
+              bool held = false);
 // Diagonal of M for the owned cells; dae: the fluidity row has M = 0.
 void flow_mass(const FlowSpec& s, long xs, long xm, bool dae, double* m);
 

@@ -37,6 +37,9 @@ void validate(const SolverOptions& o) {
   if (!(o.atol > 0) || !std::isfinite(o.atol)) bad("continuum.atol", std::to_string(o.atol), "tolerances must be > 0");
   if (!(o.t_end > 0) || !std::isfinite(o.t_end)) bad("continuum.t_end", std::to_string(o.t_end), "must be > 0");
   if (o.outputs < 1) bad("continuum.outputs", std::to_string(o.outputs), "must be >= 1");
+  for (std::size_t k = 0; k < o.output_times.size(); ++k)
+    if (!(o.output_times[k] > (k ? o.output_times[k - 1] : 0.0)) || o.output_times[k] > o.t_end)
+      bad("output times", std::to_string(o.output_times[k]), "must increase within (0, continuum.t_end]");
   if (o.max_steps < 1) bad("continuum.max_steps", std::to_string(o.max_steps), "must be >= 1");
   if (!(o.v_arrest > 0)) bad("continuum.v_arrest", std::to_string(o.v_arrest), "must be > 0");
 }
@@ -176,11 +179,13 @@ struct Resources {
   }
 };
 
+// value(cell, dof); the height unknown of a feeding run is value(cells, 0).
 void fill_owned(Vec v, const FlowSystem& sys, const std::function<double(long cell, int dof)>& value) {
   PetscScalar* a = nullptr;
   check(VecGetArray(v, &a), "VecGetArray", Lib::Petsc);
   for (long i = 0; i < sys.xm(); ++i)
     for (int q = 0; q < kDof; ++q) a[kDof * i + q] = value(sys.xs() + i, q);
+  if (sys.owns_height()) a[kDof * sys.xm()] = value(sys.spec().cells, 0);
   check(VecRestoreArray(v, &a), "VecRestoreArray", Lib::Petsc);
 }
 
@@ -200,14 +205,18 @@ FlowResult run_flow(const FlowSpec& spec, const SolverOptions& o, const std::vec
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
 
-  const std::vector<double> y0 = init ? *init : rest_state(spec, spec.alpha0);
+  std::vector<double> y0 = init ? *init : rest_state(spec, spec.alpha0);
   if (y0.size() != static_cast<std::size_t>(kDof * spec.cells)) throw InputError("initial state has the wrong size");
+  y0.push_back(spec.col.H);  // read only when feeding
+  double v0max = 0;
+  for (int i = 0; i < spec.cells; ++i) v0max = std::max(v0max, std::fabs(y0[kDof * i + kV]));
+  sys.set_held(spec.static_hold && v0max <= o.v_arrest);
   r.Y = sys.create_global();
   fill_owned(r.Y, sys, [&](long c, int q) { return y0[kDof * c + q]; });
   r.y = checked(N_VMake_Petsc(r.Y, r.ctx), "N_VMake_Petsc");
   r.atol = checked(N_VClone(r.y), "N_VClone");
   const double scale[kDof] = {spec.velocity_scale(), spec.col.unit_stress() * spec.col.d, spec.fluidity_scale()};
-  fill_owned(N_VGetVector_Petsc(r.atol), sys, [&](long, int q) { return o.atol * scale[q]; });
+  fill_owned(N_VGetVector_Petsc(r.atol), sys, [&](long c, int q) { return o.atol * (c == spec.cells ? spec.col.d : scale[q]); });
   r.ls = make_linear_solver(o.linear_solver, r.y, r.ctx);
   const int nroots = o.events ? sys.num_roots() : 0;
   // IDACalcIC scales its trial step with t1: keep it at the fastest physical time (elastic damping).
@@ -215,12 +224,13 @@ FlowResult run_flow(const FlowSpec& spec, const SolverOptions& o, const std::vec
 
   std::function<int(double, double&)> advance;
   std::function<void(int*)> root_info;
+  std::function<void(double)> reinit;  // restart at t after the static hold switched (the rhs jumps)
   if (dae) {
     r.YP = sys.create_global();
     check(VecSet(r.YP, 0.0), "VecSet", Lib::Petsc);
     r.yp = checked(N_VMake_Petsc(r.YP, r.ctx), "N_VMake_Petsc");
     r.id = checked(N_VClone(r.y), "N_VClone");
-    fill_owned(N_VGetVector_Petsc(r.id), sys, [](long, int q) { return q == kG ? 0.0 : 1.0; });
+    fill_owned(N_VGetVector_Petsc(r.id), sys, [&](long c, int q) { return q == kG && c < spec.cells ? 0.0 : 1.0; });
     r.mem = checked(IDACreate(r.ctx), "IDACreate");
     check(IDAInit(r.mem, ida_res, 0.0, r.y, r.yp), "IDAInit", Lib::Ida);
     check(IDASVtolerances(r.mem, o.rtol, r.atol), "IDASVtolerances", Lib::Ida);
@@ -238,6 +248,11 @@ FlowResult run_flow(const FlowSpec& spec, const SolverOptions& o, const std::vec
       return rc == IDA_ROOT_RETURN ? 1 : 0;
     };
     root_info = [&](int* f) { check(IDAGetRootInfo(r.mem, f), "IDAGetRootInfo", Lib::Ida); };
+    reinit = [&](double t) {
+      check(IDAReInit(r.mem, t, r.y, r.yp), "IDAReInit", Lib::Ida);
+      check(IDACalcIC(r.mem, IDA_YA_YDP_INIT, t + t1), "IDACalcIC", Lib::Ida);
+      check(IDAGetConsistentIC(r.mem, r.y, r.yp), "IDAGetConsistentIC", Lib::Ida);
+    };
   } else if (o.integrator == "cvode") {
     r.mem = checked(CVodeCreate(CV_BDF, r.ctx), "CVodeCreate");
     check(CVodeInit(r.mem, ode_rhs, 0.0, r.y), "CVodeInit", Lib::Cvode);
@@ -253,6 +268,7 @@ FlowResult run_flow(const FlowSpec& spec, const SolverOptions& o, const std::vec
       return rc == CV_ROOT_RETURN ? 1 : 0;
     };
     root_info = [&](int* f) { check(CVodeGetRootInfo(r.mem, f), "CVodeGetRootInfo", Lib::Cvode); };
+    reinit = [&](double t) { check(CVodeReInit(r.mem, t, r.y), "CVodeReInit", Lib::Cvode); };
   } else {
     r.mem = checked(ARKStepCreate(nullptr, ode_rhs, 0.0, r.y, r.ctx), "ARKStepCreate");
     check(ARKStepSVtolerances(r.mem, o.rtol, r.atol), "ARKStepSVtolerances", Lib::Arkode);
@@ -273,6 +289,7 @@ FlowResult run_flow(const FlowSpec& spec, const SolverOptions& o, const std::vec
       return rc == ARK_ROOT_RETURN ? 1 : 0;
     };
     root_info = [&](int* f) { check(ARKStepGetRootInfo(r.mem, f), "ARKStepGetRootInfo", Lib::Arkode); };
+    reinit = [&](double t) { check(ARKStepReInit(r.mem, nullptr, ode_rhs, t, r.y), "ARKStepReInit", Lib::Arkode); };
   }
 
   FlowResult res;
@@ -285,8 +302,10 @@ FlowResult run_flow(const FlowSpec& spec, const SolverOptions& o, const std::vec
   auto store = [&](double t) {
     check(VecScatterBegin(r.scatter, r.Y, r.seq, INSERT_VALUES, SCATTER_FORWARD), "VecScatterBegin", Lib::Petsc);
     check(VecScatterEnd(r.scatter, r.Y, r.seq, INSERT_VALUES, SCATTER_FORWARD), "VecScatterEnd", Lib::Petsc);
+    const double H = sys.height(r.Y);
     res.times.push_back(t);
-    res.alpha.push_back(spec.alpha(t));
+    res.alpha.push_back(spec.alpha_at(t, H));
+    res.height.push_back(H);
     if (rank != 0) return;
     const PetscScalar* a = nullptr;
     check(VecGetArrayRead(r.seq, &a), "VecGetArrayRead", Lib::Petsc);
@@ -306,44 +325,53 @@ FlowResult run_flow(const FlowSpec& spec, const SolverOptions& o, const std::vec
   Progress progress("continuum flow", o.t_end, "s", 2.0, o.progress && rank == 0);
   std::vector<int> found(nroots);
   double onset_t = 0, onset_alpha = spec.alpha0;
+  std::vector<double> touts;
+  for (int k = 1; k <= o.outputs; ++k) touts.push_back(o.t_end * k / o.outputs);
+  if (!o.output_times.empty()) touts = o.output_times;
   bool moving = false;
   if (nroots) {  // a run that starts in motion (continuum.initial = steady) has its onset at t = 0
     std::vector<double> g0(nroots);
     sys.roots(0.0, r.Y, o.v_arrest, g0.data());
     moving = g0[1] > 0;
   }
-  for (int k = 1; k <= o.outputs; ++k) {
-    const double tout = o.t_end * k / o.outputs;
+  for (const double tout : touts) {
     double tret = 0;
     while (advance(tout, tret) == 1) {
       root_info(found.data());
       double z_stress = 0, z_shear = 0;
       sys.critical_depths(tret, r.Y, z_stress, z_shear);
+      const double H = sys.height(r.Y), a_now = spec.alpha_at(tret, H);
       auto add = [&](const char* kind, double depth) {
         // A crossing whose rounded margin sits at 0 is reported at the root and again just after it
         // (see FlowSystem::roots): keep one.
         for (auto it = res.events.rbegin(); it != res.events.rend() && tret - it->t <= 1e-9 * o.t_end; ++it)
           if (it->kind == kind && it->depth == depth) return;
-        res.events.push_back({tret, depth, spec.alpha(tret), 0.0, 0.0, kind});
+        res.events.push_back({tret, depth, a_now, 0.0, 0.0, H, kind});
       };
-      if (found[0] < 0) add("failure_onset", z_stress);
+      bool switched = false;
+      if (found[0] < 0) {
+        add("failure_onset", z_stress);
+        if (sys.held()) { sys.set_held(false); switched = true; }  // the static margin failed: flow
+      }
       if (found[0] > 0) add("restabilised", z_stress);
-      if (found[1] > 0) {
+      if (found[1] > 0 && !moving) {
         add("motion_onset", z_shear);
         onset_t = tret;
-        onset_alpha = spec.alpha(tret);
+        onset_alpha = a_now;
         moving = true;
       }
-      if (found[1] < 0) {
+      if (found[1] < 0 && moving) {
         add("arrest", z_shear);
+        if (spec.static_hold && !sys.held()) { sys.set_held(true); switched = true; }
         if (moving) {
           res.events.back().duration = tret - onset_t;
           res.events.back().alpha_start = onset_alpha;
         }
         moving = false;
       }
-      for (int j = 2; j < nroots; ++j)
-        if (found[j]) add(found[j] < 0 ? "front_yield" : "front_heal", sys.layer_depth(j - 2));
+      for (int j = 2; j < nroots; ++j)  // a layer below the base of a shrunk fed column is not a front
+        if (found[j] && sys.layer_depth(j - 2) < H) add(found[j] < 0 ? "front_yield" : "front_heal", sys.layer_depth(j - 2));
+      if (switched) reinit(tret);
     }
     store(tout);
     long steps = 0;
@@ -353,39 +381,8 @@ FlowResult run_flow(const FlowSpec& spec, const SolverOptions& o, const std::vec
     progress.update(tout, "steps=" + std::to_string(steps) + " events=" + std::to_string(res.events.size()));
   }
 
+  collect_stats(r.mem, o.integrator, nroots > 0, res.stats);
   auto& s = res.stats;
-  if (dae) {
-    check(IDAGetNumSteps(r.mem, &s.steps), "IDAGetNumSteps", Lib::Ida);
-    check(IDAGetNumResEvals(r.mem, &s.rhs_evals), "IDAGetNumResEvals", Lib::Ida);
-    check(IDAGetNumNonlinSolvIters(r.mem, &s.nonlin_iters), "IDAGetNumNonlinSolvIters", Lib::Ida);
-    check(IDAGetNumNonlinSolvConvFails(r.mem, &s.nonlin_fails), "IDAGetNumNonlinSolvConvFails", Lib::Ida);
-    check(IDAGetNumLinIters(r.mem, &s.lin_iters), "IDAGetNumLinIters", Lib::Ida);
-    check(IDAGetNumPrecEvals(r.mem, &s.prec_evals), "IDAGetNumPrecEvals", Lib::Ida);
-    check(IDAGetNumPrecSolves(r.mem, &s.prec_solves), "IDAGetNumPrecSolves", Lib::Ida);
-    check(IDAGetNumErrTestFails(r.mem, &s.err_test_fails), "IDAGetNumErrTestFails", Lib::Ida);
-    if (nroots) check(IDAGetNumGEvals(r.mem, &s.root_evals), "IDAGetNumGEvals", Lib::Ida);
-  } else if (o.integrator == "cvode") {
-    check(CVodeGetNumSteps(r.mem, &s.steps), "CVodeGetNumSteps", Lib::Cvode);
-    check(CVodeGetNumRhsEvals(r.mem, &s.rhs_evals), "CVodeGetNumRhsEvals", Lib::Cvode);
-    check(CVodeGetNumNonlinSolvIters(r.mem, &s.nonlin_iters), "CVodeGetNumNonlinSolvIters", Lib::Cvode);
-    check(CVodeGetNumNonlinSolvConvFails(r.mem, &s.nonlin_fails), "CVodeGetNumNonlinSolvConvFails", Lib::Cvode);
-    check(CVodeGetNumLinIters(r.mem, &s.lin_iters), "CVodeGetNumLinIters", Lib::Cvode);
-    check(CVodeGetNumPrecEvals(r.mem, &s.prec_evals), "CVodeGetNumPrecEvals", Lib::Cvode);
-    check(CVodeGetNumPrecSolves(r.mem, &s.prec_solves), "CVodeGetNumPrecSolves", Lib::Cvode);
-    check(CVodeGetNumErrTestFails(r.mem, &s.err_test_fails), "CVodeGetNumErrTestFails", Lib::Cvode);
-    if (nroots) check(CVodeGetNumGEvals(r.mem, &s.root_evals), "CVodeGetNumGEvals", Lib::Cvode);
-  } else {
-    long fe = 0;
-    check(ARKStepGetNumSteps(r.mem, &s.steps), "ARKStepGetNumSteps", Lib::Arkode);
-    check(ARKStepGetNumRhsEvals(r.mem, &fe, &s.rhs_evals), "ARKStepGetNumRhsEvals", Lib::Arkode);
-    check(ARKStepGetNumNonlinSolvIters(r.mem, &s.nonlin_iters), "ARKStepGetNumNonlinSolvIters", Lib::Arkode);
-    check(ARKStepGetNumNonlinSolvConvFails(r.mem, &s.nonlin_fails), "ARKStepGetNumNonlinSolvConvFails", Lib::Arkode);
-    check(ARKStepGetNumLinIters(r.mem, &s.lin_iters), "ARKStepGetNumLinIters", Lib::Arkode);
-    check(ARKStepGetNumPrecEvals(r.mem, &s.prec_evals), "ARKStepGetNumPrecEvals", Lib::Arkode);
-    check(ARKStepGetNumPrecSolves(r.mem, &s.prec_solves), "ARKStepGetNumPrecSolves", Lib::Arkode);
-    check(ARKStepGetNumErrTestFails(r.mem, &s.err_test_fails), "ARKStepGetNumErrTestFails", Lib::Arkode);
-    if (nroots) check(ARKStepGetNumGEvals(r.mem, &s.root_evals), "ARKStepGetNumGEvals", Lib::Arkode);
-  }
   s.jac_evals = sys.jacobian_evals();
   s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return res;

@@ -28,6 +28,7 @@ struct SolverOptions {
   long max_steps = 100000;
   double t_end = 1.0;
   int outputs = 10;  // profiles stored at t_end * k / outputs, k = 0..outputs
+  std::vector<double> output_times;  // if not empty: profiles stored at these times (increasing, in (0, t_end]) instead
   double v_arrest = 1e-4;
   bool progress = false;
   bool events = true;
@@ -36,6 +37,7 @@ struct SolverOptions {
 struct Event {
   double t = 0, depth = 0, alpha = 0, duration = 0;
   double alpha_start = 0;  // arrest: the angle at the motion onset (alpha_m; alpha is then alpha_r)
+  double height = 0;       // column height H at the event (changes when feeding)
   std::string kind;  // failure_onset, restabilised, arrest, motion_onset, front_yield, front_heal
 };
 
@@ -46,17 +48,19 @@ struct SolverStats {
 };
 
 struct FlowResult {
-  std::vector<double> times, alpha;              // output times and the tilt there
+  std::vector<double> times, alpha, height;      // output times, the tilt and the column height there
   std::vector<std::vector<double>> v, tau, g;    // [output][cell] (rank 0 only)
-  std::vector<double> z_cell, z_face;
+  std::vector<double> z_cell, z_face;            // at the initial height (feeding: scale by height[k] / height[0])
   std::vector<Event> events;
   SolverStats stats;
   int ranks = 1;
 };
 
 void validate(const SolverOptions& o);
+// The SUNDIALS counters of an integrator memory (flow_stats.cpp); jac_evals and wall_s are the caller's.
+void collect_stats(void* mem, const std::string& integrator, bool roots, SolverStats& s);
 // Collective over PETSC_COMM_WORLD; profiles are complete on rank 0. init: optional kDof-interleaved
-// initial state (default: rest_state at alpha0).
+// initial state (default: rest_state at alpha0); when feeding, the initial height col.H follows it.
 FlowResult run_flow(const FlowSpec& spec, const SolverOptions& opts, const std::vector<double>* init = nullptr);
 
 }  // namespace magpile::continuum

@@ -33,8 +33,15 @@ FlowSystem::FlowSystem(const FlowSpec& spec) : spec_(spec), lu_(std::make_unique
   check(DMDAGetGhostCorners(da_, &gxs, nullptr, nullptr, &gxm, nullptr, nullptr), "DMDAGetGhostCorners", Lib::Petsc);
   xs_ = xs; xm_ = xm; gxs_ = gxs; gxm_ = gxm;
   check(DMCreateLocalVector(da_, &local_), "DMCreateLocalVector", Lib::Petsc);
-  mass_dae_.resize(kDof * xm_);
-  mass_ode_.resize(kDof * xm_);
+  if (spec_.feeding()) {
+    int rank = 0;
+    MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+    h_rank_ = size - 1;
+    owns_h_ = rank == h_rank_;
+    check(DMCreateGlobalVector(da_, &da_global_), "DMCreateGlobalVector", Lib::Petsc);
+  }
+  mass_dae_.assign(owned_size(), 1.0);  // the height row (feeding) is dH/dt = ...
+  mass_ode_.assign(owned_size(), 1.0);
   flow_mass(spec_, xs_, xm_, true, mass_dae_.data());
   flow_mass(spec_, xs_, xm_, false, mass_ode_.data());
   for (int k = 1; k * spec_.col.d < spec_.col.H * (1 - 1e-9); ++k) layers_.push_back(k * spec_.col.d);
@@ -42,34 +49,75 @@ FlowSystem::FlowSystem(const FlowSpec& spec) : spec_(spec), lu_(std::make_unique
 }
 
 FlowSystem::~FlowSystem() {
+  if (da_global_) VecDestroy(&da_global_);
   if (local_) VecDestroy(&local_);
   if (da_) DMDestroy(&da_);
 }
 
 Vec FlowSystem::create_global() const {
   Vec v = nullptr;
-  check(DMCreateGlobalVector(da_, &v), "DMCreateGlobalVector", Lib::Petsc);
+  if (!spec_.feeding()) {
+    check(DMCreateGlobalVector(da_, &v), "DMCreateGlobalVector", Lib::Petsc);
+    return v;
+  }
+  check(VecCreateMPI(PETSC_COMM_WORLD, static_cast<PetscInt>(owned_size()), PETSC_DETERMINE, &v), "VecCreateMPI", Lib::Petsc);
   return v;
 }
 
-void FlowSystem::ghosted(Vec global, std::vector<double>& yg) const {
-  check(DMGlobalToLocalBegin(da_, global, INSERT_VALUES, local_), "DMGlobalToLocalBegin", Lib::Petsc);
-  check(DMGlobalToLocalEnd(da_, global, INSERT_VALUES, local_), "DMGlobalToLocalEnd", Lib::Petsc);
+double FlowSystem::height(Vec global) const {
+  if (!spec_.feeding()) return spec_.col.H;
+  double H = 0;
+  if (owns_h_) {
+    const PetscScalar* a = nullptr;
+    check(VecGetArrayRead(global, &a), "VecGetArrayRead", Lib::Petsc);
+    H = a[kDof * xm_];
+    check(VecRestoreArrayRead(global, &a), "VecRestoreArrayRead", Lib::Petsc);
+  }
+  MPI_Bcast(&H, 1, MPI_DOUBLE, h_rank_, PETSC_COMM_WORLD);
+  return H;
+}
+
+double FlowSystem::ghosted(Vec global, std::vector<double>& yg) const {
+  Vec cells = global;
+  const PetscScalar* ga = nullptr;
+  if (spec_.feeding()) {  // the owned cells come first in the feeding vector: alias them as a DMDA vector
+    check(VecGetArrayRead(global, &ga), "VecGetArrayRead", Lib::Petsc);
+    check(VecPlaceArray(da_global_, ga), "VecPlaceArray", Lib::Petsc);
+    cells = da_global_;
+  }
+  check(DMGlobalToLocalBegin(da_, cells, INSERT_VALUES, local_), "DMGlobalToLocalBegin", Lib::Petsc);
+  check(DMGlobalToLocalEnd(da_, cells, INSERT_VALUES, local_), "DMGlobalToLocalEnd", Lib::Petsc);
+  if (spec_.feeding()) {
+    check(VecResetArray(da_global_), "VecResetArray", Lib::Petsc);
+    check(VecRestoreArrayRead(global, &ga), "VecRestoreArrayRead", Lib::Petsc);
+  }
   const PetscScalar* a = nullptr;
   check(VecGetArrayRead(local_, &a), "VecGetArrayRead", Lib::Petsc);
   yg.assign(a, a + kDof * gxm_);
   check(VecRestoreArrayRead(local_, &a), "VecRestoreArrayRead", Lib::Petsc);
+  return height(global);
 }
 
-void FlowSystem::rhs_local(double t, const std::vector<double>& yg, std::vector<double>& f) const {
-  f.resize(kDof * xm_);
-  flow_rhs(spec_, t, yg.data(), gxs_, xs_, xm_, f.data());
+double FlowSystem::height_rate(const std::vector<double>& yg, double H) const {
+  if (!spec_.feeding()) return 0.0;
+  double q_loc = 0, q = 0;
+  for (long i = xs_; i < xs_ + xm_; ++i) q_loc += yg[kDof * (i - gxs_) + kV];
+  q_loc *= H / spec_.cells;
+  MPI_Allreduce(&q_loc, &q, 1, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD);
+  return spec_.feed_rate - q / spec_.feed_upstream;
+}
+
+void FlowSystem::rhs_local(double t, const std::vector<double>& yg, double H, double Hdot, std::vector<double>& f) const {
+  f.resize(owned_size());
+  if (!spec_.feeding()) return flow_rhs(spec_, t, yg.data(), gxs_, xs_, xm_, f.data(), 0.0, held_);
+  flow_rhs(spec_.at_height(H), t, yg.data(), gxs_, xs_, xm_, f.data(), Hdot, held_);
+  if (owns_h_) f[kDof * xm_] = Hdot;
 }
 
 void FlowSystem::rhs(double t, Vec y, Vec out) {
   std::vector<double> yg, f;
-  ghosted(y, yg);
-  rhs_local(t, yg, f);
+  const double H = ghosted(y, yg);
+  rhs_local(t, yg, H, height_rate(yg, H), f);
   PetscScalar* o = nullptr;
   check(VecGetArray(out, &o), "VecGetArray", Lib::Petsc);
   std::copy(f.begin(), f.end(), o);
@@ -79,8 +127,9 @@ void FlowSystem::rhs(double t, Vec y, Vec out) {
 void FlowSystem::jacobian(double t, Vec y, bool dae) {
   (void)dae;
   std::vector<double> yg, f0, f1;
-  ghosted(y, yg);
-  rhs_local(t, yg, f0);
+  const double H = ghosted(y, yg);
+  const double Hdot = height_rate(yg, H);  // frozen below
+  rhs_local(t, yg, H, Hdot, f0);
   const double typ[kDof] = {1e-3 * spec_.velocity_scale(), 1e-3 * spec_.col.unit_stress() * spec_.col.d,
                             1e-3 * spec_.fluidity_scale()};
   auto& J = lu_->jac;
@@ -95,7 +144,7 @@ void FlowSystem::jacobian(double t, Vec y, bool dae) {
           h[j - xs_] = 1.5e-8 * std::max(std::fabs(yj), typ[q]);
           yj += h[j - xs_];
         }
-      rhs_local(t, yp, f1);
+      rhs_local(t, yp, H, Hdot, f1);
       for (long i = xs_; i < xs_ + xm_; ++i)
         for (long j = std::max(i - 1, xs_); j <= std::min(i + 1, xs_ + xm_ - 1); ++j)
           if (j % 3 == colour)
@@ -105,11 +154,21 @@ void FlowSystem::jacobian(double t, Vec y, bool dae) {
                 J.emplace_back(static_cast<int>(kDof * (i - xs_) + r), static_cast<int>(kDof * (j - xs_) + q), d);
             }
     }
+  if (owns_h_) {
+    const int row = static_cast<int>(kDof * xm_);
+    const double hH = 1.5e-8 * std::max(H, spec_.col.d);
+    rhs_local(t, yg, H + hH, Hdot, f1);
+    for (int r = 0; r < row; ++r)
+      if (const double d = (f1[r] - f0[r]) / hH; d != 0.0) J.emplace_back(r, row, d);
+    // dH/dt = feed - (H/N) sum v / upstream, exactly.
+    for (long j = 0; j < xm_; ++j) J.emplace_back(row, static_cast<int>(kDof * j + kV), -H / spec_.cells / spec_.feed_upstream);
+    J.emplace_back(row, row, -(spec_.feed_rate - Hdot) / H);
+  }
   ++jac_evals_;
 }
 
 void FlowSystem::factor(double a, double b, bool dae) {
-  const int n = static_cast<int>(kDof * xm_);
+  const int n = static_cast<int>(owned_size());
   const auto& m = mass(dae);
   std::vector<Eigen::Triplet<double>> t;
   t.reserve(lu_->jac.size() + n);
@@ -128,7 +187,7 @@ void FlowSystem::factor(double a, double b, bool dae) {
 }
 
 void FlowSystem::solve(Vec r, Vec z, bool premultiply_mass, bool dae) const {
-  const int n = static_cast<int>(kDof * xm_);
+  const int n = static_cast<int>(owned_size());
   const PetscScalar* ra = nullptr;
   check(VecGetArrayRead(r, &ra), "VecGetArrayRead", Lib::Petsc);
   Eigen::VectorXd b(n);
@@ -142,14 +201,30 @@ void FlowSystem::solve(Vec r, Vec z, bool premultiply_mass, bool dae) const {
   check(VecRestoreArray(z, &za), "VecRestoreArray", Lib::Petsc);
 }
 
+void FlowSystem::set_held(bool h) {
+  held_ = h;
+  std::fill(last_sign_.begin(), last_sign_.end(), h ? 1.0 : -1.0);
+}
+
+namespace {
+// Static margin per unit depth at depth z for a shear stress tau (column_static's M(z) with the actual stress).
+double static_margin_rate(const ColumnSpec& c, double z, double alpha, double tau) {
+  const double sn = c.sigma_n(z, alpha);
+  return (c.mu * sn + c.cohesion(sn) + c.wall_stress(z, alpha) - std::fabs(tau)) / (c.unit_stress() * z);
+}
+}  // namespace
+
 void FlowSystem::roots(double t, Vec y, double v_arrest, double* out) const {
   std::vector<double> yg;
-  ghosted(y, yg);
-  const double a = spec_.alpha(t), mus = spec_.mu_yield(), dz = spec_.dz();
+  const double H = ghosted(y, yg);
+  const FlowSpec s = spec_.feeding() ? spec_.at_height(H) : spec_;
+  const double a = s.alpha(t), mus = s.mu_yield(), dz = s.dz();
   auto tau = [&](long j) { return j < 0 ? 0.0 : yg[kDof * (j - gxs_) + kTau]; };
   double local_min = 1e300, local_vmax = 0;
   for (long i = xs_; i < xs_ + xm_; ++i) {
-    local_min = std::min(local_min, mus - std::fabs(tau(i)) / spec_.pressure(spec_.z_face(static_cast<int>(i)), a));
+    const double zf = s.z_face(static_cast<int>(i));
+    if (!held_) local_min = std::min(local_min, mus - std::fabs(tau(i)) / s.pressure(zf, a));
+    else if (zf >= s.hold.min_depth * (1 - 1e-12)) local_min = std::min(local_min, static_margin_rate(s.hold, zf, a, tau(i)));
     local_vmax = std::max(local_vmax, std::fabs(yg[kDof * (i - gxs_) + kV]));
   }
   const int K = static_cast<int>(layers_.size());
@@ -158,9 +233,11 @@ void FlowSystem::roots(double t, Vec y, double v_arrest, double* out) const {
     const double z = layers_[k];
     const long j = std::min<long>(static_cast<long>(std::ceil(z / dz)) - 1, spec_.cells - 1);  // face j at or below z
     if (j < xs_ || j >= xs_ + xm_) continue;
-    const double zu = j == 0 ? 0.0 : spec_.z_face(static_cast<int>(j - 1)), zl = spec_.z_face(static_cast<int>(j));
-    const double w = (z - zu) / (zl - zu);
-    layer[k] = mus - std::fabs((1 - w) * tau(j - 1) + w * tau(j)) / spec_.pressure(z, a);
+    const double zu = j == 0 ? 0.0 : s.z_face(static_cast<int>(j - 1)), zl = s.z_face(static_cast<int>(j));
+    // A layer below the base of a fed column that has shrunk reads the base (continuous as H passes it).
+    const double w = std::min((z - zu) / (zl - zu), 1.0);
+    const double tz = (1 - w) * tau(j - 1) + w * tau(j), zz = std::min(z, s.col.H);
+    layer[k] = held_ ? static_margin_rate(s.hold, zz, a, tz) : mus - std::fabs(tz) / s.pressure(zz, a);
   }
   double gmin = 0, gvmax = 0;
   MPI_Allreduce(&local_min, &gmin, 1, MPI_DOUBLE, MPI_MIN, PETSC_COMM_WORLD);
@@ -179,11 +256,14 @@ void FlowSystem::roots(double t, Vec y, double v_arrest, double* out) const {
 
 void FlowSystem::critical_depths(double t, Vec y, double& most_stressed, double& max_shear) const {
   std::vector<double> yg;
-  ghosted(y, yg);
-  const double a = spec_.alpha(t);
+  const double H = ghosted(y, yg);
+  const FlowSpec sp = spec_.feeding() ? spec_.at_height(H) : spec_;
+  const double a = sp.alpha(t);
   struct { double v; int i; } s_loc{-1e300, 0}, g_loc{-1e300, 0}, s_glob{}, g_glob{};
   for (long i = xs_; i < xs_ + xm_; ++i) {
-    const double ratio = std::fabs(yg[kDof * (i - gxs_) + kTau]) / spec_.pressure(spec_.z_face(static_cast<int>(i)), a);
+    const double zf = sp.z_face(static_cast<int>(i)), tf = yg[kDof * (i - gxs_) + kTau];
+    double ratio = std::fabs(tf) / sp.pressure(zf, a);
+    if (held_) ratio = zf >= sp.hold.min_depth * (1 - 1e-12) ? -static_margin_rate(sp.hold, zf, a, tf) : -1e300;
     if (ratio > s_loc.v) s_loc = {ratio, static_cast<int>(i)};
     const double vl = i + 1 < spec_.cells ? yg[kDof * (i + 1 - gxs_) + kV] : 0.0;
     const double shear = std::fabs(yg[kDof * (i - gxs_) + kV] - vl);
@@ -191,8 +271,8 @@ void FlowSystem::critical_depths(double t, Vec y, double& most_stressed, double&
   }
   MPI_Allreduce(&s_loc, &s_glob, 1, MPI_DOUBLE_INT, MPI_MAXLOC, PETSC_COMM_WORLD);
   MPI_Allreduce(&g_loc, &g_glob, 1, MPI_DOUBLE_INT, MPI_MAXLOC, PETSC_COMM_WORLD);
-  most_stressed = spec_.z_face(s_glob.i);
-  max_shear = spec_.z_face(g_glob.i);
+  most_stressed = sp.z_face(s_glob.i);
+  max_shear = sp.z_face(g_glob.i);
 }
 
 }  // namespace magpile::continuum
