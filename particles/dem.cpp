@@ -88,12 +88,17 @@ void Simulation::rebuild_contacts() {
 void Simulation::rebuild_magnets() {
   mlist_.build(g_.x, g_.y, nullptr, cfg_.cutoff, cfg_.magnet_skin * cfg_.d_mean);
   dsum_.prepare(mlist_, g_.size());
+  if (multiple_time_stepping()) {
+    nlist_.build(g_.x, g_.y, nullptr, cfg_.mts_split, cfg_.magnet_skin * cfg_.d_mean);
+    dsum_near_.prepare(nlist_, g_.size());
+  }
 }
 
 void Simulation::refresh() {
   rebuild_contacts();
   if (cfg_.R > 0) rebuild_magnets();
   compute_forces();
+  if (multiple_time_stepping()) compute_far_forces();
 }
 
 Simulation::History Simulation::history() const {
@@ -216,11 +221,40 @@ void Simulation::contact_loop() {
   max_overlap_other_ = worst_other;
 }
 
+namespace {
+DipoleSplit split_of(const DemConfig& c, DipolePart part) {
+  return {part, c.mts_split - c.mts_switch, c.mts_switch > 0 ? 1.0 / c.mts_switch : 1e300};
+}
+}  // namespace
+
 void Simulation::magnet_loop() {
   // K_ij = 3 mu0 m_i m_j / (4 pi); moments are induced and aligned with b (no torque).
   if (mlist_.start.size() != g_.size() + 1) rebuild_magnets();  // grains changed without refresh()
+  if (multiple_time_stepping())
+    dsum_near_.add_forces(g_.x.data(), g_.y.data(), g_.moment.data(), dipole::prefactor(1.0, 1.0), cfg_.field_dir.x,
+                          cfg_.field_dir.y, cfg_.mts_split * cfg_.mts_split, g_.fx.data(), g_.fy.data(),
+                          split_of(cfg_, DipolePart::Near));
+  else
+    dsum_.add_forces(g_.x.data(), g_.y.data(), g_.moment.data(), dipole::prefactor(1.0, 1.0), cfg_.field_dir.x,
+                     cfg_.field_dir.y, cfg_.cutoff * cfg_.cutoff, g_.fx.data(), g_.fy.data());
+}
+
+void Simulation::compute_far_forces() {
+  if (mlist_.start.size() != g_.size() + 1) rebuild_magnets();
+  std::fill(g_.ffx.begin(), g_.ffx.end(), 0.0);
+  std::fill(g_.ffy.begin(), g_.ffy.end(), 0.0);
   dsum_.add_forces(g_.x.data(), g_.y.data(), g_.moment.data(), dipole::prefactor(1.0, 1.0), cfg_.field_dir.x,
-                   cfg_.field_dir.y, cfg_.cutoff * cfg_.cutoff, g_.fx.data(), g_.fy.data());
+                   cfg_.field_dir.y, cfg_.cutoff * cfg_.cutoff, g_.ffx.data(), g_.ffy.data(),
+                   split_of(cfg_, DipolePart::Far));
+}
+
+void Simulation::far_kick() {
+  const double h = 0.5 * double(cfg_.mts_every) * cfg_.dt;
+  for (std::size_t i = 0; i < g_.size(); ++i) {
+    if (g_.fixed[i]) continue;
+    g_.vx[i] += h * g_.ffx[i] * g_.inv_mass[i];
+    g_.vy[i] += h * g_.ffy[i] * g_.inv_mass[i];
+  }
 }
 
 void Simulation::compute_forces() {
@@ -272,6 +306,8 @@ void Simulation::compute_forces() {
 
 void Simulation::step() {
   const double dt = cfg_.dt, h = 0.5 * dt;
+  const bool mts = multiple_time_stepping();
+  if (mts && step_ % cfg_.mts_every == 0) far_kick();  // opening half kick of the outer step
   const std::size_t n = g_.size();
   for (std::size_t i = 0; i < n; ++i) {
     if (g_.fixed[i]) continue;
@@ -323,6 +359,11 @@ void Simulation::step() {
     g_.vy[i] += h * g_.fy[i] * g_.inv_mass[i];
     g_.w[i] += h * g_.torque[i] * g_.inv_inertia[i];
     bad |= !std::isfinite(g_.x[i] + g_.y[i] + g_.vx[i] + g_.vy[i] + g_.w[i]);
+  }
+  if (mts && step_ % cfg_.mts_every == 0) {  // closing half kick with the far forces at the new positions
+    compute_far_forces();
+    far_kick();
+    for (std::size_t i = 0; i < m; ++i) bad |= !std::isfinite(g_.vx[i] + g_.vy[i]);
   }
   if (bad)
     for (std::size_t i = 0; i < m; ++i)

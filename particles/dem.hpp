@@ -6,6 +6,13 @@
 // One step: half kick, drift, container events (base adhesion, removal at x > L, insertion),
 // neighbour-list rebuilds if needed, forces at the new positions, half kick. Velocity-dependent
 // forces (damping, friction, wall drag) use the half-step velocities, as LAMMPS does.
+//
+// Multiple time stepping (magnet.mts_every = k > 1, issue 4): impulse r-RESPA (Tuckerman, Berne
+// & Martyna 1992). The dipole force is split smoothly at magnet.mts_split into a near part,
+// summed every step with the contacts over its own short list, and a far part (the long tail
+// out to the cutoff, most of the pairs), evaluated every k steps and applied as two half kicks
+// of k dt / 2 around the k inner steps. Still time-reversible and symplectic for the
+// conservative forces; the far force is slowly varying because its pairs are far apart.
 #pragma once
 #include <cstdint>
 #include <random>
@@ -41,7 +48,9 @@ class Simulation {
   bool insert_grain();       // one grain at the left above the pile (§2.5.4); false: release point occupied
   void refresh();            // rebuild lists and compute forces (before the first step)
   void step();
-  void compute_forces();     // forces at the current positions (lists must be valid)
+  void compute_forces();     // forces at the current positions (lists must be valid); with MTS the fast part
+  void compute_far_forces(); // MTS: the far dipole part at the current positions into grains().ffx/ffy
+  bool multiple_time_stepping() const { return cfg_.mts_every > 1 && cfg_.R > 0; }
 
   std::int64_t steps() const { return step_; }
   double time() const { return double(step_) * cfg_.dt; }
@@ -51,6 +60,7 @@ class Simulation {
   double max_overlap() const { return max_overlap_; }  // last force call, in d_mean
   const HalfList& contact_list() const { return clist_; }
   const HalfList& magnet_list() const { return mlist_; }
+  const HalfList& near_list() const { return nlist_; }  // MTS only
   std::vector<InsertEvent> take_insert_events() { return std::exchange(inserts_, {}); }
   // A rebuild forced at this step regardless of the skin (checkpoint steps, so that a resumed
   // run sums forces in the same order as an uninterrupted one).
@@ -70,6 +80,7 @@ class Simulation {
   template <NormalLaw N, DampingLaw D, TangentialLaw T>
   void contact_loop();
   void magnet_loop();
+  void far_kick();  // r-RESPA: v += (k dt / 2) F_far / m with the stored far forces
   void rebuild_contacts();
   void rebuild_magnets();
   void stash_history();
@@ -77,8 +88,8 @@ class Simulation {
   DemConfig cfg_;
   Container box_;
   Grains g_;
-  HalfList clist_, mlist_;
-  DipoleSum dsum_;  // blocks and buffers of the dipole sum, re-cut at each magnet-list rebuild
+  HalfList clist_, mlist_, nlist_;  // contacts, dipoles to the cutoff, near dipoles (MTS)
+  DipoleSum dsum_, dsum_near_;  // blocks and buffers of the dipole sums, re-cut at each list rebuild
   std::vector<double> xi_;  // static-friction spring per contact-list entry
   std::unordered_map<std::uint64_t, double> stash_;
   bool stashed_ = false;

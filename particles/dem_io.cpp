@@ -25,6 +25,8 @@ void write_configuration(H5Writer& w, const std::string& group, const Grains& g,
     w.dataset(p + "fy", g.fy, "N", "force y");
     w.dataset(p + "torque", g.torque, "N m", "torque about z");
     w.dataset(p + "wall_xi", g.wall_xi, "m", "static-friction spring of the left-wall contact");
+    w.dataset(p + "ffx", g.ffx, "N", "far dipole force x of the last r-RESPA evaluation (0 without MTS)");
+    w.dataset(p + "ffy", g.ffy, "N", "far dipole force y of the last r-RESPA evaluation (0 without MTS)");
   }
   w.attr(group, "count", std::int64_t(g.size()));
 }
@@ -53,6 +55,11 @@ void read_configuration(const H5Reader& r, const std::string& group, Simulation&
     const auto fx = r.doubles(p + "fx"), fy = r.doubles(p + "fy"), tq = r.doubles(p + "torque"), wx = r.doubles(p + "wall_xi");
     for (std::size_t i = 0; i < n; ++i) {
       g.fx[o + i] = fx[i]; g.fy[o + i] = fy[i]; g.torque[o + i] = tq[i]; g.wall_xi[o + i] = wx[i];
+    }
+    if (r.exists(p + "ffx")) {  // checkpoints written before multiple time stepping have none
+      const auto ffx = r.doubles(p + "ffx"), ffy = r.doubles(p + "ffy");
+      if (ffx.size() != n || ffy.size() != n) throw InputError("file '" + r.path() + "': " + group + " datasets differ in length");
+      for (std::size_t i = 0; i < n; ++i) { g.ffx[o + i] = ffx[i]; g.ffy[o + i] = ffy[i]; }
     }
   }
   sim.set_next_id(next);

@@ -31,6 +31,12 @@ void declare_dem_parameters(ParamSchema& s) {
             "inserted grains are released at a seeded random x in [r, r + x_range d] (one fixed x builds a vertical column)", "§2.5.4")
       .real("insert.gap", 0.1, "d", 0, 100, "release height above the highest grain's top", "§2.5.4")
       .real("magnet.cutoff", 12.5, "d", 0, 1e3, "cut-off distance of the dipole interaction", "§2.5.1", true)
+      .integer("magnet.mts_every", 1, 1, 1000,
+               "multiple time stepping (impulse r-RESPA): the far dipole forces are evaluated every this many steps (1: off)",
+               "issue 4; Tuckerman, Berne & Martyna, J. Chem. Phys. 97, 1990 (1992)")
+      .real("magnet.mts_split", 3.0, "d", 1, 1e3, "r-RESPA split: pairs closer than this are near (every step)", "issue 4", true)
+      .real("magnet.mts_switch", 1.0, "d", 0, 1e3,
+            "width of the smooth near-to-far switch ending at magnet.mts_split", "issue 4", true)
       .real("neighbour.contact_skin", 0.1, "d", 0, 10, "Verlet skin of the contact list", "§2.5.1", true)
       .real("neighbour.magnet_skin", 1.0, "d", 0, 100, "Verlet skin of the magnetic list", "§2.5.1", true)
       .integer("observables.every", 200, 1, 1e12, "steps between samples of alpha, energy, counts and the avalanche signal")
@@ -105,6 +111,18 @@ DemConfig DemConfig::from(const Params& p) {
   c.magnetisation = magnetism::magnetisation_for_R(c.R, c.d_mean, c.density, c.g);
   c.cutoff = p.real("magnet.cutoff") * c.d_mean;
   c.Fv = c.R * c.mass_of(c.d_mean) * c.g;
+  c.mts_every = p.integer("magnet.mts_every");
+  c.mts_split = p.real("magnet.mts_split") * c.d_mean;
+  c.mts_switch = p.real("magnet.mts_switch") * c.d_mean;
+  if (c.mts_every > 1) {
+    if (c.mts_split >= c.cutoff)
+      throw InputError("magnet.mts_split = " + p.value_string("magnet.mts_split") + " d is not below magnet.cutoff = " +
+                       p.value_string("magnet.cutoff") + " d (nothing would be left for the far part)");
+    if (c.mts_switch > c.mts_split - c.d_mean)
+      throw InputError("magnet.mts_switch = " + p.value_string("magnet.mts_switch") +
+                       " d: the switch must end at magnet.mts_split and start beyond one diameter (touching pairs are near), "
+                       "so it may be at most mts_split - 1 = " + std::to_string(p.real("magnet.mts_split") - 1.0) + " d");
+  }
 
   c.length = p.real("container.length");
   const double dmax = c.d_mean + c.d_cut * c.d_sigma;
@@ -149,6 +167,7 @@ DemConfig DemConfig::from(const Params& p) {
   c.aval_on = p.real("observables.avalanche_on");
   c.aval_off = p.real("observables.avalanche_off");
   c.aval_moving = p.real("observables.avalanche_moving");
+  c.aval_min_duration = p.real("observables.avalanche_min_duration");
   if (c.aval_off > c.aval_on)
     throw InputError("observables.avalanche_off = " + p.value_string("observables.avalanche_off") +
                      " exceeds observables.avalanche_on = " + p.value_string("observables.avalanche_on") +
@@ -157,6 +176,11 @@ DemConfig DemConfig::from(const Params& p) {
     throw InputError("observables.skip_left + observables.skip_right leave no surface bins in container.length = " +
                      p.value_string("container.length"));
   c.checkpoint_every = p.integer("checkpoint.every");
+  // A resumed r-RESPA run restarts with the stored far forces, which are those of a far evaluation
+  // only at multiples of magnet.mts_every.
+  if (c.mts_every > 1 && c.checkpoint_every % c.mts_every != 0)
+    throw InputError("checkpoint.every = " + p.value_string("checkpoint.every") + " is not a multiple of magnet.mts_every = " +
+                     p.value_string("magnet.mts_every"));
   c.settle_n = p.integer("settle.n");
   c.settle_width = p.real("settle.width");
   c.settle_time = p.real("settle.time");
@@ -165,4 +189,3 @@ DemConfig DemConfig::from(const Params& p) {
 }
 
 }  // namespace magpile::dem
-  c.aval_min_duration = p.real("observables.avalanche_min_duration");

@@ -56,6 +56,17 @@ inline Force2 pair_force_2d(double dx, double dy, double bx, double by, double K
   return {a * dx + bcoef * bx, a * dy + bcoef * by};
 }
 
+// Weight of the near part of a pair in the r-RESPA split of the dipole force (issue 4): 1 up to
+// r_in, 0 from r_in + width on, the C1 Hermite step 1 - x^2 (3 - 2 x) between. The near force is
+// S(r) F and the far force (1 - S(r)) F: they add up to F exactly, and a pair crossing the split
+// sees its slow part switched on smoothly, which is what keeps impulse MTS free of the energy
+// kicks a sharp split gives (Tuckerman, Berne & Martyna, J. Chem. Phys. 97, 1990 (1992); Humphreys,
+// Friesner & Berne, J. Phys. Chem. 98, 6885 (1994)). Branch-free (min/max) so loops vectorise.
+inline double near_weight(double r, double r_in, double inv_width) {
+  const double x = std::fmin(1.0, std::fmax(0.0, (r - r_in) * inv_width));
+  return 1.0 - x * x * (3.0 - 2.0 * x);
+}
+
 // Interaction energy E (eq. 3.38).
 inline double pair_energy(double dx, double dy, double dz, double bx, double by, double bz, double K) {
   const double r2 = dx * dx + dy * dy + dz * dz;

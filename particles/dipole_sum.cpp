@@ -75,44 +75,57 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
   computed_ = work[n] - n;
 }
 
+template <DipolePart P>
+void DipoleSum::sum_blocks(double kc, double bx, double by, double rc2, double r_in, double inv_width) {
+  const std::size_t n = n_;
+  const double* X = px_.data(); const double* Y = py_.data(); const double* M = pm_.data();
+#pragma omp for schedule(static)
+  for (std::size_t b = 0; b < kBlocks; ++b) {
+    double* ox = bx_.data() + b * n;
+    double* oy = by_.data() + b * n;
+    // A block writes only to grains from its first onwards (every range lies above k).
+    std::fill(ox + first_[b], ox + n, 0.0);
+    std::fill(oy + first_[b], oy + n, 0.0);
+    for (std::size_t k = first_[b]; k < first_[b + 1]; ++k) {
+      const double xi = X[k], yi = Y[k], ki = kc * M[k];
+      double sx = 0, sy = 0;
+      for (std::uint32_t r = rstart_[k]; r < rstart_[k + 1]; ++r) {
+        const std::size_t l = lo_[r], u = hi_[r];
+        // Contiguous j: unit-stride loads and updates, no gathers or scatters.
+#pragma omp simd reduction(+ : sx, sy)
+        for (std::size_t j = l; j < u; ++j) {
+          const double dx = X[j] - xi, dy = Y[j] - yi;
+          const double r2 = dx * dx + dy * dy;
+          double K = r2 < rc2 ? ki * M[j] : 0.0;  // select, not a branch
+          if constexpr (P == DipolePart::Near) K *= dipole::near_weight(std::sqrt(r2), r_in, inv_width);
+          if constexpr (P == DipolePart::Far) K *= 1.0 - dipole::near_weight(std::sqrt(r2), r_in, inv_width);
+          const dipole::Force2 F = dipole::pair_force_2d(dx, dy, bx, by, K);
+          ox[j] += F.x;
+          oy[j] += F.y;
+          sx += F.x;
+          sy += F.y;
+        }
+      }
+      ox[k] -= sx;
+      oy[k] -= sy;
+    }
+  }
+}
+
 void DipoleSum::add_forces(const double* x, const double* y, const double* m, double kc, double bx, double by,
-                           double rc2, double* fx, double* fy) {
+                           double rc2, double* fx, double* fy, DipoleSplit split) {
   const std::size_t n = n_;
   for (std::size_t k = 0; k < n; ++k) {
     px_[k] = x[perm_[k]];
     py_[k] = y[perm_[k]];
     pm_[k] = m[perm_[k]];
   }
-  const double* X = px_.data(); const double* Y = py_.data(); const double* M = pm_.data();
 #pragma omp parallel num_threads(threads())
   {
-#pragma omp for schedule(static)
-    for (std::size_t b = 0; b < kBlocks; ++b) {
-      double* ox = bx_.data() + b * n;
-      double* oy = by_.data() + b * n;
-      // A block writes only to grains from its first onwards (every range lies above k).
-      std::fill(ox + first_[b], ox + n, 0.0);
-      std::fill(oy + first_[b], oy + n, 0.0);
-      for (std::size_t k = first_[b]; k < first_[b + 1]; ++k) {
-        const double xi = X[k], yi = Y[k], ki = kc * M[k];
-        double sx = 0, sy = 0;
-        for (std::uint32_t r = rstart_[k]; r < rstart_[k + 1]; ++r) {
-          const std::size_t l = lo_[r], u = hi_[r];
-          // Contiguous j: unit-stride loads and updates, no gathers or scatters.
-#pragma omp simd reduction(+ : sx, sy)
-          for (std::size_t j = l; j < u; ++j) {
-            const double dx = X[j] - xi, dy = Y[j] - yi;
-            const double K = dx * dx + dy * dy < rc2 ? ki * M[j] : 0.0;  // select, not a branch
-            const dipole::Force2 F = dipole::pair_force_2d(dx, dy, bx, by, K);
-            ox[j] += F.x;
-            oy[j] += F.y;
-            sx += F.x;
-            sy += F.y;
-          }
-        }
-        ox[k] -= sx;
-        oy[k] -= sy;
-      }
+    switch (split.part) {
+      case DipolePart::All: sum_blocks<DipolePart::All>(kc, bx, by, rc2, 0, 0); break;
+      case DipolePart::Near: sum_blocks<DipolePart::Near>(kc, bx, by, rc2, split.r_in, split.inv_width); break;
+      case DipolePart::Far: sum_blocks<DipolePart::Far>(kc, bx, by, rc2, split.r_in, split.inv_width); break;
     }
     // Per grain, the blocks in their fixed order (a block starting after grain k holds nothing for it).
 #pragma omp for schedule(static)

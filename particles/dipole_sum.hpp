@@ -27,6 +27,11 @@
 
 namespace magpile::dem {
 
+// Which part of the force a call adds (multiple time stepping, issue 4): everything, the near
+// part S(r) F or the far part (1 - S(r)) F, with S = dipole::near_weight.
+enum class DipolePart { All, Near, Far };
+struct DipoleSplit { DipolePart part = DipolePart::All; double r_in = 0, inv_width = 0; };
+
 class DipoleSum {
  public:
   static constexpr std::size_t kBlocks = 8;
@@ -39,12 +44,15 @@ class DipoleSum {
   // farther than sqrt(rc2) contribute exactly zero. (bx, by) are the in-plane components of the
   // unit field direction (b_z drops out of the in-plane force, see dipole::pair_force_2d).
   void add_forces(const double* x, const double* y, const double* m, double kc, double bx, double by, double rc2,
-                  double* fx, double* fy);
+                  double* fx, double* fy, DipoleSplit split = {});
 
  // Pairs the vector loop evaluates (the listed pairs plus the extra ones of the windows).
   std::size_t computed_pairs() const { return computed_; }
 
  private:
+  template <DipolePart P>
+  void sum_blocks(double kc, double bx, double by, double rc2, double r_in, double inv_width);
+
   std::size_t n_ = 0, computed_ = 0;
   std::vector<std::size_t> first_;           // block b covers sorted grains [first_[b], first_[b+1])
   std::vector<std::uint32_t> perm_;          // sorted position k holds grain perm_[k]

@@ -12,6 +12,7 @@ struct Grains {
   std::vector<double> x, y, vx, vy, fx, fy;  // position (m), velocity (m/s), force (N)
   std::vector<double> w, torque, phi;        // angular velocity about z (rad/s), torque (N m), angle (rad)
   std::vector<double> radius, mass, inv_mass, inertia, inv_inertia, moment;  // moment: dipole (A m^2)
+  std::vector<double> ffx, ffy;              // far dipole force of the last r-RESPA evaluation (N; MTS only)
   std::vector<double> fn_sum;                // sum of |F_n| over contacts (walls model "fraction")
   std::vector<double> wall_xi;               // static-friction spring of the left-wall contact (history)
   std::vector<std::int32_t> contacts;        // touching neighbours (walls included) at the last force call
@@ -31,6 +32,7 @@ struct Grains {
     const double I = 0.4 * m * r * r;
     inertia.push_back(I); inv_inertia.push_back(1.0 / I);
     moment.push_back(magnetisation * vol);
+    ffx.push_back(0); ffy.push_back(0);
     fn_sum.push_back(0);
     wall_xi.push_back(0);
     contacts.push_back(0);
@@ -54,7 +56,7 @@ struct Grains {
   template <class F>
   void each(F f) {
     f(x); f(y); f(vx); f(vy); f(fx); f(fy); f(w); f(torque); f(phi); f(radius); f(mass); f(inv_mass);
-    f(inertia); f(inv_inertia); f(moment); f(fn_sum); f(wall_xi); f(contacts); f(id); f(fixed);
+    f(inertia); f(inv_inertia); f(moment); f(ffx); f(ffy); f(fn_sum); f(wall_xi); f(contacts); f(id); f(fixed);
   }
   void move(std::size_t from, std::size_t to) {
     each([&](auto& v) { v[to] = v[from]; });

@@ -79,10 +79,13 @@ TEST_CASE("fast heap: a released block settles to a sensible angle, reproducibly
 }
 
 TEST_CASE("checkpoint and resume give a bit-identical trajectory", "[dem]") {
+  // Also with multiple time stepping, whose far forces the checkpoint carries.
+  const std::string mts = GENERATE(as<std::string>{}, "magnet.mts_every=1", "magnet.mts_every=4");
+  INFO(mts);
   const std::vector<std::string> sets{"container.length=8e-3", "insert.interval=150", "time.duration=0.03",
                                       "checkpoint.every=3000", "magnet.R=2", "contact.tangential=static",
                                       "observables.every=100", "observables.skip_left=1", "observables.skip_right=1",
-                                      "observables.wait_for_outflow=false"};
+                                      "observables.wait_for_outflow=false", mts};
   const Params p = params(sets);
   RunOptions a;
   a.output = tmp("a.h5");
@@ -117,7 +120,11 @@ TEST_CASE("bad input names the field and value", "[dem]") {
   CHECK_THROWS_AS(params({"walls.p=1.5"}), InputError);
   CHECK_THROWS_AS(params({"time.dt=0"}), InputError);
   CHECK_THROWS_AS(config({"container.length=0.5e-3"}), InputError);
-  CHECK_THROWS_AS(config({"observables.avalanche_off=0.1"}), InputError);
+  CHECK_THROWS_AS(config({"observables.avalanche_off=5"}), InputError);  // above avalanche_on = 3
+  CHECK_THROWS_WITH(config({"magnet.mts_every=4", "magnet.mts_split=12.5"}), Catch::Contains("magnet.mts_split"));
+  CHECK_THROWS_WITH(config({"magnet.mts_every=4", "magnet.mts_split=2", "magnet.mts_switch=1.5"}),
+                    Catch::Contains("magnet.mts_switch"));
+  CHECK_THROWS_WITH(config({"magnet.mts_every=3", "checkpoint.every=1000"}), Catch::Contains("checkpoint.every"));
   CHECK_THROWS_WITH(law_value("normal", "spring"), Catch::Contains("spring") && Catch::Contains("hertz"));
   CHECK_THROWS_WITH(config({"container.length=0.5e-3"}), Catch::Contains("container.length"));
 }
