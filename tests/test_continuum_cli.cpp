@@ -77,3 +77,45 @@ TEST_CASE("continuum CLI: flow writes profiles and root-found events to HDF5", "
   CHECK(h.attr_string("/", "kind") == "continuum.flow");
   std::filesystem::remove(path);
 }
+
+TEST_CASE("slip CLI: bad input exits 2 naming the field", "[continuum]") {
+  const std::pair<const char*, const char*> cases[] = {
+      {"--set continuum.height=-1", "continuum.height"}, {"--set continuum.alpha=90", "continuum.alpha"},
+      {"--set continuum.cells=0", "continuum.cells"},    {"--set continuum.rtol=0", "continuum.rtol"},
+      {"--set continuum.atol=-1e-9", "continuum.atol"},  {"--set continuum.feed_rate=-1e-3", "continuum.feed_rate"},
+      {"--sweep R=3:1:1", "--sweep"},                    {"--times 0.2,0.1", "--times"},
+      {"--set continuum.feed_rate=1e-3 --set continuum.tilt_rate=1", "continuum.tilt_rate"}};
+  for (const auto& [args, field] : cases) {
+    INFO(args);
+    const auto r = run(std::string("slip -q ") + args);
+    CHECK(r.code == 2);
+    CHECK(r.out.find(field) != std::string::npos);
+  }
+}
+
+TEST_CASE("slip CLI: a fed column's stick-slip cycle in JSON and HDF5", "[continuum]") {
+  const auto path = (std::filesystem::temp_directory_path() / "magpile_test_slip.h5").string();
+  std::filesystem::remove(path);
+  const auto r = run("slip -q --json --out " + path +
+                     " --set magnet.R=2 --set continuum.alpha=20 --set continuum.height=10e-3 --set continuum.feed_rate=2e-4"
+                     " --set continuum.static_hold=true --set continuum.cells=20 --set continuum.t_end=22.6 --times 10,22.6");
+  REQUIRE(r.code == 0);
+  const auto j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
+  REQUIRE(j["flow"]["cycles"].size() == 1);
+  const auto& c = j["flow"]["cycles"][0];
+  CHECK(c["alpha_m_deg"].get<double>() > c["alpha_r_deg"].get<double>());
+  CHECK(j["alpha_r_deg"].get<double>() == Approx(c["alpha_r_deg"].get<double>()));
+  CHECK(j["alpha_r_from"] == "cycles");
+  // Static part at the initial height: tan a_max = mu (1 + kappa R d / (H cos a_max)), mu = 0.5, H = 12.5 d.
+  const double a = j["alpha_max_deg"].get<double>() * std::numbers::pi / 180;
+  CHECK(std::tan(a) == Approx(0.5 * (1 + 0.4 * 2 / 12.5 / std::cos(a))).epsilon(1e-6));
+  magpile::H5Reader h(path);
+  CHECK(h.attr_string("/", "kind") == "continuum.slip");
+  CHECK(h.doubles("/flow/time").size() == 3);  // t = 0 and the two --times
+  CHECK(h.doubles("/flow/time")[1] == Approx(10.0));
+  CHECK(h.attr_string("/cycles/alpha_m", "units") == "deg");
+  CHECK(h.doubles("/cycles/alpha_m")[0] == Approx(c["alpha_m_deg"].get<double>()));
+  CHECK(h.attr_string("/events/height", "units") == "m");
+  CHECK(h.doubles("/static/margin").size() == 21);
+  std::filesystem::remove(path);
+}
