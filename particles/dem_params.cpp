@@ -65,6 +65,8 @@ void declare_dem_parameters(ParamSchema& s) {
       .real("observables.avalanche_min_duration", 0.01, "s", 0, 1e3,
             "a threshold crossing must hold this long before an avalanche starts or stops (shorter blips are dropped)", "§4.2.7")
       .integer("checkpoint.every", 1000000, 0, 1e12, "steps between checkpoints (0: none)")
+      .real("observables.avalanche_displacement", 0.5, "d", 0, 1e3,
+            "a grain displaced more than this between an avalanche's start and stop (or gone) moved: mass moved and depth", "§4.2.7")
       .integer("settle.n", 300, 1, 1e7, "`dem settle`: grains released as a block against the left wall")
       .real("settle.width", 10, "d", 1, 1e4, "`dem settle`: width of the released block", "", true)
       .real("settle.time", 0.3, "s", 0, 1e4, "`dem settle`: simulated time", "", true);
@@ -170,6 +172,7 @@ DemConfig DemConfig::from(const Params& p) {
   c.aval_min_duration = p.real("observables.avalanche_min_duration");
   if (c.aval_off > c.aval_on)
     throw InputError("observables.avalanche_off = " + p.value_string("observables.avalanche_off") +
+  c.aval_displacement = p.real("observables.avalanche_displacement");
                      " exceeds observables.avalanche_on = " + p.value_string("observables.avalanche_on") +
                      " (the hysteresis needs off <= on)");
   if ((c.skip_left + c.skip_right) * c.d_mean >= c.length)

@@ -56,6 +56,7 @@ struct DemConfig {
   double aval_on = 3.0, aval_off = 1.0;  // moving-grain kinetic energy, in m g d of a mean grain
   double aval_moving = 0.05;             // in sqrt(g d)
   double aval_min_duration = 0.01;       // s
+  double aval_displacement = 0.5;        // d
   // checkpoints
   std::int64_t checkpoint_every = 0;
   std::int64_t progress_every = 20000;

@@ -75,8 +75,8 @@ std::vector<std::pair<std::string, std::vector<double>*>> Observer::fields() {
           {"n_rem", &n_rem}, {"z_mean", &z_mean}, {"speed", &speed}, {"aval_signal", &aval_signal}, {"aval_count", &aval_count}, {"ev_t", &ev_t}, {"ev_kind", &ev_kind},
           {"ev_data", &ev_data}, {"pd_bin", &pd_bin_}, {"pd_speed", &pd_speed_}, {"pd_vx", &pd_vx_},
           {"ph_bin", &ph_bin_}, {"ph_speed", &ph_speed_}, {"ph_vx", &ph_vx_}, {"pm_bin", &pm_bin_},
-          {"pm_total", &pm_total_}, {"pm_net", &pm_net_}, {"aval", &aval_}, {"moved_ids", &moved_ids_},
-          {"fresh_ids", &fresh_ids_},
+          {"pm_total", &pm_total_}, {"pm_net", &pm_net_}, {"aval", &aval_}, {"fresh_ids", &fresh_ids_},
+          {"start_id", &start_id_}, {"start_x", &start_x_}, {"start_y", &start_y_}, {"start_m", &start_m_},
           {"scalars", &scalars_}, {"sn_t", &sn_t_}, {"sn_n", &sn_n_}, {"sn_x", &sn_x_}, {"sn_y", &sn_y_},
           {"sn_vx", &sn_vx_}, {"sn_vy", &sn_vy_}, {"sn_w", &sn_w_}, {"sn_r", &sn_r_}, {"sn_fixed", &sn_fixed_},
           {"sn_id", &sn_id_}, {"sn_fnet", &sn_fnet_}};
@@ -84,13 +84,7 @@ std::vector<std::pair<std::string, std::vector<double>*>> Observer::fields() {
 
 void Observer::after_restore() {
   avg_start_ = scalars_.empty() ? kNaN : scalars_[0];
-  aval_.resize(7, 0.0);
-  moved_.clear();
-  for (double id : moved_ids_) {
-    const auto k = std::size_t(id);
-    if (k >= moved_.size()) moved_.resize(k + 1, 0);
-    moved_[k] = 1;
-  }
+  aval_.resize(8, 0.0);
 }
 
 void Observer::sample(Simulation& sim) {
@@ -169,27 +163,24 @@ void Observer::detect_avalanche(const Simulation& sim, const SurfaceFit& s) {
     if (!(sig > c_.aval_on)) return;
     // alpha before: the surface of the previous sample, before this motion reshaped it
     const double before = alpha.size() >= 2 && std::isfinite(alpha[alpha.size() - 2]) ? alpha[alpha.size() - 2] : s.alpha_deg;
-    aval_ = {kStarting, now, before, 0, 0, 0, sig};
-    moved_ids_.clear();
-    moved_.clear();
-    phase = kStarting;
-  }
-  for (std::size_t i : moving) {
-    const auto id = std::size_t(g.id[i]);
-    if (id >= moved_.size()) moved_.resize(id + 1, 0);
-    if (!moved_[id]) {
-      moved_[id] = 1;
-      moved_ids_.push_back(double(id));
-      aval_[4] += g.mass[i];
+    aval_ = {kStarting, now, before, s.line.a, s.line.b, 0, sig, 0};
+    // Depth and mass come from displacements between start and stop, not from speeds: in a fed
+    // pile most grains exceed avalanche_moving at some sample (creep, rattling after impacts),
+    // and a speed criterion counted most of the pile as "moved" in every avalanche.
+    start_id_.clear(); start_x_.clear(); start_y_.clear(); start_m_.clear();
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      if (g.fixed[i] || fresh[i] || g.x[i] < x_lo || g.x[i] > x_hi) continue;
+      start_id_.push_back(double(g.id[i]));
+      start_x_.push_back(g.x[i]);
+      start_y_.push_back(g.y[i]);
+      start_m_.push_back(g.mass[i]);
     }
-    if (std::isfinite(s.line.a)) aval_[3] = std::max(aval_[3], (s.line.a + s.line.b * g.x[i] - g.y[i]) / c_.d_mean);
+    phase = kStarting;
   }
   aval_[6] = std::max(aval_[6], sig);
   if (phase == kStarting) {
     if (sig < c_.aval_off) {  // a blip shorter than the minimum duration
-      aval_ = {kQuiet, 0, 0, 0, 0, 0, 0};
-      moved_ids_.clear();
-      moved_.clear();
+      aval_ = {kQuiet, 0, 0, 0, 0, 0, 0, 0};
       return;
     }
     if (now - aval_[1] < c_.aval_min_duration) return;
@@ -210,17 +201,31 @@ void Observer::detect_avalanche(const Simulation& sim, const SurfaceFit& s) {
       return;
     }
     // alpha after: the surface once it has stayed quiet for the minimum duration
-    if (now - aval_[5] >= c_.aval_min_duration) close_avalanche(aval_[5], s.alpha_deg);
+    if (now - aval_[5] >= c_.aval_min_duration) close_avalanche(g, aval_[5], s.alpha_deg);
   }
 }
 
-void Observer::close_avalanche(double t_stop, double alpha_after) {
+void Observer::close_avalanche(const Grains& g, double t_stop, double alpha_after) {
+  // Moved: displaced by more than avalanche_displacement d since the start, or gone through the
+  // open edge. Depth: the deepest such grain's starting depth below the surface line at the start.
+  std::int64_t max_id = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) max_id = std::max(max_id, g.id[i]);
+  std::vector<long> where(std::size_t(max_id) + 1, -1);
+  for (std::size_t i = 0; i < g.size(); ++i) where[std::size_t(g.id[i])] = long(i);
+  const double thr = c_.aval_displacement * c_.d_mean, la = aval_[3], lb = aval_[4];
+  double depth = 0, mass = 0;
+  for (std::size_t k = 0; k < start_id_.size(); ++k) {
+    const auto id = std::size_t(start_id_[k]);
+    const long i = id < where.size() ? where[id] : -1;
+    if (i >= 0 && std::hypot(g.x[std::size_t(i)] - start_x_[k], g.y[std::size_t(i)] - start_y_[k]) <= thr) continue;
+    mass += start_m_[k];
+    if (std::isfinite(la)) depth = std::max(depth, (la + lb * start_x_[k] - start_y_[k]) / c_.d_mean);
+  }
   ev_t.push_back(t_stop);
   ev_kind.push_back(kAvalancheStop);
-  ev_data.insert(ev_data.end(), {aval_[2], alpha_after, aval_[3], aval_[4]});
-  aval_ = {kQuiet, 0, 0, 0, 0, 0, 0};
-  moved_ids_.clear();
-  moved_.clear();
+  ev_data.insert(ev_data.end(), {aval_[2], alpha_after, depth, mass});
+  aval_ = {kQuiet, 0, 0, 0, 0, 0, 0, 0};
+  start_id_.clear(); start_x_.clear(); start_y_.clear(); start_m_.clear();
 }
 
 void Observer::sample_profile(const Simulation& sim, const SurfaceFit& s) {
@@ -377,7 +382,7 @@ void Observer::write(H5Writer& w) const {
   w.dataset("/series/contacts_per_grain", z_mean, "1", "mean touching neighbours of mobile grains (walls included)");
   w.dataset("/series/mean_speed", speed, "m s^-1", "mean speed of mobile grains");
   w.dataset("/series/avalanche_signal", aval_signal, "m g d",
-            "kinetic energy of the moving grains (faster than avalanche_moving, in contact, out of the insertion zone, "
+            "kinetic energy of the moving grains (faster than avalanche_moving, in contact, on the fitted slope, "
             "not freshly inserted), per m g d of a mean grain");
   w.dataset("/series/avalanche_grains", aval_count, "1", "grains counted in /series/avalanche_signal");
 
@@ -449,7 +454,7 @@ void Observer::write(H5Writer& w) const {
     }
   }
   w.dataset("/events/alpha", ea, "deg", "slope angle at the event (after the avalanche at a stop; NaN for insertions)");
-  w.dataset("/events/depth", ez, "m", "stop: deepest moving grain below the surface line (NaN otherwise)");
+  w.dataset("/events/depth", ez, "m", "stop: starting depth below the surface line of the deepest grain the avalanche displaced (NaN otherwise)");
   w.dataset("/events/duration", ed, "s", "stop: time since the avalanche started (0 otherwise)");
 }
 

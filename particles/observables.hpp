@@ -16,7 +16,8 @@
 //    once. The mean speed of all grains does not do: in an L = 50 d pile a surface avalanche
 //    moves a few percent of ~1000 grains. Start above avalanche_on, stop below avalanche_off
 //    (hysteresis), each crossing held for avalanche_min_duration (shorter blips are dropped);
-//    a stop records alpha before and after, the depth motion reached and the mass moved.
+//    a stop records alpha before and after, the depth motion reached and the mass moved (grains
+//    displaced by more than avalanche_displacement d between start and stop).
 // All state is plain named vectors so a checkpoint can store and restore it exactly.
 #pragma once
 #include <cstdint>
@@ -75,19 +76,19 @@ class Observer {
   void sample_magnetic(const Simulation& sim, const SurfaceFit& s);
   void take_snapshot(const Simulation& sim);
   void detect_avalanche(const Simulation& sim, const SurfaceFit& s);
-  void close_avalanche(double t_stop, double alpha_after);
+  void close_avalanche(const Grains& g, double t_stop, double alpha_after);
 
   DemConfig c_;
   std::size_t nd_, nh_;
   double avg_start_ = std::numeric_limits<double>::quiet_NaN();
   // per-sample bin means, as (bin, value) pairs, so they serialise as flat vectors
   std::vector<double> pd_bin_, pd_speed_, pd_vx_, ph_bin_, ph_speed_, ph_vx_, pm_bin_, pm_total_, pm_net_;
-  // avalanche state: phase (AvalPhase), t_start, alpha_before, max_depth (d), mass (kg),
-  // time of the pending crossing, peak signal
+  // avalanche state: phase (AvalPhase), t_start, alpha_before, surface line a and b at the start,
+  // time of the pending crossing, peak signal, spare
   enum AvalPhase { kQuiet = 0, kStarting = 1, kMoving = 2, kStopping = 3 };
-  std::vector<double> aval_{0, 0, 0, 0, 0, 0, 0};
-  std::vector<double> moved_ids_;
-  std::vector<std::uint8_t> moved_;
+  std::vector<double> aval_{0, 0, 0, 0, 0, 0, 0, 0};
+  // the grains of the slope at the avalanche start: id, position, mass
+  std::vector<double> start_id_, start_x_, start_y_, start_m_;
   // ids of inserted grains that have not yet been at rest once (excluded from the signal)
   std::vector<double> fresh_ids_;
   std::vector<double> scalars_;  // avg_start (serialised)
