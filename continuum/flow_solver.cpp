@@ -324,6 +324,7 @@ FlowResult run_flow(const FlowSpec& spec, const SolverOptions& o, const std::vec
 
   Progress progress("continuum flow", o.t_end, "s", 2.0, o.progress && rank == 0);
   std::vector<int> found(nroots);
+  SolverStats before_reinit;
   double onset_t = 0, onset_alpha = spec.alpha0;
   std::vector<double> touts;
   for (int k = 1; k <= o.outputs; ++k) touts.push_back(o.t_end * k / o.outputs);
@@ -371,18 +372,24 @@ FlowResult run_flow(const FlowSpec& spec, const SolverOptions& o, const std::vec
       }
       for (int j = 2; j < nroots; ++j)  // a layer below the base of a shrunk fed column is not a front
         if (found[j] && sys.layer_depth(j - 2) < H) add(found[j] < 0 ? "front_yield" : "front_heal", sys.layer_depth(j - 2));
-      if (switched) reinit(tret);
+      if (switched) {  // the integrator's counters restart: keep what it has done so far
+        SolverStats part;
+        collect_stats(r.mem, o.integrator, nroots > 0, part);
+        before_reinit += part;
+        reinit(tret);
+      }
     }
     store(tout);
     long steps = 0;
     if (dae) IDAGetNumSteps(r.mem, &steps);
     else if (o.integrator == "cvode") CVodeGetNumSteps(r.mem, &steps);
     else ARKStepGetNumSteps(r.mem, &steps);
-    progress.update(tout, "steps=" + std::to_string(steps) + " events=" + std::to_string(res.events.size()));
+    progress.update(tout, "steps=" + std::to_string(steps + before_reinit.steps) + " events=" + std::to_string(res.events.size()));
   }
 
   collect_stats(r.mem, o.integrator, nroots > 0, res.stats);
   auto& s = res.stats;
+  s += before_reinit;
   s.jac_evals = sys.jacobian_evals();
   s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return res;

@@ -45,6 +45,7 @@ struct SolverStats {
   long steps = 0, rhs_evals = 0, nonlin_iters = 0, nonlin_fails = 0, lin_iters = 0, prec_evals = 0,
        prec_solves = 0, root_evals = 0, err_test_fails = 0, jac_evals = 0;
   double wall_s = 0;
+  SolverStats& operator+=(const SolverStats& o);  // counters only (a re-initialised integrator restarts them)
 };
 
 struct FlowResult {

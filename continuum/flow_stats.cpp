@@ -8,6 +8,13 @@
 
 namespace magpile::continuum {
 
+SolverStats& SolverStats::operator+=(const SolverStats& o) {
+  steps += o.steps; rhs_evals += o.rhs_evals; nonlin_iters += o.nonlin_iters; nonlin_fails += o.nonlin_fails;
+  lin_iters += o.lin_iters; prec_evals += o.prec_evals; prec_solves += o.prec_solves; root_evals += o.root_evals;
+  err_test_fails += o.err_test_fails;
+  return *this;
+}
+
 void collect_stats(void* mem, const std::string& integrator, bool roots, SolverStats& s) {
   if (integrator == "ida") {
     check(IDAGetNumSteps(mem, &s.steps), "IDAGetNumSteps", Lib::Ida);
