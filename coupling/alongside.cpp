@@ -32,6 +32,7 @@ void column_state(const dem::Grains& g, double xp, double d, double& H, double& 
 Alongside::Alongside(const Params& p, double mu) : p_(p), mu_(mu) {
   d_ = p.real("grain.diameter");
   profile_x_ = p.real("observables.profile_x") * p.real("container.length");
+  kappa_default_ = p.real("continuum.kappa");
   if (!(mu > 0) || !std::isfinite(mu)) throw InputError("alongside: the bulk friction mu must be positive, got " + std::to_string(mu));
   p_.set_value("friction.mu", mu, "alongside calibration");
   p_.set_value("continuum.fluidity.mu_s", mu, "alongside calibration");
@@ -41,6 +42,11 @@ Alongside::Alongside(const Params& p, double mu) : p_(p), mu_(mu) {
 void Alongside::on_event(const dem::Simulation& sim, const dem::Observer& obs, std::size_t k) {
   const int kind = static_cast<int>(obs.ev_kind[k]);
   const double* data = &obs.ev_data[4 * k];
+  // Several events of one sampling step see the same pile: one measurement.
+  if (sim.steps() != last_probe_step_) {
+    last_probe_step_ = sim.steps();
+    if (probe_.sample(sim)) kap_.push_back({sim.time(), probe_.kappa_last(), probe_.kappa_running()});
+  }
   if (kind == dem::kAvalancheStart) {
     AlongsideRecord r;
     r.t_start = obs.ev_t[k];
@@ -50,6 +56,10 @@ void Alongside::on_event(const dem::Simulation& sim, const dem::Observer& obs, s
     Params p = p_;
     p.set_value("continuum.height", r.H, "alongside");
     p.set_value("continuum.phi", std::min(r.phi, 0.999), "alongside");
+    const double kr = probe_.kappa_running();
+    r.kappa_measured = std::isfinite(kr) && kr > 0;
+    r.kappa = r.kappa_measured ? std::min(kr, 10.0) : kappa_default_;
+    p.set_value("continuum.kappa", r.kappa, "alongside (DEM F_net/F_v so far)");
     const auto col = continuum::column_from_params(p);
     const auto lim = continuum::max_stable_angle(col);
     r.cont_alpha_max_deg = lim.alpha_max * kDeg;
@@ -106,7 +116,8 @@ nlohmann::json Alongside::summary() const {
   }
   return {{"avalanches", rec_.size()}, {"continuum_predicts_failure", predicted}, {"paired_events", a.size()},
           {"mean_predicted_failure_depth_d", a.empty() ? NAN : mean_a}, {"mean_dem_depth_d", b.empty() ? NAN : mean_b},
-          {"depth_correlation", corr}, {"mu", mu_}};
+          {"depth_correlation", corr}, {"mu", mu_}, {"kappa_samples", kap_.size()},
+          {"kappa_final", kap_.empty() ? NAN : kap_.back().kappa_running}, {"kappa_default", kappa_default_}};
 }
 
 void Alongside::write(H5Writer& w) const {
@@ -127,6 +138,19 @@ void Alongside::write(H5Writer& w) const {
   col("dem_alpha_after", [](const AlongsideRecord& r) { return r.dem_alpha_after_deg; }, "deg", "DEM surface angle after");
   col("dem_depth", [](const AlongsideRecord& r) { return r.dem_depth_d; }, "d", "deepest grain the DEM avalanche moved");
   col("dem_mass", [](const AlongsideRecord& r) { return r.dem_mass_kg; }, "kg", "mass the DEM avalanche moved");
+  col("kappa", [](const AlongsideRecord& r) { return r.kappa; }, "1", "cancellation factor the column used (DEM's running F_net/F_v)");
+  col("kappa_measured", [](const AlongsideRecord& r) { return r.kappa_measured ? 1.0 : 0.0; }, "1",
+      "1 if kappa came from the DEM, 0 if continuum.kappa (no magnetic sample yet, or R = 0)");
+  auto kcol = [&](const char* name, auto get, const char* doc) {
+    std::vector<double> v;
+    for (const auto& s : kap_) v.push_back(get(s));
+    w.dataset(std::string("/alongside/kappa_series/") + name, v, name[0] == 't' ? "s" : "1", doc);
+  };
+  kcol("t", [](const KappaSample& s) { return s.t; }, "time of the DEM event at which F_net/F_v was sampled");
+  kcol("kappa_last", [](const KappaSample& s) { return s.kappa_last; }, "bulk |F_net|/F_v of that sample alone");
+  kcol("kappa_running", [](const KappaSample& s) { return s.kappa_running; }, "bulk |F_net|/F_v of all samples so far (what the column uses)");
+  w.dataset("/alongside/kappa_series/F_net", probe_.bin_means(), "F_v", "running mean F_net per height bin at the end");
+  w.dataset("/alongside/kappa_series/height_norm", probe_.bin_centres(), "1", "normalised height, bin centres");
   w.attr("/alongside", "summary_json", summary().dump());
 }
 

@@ -5,15 +5,20 @@
 // column would hold, at its maximum stable angle) and how deep its flow would reach (the steady
 // profile just above yield, depth where v falls to 0.1 v(0)). At the matching avalanche stop the DEM's
 // answer is recorded next to it: the depth the avalanche reached, the angle after, the mass moved.
-// The bulk friction mu is the calibrated one (tan alpha_r(0) of a zero-field run, coupling/calibration.hpp);
-// kappa is continuum.kappa (the DEM's running F_net/F_v is not yet fed in).
+// The bulk friction mu is the calibrated one (tan alpha_r(0) of a zero-field run, coupling/calibration.hpp).
+// The cancellation factor kappa is the DEM's own, measured as the run goes: at every DEM event (grain
+// insertions included) the probe of coupling/kappa_probe.hpp takes F_net/F_v in the profile column, and
+// each avalanche's column uses the running bulk value so far (continuum.kappa until the first sample, and
+// for R = 0). kappa is recorded per avalanche and per sampled event.
 #pragma once
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "core/params.hpp"
+#include "coupling/kappa_probe.hpp"
 
 namespace magpile {
 class H5Writer;
@@ -30,6 +35,12 @@ struct AlongsideRecord {
   double cont_alpha_max_deg = 0, cont_failure_depth_d = NAN, cont_flow_depth_d = NAN;
   bool cont_predicts_failure = false;  // the column yields at the DEM's slope
   double t_stop = NAN, dem_alpha_after_deg = NAN, dem_depth_d = NAN, dem_mass_kg = NAN;
+  double kappa = NAN;         // cancellation factor the column used
+  bool kappa_measured = false; // from the DEM (true) or continuum.kappa (false)
+};
+
+struct KappaSample {
+  double t = 0, kappa_last = NAN, kappa_running = NAN;
 };
 
 class Alongside {
@@ -40,11 +51,16 @@ class Alongside {
   void write(H5Writer& w) const;
   nlohmann::json summary() const;
   const std::vector<AlongsideRecord>& records() const { return rec_; }
+  const std::vector<KappaSample>& kappa_series() const { return kap_; }
+  const KappaProbe& probe() const { return probe_; }
 
  private:
   Params p_;
-  double mu_, d_, profile_x_;
+  double mu_, d_, profile_x_, kappa_default_;
   std::vector<AlongsideRecord> rec_;
+  std::vector<KappaSample> kap_;
+  KappaProbe probe_;
+  std::int64_t last_probe_step_ = -1;
   bool open_ = false;
 };
 

@@ -28,6 +28,9 @@ Calibration calibrate(const std::vector<DemRun>& runs, double kappa_default) {
     phis.push_back(r.solid_fraction);
     if (r.R > 0 && r.kappa > 0) kappas.push_back(r.kappa);
     if (r.R != 0) continue;
+    if (!std::isfinite(r.alpha_deg))
+      throw InputError("calibration: the zero-field run '" + r.path + "' has no angle of repose (alpha_r is not finite: "
+                       "the pile never spanned the container, so no time average started; run it longer)");
     ++c.zero_field_runs;
     const double mu = std::tan(r.alpha_deg * deg);
     const double err = (1 + mu * mu) * std::max(r.alpha_sem_deg, 1e-3) * deg;  // d tan(a) = sec^2(a) da

@@ -6,6 +6,7 @@
 
 #include "core/errors.hpp"
 #include "core/h5.hpp"
+#include "coupling/kappa_probe.hpp"
 
 namespace magpile::coupling {
 
@@ -49,12 +50,8 @@ DemRun read_dem_run(const std::string& path) {
   run.solid_fraction = 2.0 * phi_area / 3.0;  // spheres of diameter d in a slab of thickness d
 
   if (r.exists("/magnetic/F_net")) {
-    const auto h = r.doubles("/magnetic/height_norm"), f = r.doubles("/magnetic/F_net");
-    double s = 0;
-    int n = 0;
-    for (std::size_t i = 0; i < h.size() && i < f.size(); ++i)
-      if (h[i] >= 0.2 && h[i] <= 0.8 && std::isfinite(f[i])) { s += f[i]; ++n; }
-    if (n > 0) run.kappa = std::abs(s / n);
+    const double k = bulk_kappa(r.doubles("/magnetic/height_norm"), r.doubles("/magnetic/F_net"));
+    if (std::isfinite(k)) run.kappa = k;
   }
   return run;
 }

@@ -140,7 +140,7 @@ PairedResult compare(const std::vector<DemRun>& runs_in, const Params& base, con
   // d alpha / dR on both sides.
   std::vector<double> R, a, s, ac;
   for (const auto& pt : res.points) {
-    if (pt.R < opts.slope_R_min) continue;
+    if (pt.R < opts.slope_R_min || !std::isfinite(pt.dem_alpha)) continue;  // a run without a time average
     R.push_back(pt.R);
     a.push_back(pt.dem_alpha);
     s.push_back(std::max(pt.dem_alpha_err, 1e-6));

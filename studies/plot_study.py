@@ -16,10 +16,42 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 
 
 def text(v):
     return v.decode() if isinstance(v, bytes) else str(v)
+
+
+def plot_groups(ax, g):
+    """Fig 4.16: d alpha/dR against the group variable (the container length, in d), DEM and continuum."""
+    key = text(g.attrs["key"])
+    v = g["value"][()]
+    x, xlabel = v, key
+    if key == "container.length":
+        x, xlabel = v / float(g.attrs["grain_diameter_m"]), "container length L [d]"
+    order = np.argsort(x)
+    x = x[order]
+    col = {k: g[k][()][order] for k in ("dem_dalpha_dR", "dem_dalpha_dR_err", "cont_dalpha_dR", "cont_dalpha_dR_err",
+                                         "cont_small_R_dalpha_dR", "H0")}
+    rmin = float(g.attrs.get("R_min", 0))
+    ax.errorbar(x, col["dem_dalpha_dR"], yerr=col["dem_dalpha_dR_err"], fmt="o-", capsize=3,
+                label=f"DEM $d\\alpha_r/dR$ (fit over R $\\geq$ {rmin:g})")
+    ax.errorbar(x, col["cont_dalpha_dR"], yerr=col["cont_dalpha_dR_err"], fmt="s-", capsize=3,
+                label="continuum $d\\alpha_{max}/dR$ (same R, H per run)")
+    ax.plot(x, col["cont_small_R_dalpha_dR"], "k:", marker="x",
+            label="continuum at R $\\to$ 0: $(180/\\pi)\\,\\kappa\\, d\\sin\\alpha_0/H_0$ ($\\propto 1/H$)")
+    for xi, hi in zip(x, col["H0"]):
+        ax.annotate(f"H0={hi:.0f}d", (xi, 0), xytext=(0, 4), textcoords="offset points", fontsize=6, ha="center",
+                    xycoords=("data", "axes fraction"))
+    if key == "container.length":
+        ax.plot([50], [0.50], "k*", ms=9, label="thesis Fig 4.5: 0.50 deg per unit R at L = 50 d")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("$d\\alpha/dR$ [deg per unit R]")
+    ax.set_title("Fig 4.16: rate of increase against system size (thesis: falls roughly exponentially with L)",
+                 fontsize=8)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
 
 
 def main(summary, png):
@@ -37,7 +69,11 @@ def main(summary, png):
     errs = {n.replace("_sem", "_mean"): n for n in names if "_sem" in n and n.replace("_sem", "_mean") in names}
     ycols = [n for n in names if n.startswith("/") and n not in errs.values()]
     groups = [n for n in names if not n.startswith("/") and n != x]
-    fig, axes = plt.subplots(len(ycols), 1, figsize=(6.4, 3.6 * len(ycols)), squeeze=False)
+    grouped = "paired_groups" in f
+    npan = len(ycols) + (1 if grouped else 0)
+    fig, axes = plt.subplots(npan, 1, figsize=(6.4, 3.6 * npan), squeeze=False)
+    if grouped:
+        plot_groups(axes[-1, 0], f["paired_groups"])
     for ax, yc in zip(axes[:, 0], ycols):
         keys = sorted(set(tuple(table[g][i] for g in groups) for i in range(len(table[x]))))
         for key in keys:

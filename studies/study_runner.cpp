@@ -2,6 +2,7 @@
 
 #include <mpi.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -14,8 +15,8 @@
 #include "core/h5.hpp"
 #include "core/progress.hpp"
 #include "slipmodel/fit_line.hpp"
-#include "coupling/paired.hpp"
 #include "studies/process.hpp"
+#include "studies/study_paired.hpp"
 
 namespace fs = std::filesystem;
 
@@ -115,16 +116,23 @@ nlohmann::json aggregate_study(const StudySpec& spec, const RunnerOptions& opts)
     }
     for (const auto& [g, idx] : groups) {
       nlohmann::json v{{"column", cmp.column}, {"group", g}, {"kind", cmp.kind}, {"thesis", cmp.expected}, {"tolerance", cmp.tolerance}};
-      std::vector<double> xs, ys;
+      // A "..._sem..." column beside a "..._mean..." one weights the slope fit (as the paired DEM slope is).
+      auto sem_col = cmp.column;
+      if (const auto at = sem_col.find("_mean"); at != std::string::npos) sem_col.replace(at, 5, "_sem");
+      const bool weighted = sem_col != cmp.column && table.count(sem_col);
+      std::vector<double> xs, ys, ss;
       for (auto i : idx) {
         const double x = spec.x.empty() ? 0.0 : table[spec.x][i];
         if (x < cmp.x_min || x > cmp.x_max) continue;
         xs.push_back(x);
         ys.push_back(table[cmp.column][i]);
+        if (weighted) ss.push_back(table[sem_col][i]);
       }
+      if (std::any_of(ss.begin(), ss.end(), [](double e) { return !(e > 0) || !std::isfinite(e); })) ss.clear();
       double value = NAN, err = NAN;
       if (cmp.kind == "slope" && xs.size() >= 3) {
-        const auto fit = slip::fit_line(xs, ys);
+        const auto fit = slip::fit_line(xs, ys, ss);
+        v["weighted"] = !ss.empty();
         value = fit.slope;
         err = fit.slope_err;
       } else if (cmp.kind == "mean" && !ys.empty()) {
@@ -140,6 +148,11 @@ nlohmann::json aggregate_study(const StudySpec& spec, const RunnerOptions& opts)
     }
   }
   out["comparisons"] = verdicts;
+  PairedPart paired;
+  if (spec.paired && opts.base) {
+    paired = paired_part(spec, opts, dir, files, sweep_keys, table, codes);
+    out.update(paired.json);
+  }
 
   // summary.h5, summary.csv, summary.md
   std::vector<std::string> cols = sweep_keys;
@@ -159,10 +172,15 @@ nlohmann::json aggregate_study(const StudySpec& spec, const RunnerOptions& opts)
     w.attr("/", "thesis", spec.thesis);
     w.attr("/", "x", spec.x);
     w.attr("/", "fast", std::int64_t(opts.fast));
+    w.attr("/", "initial", opts.fast && spec.fast_initial_given ? spec.fast_initial : spec.initial);
     w.attr("/", "comparisons_json", verdicts.dump());
     w.attr("/", "codes_json", nlohmann::json(codes).dump());
     nlohmann::json plot(spec.plot);
     w.attr("/", "plot_json", plot.dump());
+    if (!paired.groups.empty()) {
+      coupling::write_groups(w, "/paired_groups", paired.group_key, paired.groups);
+      w.attr("/paired_groups", "grain_diameter_m", paired.d);
+    }
     w.commit();
   }
   {
@@ -193,6 +211,11 @@ nlohmann::json aggregate_study(const StudySpec& spec, const RunnerOptions& opts)
            << " | " << v["value"] << " | " << v["uncertainty"] << " | " << v["thesis"] << " | " << v["tolerance"] << " | "
            << v["verdict"].get<std::string>() << " |\n";
     }
+    if (!paired.groups.empty()) md << coupling::groups_markdown(paired.group_key, paired.groups);
+  }
+  if (!paired.groups.empty()) {
+    coupling::write_groups_csv((dir / "paired_groups.csv").string(), paired.group_key, paired.groups);
+    out["paired_groups_csv"] = (dir / "paired_groups.csv").string();
   }
   out["files"] = files;
   out["codes"] = codes;
@@ -210,59 +233,66 @@ nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts) {
   const auto runs = expand(spec, opts.fast);
   const std::string exe = opts.exe.empty() ? self_exe() : opts.exe;
 
-  std::vector<std::size_t> todo;
+  // A named initial pile: checked before anything runs; a run of the study that grows it runs first
+  // (on rank 0) and the others start from its /final configuration once it is complete.
+  const auto initial = resolve_initial(spec, opts.fast, dir.string());
+  std::vector<std::size_t> first, todo;
   std::size_t skipped = 0;
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    if (static_cast<int>(i % static_cast<std::size_t>(mpi.size)) != mpi.rank) continue;
+  for (std::size_t i = 0, k = 0; i < runs.size(); ++i) {
+    const bool grows = initial && runs[i].id == initial->run_id;
+    const bool mine = grows ? mpi.rank == 0 : static_cast<int>(k++ % static_cast<std::size_t>(mpi.size)) == mpi.rank;
+    if (!mine) continue;
     if (fs::exists(dir / (runs[i].id + ".h5"))) ++skipped;
-    else todo.push_back(i);
+    else (grows ? first : todo).push_back(i);
   }
   Progress progress("study " + spec.name + (mpi.active ? " rank " + std::to_string(mpi.rank) : ""),
-                    static_cast<double>(todo.size()), "runs", 5.0);
-  std::map<pid_t, std::size_t> running;
+                    static_cast<double>(first.size() + todo.size()), "runs", 5.0);
   std::vector<std::string> failed;
-  std::size_t next = 0, done = 0;
+  std::size_t done = 0;
   auto launch = [&](std::size_t i) {
     const auto& r = runs[i];
     std::vector<std::string> argv{exe};
     for (const auto& w : spec.command) argv.push_back(w);
     argv.insert(argv.end(), {"--preset", spec.preset});
     for (const auto& [k, v] : r.overrides) argv.insert(argv.end(), {"--set", k + "=" + v});
+    if (initial && r.id != initial->run_id) argv.insert(argv.end(), {"--initial", initial->path});
     argv.insert(argv.end(), {"--output", (dir / (r.id + ".h5")).string(), "--json"});
-    running[spawn(argv, (dir / (r.id + ".json")).string(), (dir / (r.id + ".log")).string())] = i;
+    return spawn(argv, (dir / (r.id + ".json")).string(), (dir / (r.id + ".log")).string());
   };
-  while (next < todo.size() || !running.empty()) {
-    while (next < todo.size() && static_cast<int>(running.size()) < opts.jobs) launch(todo[next++]);
-    int code = 0;
-    const pid_t pid = wait_any(code);
-    const auto it = running.find(pid);
-    if (it == running.end()) continue;
-    if (code != 0) failed.push_back(runs[it->second].id + " (exit " + std::to_string(code) + ", see " + (dir / (runs[it->second].id + ".log")).string() + ")");
-    running.erase(it);
-    progress.update(static_cast<double>(++done));
-  }
+  auto pool = [&](const std::vector<std::size_t>& list) {
+    std::map<pid_t, std::size_t> running;
+    std::size_t next = 0;
+    while (next < list.size() || !running.empty()) {
+      while (next < list.size() && static_cast<int>(running.size()) < opts.jobs) {
+        const std::size_t i = list[next++];
+        running[launch(i)] = i;
+      }
+      int code = 0;
+      const pid_t pid = wait_any(code);
+      const auto it = running.find(pid);
+      if (it == running.end()) continue;
+      if (code != 0) failed.push_back(runs[it->second].id + " (exit " + std::to_string(code) + ", see " + (dir / (runs[it->second].id + ".log")).string() + ")");
+      running.erase(it);
+      progress.update(static_cast<double>(++done));
+    }
+  };
+  pool(first);
+  mpi.barrier();
+  if (initial && !fs::exists(initial->path))
+    throw RunError("the initial pile '" + initial->path + "' was not made" +
+                   (failed.empty() ? std::string() : ": " + failed.front()) + "; the runs that start from it were not started");
+  pool(todo);
   mpi.barrier();
   nlohmann::json out{{"study", spec.name}, {"fast", opts.fast}, {"dir", dir.string()}, {"runs", runs.size()},
-                     {"ran", todo.size() - failed.size()}, {"skipped_complete", skipped}, {"failed", failed}};
+                     {"ran", first.size() + todo.size() - failed.size()}, {"skipped_complete", skipped}, {"failed", failed}};
   if (mpi.rank == 0) {
     out["aggregate"] = aggregate_study(spec, opts);
-    if (spec.paired && opts.base) {
-      std::vector<coupling::DemRun> dem;
-      for (const auto& f : out["aggregate"].value("files", std::vector<std::string>{})) dem.push_back(coupling::read_dem_run(f));
-      coupling::PairedOptions po;
-      po.slope_R_min = spec.paired_R_min;
-      const auto res = coupling::compare(dem, *opts.base, po);
-      const std::string h5 = (dir / "paired.h5").string();
-      coupling::write_paired(res, *opts.base, h5);
-      out["paired"] = coupling::to_json(res);
-      out["paired_h5"] = h5;
-      out["paired_table"] = coupling::markdown_table(res);
-      const fs::path ps = fs::path(spec.path).parent_path() / "plot_paired.py";
-      const std::string png = (dir / (spec.name + "_paired.png")).string();
-      if (opts.plot && fs::exists(ps) &&
-          std::system(("/usr/bin/python3 '" + ps.string() + "' '" + h5 + "' '" + png + "'").c_str()) == 0)
-        out["paired_figure"] = png;
-    }
+    // The paired comparison is part of the aggregation; its keys are lifted to the top level.
+    for (const char* k : {"paired", "paired_h5", "paired_table", "paired_figure", "paired_groups", "paired_groups_csv"})
+      if (out["aggregate"].contains(k)) {
+        out[k] = std::move(out["aggregate"][k]);
+        out["aggregate"].erase(k);
+      }
     const fs::path script = fs::path(spec.path).parent_path() / "plot_study.py";
     if (opts.plot && fs::exists(script) && out["aggregate"].value("runs_aggregated", 0) > 0) {
       const std::string png = (dir / (spec.name + ".png")).string();

@@ -1,12 +1,14 @@
 #include "studies/study_spec.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include <toml++/toml.h>
 
 #include "core/errors.hpp"
+#include "core/h5.hpp"
 
 namespace magpile::studies {
 
@@ -88,6 +90,11 @@ StudySpec load_study(const std::string& path) {
   s.preset = (*st)["preset"].value_or(std::string("2d"));
   s.paired = (*st)["paired"].value_or(false);
   s.paired_R_min = (*st)["paired_R_min"].value_or(0.0);
+  if (const auto* n = st->get("initial")) {
+    const auto v = n->value<std::string>();
+    if (!v) throw InputError("study file '" + path + "': [study] initial must be a string (a run name or a path)");
+    s.initial = *v;
+  }
   if (const auto* cmd = (*st)["command"].as_array())
     for (const auto& e : *cmd) s.command.push_back(e.value_or(std::string()));
   if (s.command.empty()) throw InputError("study file '" + path + "': [study] command = [\"dem\", \"run\"] (for example) is required");
@@ -101,6 +108,12 @@ StudySpec load_study(const std::string& path) {
   if (const auto* f = t["fast"].as_table()) {
     s.fast_set = read_set((*f)["set"].as_table(), path + ": fast.set");
     s.fast_sweep = read_sweep((*f)["sweep"].as_table(), path + ": fast.sweep");
+    if (const auto* n = f->get("initial")) {
+      const auto v = n->value<std::string>();
+      if (!v) throw InputError("study file '" + path + "': [fast] initial must be a string (a run name, a path or \"\")");
+      s.fast_initial_given = true;
+      s.fast_initial = *v;
+    }
   }
   if (const auto* a = t["aggregate"].as_table()) {
     s.x = (*a)["x"].value_or(std::string());
@@ -167,6 +180,30 @@ std::vector<RunPoint> expand(const StudySpec& s, bool fast) {
       if (std::none_of(all.begin(), all.end(), [&](const RunPoint& a) { return a.id == r.id; })) all.push_back(r);
   }
   return all;
+}
+
+std::optional<InitialPile> resolve_initial(const StudySpec& s, bool fast, const std::string& study_dir) {
+  const std::string name = fast && s.fast_initial_given ? s.fast_initial : s.initial;
+  if (name.empty()) return std::nullopt;
+  const std::string field = std::string(fast && s.fast_initial_given ? "[fast]" : "[study]") + " initial = '" + name + "'";
+  if (s.command != std::vector<std::string>{"dem", "run"})
+    throw InputError("study file '" + s.path + "': " + field + " needs command = [\"dem\", \"run\"]");
+  const std::string id = name.size() > 3 && name.ends_with(".h5") ? name.substr(0, name.size() - 3) : name;
+  for (const auto& r : expand(s, fast))
+    if (r.id == id) return InitialPile{(std::filesystem::path(study_dir) / (id + ".h5")).string(), id};
+  std::vector<std::filesystem::path> tried{std::filesystem::path(study_dir) / name,
+                                           std::filesystem::path(study_dir) / (name + ".h5"), std::filesystem::path(name)};
+  for (const auto& f : tried) {
+    if (!std::filesystem::is_regular_file(f)) continue;
+    const H5Reader r(f.string());  // InputError if unreadable or truncated
+    const std::string kind = r.has_attr("/", "kind") ? r.attr_string("/", "kind") : "";
+    if (kind != "dem.run" || !r.exists("/final/x"))
+      throw InputError("study file '" + s.path + "': " + field + ": '" + f.string() + "' is not a DEM pile run (kind dem.run with /final)");
+    return InitialPile{std::filesystem::absolute(f).string(), ""};
+  }
+  throw InputError("study file '" + s.path + "': " + field + " is neither a run of this study (" +
+                   (fast ? "fast mode" : "full mode") + ") nor a file: tried " + tried[0].string() + ", " +
+                   tried[1].string() + " and " + tried[2].string());
 }
 
 }  // namespace magpile::studies

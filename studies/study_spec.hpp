@@ -4,16 +4,24 @@
 //
 //   [study]   name, title, reproduces, thesis, expected_runtime, command = ["dem", "run"], preset = "2d",
 //             paired = true (also compare the runs with the calibrated continuum: coupling/paired.hpp)
+//             initial = "<run name or path>": start the other runs from the /final pile of this one
+//               (`magpile dem run --initial`): the name of one of the study's own runs (its file name
+//               without .h5, e.g. "magnet.R_0"; it runs first, grown from empty, and the rest wait for it),
+//               else a file in the study's output folder, else a path (relative to the current folder).
+//               With it the R > 0 runs continue from one grown R = 0 pile instead of each growing from
+//               empty, which saves the growth time of every run. Needs command = ["dem", "run"].
 //   [set]     "key" = value              parameters for every run
 //   [sweep]   "key" = [v1, v2, ...]      one run per combination
 //   [[sweeps]] several such tables: the runs are the union of their products (e.g. Figs 4.6-4.9)
-//   [fast]    set = {...}, sweep = {...} replacements in --fast mode
+//   [fast]    set = {...}, sweep = {...} replacements in --fast mode; initial = "..." replaces (or, "",
+//             removes) [study] initial there
 //   [aggregate] x = "magnet.R", columns = ["/repose@alpha_mean_deg", "/series/roughness_d:mean", ...]
 //             (group@attribute, a dataset's first element, or dataset:mean, the mean of its finite values)
 //   [compare] "<column>" = {slope = 0.5, tolerance = 0.2, x_min = 2}  thesis numbers and tolerances
 //   [plot]    x_label, y_label, reference_x = [...], reference_y = [...] (the thesis's points to overlay)
 #pragma once
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -32,6 +40,9 @@ struct StudySpec {
   std::string preset = "2d";
   bool paired = false;
   double paired_R_min = 0;  // [study] paired_R_min: fit d alpha/dR over R >= this
+  std::string initial;      // [study] initial (empty: every run grows its pile from empty)
+  bool fast_initial_given = false;
+  std::string fast_initial; // [fast] initial
   std::vector<std::pair<std::string, std::string>> set;
   std::vector<std::pair<std::string, std::vector<std::string>>> sweep;
   std::vector<std::vector<std::pair<std::string, std::vector<std::string>>>> sweeps;  // [[sweeps]]: union
@@ -51,5 +62,14 @@ struct RunPoint {
   std::string id;
 };
 std::vector<RunPoint> expand(const StudySpec& s, bool fast);
+
+// The pile the runs start from, if the study names one: its file and, if one of the study's own runs
+// grows it, that run's id (the runner runs it first). InputError naming [study] initial and its value if it
+// is neither a run of the study nor an existing file, or if the file is not a DEM pile run.
+struct InitialPile {
+  std::string path;
+  std::string run_id;  // empty: an existing file
+};
+std::optional<InitialPile> resolve_initial(const StudySpec& s, bool fast, const std::string& study_dir);
 
 }  // namespace magpile::studies

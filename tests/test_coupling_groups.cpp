@@ -1,0 +1,114 @@
+// Paired comparisons grouped by a second sweep variable (coupling/paired_groups.hpp, Figs 4.15-4.16), on
+// synthetic DEM runs whose alpha_r(R) lines are known: the per-group DEM slopes are recovered, each
+// group is calibrated from its own zero-field run, and the continuum's d alpha_max/dR falls as 1/H.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+
+#include "continuum/continuum_params.hpp"
+#include "core/common_params.hpp"
+#include "core/h5.hpp"
+#include "core/params.hpp"
+#include "coupling/paired_groups.hpp"
+
+using namespace magpile;
+
+namespace {
+
+const ParamSchema& schema() {
+  static const ParamSchema s = [] {
+    ParamSchema x;
+    declare_common_parameters(x);
+    continuum::declare_continuum_parameters(x);
+    return x;
+  }();
+  return s;
+}
+
+// A DEM run at cohesion R on a line alpha = a0 + slope R (deg), pile height H at the profile column,
+// with an exponential velocity profile (lambda = 3 d) so that the paired fits have data.
+coupling::DemRun run(double R, double a0, double slope, double H, double L) {
+  coupling::DemRun r;
+  r.path = "synthetic-L" + std::to_string(L) + "-R" + std::to_string(R);
+  r.R = R;
+  r.d = 0.8e-3;
+  r.rho = 7500;
+  r.g = 9.81;
+  r.length = L;
+  r.walls = "none";
+  r.walls_mu = 0.5;
+  r.alpha_deg = a0 + slope * R;
+  r.alpha_sem_deg = 0.2;
+  for (int i = 0; i < 30; ++i) {
+    r.profile.depth.push_back(0.5 + i);
+    r.profile.speed.push_back(1e-2 * std::exp(-(0.5 + i) / 3.0));
+    r.profile.sem.push_back(1e-4 * std::exp(-(0.5 + i) / 3.0) + 1e-7);
+  }
+  r.profile_x = L / 4;
+  r.surface_height = H;
+  r.solid_fraction = 0.55;
+  r.kappa = R > 0 ? 0.4 : -1;
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("paired comparison per container length: DEM slopes per group, continuum slope ~ 1/H", "[coupling]") {
+  const Params base = Params::resolve(schema(), std::string("2d"), std::nullopt, {});
+  std::vector<coupling::DemRun> runs;
+  std::vector<std::string> labels;
+  std::vector<double> values;
+  // Two container lengths; the larger pile is twice as high. Small R keeps the continuum near its R -> 0 law.
+  const double Ls[2] = {32e-3, 64e-3}, Hs[2] = {10e-3, 20e-3}, slopes[2] = {0.8, 0.4}, a0s[2] = {22.0, 20.0};
+  for (int k = 0; k < 2; ++k)
+    for (double R : {0.0, 0.25, 0.5, 0.75}) {
+      runs.push_back(run(R, a0s[k], slopes[k], Hs[k], Ls[k]));
+      labels.push_back("container.length=" + std::to_string(Ls[k]));
+      values.push_back(Ls[k]);
+    }
+  // A group without a zero-field run is reported, not compared.
+  runs.push_back(run(5.0, 25.0, 0.5, 30e-3, 96e-3));
+  labels.push_back("container.length=0.096");
+  values.push_back(96e-3);
+
+  const auto groups = coupling::compare_grouped(runs, labels, values, base, coupling::PairedOptions{});
+  REQUIRE(groups.size() == 3);
+  for (int k = 0; k < 2; ++k) {
+    const auto& g = groups[std::size_t(k)];
+    CHECK(g.value == Ls[k]);
+    CHECK(g.runs == 4);
+    CHECK(g.note.empty());
+    // The synthetic lines are exact: the weighted fit returns their slope; the error is the weights' (0.2 deg).
+    CHECK(g.result.dem_slope == Approx(slopes[k]).margin(1e-9));
+    CHECK(g.result.dem_slope_err > 0);
+    CHECK(g.result.dem_slope_err < 1.0);
+    // Each group's mu is tan alpha_r(0) of its own zero-field run.
+    CHECK(g.result.cal.mu == Approx(std::tan(a0s[k] * std::numbers::pi / 180)).epsilon(1e-12));
+    CHECK(g.H0_d == Approx(Hs[k] / 0.8e-3).epsilon(1e-12));
+    // Near R = 0 the continuum's slope is the 1/H law kappa (d/H) sin a0 (a few per cent of curvature over R <= 0.75).
+    CHECK(g.result.cont_slope == Approx(g.small_R_slope).epsilon(0.05));
+  }
+  // Twice the height, half the slope, times the ratio of sin a0 of the two zero-field angles.
+  CHECK(groups[0].result.cont_slope / groups[1].result.cont_slope ==
+        Approx(2.0 * std::sin(a0s[0] * std::numbers::pi / 180) / std::sin(a0s[1] * std::numbers::pi / 180)).epsilon(0.05));
+  CHECK(groups[0].small_R_slope == Approx(180 / std::numbers::pi * 0.4 * std::sin(a0s[0] * std::numbers::pi / 180) / 12.5).epsilon(1e-12));
+  CHECK_FALSE(groups[2].note.empty());
+  CHECK(std::isnan(groups[2].result.dem_slope));
+
+  // The table goes to HDF5 with units, and to JSON / markdown.
+  const std::string path = "test_coupling_groups.h5";
+  {
+    H5Writer w(path, "test", nullptr);
+    coupling::write_groups(w, "/paired_groups", "container.length", groups);
+    w.commit();
+  }
+  const H5Reader r(path);
+  CHECK(r.attr_string("/paired_groups", "key") == "container.length");
+  CHECK(r.doubles("/paired_groups/dem_dalpha_dR")[1] == Approx(0.4).margin(1e-9));
+  CHECK(r.attr_string("/paired_groups/dem_dalpha_dR", "units") == "deg");
+  const auto j = coupling::groups_json("container.length", groups);
+  CHECK(j["groups"].size() == 3);
+  CHECK(coupling::groups_markdown("container.length", groups).find("no zero-field run") != std::string::npos);
+  std::remove(path.c_str());
+}

@@ -1,0 +1,130 @@
+// Study files (studies/study_spec.hpp): the initial pile a study's runs start from — a run of the study
+// (which then runs first), a file in the output folder or a path — and the errors that name the field
+// and value when it is none of those; the runner refuses before starting anything.
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/errors.hpp"
+#include "core/h5.hpp"
+#include "studies/study_spec.hpp"
+
+using namespace magpile;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path scratch() {
+  const fs::path d = fs::temp_directory_path() / ("magpile-test-study-" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+std::string write_study(const fs::path& dir, const std::string& study_extra, const std::string& fast_extra = "") {
+  const fs::path f = dir / "s.toml";
+  std::ofstream(f) << "[study]\nname = \"s\"\ncommand = [\"dem\", \"run\"]\n" << study_extra
+                   << "\n[sweep]\n\"magnet.R\" = [0, 5]\n[fast]\nsweep = { \"magnet.R\" = [0, 2] }\n" << fast_extra << "\n";
+  return f.string();
+}
+
+// A minimal file of the given kind, with or without a final configuration.
+void write_pile(const fs::path& f, const std::string& kind, bool with_final) {
+  H5Writer w(f.string(), kind, nullptr);
+  if (with_final) w.dataset("/final/x", {1e-3, 2e-3}, "m", "x");
+  else w.dataset("/other", {1.0}, "1", "x");
+  w.commit();
+}
+
+int run_cli(const std::string& args, std::string& err) {
+  const std::string err_file = "test_study_spec." + std::to_string(::getpid()) + ".stderr";
+  const int st = std::system((std::string(MAGPILE_BINARY) + " " + args + " >/dev/null 2>" + err_file).c_str());
+  std::ifstream e(err_file);
+  std::stringstream ss;
+  ss << e.rdbuf();
+  err = ss.str();
+  std::remove(err_file.c_str());
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+}  // namespace
+
+TEST_CASE("study initial pile: one of the study's runs, a file in the output folder, or a path", "[study]") {
+  const fs::path dir = scratch();
+  const fs::path out = dir / "out";
+  fs::create_directories(out);
+
+  SECTION("a run of the study: it grows the pile, the others start from its file") {
+    const auto s = studies::load_study(write_study(dir, "initial = \"magnet.R_0\""));
+    CHECK(s.initial == "magnet.R_0");
+    const auto ini = studies::resolve_initial(s, false, out.string());
+    REQUIRE(ini);
+    CHECK(ini->run_id == "magnet.R_0");
+    CHECK(ini->path == (out / "magnet.R_0.h5").string());
+    // The fast mode's runs have the same id for R = 0; ".h5" may be written.
+    const auto s2 = studies::load_study(write_study(dir, "initial = \"magnet.R_0.h5\""));
+    CHECK(studies::resolve_initial(s2, true, out.string())->run_id == "magnet.R_0");
+  }
+  SECTION("[fast] initial replaces it; an empty one removes it") {
+    const auto s = studies::load_study(write_study(dir, "initial = \"magnet.R_0\"", "initial = \"\""));
+    CHECK(s.fast_initial_given);
+    CHECK_FALSE(studies::resolve_initial(s, true, out.string()));
+    CHECK(studies::resolve_initial(s, false, out.string()));
+  }
+  SECTION("no initial: none") {
+    CHECK_FALSE(studies::resolve_initial(studies::load_study(write_study(dir, "")), false, out.string()));
+  }
+  SECTION("a file in the output folder, with or without .h5, or a path") {
+    write_pile(out / "grown.h5", "dem.run", true);
+    auto s = studies::load_study(write_study(dir, "initial = \"grown\""));
+    auto ini = studies::resolve_initial(s, false, out.string());
+    REQUIRE(ini);
+    CHECK(ini->run_id.empty());
+    CHECK(fs::equivalent(ini->path, out / "grown.h5"));
+    CHECK(fs::path(ini->path).is_absolute());
+    s = studies::load_study(write_study(dir, "initial = \"" + (out / "grown.h5").string() + "\""));
+    CHECK(fs::equivalent(studies::resolve_initial(s, false, (dir / "elsewhere").string())->path, out / "grown.h5"));
+  }
+  SECTION("a missing file: InputError naming the field, the value and where it looked") {
+    const auto s = studies::load_study(write_study(dir, "initial = \"grown-pile.h5\""));
+    try {
+      studies::resolve_initial(s, false, out.string());
+      FAIL("no error");
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      CHECK(m.find("[study] initial = 'grown-pile.h5'") != std::string::npos);
+      CHECK(m.find("neither a run of this study") != std::string::npos);
+      CHECK(m.find((out / "grown-pile.h5").string()) != std::string::npos);
+    }
+  }
+  SECTION("a file that is not a DEM pile run") {
+    write_pile(out / "notpile.h5", "coupling.paired", true);
+    write_pile(out / "nofinal.h5", "dem.run", false);
+    for (const char* n : {"notpile", "nofinal"}) {
+      const auto s = studies::load_study(write_study(dir, std::string("initial = \"") + n + "\""));
+      CHECK_THROWS_WITH(studies::resolve_initial(s, false, out.string()), Catch::Contains("is not a DEM pile run"));
+    }
+  }
+  SECTION("not a string, or a command other than dem run") {
+    CHECK_THROWS_WITH(studies::load_study(write_study(dir, "initial = 3")), Catch::Contains("[study] initial must be a string"));
+    const fs::path f = dir / "c.toml";
+    std::ofstream(f) << "[study]\nname = \"c\"\ncommand = [\"continuum\", \"sweep-R\"]\ninitial = \"x\"\n";
+    CHECK_THROWS_WITH(studies::resolve_initial(studies::load_study(f.string()), false, out.string()),
+                      Catch::Contains("needs command = [\"dem\", \"run\"]"));
+  }
+  SECTION("the runner stops before any run: exit 2, the field named") {
+    const auto file = write_study(dir, "initial = \"no-such-pile\"");
+    std::string err;
+    CHECK(run_cli("study run '" + file + "' --no-plot --out '" + out.string() + "'", err) == 2);
+    CHECK(err.find("initial = 'no-such-pile'") != std::string::npos);
+    CHECK_FALSE(fs::exists(out / "s" / "magnet.R_0.h5"));
+    CHECK_FALSE(fs::exists(out / "s" / "magnet.R_0.log"));
+  }
+  fs::remove_all(dir);
+}
