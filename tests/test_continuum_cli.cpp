@@ -85,11 +85,14 @@ TEST_CASE("slip CLI: bad input exits 2 naming the field", "[continuum]") {
       {"--set continuum.atol=-1e-9", "continuum.atol"},  {"--set continuum.feed_rate=-1e-3", "continuum.feed_rate"},
       {"--sweep R=3:1:1", "--sweep"},                    {"--times 0.2,0.1", "--times"},
       {"--set continuum.feed_rate=1e-3 --set continuum.tilt_rate=1", "continuum.tilt_rate"}};
+  const auto path = (std::filesystem::temp_directory_path() / "magpile_test_slip_bad.h5").string();
+  std::filesystem::remove(path);
   for (const auto& [args, field] : cases) {
     INFO(args);
-    const auto r = run(std::string("slip -q ") + args);
+    const auto r = run(std::string("slip -q --out ") + path + " " + args);
     CHECK(r.code == 2);
     CHECK(r.out.find(field) != std::string::npos);
+    CHECK(!std::filesystem::exists(path));  // nothing written
   }
 }
 
