@@ -115,7 +115,8 @@ nlohmann::json aggregate_study(const StudySpec& spec, const RunnerOptions& opts)
       groups[g.str()].push_back(i);
     }
     for (const auto& [g, idx] : groups) {
-      nlohmann::json v{{"column", cmp.column}, {"group", g}, {"kind", cmp.kind}, {"thesis", cmp.expected}, {"tolerance", cmp.tolerance}};
+      nlohmann::json v{{"column", cmp.column}, {"group", g}, {"kind", cmp.kind}, {"thesis", cmp.expected}, {"tolerance", cmp.tolerance},
+                       {"x_min", std::max(cmp.x_min, -1e300)}};
       // A "..._sem..." column beside a "..._mean..." one weights the slope fit (as the paired DEM slope is).
       auto sem_col = cmp.column;
       if (const auto at = sem_col.find("_mean"); at != std::string::npos) sem_col.replace(at, 5, "_sem");
@@ -172,6 +173,7 @@ nlohmann::json aggregate_study(const StudySpec& spec, const RunnerOptions& opts)
     w.attr("/", "thesis", spec.thesis);
     w.attr("/", "x", spec.x);
     w.attr("/", "fast", std::int64_t(opts.fast));
+    w.attr("/", "grain_diameter_m", H5Reader(files.front()).attr_double("/parameters", "grain.diameter"));
     w.attr("/", "initial", opts.fast && spec.fast_initial_given ? spec.fast_initial : spec.initial);
     w.attr("/", "comparisons_json", verdicts.dump());
     w.attr("/", "codes_json", nlohmann::json(codes).dump());
@@ -219,6 +221,13 @@ nlohmann::json aggregate_study(const StudySpec& spec, const RunnerOptions& opts)
   }
   out["files"] = files;
   out["codes"] = codes;
+  const fs::path script = fs::path(spec.path).parent_path() / "plot_study.py";
+  if (opts.plot && fs::exists(script)) {
+    const std::string png = (dir / (spec.name + ".png")).string();
+    const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + (dir / "summary.h5").string() + "' '" + png + "'";
+    if (std::system(cmd.c_str()) == 0) out["figure"] = png;
+    else out["figure_error"] = "plotting failed: " + cmd;
+  }
   out["summary_h5"] = (dir / "summary.h5").string();
   out["summary_csv"] = (dir / "summary.csv").string();
   out["summary_md"] = (dir / "summary.md").string();
@@ -288,18 +297,12 @@ nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts) {
   if (mpi.rank == 0) {
     out["aggregate"] = aggregate_study(spec, opts);
     // The paired comparison is part of the aggregation; its keys are lifted to the top level.
-    for (const char* k : {"paired", "paired_h5", "paired_table", "paired_figure", "paired_groups", "paired_groups_csv"})
+    for (const char* k : {"paired", "paired_h5", "paired_table", "paired_figure", "paired_groups", "paired_groups_csv", "figure",
+                          "figure_error"})
       if (out["aggregate"].contains(k)) {
         out[k] = std::move(out["aggregate"][k]);
         out["aggregate"].erase(k);
       }
-    const fs::path script = fs::path(spec.path).parent_path() / "plot_study.py";
-    if (opts.plot && fs::exists(script) && out["aggregate"].value("runs_aggregated", 0) > 0) {
-      const std::string png = (dir / (spec.name + ".png")).string();
-      const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + (dir / "summary.h5").string() + "' '" + png + "'";
-      if (std::system(cmd.c_str()) == 0) out["figure"] = png;
-      else out["figure_error"] = "plotting failed: " + cmd;
-    }
   }
   if (!failed.empty()) {
     std::string msg = std::to_string(failed.size()) + " run(s) failed: ";

@@ -128,3 +128,27 @@ TEST_CASE("study initial pile: one of the study's runs, a file in the output fol
   }
   fs::remove_all(dir);
 }
+
+TEST_CASE("study initial pile end to end: the R = 0 run grows the pile, the R > 0 run continues from it", "[study]") {
+  const fs::path dir = scratch();
+  const fs::path f = dir / "grow.toml";
+  std::ofstream(f) << "[study]\nname = \"grow\"\ncommand = [\"dem\", \"run\"]\ninitial = \"magnet.R_0\"\n"
+                   << "[set]\n\"container.length\" = 10e-3\n\"time.duration\" = 0.5\n\"insert.interval\" = 1000\n"
+                   << "[sweep]\n\"magnet.R\" = [0, 2]\n[aggregate]\nx = \"magnet.R\"\ncolumns = [\"/repose@alpha_mean_deg\"]\n";
+  std::string err;
+  REQUIRE(run_cli("study run '" + f.string() + "' --jobs 2 --no-plot --out '" + dir.string() + "'", err) == 0);
+  const fs::path d = dir / "grow";
+  auto grains = [](const fs::path& p, double& in_minus_out) {
+    const H5Reader r(p.string());
+    in_minus_out = double(r.attr_int("/summary", "inserted") - r.attr_int("/summary", "removed"));
+    return double(r.doubles("/final/x").size());
+  };
+  double net0 = 0, net2 = 0;
+  const double n0 = grains(d / "magnet.R_0.h5", net0), n2 = grains(d / "magnet.R_2.h5", net2);
+  // Grown from empty: every grain present was inserted. Continued: the grown pile's grains come on top.
+  CHECK(n0 == net0);
+  CHECK(n2 > net2 + 0.5 * n0);
+  const H5Reader s((d / "summary.h5").string());
+  CHECK(s.attr_string("/", "initial") == "magnet.R_0");
+  fs::remove_all(dir);
+}
