@@ -27,34 +27,48 @@ def main(path, png):
     p = f["/paired"]
     R = p["R"][()]
     summ = json.loads(p.attrs["summary_json"])
+    # The container and grain size of the DEM runs (the first run file), for the title and depths in d.
+    where, d_m = "", 0.8e-3
+    try:
+        files = [v.decode() if isinstance(v, bytes) else str(v) for v in p["files"][()]]
+        with h5py.File(files[0], "r") as r0:
+            d_m = float(r0["/parameters"].attrs["grain.diameter"])
+            where = f", L = {float(r0['/parameters'].attrs['container.length']) / d_m:.4g} d"
+    except (OSError, KeyError, IndexError):
+        pass
     fig, ax = plt.subplots(2, 2, figsize=(10, 8))
     a = ax[0, 0]
-    a.errorbar(R, p["dem_alpha"][()], yerr=p["dem_alpha_sem"][()], fmt="o", label="DEM alpha_r")
-    a.plot(R, p["cont_alpha"][()], "s-", label="continuum alpha_max")
+    a.errorbar(R, p["dem_alpha"][()], yerr=np.nan_to_num(p["dem_alpha_sem"][()]), fmt="o", capsize=3,
+               label="DEM $\\alpha_r$ ($\\pm$ standard error)")
+    a.plot(R, p["cont_alpha"][()], "s-", label="continuum $\\alpha_{max}$ (calibrated)")
     if len(R) > 0:
         r0 = p["dem_alpha"][()][0]
         rr = np.linspace(R.min(), R.max(), 20)
-        a.plot(rr, r0 + 0.5 * (rr - R.min()), "k--", lw=1, label="thesis slope 0.50 deg/R")
+        a.plot(rr, r0 + 0.5 * (rr - R.min()), "k--", lw=1, label="thesis slope 0.50 deg per unit R (Fig 4.5)")
     s = summ["dalpha_dR"]
-    a.set_title(f"dalpha/dR: DEM {fmt(s['dem'])}±{fmt(s['dem_err'], '.2g')}, continuum {fmt(s['continuum'])} ({s['verdict']})",
-                fontsize=9)
-    a.set_xlabel("R")
+    a.set_title(f"d$\\alpha$/dR (R $\\geq$ {s['R_min']:g}) [deg per unit R]: DEM {fmt(s['dem'])} $\\pm$ "
+                f"{fmt(s['dem_err'], '.2g')}, continuum {fmt(s['continuum'])} ({s['verdict']})", fontsize=8)
+    a.set_xlabel("cohesion strength R")
     a.set_ylabel("angle [deg]")
-    a.legend(fontsize=8)
+    a.legend(fontsize=7, loc="upper left")
     b = ax[0, 1]
-    b.errorbar(R, p["dem_lambda"][()], yerr=p["dem_lambda_err"][()], fmt="o", label="DEM (exp fit)")
+    b.errorbar(R, p["dem_lambda"][()], yerr=np.nan_to_num(p["dem_lambda_err"][()]), fmt="o", capsize=3,
+               label="DEM (exp fit over 0.8 H)")
     b.plot(R, p["cont_lambda"][()], "s-", label="continuum (same fit)")
     b.axhline(3.8, color="k", ls="--", lw=1, label="thesis lambda(0) = 3.8 d")
-    b.set_xlabel("R")
-    b.set_ylabel("decay length lambda [d]")
-    b.legend(fontsize=8)
+    b.set_xlabel("cohesion strength R")
+    b.set_ylabel("decay length $\\lambda$ [d]")
+    b.legend(fontsize=7, loc="upper left")
     c = ax[1, 0]
     c.plot(R, p["dem_failure_depth"][()], "o", label="DEM: v falls to 0.1 v(0)")
     c.plot(R, p["cont_failure_depth_static"][()], "s-", label="continuum: first failure (static)")
-    c.plot(R, p["cont_failure_depth_flow"][()], "^-", label="continuum flow: v falls to 0.1 v(0)")
-    c.set_xlabel("R")
+    flow = p["cont_failure_depth_flow"][()]
+    c.plot(R, flow, "^-", label="continuum flow: v falls to 0.1 v(0)"
+           + ("" if np.isfinite(flow).any() else " (not within 0.8 H: plug flow)"))
+    c.plot(R, p["H"][()] / d_m, "k:", lw=1, label="pile height H at L/4")
+    c.set_xlabel("cohesion strength R")
     c.set_ylabel("failure depth [d]")
-    c.legend(fontsize=8)
+    c.legend(fontsize=7, loc="upper left")
     d = ax[1, 1]
     for k in sorted(f["/profiles"].keys(), key=lambda s: int(s[3:])):
         g = f["/profiles"][k]
@@ -65,13 +79,14 @@ def main(path, png):
         if len(cs):
             d.semilogx(cs / max(np.nanmax(cs), 1e-30), cd, "-", color=line.get_color(), label=f"continuum R={r:g}")
     d.invert_yaxis()
-    d.set_xlabel("speed / max speed")
-    d.set_ylabel("depth [d]")
+    d.set_xlabel("speed / its maximum")
+    d.set_ylabel("depth below the surface [d]")
+    d.set_title("velocity profiles at x = L/4 (Fig 4.13): DEM points, continuum lines", fontsize=8)
     d.set_xlim(1e-4, 1.5)
     d.legend(fontsize=7)
     cal = summ["calibration"]
-    fig.suptitle(f"Paired DEM / continuum (mu = {cal['mu']:.3f}, phi = {cal['phi']:.3f}, kappa = {cal['kappa']:.2f})",
-                 fontsize=10)
+    fig.suptitle(f"Paired DEM / continuum{where} (calibration: mu = {cal['mu']:.3f}, phi = {cal['phi']:.3f}, "
+                 f"kappa = {cal['kappa']:.2f}{'' if cal['kappa_measured'] else ' default'})", fontsize=10)
     fig.tight_layout()
     fig.savefig(png, dpi=110)
 
