@@ -285,13 +285,22 @@ SweepResult sweep_R(Params params, const std::vector<double>& Rs, bool dynamic, 
   SweepResult s;
   s.R = Rs;
   if (dynamic) continuum::ensure_petsc();
+  const bool fed = params.real("continuum.feed_rate") > 0 && params.boolean("continuum.static_hold");
+  s.alpha_r_method = fed ? "first stick-slip cycle" : "lowered steady flow";
   for (double R : Rs) {
     params.set_value("magnet.R", R, "--R");
     const auto c = continuum::column_from_params(params);
     const auto lim = continuum::max_stable_angle(c);
     s.alpha_max.push_back(lim.alpha_max * kDeg);
     s.failure_depth.push_back(lim.failure_depth);
-    if (dynamic) s.alpha_r.push_back(dynamic_repose_angle(params, who));
+    if (!dynamic) continue;
+    if (!fed) {
+      s.alpha_r.push_back(dynamic_repose_angle(params, who));
+      continue;
+    }
+    const auto cycles = continuum::stick_slip_cycles(run_flow(params, false).res.events);
+    if (cycles.empty()) std::cerr << who << ": R = " << R << ": no stick-slip cycle within continuum.t_end\n";
+    s.alpha_r.push_back(cycles.empty() ? std::nan("") : cycles.front().alpha_r * kDeg);
   }
   s.dalpha_dR = fit_slope(Rs, s.alpha_max);
   if (dynamic) s.dalpha_r_dR = fit_slope(Rs, s.alpha_r);
@@ -300,7 +309,7 @@ SweepResult sweep_R(Params params, const std::vector<double>& Rs, bool dynamic, 
 
 nlohmann::json sweep_json(const SweepResult& s, bool dynamic) {
   nlohmann::json j{{"R", s.R}, {"alpha_max_deg", s.alpha_max}, {"failure_depth_m", s.failure_depth}, {"dalpha_dR_deg", s.dalpha_dR}};
-  if (dynamic) { j["alpha_r_deg"] = s.alpha_r; j["dalpha_r_dR_deg"] = s.dalpha_r_dR; }
+  if (dynamic) { j["alpha_r_deg"] = s.alpha_r; j["dalpha_r_dR_deg"] = s.dalpha_r_dR; j["alpha_r_method"] = s.alpha_r_method; }
   return j;
 }
 
@@ -311,8 +320,9 @@ void write_sweep(H5Writer& w, const SweepResult& s, bool dynamic) {
   w.dataset("/sweep/failure_depth", s.failure_depth, "m", "depth of first failure at alpha_max");
   w.attr("/sweep", "dalpha_dR_deg", s.dalpha_dR);
   if (dynamic) {
-    w.dataset("/sweep/alpha_r", s.alpha_r, "deg", "dynamic angle of repose: arrest angle of a slowly lowered steady flow");
+    w.dataset("/sweep/alpha_r", s.alpha_r, "deg", "angle of repose: arrest angle of the first stick-slip cycle (fed column) or of a slowly lowered steady flow");
     w.attr("/sweep", "dalpha_r_dR_deg", s.dalpha_r_dR);
+    w.attr("/sweep", "alpha_r_method", s.alpha_r_method);
   }
 }
 

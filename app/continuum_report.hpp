@@ -48,7 +48,10 @@ void write_flow(H5Writer& w, const FlowRun& fr, const nlohmann::json& summary);
 struct SweepResult {
   std::vector<double> R, alpha_max, failure_depth, alpha_r;
   double dalpha_dR = 0, dalpha_r_dR = 0;
+  std::string alpha_r_method;  // "first stick-slip cycle" (fed, held column) or "lowered steady flow"
 };
+// dynamic: alpha_r(R) too — from the first stick-slip cycle of the same flow run at each R when the
+// parameters feed a held column (NaN if none within continuum.t_end), else dynamic_repose_angle.
 SweepResult sweep_R(Params params, const std::vector<double>& Rs, bool dynamic, const std::string& who);
 nlohmann::json sweep_json(const SweepResult& s, bool dynamic);
 void write_sweep(H5Writer& w, const SweepResult& s, bool dynamic);
