@@ -1,15 +1,20 @@
-// `magpile couple paired run1.h5 run2.h5 ... [--output paired.h5] [--json]`: the paired DEM/continuum
-// comparison of coupling/paired.hpp on DEM runs already made (a sweep in R with a zero-field run);
+// `magpile couple paired run1.h5 run2.h5 ... [--output paired.h5] [--group-by KEY] [--json]`: the paired
+// DEM/continuum comparison of coupling/paired.hpp on DEM runs already made (a sweep in R with a zero-field
+// run; with --group-by, one per value of KEY, coupling/paired_groups.hpp);
 // the continuum's own keys (continuum.*) come from --config/--set, the shared ones from the runs.
 // `magpile couple alongside [--set ...] (--mu MU | --zero-field r0.h5) -o run.h5 [--json]`: a DEM pile run
 // with the continuum column following it event by event (coupling/alongside.hpp).
+#include <cmath>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "app/command.hpp"
 #include "core/errors.hpp"
 #include "core/h5.hpp"
 #include "coupling/alongside.hpp"
 #include "coupling/paired.hpp"
+#include "coupling/paired_groups.hpp"
 #include "particles/driver.hpp"
 
 namespace magpile::app {
@@ -20,13 +25,67 @@ struct Opts {
   std::vector<std::string> runs;
   std::string output = "paired.h5";
   coupling::PairedOptions c;
+  std::string group_by;
   bool json = false;
 };
+
+// --group-by KEY: one comparison per value of KEY among the runs (e.g. container.length, Fig 4.16), each
+// written to <stem>_<KEY>_<value>.h5, and the table of d alpha/dR per group to the output file.
+void run_grouped(const Opts& o, const Params& base, const std::vector<coupling::DemRun>& runs) {
+  std::vector<std::string> labels;
+  std::vector<double> values;
+  for (const auto& f : o.runs) {
+    const H5Reader r(f);
+    if (!r.has_attr("/parameters", o.group_by))
+      throw InputError("--group-by '" + o.group_by + "': the run '" + f + "' has no parameter of that name");
+    std::ostringstream l;
+    l.precision(10);
+    l << o.group_by << "=";
+    if (r.attr_is_string("/parameters", o.group_by)) {
+      l << r.attr_string("/parameters", o.group_by);
+      values.push_back(NAN);
+    } else {
+      values.push_back(r.attr_double("/parameters", o.group_by));
+      l << values.back();
+    }
+    labels.push_back(l.str());
+  }
+  const auto groups = coupling::compare_grouped(runs, labels, values, base, o.c);
+  const std::string stem = o.output.ends_with(".h5") ? o.output.substr(0, o.output.size() - 3) : o.output;
+  nlohmann::json files = nlohmann::json::array();
+  std::string tables;
+  for (const auto& g : groups) {
+    if (!g.note.empty()) continue;
+    std::string safe;
+    for (char c : g.label) safe += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-') ? c : '_';
+    const std::string path = stem + "_" + safe + ".h5";
+    coupling::write_paired(g.result, base, path);
+    files.push_back(path);
+    tables += "### " + g.label + "\n\n" + coupling::markdown_table(g.result) + "\n";
+  }
+  H5Writer w(o.output, "coupling.paired_groups", &base);
+  coupling::write_groups(w, "/paired_groups", o.group_by, groups);
+  if (!runs.empty()) w.attr("/paired_groups", "grain_diameter_m", runs.front().d);
+  w.commit();
+  std::ofstream(stem + ".md") << "# Paired DEM / continuum comparison per " << o.group_by << "\n\n" << tables
+                              << coupling::groups_markdown(o.group_by, groups);
+  coupling::write_groups_csv(stem + ".csv", o.group_by, groups);
+  if (o.json) {
+    auto j = coupling::groups_json(o.group_by, groups);
+    j["output"] = o.output;
+    j["group_files"] = files;
+    print_json(j);
+    return;
+  }
+  std::cout << tables << coupling::groups_markdown(o.group_by, groups) << "\nwrote " << o.output << " (+ .md, .csv) and "
+            << files.size() << " per-group files\n";
+}
 
 void run(const Opts& o) {
   const Params base = resolve(o.p);
   std::vector<coupling::DemRun> runs;
   for (const auto& f : o.runs) runs.push_back(coupling::read_dem_run(f));
+  if (!o.group_by.empty()) return run_grouped(o, base, runs);
   const auto res = coupling::compare(runs, base, o.c);
   coupling::write_paired(res, base, o.output);
   if (o.json) {
@@ -87,6 +146,8 @@ const RegisterCommand reg("couple", [](CLI::App& root) {
   pr->add_option("--slope-tol", o->c.slope_tol, "tolerance on d alpha/dR [deg per unit R] (plus 2 sigma)")->capture_default_str();
   pr->add_option("--R-min", o->c.slope_R_min, "fit d alpha/dR over R >= this")->capture_default_str();
   pr->add_option("--excess-angle", o->c.excess_angle_deg, "continuum flow tilt above alpha_max [deg]")->capture_default_str();
+  pr->add_option("--group-by", o->group_by,
+                 "compare per value of this parameter (e.g. container.length: d alpha/dR per L, Fig 4.16); each group needs a magnet.R = 0 run");
   pr->add_flag("--json", o->json, "one JSON object on stdout");
   pr->callback([o] { run(*o); });
   auto a = std::make_shared<AlongOpts>();

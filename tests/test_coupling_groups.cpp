@@ -3,8 +3,16 @@
 // group is calibrated from its own zero-field run, and the continuum's d alpha_max/dR falls as 1/H.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "continuum/continuum_params.hpp"
 #include "core/common_params.hpp"
@@ -111,4 +119,59 @@ TEST_CASE("paired comparison per container length: DEM slopes per group, continu
   CHECK(j["groups"].size() == 3);
   CHECK(coupling::groups_markdown("container.length", groups).find("no zero-field run") != std::string::npos);
   std::remove(path.c_str());
+}
+
+TEST_CASE("grouped paired study end to end: d alpha/dR per container length in the summary and Fig 4.16", "[coupling][study]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("magpile-test-groups-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path f = dir / "size.toml";
+  // fig4_15_16 in miniature: two container lengths x R = 0, 2, 4, short piles.
+  std::ofstream(f) << "[study]\nname = \"size\"\ncommand = [\"dem\", \"run\"]\npaired = true\n"
+                   << "[set]\n\"time.duration\" = 1.2\n\"insert.interval\" = 1000\n"
+                   << "[sweep]\n\"container.length\" = [10e-3, 12e-3]\n\"magnet.R\" = [0, 2, 4]\n"
+                   << "[aggregate]\nx = \"magnet.R\"\ncolumns = [\"/repose@alpha_mean_deg\", \"/repose@alpha_sem_deg\"]\n"
+                   << "[compare]\n\"/repose@alpha_mean_deg\" = { slope = 0.5, tolerance = 0.3 }\n";
+  // The figures are drawn as well (they are checked by eye in the studies' fast modes, docs/coupling.md).
+  const std::string cmd = std::string(MAGPILE_BINARY) + " study run '" + f.string() + "' --jobs 2 --json --out '" +
+                          dir.string() + "' > '" + (dir / "out.json").string() + "' 2> '" + (dir / "err.txt").string() + "'";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  std::ifstream js(dir / "out.json");
+  const auto out = nlohmann::json::parse(js);
+  const fs::path d = dir / "size";
+  const H5Reader s((d / "summary.h5").string());
+  REQUIRE(s.exists("/paired_groups/dem_dalpha_dR"));
+  CHECK(s.attr_string("/paired_groups", "key") == "container.length");
+  const auto L = s.doubles("/paired_groups/value"), slope = s.doubles("/paired_groups/dem_dalpha_dR"),
+             err = s.doubles("/paired_groups/dem_dalpha_dR_err"), cont = s.doubles("/paired_groups/cont_dalpha_dR"),
+             law = s.doubles("/paired_groups/cont_small_R_dalpha_dR"), H0 = s.doubles("/paired_groups/H0");
+  REQUIRE(L.size() == 2);
+  // The aggregated comparison, grouped by L and weighted by alpha_sem, fits the same lines as the paired DEM side.
+  for (const auto& c : out["aggregate"]["comparisons"]) {
+    const double Lc = c["group"].get<std::string>().find("0.012") != std::string::npos ? 12e-3 : 10e-3;
+    const std::size_t k = L[0] == Lc ? 0 : 1;
+    CHECK(c["value"].get<double>() == Approx(slope[k]).epsilon(1e-9));
+    CHECK(c["uncertainty"].get<double>() == Approx(err[k]).epsilon(1e-9));
+    CHECK(c["weighted"].get<bool>());
+  }
+  for (std::size_t k = 0; k < 2; ++k) {
+    INFO("L = " << L[k] << " m: DEM " << slope[k] << " +- " << err[k] << ", continuum " << cont[k] << ", 1/H law " << law[k]);
+    CHECK(std::isfinite(err[k]));
+    CHECK(err[k] > 0);
+    CHECK(slope[k] > 0);  // cohesion raises the angle of repose in both containers
+    CHECK(cont[k] > -0.5);
+    CHECK(law[k] > 0);
+    CHECK(H0[k] > 4);
+  }
+  std::ostringstream g0, g1;
+  g0 << "paired_container.length_" << 0.01 << ".h5";
+  g1 << "paired_container.length_" << 0.012 << ".h5";
+  CHECK(fs::exists(d / g0.str()));
+  CHECK(fs::exists(d / g1.str()));
+  CHECK(fs::exists(d / "paired_groups.csv"));
+  std::ifstream md(d / "summary.md");
+  const std::string mds((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  CHECK(mds.find("d alpha/dR per container.length") != std::string::npos);
+  CHECK(out["paired_groups"]["groups"].size() == 2);
+  fs::remove_all(dir);
 }
