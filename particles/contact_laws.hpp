@@ -86,7 +86,8 @@ inline double damping_eta(DampingLaw law, double coef, double meff, double k, do
 // lambda = 10 kg/s gives lambda dt / m_t ~ 80 at dt = 5 us, where the explicit update overshoots
 // and feeds energy into the contact until the Coulomb cap limits it.
 inline double viscous_friction(double vt, double fn_abs, double mu, double lambda_eff) {
-  const double f = std::fmin(mu * fn_abs, lambda_eff * std::fabs(vt));
+  const double cap = mu * fn_abs, visc = lambda_eff * std::fabs(vt);
+  const double f = visc < cap ? visc : cap;  // a select: std::fmin is a library call (NaN rules)
   return -std::copysign(f, vt);
 }
 

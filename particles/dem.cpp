@@ -88,10 +88,13 @@ void Simulation::rebuild_contacts() {
 void Simulation::rebuild_magnets() {
   mlist_.build(g_.x, g_.y, nullptr, cfg_.cutoff, cfg_.magnet_skin * cfg_.d_mean);
   dsum_.prepare(mlist_, g_.size());
-  if (multiple_time_stepping()) {
-    nlist_.build(g_.x, g_.y, nullptr, cfg_.mts_split, cfg_.magnet_skin * cfg_.d_mean);
-    dsum_near_.prepare(nlist_, g_.size());
-  }
+  if (multiple_time_stepping()) rebuild_near();
+}
+
+void Simulation::rebuild_near() {
+  // Its own, thinner skin: the near sum runs every step, so its windows are worth keeping tight.
+  nlist_.build(g_.x, g_.y, nullptr, cfg_.mts_split, cfg_.near_skin * cfg_.d_mean);
+  dsum_near_.prepare(nlist_, g_.size());
 }
 
 void Simulation::refresh() {
@@ -230,13 +233,15 @@ DipoleSplit split_of(const DemConfig& c, DipolePart part) {
 void Simulation::magnet_loop() {
   // K_ij = 3 mu0 m_i m_j / (4 pi); moments are induced and aligned with b (no torque).
   if (mlist_.start.size() != g_.size() + 1) rebuild_magnets();  // grains changed without refresh()
-  if (multiple_time_stepping())
+  if (multiple_time_stepping()) {
+    if (nlist_.start.size() != g_.size() + 1) rebuild_near();
     dsum_near_.add_forces(g_.x.data(), g_.y.data(), g_.moment.data(), dipole::prefactor(1.0, 1.0), cfg_.field_dir.x,
                           cfg_.field_dir.y, cfg_.mts_split * cfg_.mts_split, g_.fx.data(), g_.fy.data(),
                           split_of(cfg_, DipolePart::Near));
-  else
+  } else {
     dsum_.add_forces(g_.x.data(), g_.y.data(), g_.moment.data(), dipole::prefactor(1.0, 1.0), cfg_.field_dir.x,
                      cfg_.field_dir.y, cfg_.cutoff * cfg_.cutoff, g_.fx.data(), g_.fy.data());
+  }
 }
 
 void Simulation::compute_far_forces() {
@@ -350,6 +355,7 @@ void Simulation::step() {
   const bool scheduled = rebuild_every_ > 0 && step_ % rebuild_every_ == 0;
   if (changed || scheduled || clist_.needs_rebuild(g_.x, g_.y)) rebuild_contacts();
   if (cfg_.R > 0 && (changed || scheduled || mlist_.needs_rebuild(g_.x, g_.y))) rebuild_magnets();
+  else if (mts && nlist_.needs_rebuild(g_.x, g_.y)) rebuild_near();
   compute_forces();
   const std::size_t m = g_.size();
   bool bad = false;

@@ -83,6 +83,7 @@ class Simulation {
   void far_kick();  // r-RESPA: v += (k dt / 2) F_far / m with the stored far forces
   void rebuild_contacts();
   void rebuild_magnets();
+  void rebuild_near();  // MTS: the near dipole list
   void stash_history();
 
   DemConfig cfg_;

@@ -39,6 +39,7 @@ void declare_dem_parameters(ParamSchema& s) {
             "width of the smooth near-to-far switch ending at magnet.mts_split", "issue 4", true)
       .real("neighbour.contact_skin", 0.1, "d", 0, 10, "Verlet skin of the contact list", "§2.5.1", true)
       .real("neighbour.magnet_skin", 1.0, "d", 0, 100, "Verlet skin of the magnetic list", "§2.5.1", true)
+      .real("neighbour.near_skin", 0.5, "d", 0, 100, "Verlet skin of the near dipole list (multiple time stepping)", "issue 4", true)
       .integer("observables.every", 200, 1, 1e12, "steps between samples of alpha, energy, counts and the avalanche signal")
       .integer("observables.profile_every", 2000, 1, 1e12,
                "steps between samples of the velocity profile and magnetic forces (a multiple of observables.every)")
@@ -64,9 +65,9 @@ void declare_dem_parameters(ParamSchema& s) {
             "a grain in contact, on the fitted slope (skip_left to L - skip_right), faster than this is moving (signal, depth, mass)", "§4.2.7", true)
       .real("observables.avalanche_min_duration", 0.01, "s", 0, 1e3,
             "a threshold crossing must hold this long before an avalanche starts or stops (shorter blips are dropped)", "§4.2.7")
-      .integer("checkpoint.every", 1000000, 0, 1e12, "steps between checkpoints (0: none)")
       .real("observables.avalanche_displacement", 0.5, "d", 0, 1e3,
             "a grain displaced more than this between an avalanche's start and stop (or gone) moved: mass moved and depth", "§4.2.7")
+      .integer("checkpoint.every", 1000000, 0, 1e12, "steps between checkpoints (0: none)")
       .integer("settle.n", 300, 1, 1e7, "`dem settle`: grains released as a block against the left wall")
       .real("settle.width", 10, "d", 1, 1e4, "`dem settle`: width of the released block", "", true)
       .real("settle.time", 0.3, "s", 0, 1e4, "`dem settle`: simulated time", "", true);
@@ -146,6 +147,7 @@ DemConfig DemConfig::from(const Params& p) {
   c.insert_gap = p.real("insert.gap");
   c.contact_skin = p.real("neighbour.contact_skin");
   c.magnet_skin = p.real("neighbour.magnet_skin");
+  c.near_skin = p.real("neighbour.near_skin");
   c.obs_every = p.integer("observables.every");
   c.profile_every = p.integer("observables.profile_every");
   c.snapshot_every = p.integer("observables.snapshot_every");
@@ -170,9 +172,9 @@ DemConfig DemConfig::from(const Params& p) {
   c.aval_off = p.real("observables.avalanche_off");
   c.aval_moving = p.real("observables.avalanche_moving");
   c.aval_min_duration = p.real("observables.avalanche_min_duration");
+  c.aval_displacement = p.real("observables.avalanche_displacement");
   if (c.aval_off > c.aval_on)
     throw InputError("observables.avalanche_off = " + p.value_string("observables.avalanche_off") +
-  c.aval_displacement = p.real("observables.avalanche_displacement");
                      " exceeds observables.avalanche_on = " + p.value_string("observables.avalanche_on") +
                      " (the hysteresis needs off <= on)");
   if ((c.skip_left + c.skip_right) * c.d_mean >= c.length)

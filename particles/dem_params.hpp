@@ -44,7 +44,7 @@ struct DemConfig {
   std::int64_t insert_interval = 3000;
   double insert_x = 0.5, insert_gap = 0.1;  // release x range and gap, in d_mean
   // neighbour lists
-  double contact_skin = 0.1, magnet_skin = 1.0;  // in d_mean
+  double contact_skin = 0.1, magnet_skin = 1.0, near_skin = 0.5;  // in d_mean
   // observables
   std::int64_t obs_every = 200, profile_every = 2000, snapshot_every = 0;
   double bin_width = 1.0, skip_left = 5.0, skip_right = 2.0, min_height = 1.5;  // in d_mean

@@ -61,9 +61,12 @@ inline Force2 pair_force_2d(double dx, double dy, double bx, double by, double K
 // S(r) F and the far force (1 - S(r)) F: they add up to F exactly, and a pair crossing the split
 // sees its slow part switched on smoothly, which is what keeps impulse MTS free of the energy
 // kicks a sharp split gives (Tuckerman, Berne & Martyna, J. Chem. Phys. 97, 1990 (1992); Humphreys,
-// Friesner & Berne, J. Phys. Chem. 98, 6885 (1994)). Branch-free (min/max) so loops vectorise.
+// Friesner & Berne, J. Phys. Chem. 98, 6885 (1994)). Branch-free so loops vectorise.
 inline double near_weight(double r, double r_in, double inv_width) {
-  const double x = std::fmin(1.0, std::fmax(0.0, (r - r_in) * inv_width));
+  // Selects, not std::fmin/fmax: those keep NaN semantics and are library calls that stop the pair loop vectorising.
+  double x = (r - r_in) * inv_width;
+  x = x < 0.0 ? 0.0 : x;
+  x = x > 1.0 ? 1.0 : x;
   return 1.0 - x * x * (3.0 - 2.0 * x);
 }
 

@@ -25,9 +25,11 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
   hi_.clear();
   first_.assign(kBlocks + 1, n);
   first_[0] = 0;
-  bx_.assign(kBlocks * n, 0.0);
-  by_.assign(kBlocks * n, 0.0);
-  px_.resize(n); py_.resize(n); pm_.resize(n);
+  bx_.assign(kBlocks * (n + kLanes), 0.0);
+  by_.assign(kBlocks * (n + kLanes), 0.0);
+  // Padding grains 1 km away with no moment: outside any cutoff, and their force is an exact 0
+  // (finite r, K = 0; at r = inf the kernel would give 0 * NaN).
+  px_.assign(n + kLanes, 1e3); py_.assign(n + kLanes, 1e3); pm_.assign(n + kLanes, 0.0);
   if (n == 0) return;
   const std::vector<double>& x = list.x0;
   const std::vector<double>& y = list.y0;
@@ -77,35 +79,62 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
 
 template <DipolePart P>
 void DipoleSum::sum_blocks(double kc, double bx, double by, double rc2, double r_in, double inv_width) {
-  const std::size_t n = n_;
+  const std::size_t n = n_, stride = n + kLanes;
   const double* X = px_.data(); const double* Y = py_.data(); const double* M = pm_.data();
 #pragma omp for schedule(static)
   for (std::size_t b = 0; b < kBlocks; ++b) {
-    double* ox = bx_.data() + b * n;
-    double* oy = by_.data() + b * n;
-    // A block writes only to grains from its first onwards (every range lies above k).
-    std::fill(ox + first_[b], ox + n, 0.0);
-    std::fill(oy + first_[b], oy + n, 0.0);
+    double* ox = bx_.data() + b * stride;
+    double* oy = by_.data() + b * stride;
+    // A block writes only to grains from its first onwards (every range lies above k), and to
+    // the kLanes padding slots past the last grain.
+    std::fill(ox + first_[b], ox + stride, 0.0);
+    std::fill(oy + first_[b], oy + stride, 0.0);
     for (std::size_t k = first_[b]; k < first_[b + 1]; ++k) {
       const double xi = X[k], yi = Y[k], ki = kc * M[k];
       double sx = 0, sy = 0;
+      // Near sums: whole chunks of kLanes partners, summed lane by lane into (ax, ay) and
+      // reduced once per grain. A near range is ~10 grains long: a remainder loop would run
+      // most of it scalar, and a reduction per chunk costs as much as the pairs. Lanes past u
+      // get K = 0 (their +0 lands on grains of this block's own buffer or its padding).
+      [[maybe_unused]] double ax[kLanes] = {}, ay[kLanes] = {};
       for (std::uint32_t r = rstart_[k]; r < rstart_[k + 1]; ++r) {
         const std::size_t l = lo_[r], u = hi_[r];
-        // Contiguous j: unit-stride loads and updates, no gathers or scatters.
+        if constexpr (P == DipolePart::Near) {
+          for (std::size_t j0 = l; j0 < u; j0 += kLanes) {
+#pragma omp simd
+            for (std::size_t t = 0; t < kLanes; ++t) {
+              const std::size_t j = j0 + t;
+              const double dx = X[j] - xi, dy = Y[j] - yi;
+              const double r2 = dx * dx + dy * dy;
+              const double K = (r2 < rc2) & (j < u) ? ki * M[j] * dipole::near_weight(std::sqrt(r2), r_in, inv_width) : 0.0;
+              const dipole::Force2 F = dipole::pair_force_2d(dx, dy, bx, by, K);
+              ox[j] += F.x;
+              oy[j] += F.y;
+              ax[t] += F.x;
+              ay[t] += F.y;
+            }
+          }
+        } else {
+          // Contiguous j: unit-stride loads and updates, no gathers or scatters.
 #pragma omp simd reduction(+ : sx, sy)
-        for (std::size_t j = l; j < u; ++j) {
-          const double dx = X[j] - xi, dy = Y[j] - yi;
-          const double r2 = dx * dx + dy * dy;
-          double K = r2 < rc2 ? ki * M[j] : 0.0;  // select, not a branch
-          if constexpr (P == DipolePart::Near) K *= dipole::near_weight(std::sqrt(r2), r_in, inv_width);
-          if constexpr (P == DipolePart::Far) K *= 1.0 - dipole::near_weight(std::sqrt(r2), r_in, inv_width);
-          const dipole::Force2 F = dipole::pair_force_2d(dx, dy, bx, by, K);
-          ox[j] += F.x;
-          oy[j] += F.y;
-          sx += F.x;
-          sy += F.y;
+          for (std::size_t j = l; j < u; ++j) {
+            const double dx = X[j] - xi, dy = Y[j] - yi;
+            const double r2 = dx * dx + dy * dy;
+            double K = r2 < rc2 ? ki * M[j] : 0.0;  // select, not a branch
+            if constexpr (P == DipolePart::Far) K *= 1.0 - dipole::near_weight(std::sqrt(r2), r_in, inv_width);
+            const dipole::Force2 F = dipole::pair_force_2d(dx, dy, bx, by, K);
+            ox[j] += F.x;
+            oy[j] += F.y;
+            sx += F.x;
+            sy += F.y;
+          }
         }
       }
+      if constexpr (P == DipolePart::Near)
+        for (std::size_t t = 0; t < kLanes; ++t) {
+          sx += ax[t];
+          sy += ay[t];
+        }
       ox[k] -= sx;
       oy[k] -= sy;
     }
@@ -132,8 +161,8 @@ void DipoleSum::add_forces(const double* x, const double* y, const double* m, do
     for (std::size_t k = 0; k < n; ++k) {
       double sx = 0, sy = 0;
       for (std::size_t b = 0; b < kBlocks && first_[b] <= k; ++b) {
-        sx += bx_[b * n + k];
-        sy += by_[b * n + k];
+        sx += bx_[b * (n + kLanes) + k];
+        sy += by_[b * (n + kLanes) + k];
       }
       fx[perm_[k]] += sx;
       fy[perm_[k]] += sy;

@@ -35,6 +35,7 @@ struct DipoleSplit { DipolePart part = DipolePart::All; double r_in = 0, inv_wid
 class DipoleSum {
  public:
   static constexpr std::size_t kBlocks = 8;
+  static constexpr std::size_t kLanes = 8;  // partners per vector chunk (AVX-512 doubles)
 
   // Call after each rebuild of `list` (n = number of grains it was built for): uses its
   // build-time positions, cutoff and skin, so add_forces covers every pair the list covers.
