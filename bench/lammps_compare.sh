@@ -63,12 +63,14 @@ lammps_ms() {  # dipoles steps -> "wall_ms cpu_ms pair_pct neigh_pct own_cpu_ms"
   awk -v n="$2" -v c0="$cpu0" -v cN="$cpuN" '/^Loop time of/ {w=$4} /% CPU use/ {u=$1+0} /^Pair  *\|/ {p=$NF}
       /^Neigh  *\|/ {q=$NF} END {printf "%.5f %.5f %s %s %.5f\n", 1e3*w/n, 1e3*(cN-c0)/(n-1), p, q, 1e3*w*u/100/n}' log.t_$1
 }
-magpile_ms() {  # R steps -> "wall_ms cpu_ms builds"
-  local cpu0 cpuN
-  cpu0=$(cpu_of "$MAGPILE" dem forces -i frozen.h5 "${SETS[@]}" --set magnet.R="$1" --steps 1 --json)
-  cpuN=$(/usr/bin/time -f '%U %S' -o cpu.txt "$MAGPILE" dem forces -i frozen.h5 "${SETS[@]}" --set magnet.R="$1" \
-         --steps "$2" --json > magpile_t_$1.json; awk '{print $1 + $2}' cpu.txt)
-  $PY "$IO" timing magpile_t_$1.json "$2" "$cpu0" "$cpuN"
+magpile_ms() {  # R steps [--set ...] -> "wall_ms cpu_ms builds"
+  local cpu0 cpuN R=$1 n=$2 tag
+  shift 2
+  tag="$R$(echo "$@" | tr -cd '[:alnum:]')"
+  cpu0=$(cpu_of "$MAGPILE" dem forces -i frozen.h5 "${SETS[@]}" --set magnet.R="$R" "$@" --steps 1 --json)
+  cpuN=$(/usr/bin/time -f '%U %S' -o cpu.txt "$MAGPILE" dem forces -i frozen.h5 "${SETS[@]}" --set magnet.R="$R" "$@" \
+         --steps "$n" --json > magpile_t_$tag.json; awk '{print $1 + $2}' cpu.txt)
+  $PY "$IO" timing magpile_t_$tag.json "$n" "$cpu0" "$cpuN"
 }
 read -r LCw LCc LCpair LCneigh LCown <<< "$(lammps_ms 0 "$STEPS_CONTACT")"
 read -r MCw MCc MCb <<< "$(magpile_ms 0 "$STEPS_CONTACT")"
@@ -86,3 +88,14 @@ echo "magpile list builds (contact/magnet): contacts run $MCb, dipole run $MDb"
 awk -v p="$PAIRS" -v lw="$LDw" -v lc="$LDc" -v lcw="$LCw" -v lcc="$LCc" -v mw="$MDw" -v mc="$MDc" -v mcw="$MCw" -v mcc="$MCc" 'BEGIN{
   printf "dipole part per pair inside the cutoff ((dipoles - contacts)/%d pairs): LAMMPS %.2f ns (cpu %.2f), magpile %.2f ns (cpu %.2f)\n",
     p, 1e6*(lw-lcw)/p, 1e6*(lc-lcc)/p, 1e6*(mw-mcw)/p, 1e6*(mc-mcc)/p }'
+
+# --- 4. multiple time stepping (impulse r-RESPA, magnet.mts_every = k) -------------------------
+# Same start, split at MTS_SPLIT d with a 1 d switch; the accuracy of each k is bench/mts_accuracy's.
+MTS_K="${MTS_K:-10 20 50}" MTS_SPLIT="${MTS_SPLIT:-2.5}"
+echo
+echo "multiple time stepping, dipoles R=$R ($STEPS_DIPOLE steps; split $MTS_SPLIT d, switch 1 d; ms/step, one thread)"
+printf '%-22s %10s %10s %14s %14s\n' case "magpile wall" "cpu" "ratio m/L wall" "ratio m/L cpu"
+for k in $MTS_K; do
+  read -r Kw Kc Kb <<< "$(magpile_ms "$R" "$STEPS_DIPOLE" --set magnet.mts_every="$k" --set magnet.mts_split="$MTS_SPLIT" --set magnet.mts_switch=1)"
+  awk -v k="$k" -v a="$LDw" -v b="$LDc" -v c="$Kw" -v d="$Kc" 'BEGIN{printf "%-22s %10.4f %10.4f %14.3f %14.3f   (%.1fx / %.1fx faster)\n", "MTS k="k, c, d, c/a, d/b, a/c, b/d}'
+done

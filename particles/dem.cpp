@@ -75,6 +75,7 @@ void Simulation::rebuild_contacts() {
   stash_history();
   clist_.build(g_.x, g_.y, g_.radius.data(), 0.0, cfg_.contact_skin * cfg_.d_mean);
   xi_.assign(clist_.pairs(), 0.0);
+  index_contacts();
   if (!stash_.empty())
     for (std::size_t i = 0; i < g_.size(); ++i)
       for (std::uint32_t c = clist_.start[i]; c < clist_.start[i + 1]; ++c) {
@@ -140,90 +141,6 @@ void Simulation::restore(std::int64_t step, std::int64_t inserted, std::int64_t 
   if (cfg_.R > 0) rebuild_magnets();
 }
 
-template <NormalLaw N, DampingLaw D, TangentialLaw T>
-void Simulation::contact_loop() {
-  const ContactLaws& L = cfg_.laws;
-  const double Es = L.Estar(), dt = cfg_.dt, coef = L.damping_coef;
-  const std::size_t n = g_.size();
-  const double* x = g_.x.data(); const double* y = g_.y.data();
-  const double* vx = g_.vx.data(); const double* vy = g_.vy.data(); const double* w = g_.w.data();
-  const double* rad = g_.radius.data(); const double* im = g_.inv_mass.data();
-  const std::uint8_t* fixed = g_.fixed.data();
-  double* fx = g_.fx.data(); double* fy = g_.fy.data(); double* tq = g_.torque.data();
-  double* fns = g_.fn_sum.data();
-  std::int32_t* nc = g_.contacts.data();
-  double worst = 0;
-  std::int64_t worst_id = -1, worst_other = -1;
-  // Effective tangential mass of a sphere contact with rolling: 1/m_t = sum (1/m + r^2/I) = 3.5 sum 1/m.
-  auto lambda_eff = [&](double inv_m_sum) {
-    return L.viscous_implicit ? L.lambda / (1.0 + L.lambda * dt * 3.5 * inv_m_sum) : L.lambda;
-  };
-  // Pair contacts (Newton's third law on the half list).
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::uint32_t c = clist_.start[i]; c < clist_.start[i + 1]; ++c) {
-      const std::uint32_t j = clist_.j[c];
-      const double dx = x[j] - x[i], dy = y[j] - y[i];
-      const double rs = rad[i] + rad[j];
-      const double r2 = dx * dx + dy * dy;
-      if (r2 >= rs * rs || (fixed[i] & fixed[j])) {
-        if constexpr (T == TangentialLaw::Static) xi_[c] = 0.0;
-        continue;
-      }
-      const double r = std::sqrt(r2), inv_r = 1.0 / r;
-      const double nx = dx * inv_r, ny = dy * inv_r, tx = -ny, ty = nx;
-      const double delta = rs - r;
-      if (delta > worst) { worst = delta; worst_id = g_.id[i]; worst_other = g_.id[j]; }
-      // Lever arms to the contact point, the middle of the overlap (eq. 2.10: r is the vector
-      // from the centre to the contact point); with them angular momentum is conserved exactly.
-      const double li = rad[i] - 0.5 * delta, lj = rad[j] - 0.5 * delta;
-      const double rstar = rad[i] * rad[j] / rs;
-      const double inv_m = (fixed[i] ? 0.0 : im[i]) + (fixed[j] ? 0.0 : im[j]);
-      const double meff = 1.0 / inv_m;
-      const double dvx = vx[j] - vx[i], dvy = vy[j] - vy[i];
-      const double vn = dvx * nx + dvy * ny;
-      const double vt = dvx * tx + dvy * ty - (w[i] * li + w[j] * lj);
-      const double fn = normal_elastic(N, delta, L.k, Es, rstar) - damping_eta(D, coef, meff, L.k, Es, rstar, delta) * vn;
-      const double fna = std::fabs(fn);
-      double ft;
-      if constexpr (T == TangentialLaw::Viscous) ft = viscous_friction(vt, fna, L.mu, lambda_eff(inv_m));
-      else ft = static_friction(xi_[c], vt, dt, fna, L.mu, L.kt);
-      const double Fx = fn * nx + ft * tx, Fy = fn * ny + ft * ty;  // on j
-      fx[j] += Fx; fy[j] += Fy; fx[i] -= Fx; fy[i] -= Fy;
-      tq[i] -= ft * li;
-      tq[j] -= ft * lj;
-      fns[i] += fna; fns[j] += fna;
-      ++nc[i]; ++nc[j];
-    }
-  }
-  // Left wall at x = 0: same laws with r* = r, m* = m, wall of the grains' material.
-  if (box_.left_wall)
-    for (std::size_t i = 0; i < n; ++i) {
-      const double delta = rad[i] - x[i];
-      if (delta <= 0 || fixed[i]) {
-        g_.wall_xi[i] = 0;
-        continue;
-      }
-      if (delta > worst) { worst = delta; worst_id = g_.id[i]; worst_other = -1; }
-      const double meff = 1.0 / im[i];
-      const double li = rad[i] - 0.5 * delta;
-      const double vn = vx[i];  // wall as the first body, n = +x: approaching gives v_n < 0, as for pairs
-      const double fn = normal_elastic(N, delta, L.k, Es, rad[i]) - damping_eta(D, coef, meff, L.k, Es, rad[i], delta) * vn;
-      const double fna = std::fabs(fn);
-      const double vt = vy[i] - w[i] * li;  // contact point at (-li, 0)
-      double ft;
-      if constexpr (T == TangentialLaw::Viscous) ft = viscous_friction(vt, fna, L.mu_wall, lambda_eff(im[i]));
-      else ft = static_friction(g_.wall_xi[i], vt, dt, fna, L.mu_wall, L.kt);
-      fx[i] += fn;
-      fy[i] += ft;
-      tq[i] -= ft * li;
-      fns[i] += fna;
-      ++nc[i];
-    }
-  max_overlap_ = worst / cfg_.d_mean;
-  max_overlap_id_ = worst_id;
-  max_overlap_other_ = worst_other;
-}
-
 namespace {
 DipoleSplit split_of(const DemConfig& c, DipolePart part) {
   return {part, c.mts_split - c.mts_switch, c.mts_switch > 0 ? 1.0 / c.mts_switch : 1e300};
@@ -272,20 +189,7 @@ void Simulation::compute_forces() {
     g_.fx[i] = g_.mass[i] * gx;
     g_.fy[i] = g_.mass[i] * gy;
   }
-  const auto& L = cfg_.laws;
-  // Dispatch once per call to the loop compiled for this law combination.
-  const int key = int(L.normal) * 4 + int(L.damping) * 2 + int(L.tangential);
-  switch (key) {
-#define MAGPILE_CASE(Nn, Dd, Tt)                                                         \
-  case int(NormalLaw::Nn) * 4 + int(DampingLaw::Dd) * 2 + int(TangentialLaw::Tt):        \
-    contact_loop<NormalLaw::Nn, DampingLaw::Dd, TangentialLaw::Tt>();                    \
-    break;
-    MAGPILE_CASE(Linear, Linear, Viscous) MAGPILE_CASE(Linear, Linear, Static)
-    MAGPILE_CASE(Linear, Nonlinear, Viscous) MAGPILE_CASE(Linear, Nonlinear, Static)
-    MAGPILE_CASE(Hertz, Linear, Viscous) MAGPILE_CASE(Hertz, Linear, Static)
-    MAGPILE_CASE(Hertz, Nonlinear, Viscous) MAGPILE_CASE(Hertz, Nonlinear, Static)
-#undef MAGPILE_CASE
-  }
+  contact_forces();
   if (cfg_.R > 0) magnet_loop();
   // Front/back walls (§2.5.5): a friction force against each grain's motion, of magnitude
   // mu_w p sum|F_n| (fraction) or beta m g (drag). Its impulse over one step is capped at the

@@ -78,7 +78,9 @@ class Simulation {
 
  private:
   template <NormalLaw N, DampingLaw D, TangentialLaw T>
-  void contact_loop();
+  void contact_loop();   // particles/dem_contacts.cpp
+  void contact_forces();  // dispatch to the loop of the configured laws
+  void index_contacts();  // per-entry force slots and the reverse index, after each contact-list build
   void magnet_loop();
   void far_kick();  // r-RESPA: v += (k dt / 2) F_far / m with the stored far forces
   void rebuild_contacts();
@@ -92,6 +94,13 @@ class Simulation {
   HalfList clist_, mlist_, nlist_;  // contacts, dipoles to the cutoff, near dipoles (MTS)
   DipoleSum dsum_, dsum_near_;  // blocks and buffers of the dipole sums, re-cut at each list rebuild
   std::vector<double> xi_;  // static-friction spring per contact-list entry
+  // Per contact-list entry, the last force call's results (pass 1 of the contact loop), and the
+  // entries naming each grain as the second body (CSR: rc[rstart[k] .. rstart[k+1])).
+  struct ContactTerms {
+    std::vector<double> fx, fy, ti, tj, fn;
+    std::vector<std::uint8_t> touch;
+    std::vector<std::uint32_t> rstart, rc;
+  } cterms_;
   std::unordered_map<std::uint64_t, double> stash_;
   bool stashed_ = false;
   bool insert_pending_ = false;
