@@ -219,7 +219,7 @@ void Simulation::step() {
   const bool mts = multiple_time_stepping();
   if (mts && step_ % cfg_.mts_every == 0) far_kick();  // opening half kick of the outer step
   const std::size_t n = g_.size();
-#pragma omp parallel for num_threads(threads()) schedule(static)
+#pragma omp parallel for num_threads(threads()) schedule(static) if (n > kParallelGrains)
   for (std::size_t i = 0; i < n; ++i) {
     if (g_.fixed[i]) continue;
     g_.vx[i] += h * g_.fx[i] * g_.inv_mass[i];
@@ -265,7 +265,7 @@ void Simulation::step() {
   compute_forces();
   const std::size_t m = g_.size();
   bool bad = false;
-#pragma omp parallel for num_threads(threads()) schedule(static) reduction(|| : bad)
+#pragma omp parallel for num_threads(threads()) schedule(static) reduction(|| : bad) if (m > kParallelGrains)
   for (std::size_t i = 0; i < m; ++i) {
     if (g_.fixed[i]) continue;
     g_.vx[i] += h * g_.fx[i] * g_.inv_mass[i];

@@ -51,7 +51,7 @@ void Simulation::contact_loop() {
   };
   double worst = 0;
   std::size_t worst_c = SIZE_MAX;
-#pragma omp parallel num_threads(threads())
+#pragma omp parallel num_threads(threads()) if (n > kParallelGrains)
   {
     double my_worst = 0;
     std::size_t my_c = SIZE_MAX;

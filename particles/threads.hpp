@@ -3,8 +3,15 @@
 // 2.2x slower per step than two 1-thread runs, measured), so the DEM uses one thread unless
 // OMP_NUM_THREADS is set explicitly or set_threads() says otherwise.
 #pragma once
+#include <cstddef>
 
 namespace magpile::dem {
+
+// The per-grain loops (contacts, kicks) go parallel only above this many grains. On the 2-vCPU
+// development VM, 1038 grains: the contact loop took 0.04 ms on one thread and 0.06-0.41 ms on
+// two (wake-up of the second thread costs more than the loop), the kicks gained nothing; the
+// dipole sum, ~350 pairs per grain, gains 1.3-1.4x. Measure again on a real many-core node.
+inline constexpr std::size_t kParallelGrains = 20000;
 
 // n >= 1: use n threads; n = 0: back to the default (OMP_NUM_THREADS if set, else 1).
 void set_threads(int n);

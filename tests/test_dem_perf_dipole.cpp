@@ -135,3 +135,30 @@ TEST_CASE("a magnetic DEM trajectory is bit-identical at 1 and 2 threads", "[dem
   for (double v : one[3]) vmax = std::max(vmax, std::fabs(v));
   CHECK(vmax > 1e-3);
 }
+
+TEST_CASE("the threaded contact loop and kicks (above kParallelGrains) are bit-identical at 1 and 2 threads", "[dem][perf]") {
+  // A 150 x 150 block of pressed grains on the base: all contact and kick loops run
+  // their parallel branch (22 500 grains > kParallelGrains).
+  REQUIRE(150 * 150 > int(kParallelGrains));
+  auto trajectory = [](int threads) {
+    set_threads(threads);
+    // Equal grains on a square lattice 0.5 % closer than a diameter: every neighbour in contact.
+    const auto cfg = magpile::dem::testing::config({"contact.tangential=static", "container.length=0.2", "grain.diameter_sigma=0"});
+    Container box;
+    box.insertion = false;
+    Simulation sim(cfg, box);
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-0.01, 0.01);
+    for (int i = 0; i < 150; ++i)
+      for (int j = 0; j < 150; ++j) sim.add_grain((i + 0.6 + u(rng)) * 0.995 * d, (j + 0.6 + u(rng)) * 0.995 * d, sim.sample_diameter());
+    sim.refresh();
+    for (int s = 0; s < 60; ++s) sim.step();
+    set_threads(0);
+    return std::vector<std::vector<double>>{sim.grains().x, sim.grains().y, sim.grains().vx, sim.grains().w, sim.grains().fx};
+  };
+  const auto one = trajectory(1), two = trajectory(2);
+  CHECK(one == two);
+  double wmax = 0;
+  for (double w : one[3]) wmax = std::max(wmax, std::fabs(w));
+  CHECK(wmax > 0);  // contacts with friction acted
+}
