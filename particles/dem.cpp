@@ -76,7 +76,8 @@ void Simulation::rebuild_contacts() {
   stash_history();
   clist_.build(g_.x, g_.y, g_.radius.data(), 0.0, cfg_.contact_skin * cfg_.d_mean);
   xi_.assign(clist_.pairs(), 0.0);
-  index_contacts();
+  if (g_.size() > kParallelGrains) index_contacts();  // the threaded contact loop's slots (dem_contacts.cpp)
+  else cterms_.rstart.clear();
   if (!stash_.empty())
     for (std::size_t i = 0; i < g_.size(); ++i)
       for (std::uint32_t c = clist_.start[i]; c < clist_.start[i + 1]; ++c) {
