@@ -21,12 +21,6 @@ namespace {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
-}
 
 // The same exp fit on both sides: v0 exp(-z/lambda) over depths <= max_depth [d].
 bool fit_exp(const slip::Profile& prof, double max_depth, bool weighted, double& lambda, double& lambda_err,
@@ -245,9 +239,16 @@ void write_paired(const PairedResult& res, const Params& base, const std::string
   csv << "R,H_m,dem_alpha_deg,dem_alpha_sem_deg,cont_alpha_deg,dem_lambda_d,dem_lambda_err_d,cont_lambda_d,"
          "dem_failure_d,cont_failure_static_d,cont_failure_flow_d\n";
   for (const auto& p : res.points)
-    csv << num(p.R) << "," << num(p.H) << "," << num(p.dem_alpha) << "," << num(p.dem_alpha_err) << "," << num(p.cont_alpha)
-        << "," << num(p.dem_lambda) << "," << num(p.dem_lambda_err) << "," << num(p.cont_lambda) << "," << num(p.dem_failure)
-        << "," << num(p.cont_failure_static) << "," << num(p.cont_failure_flow) << "\n";
+    csv << table_number(p.R) << "," << table_number(p.H) << "," << table_number(p.dem_alpha) << "," << table_number(p.dem_alpha_err) << "," << table_number(p.cont_alpha)
+        << "," << table_number(p.dem_lambda) << "," << table_number(p.dem_lambda_err) << "," << table_number(p.cont_lambda) << "," << table_number(p.dem_failure)
+        << "," << table_number(p.cont_failure_static) << "," << table_number(p.cont_failure_flow) << "\n";
+}
+
+std::string table_number(double v) {
+  std::ostringstream os;
+  os.precision(10);
+  os << v;
+  return os.str();
 }
 
 }  // namespace magpile::coupling

@@ -58,4 +58,7 @@ void write_paired(const PairedResult& res, const Params& base, const std::string
 nlohmann::json to_json(const PairedResult& res);
 std::string markdown_table(const PairedResult& res);
 
+// A number for the markdown and CSV tables: 10 significant digits, shortest form.
+std::string table_number(double v);
+
 }  // namespace magpile::coupling

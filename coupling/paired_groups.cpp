@@ -13,12 +13,6 @@ namespace magpile::coupling {
 namespace {
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
-}
 }  // namespace
 
 std::vector<PairedGroup> compare_grouped(const std::vector<DemRun>& runs, const std::vector<std::string>& group_of_run,
@@ -120,7 +114,7 @@ std::string groups_markdown(const std::string& key, const std::vector<PairedGrou
         "|---|---|---|---|---|---|---|\n";
   for (const auto& g : gs) {
     const auto& r = g.result;
-    md << "| " << num(g.value) << " | " << g.runs << " | " << g.H0_d << " | " << r.dem_slope << " +- " << r.dem_slope_err << " | "
+    md << "| " << table_number(g.value) << " | " << g.runs << " | " << g.H0_d << " | " << r.dem_slope << " +- " << r.dem_slope_err << " | "
        << r.cont_slope << " +- " << r.cont_slope_err << " | " << g.small_R_slope << " | "
        << (g.note.empty() ? r.slope_verdict : g.note) << " |\n";
   }
@@ -135,9 +129,9 @@ void write_groups_csv(const std::string& path, const std::string& key, const std
                 "cont_small_R_dalpha_dR_deg,mu,kappa\n";
   for (const auto& g : gs) {
     const auto& r = g.result;
-    csv << num(g.value) << "," << g.runs << "," << num(g.H_mean_d) << "," << num(g.H0_d) << "," << num(r.dem_slope) << ","
-        << num(r.dem_slope_err) << "," << num(r.cont_slope) << "," << num(r.cont_slope_err) << "," << num(g.small_R_slope)
-        << "," << num(r.cal.mu) << "," << num(r.cal.kappa) << "\n";
+    csv << table_number(g.value) << "," << g.runs << "," << table_number(g.H_mean_d) << "," << table_number(g.H0_d) << "," << table_number(r.dem_slope) << ","
+        << table_number(r.dem_slope_err) << "," << table_number(r.cont_slope) << "," << table_number(r.cont_slope_err) << "," << table_number(g.small_R_slope)
+        << "," << table_number(r.cal.mu) << "," << table_number(r.cal.kappa) << "\n";
   }
 }
 

@@ -18,20 +18,13 @@
 #include "core/common_params.hpp"
 #include "core/errors.hpp"
 #include "core/params.hpp"
+#include "test_continuum_util.hpp"
 
 using namespace magpile;
 using namespace magpile::continuum;
 
 namespace {
-const ParamSchema& schema() {
-  static const ParamSchema s = [] {
-    ParamSchema x;
-    declare_common_parameters(x);
-    declare_continuum_parameters(x);
-    return x;
-  }();
-  return s;
-}
+using magpile::continuum::testing::schema;
 Params params(std::vector<std::string> sets) {
   std::vector<std::string> base{"magnet.R=2", "continuum.alpha=20", "continuum.height=10e-3", "continuum.feed_rate=2e-4",
                                 "continuum.static_hold=true", "continuum.cells=30"};

@@ -20,20 +20,13 @@
 #include "continuum/flow_model.hpp"
 #include "core/common_params.hpp"
 #include "core/params.hpp"
+#include "test_continuum_util.hpp"
 
 using namespace magpile;
 using namespace magpile::continuum;
 
 namespace {
-const ParamSchema& schema() {
-  static const ParamSchema s = [] {
-    ParamSchema x;
-    declare_common_parameters(x);
-    declare_continuum_parameters(x);
-    return x;
-  }();
-  return s;
-}
+using magpile::continuum::testing::schema;
 ColumnSpec column_3d(std::vector<std::string> sets) {
   std::vector<std::string> base{"sim.dimension=3", "walls.model=none"};
   base.insert(base.end(), sets.begin(), sets.end());

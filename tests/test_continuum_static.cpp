@@ -10,20 +10,13 @@
 #include "core/common_params.hpp"
 #include "core/errors.hpp"
 #include "core/params.hpp"
+#include "test_continuum_util.hpp"
 
 using namespace magpile;
 using namespace magpile::continuum;
 
 namespace {
-const ParamSchema& schema() {
-  static const ParamSchema s = [] {
-    ParamSchema x;
-    declare_common_parameters(x);
-    declare_continuum_parameters(x);
-    return x;
-  }();
-  return s;
-}
+using magpile::continuum::testing::schema;
 Params params(const std::vector<std::string>& sets) { return Params::resolve(schema(), std::nullopt, std::nullopt, sets); }
 
 ColumnSpec magnetic_column(double R) {
