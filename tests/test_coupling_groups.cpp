@@ -19,20 +19,13 @@
 #include "core/h5.hpp"
 #include "core/params.hpp"
 #include "coupling/paired_groups.hpp"
+#include "test_continuum_util.hpp"
 
 using namespace magpile;
 
 namespace {
 
-const ParamSchema& schema() {
-  static const ParamSchema s = [] {
-    ParamSchema x;
-    declare_common_parameters(x);
-    continuum::declare_continuum_parameters(x);
-    return x;
-  }();
-  return s;
-}
+using magpile::continuum::testing::schema;
 
 // A DEM run at cohesion R on a line alpha = a0 + slope R (deg), pile height H at the profile column,
 // with an exponential velocity profile (lambda = 3 d) so that the paired fits have data.
