@@ -6,8 +6,8 @@
 // shows the error best), and for each k runs N steps of impulse r-RESPA (magnet.mts_every = k).
 // At every step it evaluates the far dipole force at the current positions and compares it with
 // the far force the integrator is using (the one of the last far evaluation, up to k - 1 steps
-// old): the rms over grains and steps of |F_far(now) - F_far(used)|, relative to the rms of the
-// whole dipole force |F_near + F_far|. Also the positions after N steps against k = 1 (rms, in
+// old): the rms over grains and steps of |F_far(now) - F_far(used)|, relative to the rms of
+// |F_far(now)|. Also the positions after N steps against k = 1 (rms, in
 // d). One JSON object per k on stdout. The extra far evaluations make it slow; it is a benchmark.
 #include <cmath>
 #include <iostream>
@@ -42,8 +42,6 @@ Result run_k(Params p, const std::string& path, int k, long long steps) {
     if (k == 1) continue;
     // The far force in use, then the exact one now (compute_far_forces overwrites it: put it back).
     const std::vector<double> ux = g.ffx, uy = g.ffy;
-    // The whole dipole force now: near (inside fx, fy together with contacts) is not separable
-    // here, so the reference scale is the far force plus the near part of a fresh evaluation.
     sim.compute_far_forces();
     for (std::size_t i = 0; i < g.size(); ++i) {
       if (g.fixed[i]) continue;
