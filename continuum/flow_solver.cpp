@@ -342,12 +342,14 @@ FlowResult run_flow(const FlowSpec& spec, const SolverOptions& o, const std::vec
       double z_stress = 0, z_shear = 0;
       sys.critical_depths(tret, r.Y, z_stress, z_shear);
       const double H = sys.height(r.Y), a_now = spec.alpha_at(tret, H);
+      // Returns false when the event is the repeat of one just recorded.
       auto add = [&](const char* kind, double depth) {
         // A crossing whose rounded margin sits at 0 is reported at the root and again just after it
         // (see FlowSystem::roots): keep one.
         for (auto it = res.events.rbegin(); it != res.events.rend() && tret - it->t <= 1e-9 * o.t_end; ++it)
-          if (it->kind == kind && it->depth == depth) return;
+          if (it->kind == kind && it->depth == depth) return false;
         res.events.push_back({tret, depth, a_now, 0.0, 0.0, H, kind});
+        return true;
       };
       bool switched = false;
       if (found[0] < 0) {
@@ -362,12 +364,11 @@ FlowResult run_flow(const FlowSpec& spec, const SolverOptions& o, const std::vec
         moving = true;
       }
       if (found[1] < 0 && moving) {
-        add("arrest", z_shear);
-        if (spec.static_hold && !sys.held()) { sys.set_held(true); switched = true; }
-        if (moving) {
+        if (add("arrest", z_shear)) {  // the avalanche's duration and starting angle go on its own arrest row
           res.events.back().duration = tret - onset_t;
           res.events.back().alpha_start = onset_alpha;
         }
+        if (spec.static_hold && !sys.held()) { sys.set_held(true); switched = true; }
         moving = false;
       }
       for (int j = 2; j < nroots; ++j)  // a layer below the base of a shrunk fed column is not a front
