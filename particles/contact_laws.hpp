@@ -91,6 +91,12 @@ inline double viscous_friction(double vt, double fn_abs, double mu, double lambd
   return -std::copysign(f, vt);
 }
 
+// The viscous coefficient a contact uses: lambda, or its backward-Euler form with the effective
+// tangential mass of a sphere contact with rolling, 1/m_t = sum (1/m + r^2/I) = 3.5 sum 1/m.
+inline double viscous_lambda_eff(const ContactLaws& L, double inv_m_sum, double dt) {
+  return L.viscous_implicit ? L.lambda / (1.0 + L.lambda * dt * 3.5 * inv_m_sum) : L.lambda;
+}
+
 // Static friction (eqs. 2.8-2.9): the spring xi (tangential displacement since first touch, kept
 // as a scalar along the current tangent, so it stays tangent as the contact rotates) grows with
 // v_t dt; when k_t |xi| exceeds mu |F_n| the contact slips and xi is reset onto the Coulomb cone.
@@ -103,6 +109,48 @@ inline double static_friction(double& xi, double vt, double dt, double fn_abs, d
     xi = -f / kt;
   }
   return f;
+}
+
+// The 3D forms (thesis §2.6): the tangential relative velocity vt is a vector in the contact
+// plane. Viscous friction opposes it with magnitude min(mu |F_n|, lambda |vt|) (eq. 2.7 per
+// direction of slip); in the plane of a 2D run this is the scalar law above.
+inline void viscous_friction_vec(const double vt[3], double fn_abs, double mu, double lambda_eff, double f[3]) {
+  const double v = std::sqrt(vt[0] * vt[0] + vt[1] * vt[1] + vt[2] * vt[2]);
+  const double cap = mu * fn_abs, visc = lambda_eff * v;
+  const double mag = visc < cap ? visc : cap;
+  const double s = v > 0.0 ? -mag / v : 0.0;
+  for (int a = 0; a < 3; ++a) f[a] = s * vt[a];
+}
+
+// Static friction with a vector spring xi (eqs. 2.8-2.9 in 3D, as in Cundall & Strack 1979 and
+// LAMMPS' granular "mindlin"/"linear_history" models): with the contact normal n given, xi is
+// first turned into the current tangent plane keeping its length (the contact rotates; a flat
+// wall passes n = nullptr, its plane never turns), then grows by vt dt; past the Coulomb cap
+// mu |F_n| the contact slips and xi is set back onto the cone.
+inline void static_friction_vec(double xi[3], const double vt[3], const double* n, double dt, double fn_abs, double mu,
+                                double kt, double f[3]) {
+  if (n) {
+    const double len2 = xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2];
+    const double xn = xi[0] * n[0] + xi[1] * n[1] + xi[2] * n[2];
+    for (int a = 0; a < 3; ++a) xi[a] -= xn * n[a];
+    const double p2 = xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2];
+    if (p2 > 0.0) {
+      const double scale = std::sqrt(len2 / p2);
+      for (int a = 0; a < 3; ++a) xi[a] *= scale;
+    }
+  }
+  for (int a = 0; a < 3; ++a) {
+    xi[a] += vt[a] * dt;
+    f[a] = -kt * xi[a];
+  }
+  const double fm = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]), cap = mu * fn_abs;
+  if (fm > cap) {
+    const double s = cap / fm;
+    for (int a = 0; a < 3; ++a) {
+      f[a] *= s;
+      xi[a] = -f[a] / kt;
+    }
+  }
 }
 
 // Head-on collision of a pair (reduced mass meff, reduced radius rstar) at approach speed v,

@@ -18,11 +18,15 @@ std::uint64_t pair_key(std::int64_t a, std::int64_t b) {
 }
 }  // namespace
 
-Simulation::Simulation(DemConfig cfg, Container box) : cfg_(std::move(cfg)), box_(box), rng_(cfg_.seed) {}
+Simulation::Simulation(DemConfig cfg, Container box) : cfg_(std::move(cfg)), box_(box), rng_(cfg_.seed) { g_.dim = cfg_.dim; }
 
 std::int64_t Simulation::add_grain(double x, double y, double d, bool fixed) {
+  return add_grain(x, y, three_d() ? 0.5 * cfg_.width : 0.0, d, fixed);
+}
+
+std::int64_t Simulation::add_grain(double x, double y, double z, double d, bool fixed) {
   const std::int64_t id = next_id_++;
-  g_.add(id, x, y, d, cfg_.density, cfg_.magnetisation);
+  g_.add(id, x, y, three_d() ? z : 0.0, d, cfg_.density, cfg_.magnetisation);
   g_.fixed.back() = fixed ? 1 : 0;
   return id;
 }
@@ -46,57 +50,67 @@ bool Simulation::insert_grain() {
     if (g_.fixed[i] || g_.contacts[i] > 0) top = std::max(top, g_.y[i] + g_.radius[i]);
   // A seeded random release position between touching the wall and x_range further right:
   // released at one fixed x, grains stack into an exactly vertical column that nothing topples.
+  // In 3D the release point is also drawn across the width, between touching the front and the
+  // back wall (§2.6 says only "on the left side of the container").
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const double x = 0.5 * d + cfg_.insert_x * cfg_.d_mean * u(rng_);
   const double y = top + 0.5 * d + cfg_.insert_gap * cfg_.d_mean;
+  const double z = three_d() ? 0.5 * d + (cfg_.width - d) * u(rng_) : 0.0;
   // The release point may still hold the previous grain: then the insertion waits (retried
   // next step, with a fresh draw), rather than creating an overlap.
   for (std::size_t i = 0; i < g_.size(); ++i) {
-    const double dx = g_.x[i] - x, dy = g_.y[i] - y, rr = g_.radius[i] + 0.5 * d;
-    if (dx * dx + dy * dy < rr * rr) return false;
+    const double dx = g_.x[i] - x, dy = g_.y[i] - y, dz = g_.z[i] - z, rr = g_.radius[i] + 0.5 * d;
+    if (dx * dx + dy * dy + dz * dz < rr * rr) return false;
   }
-  const std::int64_t id = add_grain(x, y, d);
+  const std::int64_t id = add_grain(x, y, z, d, false);
   ++inserted_;
-  inserts_.push_back({time(), id, x, y, d});
+  inserts_.push_back({time(), id, x, y, d, z});
   return true;
 }
 
 void Simulation::stash_history() {
   if (stashed_) return;
   stash_.clear();
+  const std::size_t s = history_stride();
   if (cfg_.laws.tangential == TangentialLaw::Static && clist_.start.size() == g_.size() + 1) {
     for (std::size_t i = 0; i < g_.size(); ++i)
-      for (std::uint32_t c = clist_.start[i]; c < clist_.start[i + 1]; ++c)
-        if (xi_[c] != 0.0) stash_[pair_key(g_.id[i], g_.id[clist_.j[c]])] = xi_[c];
+      for (std::uint32_t c = clist_.start[i]; c < clist_.start[i + 1]; ++c) {
+        std::array<double, 3> v{0, 0, 0};
+        bool any = false;
+        for (std::size_t a = 0; a < s; ++a) any |= (v[a] = xi_[s * c + a]) != 0.0;
+        if (any) stash_[pair_key(g_.id[i], g_.id[clist_.j[c]])] = v;
+      }
   }
   stashed_ = true;
 }
 
 void Simulation::rebuild_contacts() {
   stash_history();
-  clist_.build(g_.x, g_.y, g_.radius.data(), 0.0, cfg_.contact_skin * cfg_.d_mean);
-  xi_.assign(clist_.pairs(), 0.0);
-  if (g_.size() > kParallelGrains) index_contacts();  // the threaded contact loop's slots (dem_contacts.cpp)
+  clist_.build(g_.x, g_.y, zs(), g_.radius.data(), 0.0, cfg_.contact_skin * cfg_.d_mean);
+  const std::size_t s = history_stride();
+  xi_.assign(s * clist_.pairs(), 0.0);
+  if (!three_d() && g_.size() > kParallelGrains) index_contacts();  // the threaded contact loop's slots (dem_contacts.cpp)
   else cterms_.rstart.clear();
   if (!stash_.empty())
     for (std::size_t i = 0; i < g_.size(); ++i)
       for (std::uint32_t c = clist_.start[i]; c < clist_.start[i + 1]; ++c) {
         const auto it = stash_.find(pair_key(g_.id[i], g_.id[clist_.j[c]]));
-        if (it != stash_.end()) xi_[c] = it->second;
+        if (it != stash_.end())
+          for (std::size_t a = 0; a < s; ++a) xi_[s * c + a] = it->second[a];
       }
   stash_.clear();
   stashed_ = false;
 }
 
 void Simulation::rebuild_magnets() {
-  mlist_.build(g_.x, g_.y, nullptr, cfg_.cutoff, cfg_.magnet_skin * cfg_.d_mean);
+  mlist_.build(g_.x, g_.y, zs(), nullptr, cfg_.cutoff, cfg_.magnet_skin * cfg_.d_mean);
   dsum_.prepare(mlist_, g_.size());
   if (multiple_time_stepping()) rebuild_near();
 }
 
 void Simulation::rebuild_near() {
   // Its own, thinner skin: the near sum runs every step, so its windows are worth keeping tight.
-  nlist_.build(g_.x, g_.y, nullptr, cfg_.mts_split, cfg_.near_skin * cfg_.d_mean);
+  nlist_.build(g_.x, g_.y, zs(), nullptr, cfg_.mts_split, cfg_.near_skin * cfg_.d_mean);
   dsum_near_.prepare(nlist_, g_.size());
 }
 
@@ -110,13 +124,16 @@ void Simulation::refresh() {
 Simulation::History Simulation::history() const {
   History h;
   if (clist_.start.size() != g_.size() + 1) return h;
+  const std::size_t s = history_stride();
   for (std::size_t i = 0; i < g_.size(); ++i)
-    for (std::uint32_t c = clist_.start[i]; c < clist_.start[i + 1]; ++c)
-      if (xi_[c] != 0.0) {
-        h.a.push_back(g_.id[i]);
-        h.b.push_back(g_.id[clist_.j[c]]);
-        h.xi.push_back(xi_[c]);
-      }
+    for (std::uint32_t c = clist_.start[i]; c < clist_.start[i + 1]; ++c) {
+      bool any = false;
+      for (std::size_t a = 0; a < s; ++a) any |= xi_[s * c + a] != 0.0;
+      if (!any) continue;
+      h.a.push_back(g_.id[i]);
+      h.b.push_back(g_.id[clist_.j[c]]);
+      for (std::size_t a = 0; a < s; ++a) h.xi.push_back(xi_[s * c + a]);
+    }
   return h;
 }
 
@@ -137,7 +154,16 @@ void Simulation::restore(std::int64_t step, std::int64_t inserted, std::int64_t 
   in >> rng_;
   if (!in) throw InputError("checkpoint: unreadable random generator state");
   stash_.clear();
-  for (std::size_t k = 0; k < h.xi.size(); ++k) stash_[pair_key(h.a[k], h.b[k])] = h.xi[k];
+  const std::size_t s = history_stride();
+  if (h.xi.size() != s * h.a.size() || h.b.size() != h.a.size())
+    throw InputError("checkpoint: the static-friction history has " + std::to_string(h.xi.size()) + " values for " +
+                     std::to_string(h.a.size()) + " pairs (expected " + std::to_string(s) + " per pair in " +
+                     std::to_string(cfg_.dim) + "D)");
+  for (std::size_t k = 0; k < h.a.size(); ++k) {
+    std::array<double, 3> v{0, 0, 0};
+    for (std::size_t a = 0; a < s; ++a) v[a] = h.xi[s * k + a];
+    stash_[pair_key(h.a[k], h.b[k])] = v;
+  }
   stashed_ = true;
   rebuild_contacts();
   if (cfg_.R > 0) rebuild_magnets();
@@ -152,6 +178,20 @@ DipoleSplit split_of(const DemConfig& c, DipolePart part) {
 void Simulation::magnet_loop() {
   // K_ij = 3 mu0 m_i m_j / (4 pi); moments are induced and aligned with b (no torque).
   if (mlist_.start.size() != g_.size() + 1) rebuild_magnets();  // grains changed without refresh()
+  if (three_d()) {
+    const double kc = dipole::prefactor(1.0, 1.0);
+    const double b[3] = {cfg_.field_dir.x, cfg_.field_dir.y, cfg_.field_dir.z};
+    if (multiple_time_stepping()) {
+      if (nlist_.start.size() != g_.size() + 1) rebuild_near();
+      dsum_near_.add_forces_3d(g_.x.data(), g_.y.data(), g_.z.data(), g_.moment.data(), kc, b,
+                               cfg_.mts_split * cfg_.mts_split, g_.fx.data(), g_.fy.data(), g_.fz.data(),
+                               split_of(cfg_, DipolePart::Near));
+    } else {
+      dsum_.add_forces_3d(g_.x.data(), g_.y.data(), g_.z.data(), g_.moment.data(), kc, b, cfg_.cutoff * cfg_.cutoff,
+                          g_.fx.data(), g_.fy.data(), g_.fz.data());
+    }
+    return;
+  }
   if (multiple_time_stepping()) {
     if (nlist_.start.size() != g_.size() + 1) rebuild_near();
     dsum_near_.add_forces(g_.x.data(), g_.y.data(), g_.moment.data(), dipole::prefactor(1.0, 1.0), cfg_.field_dir.x,
@@ -167,17 +207,42 @@ void Simulation::compute_far_forces() {
   if (mlist_.start.size() != g_.size() + 1) rebuild_magnets();
   std::fill(g_.ffx.begin(), g_.ffx.end(), 0.0);
   std::fill(g_.ffy.begin(), g_.ffy.end(), 0.0);
+  std::fill(g_.ffz.begin(), g_.ffz.end(), 0.0);
+  if (three_d()) {
+    const double b[3] = {cfg_.field_dir.x, cfg_.field_dir.y, cfg_.field_dir.z};
+    dsum_.add_forces_3d(g_.x.data(), g_.y.data(), g_.z.data(), g_.moment.data(), dipole::prefactor(1.0, 1.0), b,
+                        cfg_.cutoff * cfg_.cutoff, g_.ffx.data(), g_.ffy.data(), g_.ffz.data(),
+                        split_of(cfg_, DipolePart::Far));
+    return;
+  }
   dsum_.add_forces(g_.x.data(), g_.y.data(), g_.moment.data(), dipole::prefactor(1.0, 1.0), cfg_.field_dir.x,
                    cfg_.field_dir.y, cfg_.cutoff * cfg_.cutoff, g_.ffx.data(), g_.ffy.data(),
                    split_of(cfg_, DipolePart::Far));
 }
 
+void Simulation::magnetic_forces(std::vector<double>& fx, std::vector<double>& fy, std::vector<double>& fz) {
+  const std::size_t n = g_.size();
+  fx.assign(n, 0.0);
+  fy.assign(n, 0.0);
+  fz.assign(n, 0.0);
+  if (cfg_.R <= 0 || n == 0) return;
+  if (mlist_.start.size() != n + 1 || mlist_.needs_rebuild(g_.x, g_.y, zs())) rebuild_magnets();
+  const double kc = dipole::prefactor(1.0, 1.0), rc2 = cfg_.cutoff * cfg_.cutoff;
+  const double b[3] = {cfg_.field_dir.x, cfg_.field_dir.y, cfg_.field_dir.z};
+  if (three_d())
+    dsum_.add_forces_3d(g_.x.data(), g_.y.data(), g_.z.data(), g_.moment.data(), kc, b, rc2, fx.data(), fy.data(), fz.data());
+  else
+    dsum_.add_forces(g_.x.data(), g_.y.data(), g_.moment.data(), kc, b[0], b[1], rc2, fx.data(), fy.data());
+}
+
 void Simulation::far_kick() {
   const double h = 0.5 * double(cfg_.mts_every) * cfg_.dt;
+  const bool d3 = three_d();
   for (std::size_t i = 0; i < g_.size(); ++i) {
     if (g_.fixed[i]) continue;
     g_.vx[i] += h * g_.ffx[i] * g_.inv_mass[i];
     g_.vy[i] += h * g_.ffy[i] * g_.inv_mass[i];
+    if (d3) g_.vz[i] += h * g_.ffz[i] * g_.inv_mass[i];
   }
 }
 
@@ -190,6 +255,11 @@ void Simulation::compute_forces() {
   for (std::size_t i = 0; i < n; ++i) {
     g_.fx[i] = g_.mass[i] * gx;
     g_.fy[i] = g_.mass[i] * gy;
+  }
+  if (three_d()) {
+    const double gz = cfg_.g * cfg_.g_dir.z;
+    for (std::size_t i = 0; i < n; ++i) g_.fz[i] = g_.mass[i] * gz;
+    for (auto* v : {&g_.tqx, &g_.tqy, &g_.f_wall}) std::fill(v->begin(), v->end(), 0.0);
   }
   contact_forces();
   if (cfg_.R > 0) magnet_loop();
@@ -220,6 +290,7 @@ void Simulation::step() {
   const bool mts = multiple_time_stepping();
   if (mts && step_ % cfg_.mts_every == 0) far_kick();  // opening half kick of the outer step
   const std::size_t n = g_.size();
+  const bool d3 = three_d();
 #pragma omp parallel for num_threads(threads()) schedule(static) if (n > kParallelGrains)
   for (std::size_t i = 0; i < n; ++i) {
     if (g_.fixed[i]) continue;
@@ -230,6 +301,7 @@ void Simulation::step() {
     g_.y[i] += dt * g_.vy[i];
     g_.phi[i] += dt * g_.w[i];
   }
+  if (d3) kick_drift_z(h, dt);
   ++step_;
   // Container events (§2.5.4).
   bool changed = false;
@@ -238,6 +310,7 @@ void Simulation::step() {
       if (!g_.fixed[i] && g_.y[i] - g_.radius[i] <= 0.0) {
         g_.fixed[i] = 1;
         g_.vx[i] = g_.vy[i] = g_.w[i] = 0.0;
+        g_.vz[i] = g_.wx[i] = g_.wy[i] = 0.0;
       }
   if (box_.open_edge) {
     gone_.assign(n, 0);
@@ -260,9 +333,9 @@ void Simulation::step() {
     }
   }
   const bool scheduled = rebuild_every_ > 0 && step_ % rebuild_every_ == 0;
-  if (changed || scheduled || clist_.needs_rebuild(g_.x, g_.y)) rebuild_contacts();
-  if (cfg_.R > 0 && (changed || scheduled || mlist_.needs_rebuild(g_.x, g_.y))) rebuild_magnets();
-  else if (mts && nlist_.needs_rebuild(g_.x, g_.y)) rebuild_near();
+  if (changed || scheduled || clist_.needs_rebuild(g_.x, g_.y, zs())) rebuild_contacts();
+  if (cfg_.R > 0 && (changed || scheduled || mlist_.needs_rebuild(g_.x, g_.y, zs()))) rebuild_magnets();
+  else if (mts && nlist_.needs_rebuild(g_.x, g_.y, zs())) rebuild_near();
   compute_forces();
   const std::size_t m = g_.size();
   bool bad = false;
@@ -274,23 +347,51 @@ void Simulation::step() {
     g_.w[i] += h * g_.torque[i] * g_.inv_inertia[i];
     bad |= !std::isfinite(g_.x[i] + g_.y[i] + g_.vx[i] + g_.vy[i] + g_.w[i]);
   }
+  if (d3) bad |= kick_z(h);
   if (mts && step_ % cfg_.mts_every == 0) {  // closing half kick with the far forces at the new positions
     compute_far_forces();
     far_kick();
-    for (std::size_t i = 0; i < m; ++i) bad |= !std::isfinite(g_.vx[i] + g_.vy[i]);
+    for (std::size_t i = 0; i < m; ++i) bad |= !std::isfinite(g_.vx[i] + g_.vy[i] + g_.vz[i]);
   }
   if (bad)
     for (std::size_t i = 0; i < m; ++i)
-      if (!std::isfinite(g_.x[i] + g_.y[i] + g_.vx[i] + g_.vy[i] + g_.w[i]))
+      if (!std::isfinite(g_.x[i] + g_.y[i] + g_.vx[i] + g_.vy[i] + g_.w[i] + g_.z[i] + g_.vz[i] + g_.wx[i] + g_.wy[i]))
         throw RunError("blow-up at step " + std::to_string(step_) + ": grain id " + std::to_string(g_.id[i]) +
                        " has a non-finite position or velocity");
+}
+
+// The third translational and the two extra rotational degrees of freedom of a 3D step (the
+// x-y-about-z part is the 2D update above, shared): opening half kick and drift, then closing
+// half kick (returns true if anything became non-finite). Spheres: I is isotropic, so the
+// Euler equations reduce to dw/dt = torque / I.
+void Simulation::kick_drift_z(double h, double dt) {
+  for (std::size_t i = 0; i < g_.size(); ++i) {
+    if (g_.fixed[i]) continue;
+    g_.vz[i] += h * g_.fz[i] * g_.inv_mass[i];
+    g_.wx[i] += h * g_.tqx[i] * g_.inv_inertia[i];
+    g_.wy[i] += h * g_.tqy[i] * g_.inv_inertia[i];
+    g_.z[i] += dt * g_.vz[i];
+  }
+}
+
+bool Simulation::kick_z(double h) {
+  bool bad = false;
+  for (std::size_t i = 0; i < g_.size(); ++i) {
+    if (g_.fixed[i]) continue;
+    g_.vz[i] += h * g_.fz[i] * g_.inv_mass[i];
+    g_.wx[i] += h * g_.tqx[i] * g_.inv_inertia[i];
+    g_.wy[i] += h * g_.tqy[i] * g_.inv_inertia[i];
+    bad |= !std::isfinite(g_.z[i] + g_.vz[i] + g_.wx[i] + g_.wy[i]);
+  }
+  return bad;
 }
 
 double Simulation::kinetic_energy() const {
   double e = 0;
   for (std::size_t i = 0; i < g_.size(); ++i)
     if (!g_.fixed[i])
-      e += 0.5 * (g_.mass[i] * (g_.vx[i] * g_.vx[i] + g_.vy[i] * g_.vy[i]) + g_.inertia[i] * g_.w[i] * g_.w[i]);
+      e += 0.5 * (g_.mass[i] * (g_.vx[i] * g_.vx[i] + g_.vy[i] * g_.vy[i] + g_.vz[i] * g_.vz[i]) +
+                  g_.inertia[i] * (g_.w[i] * g_.w[i] + g_.wx[i] * g_.wx[i] + g_.wy[i] * g_.wy[i]));
   return e;
 }
 

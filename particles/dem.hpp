@@ -1,7 +1,10 @@
-// The 2D soft-sphere DEM of thesis §2.5 / §4.2: grains in the x-y plane, contact laws of §2.3,
-// induced aligned dipoles (§2.5.3), gravity, the L-shaped container of §2.5.4 (adhesive base at
-// y = 0, left wall at x = 0, open right edge at x = L), front/back wall models of §2.5.5, and
-// velocity-Verlet time stepping (second order, symplectic for the conservative forces).
+// The soft-sphere DEM of thesis §2.5 / §4.2 (2D) and §2.6 / §4.3 (3D), one engine for both
+// (sim.dimension): contact laws of §2.3, induced aligned dipoles (§2.5.3), gravity, the
+// L-shaped container of §2.5.4 (adhesive base at y = 0, left wall at x = 0, open right edge at
+// x = L), in 2D the front/back wall models of §2.5.5 and in 3D real front and back walls at
+// z = 0 and z = W (contacts, §4.3.1), and velocity-Verlet time stepping (second order,
+// symplectic for the conservative forces). In 2D grains move in the x-y plane and rotate
+// about z; in 3D they translate and rotate freely.
 //
 // One step: half kick, drift, container events (base adhesion, removal at x > L, insertion),
 // neighbour-list rebuilds if needed, forces at the new positions, half kick. Velocity-dependent
@@ -14,6 +17,7 @@
 // of k dt / 2 around the k inner steps. Still time-reversible and symplectic for the
 // conservative forces; the far force is slowly varying because its pairs are far apart.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <random>
 #include <string>
@@ -28,10 +32,11 @@
 
 namespace magpile::dem {
 
-struct InsertEvent { double time; std::int64_t id; double x, y, d; };
+struct InsertEvent { double time; std::int64_t id; double x, y, d, z; };
 
 // Container switches (not user parameters: tests turn the container off for free collisions).
-struct Container { bool base = true, left_wall = true, open_edge = true, insertion = true; };
+// side_walls: the 3D front and back walls.
+struct Container { bool base = true, left_wall = true, open_edge = true, insertion = true, side_walls = true; };
 
 class Simulation {
  public:
@@ -44,12 +49,17 @@ class Simulation {
 
   // Adds a grain at rest; returns its id. Call refresh() after changing the grain set by hand.
   std::int64_t add_grain(double x, double y, double d, bool fixed = false);
+  std::int64_t add_grain(double x, double y, double z, double d, bool fixed);  // 3D (z ignored in 2D: 0)
+  bool three_d() const { return cfg_.dim == 3; }
   double sample_diameter();  // truncated Gaussian (§2.5), from the seeded generator
   bool insert_grain();       // one grain at the left above the pile (§2.5.4); false: release point occupied
   void refresh();            // rebuild lists and compute forces (before the first step)
   void step();
   void compute_forces();     // forces at the current positions (lists must be valid); with MTS the fast part
-  void compute_far_forces(); // MTS: the far dipole part at the current positions into grains().ffx/ffy
+  void compute_far_forces(); // MTS: the far dipole part at the current positions into grains().ffx/ffy/ffz
+  // The whole dipole force on each grain at the current positions, into (fx, fy, fz) (sized to
+  // the grains; fz untouched in 2D): for observables that need the magnetic force alone (F_a, §4.3.5).
+  void magnetic_forces(std::vector<double>& fx, std::vector<double>& fy, std::vector<double>& fz);
   bool multiple_time_stepping() const { return cfg_.mts_every > 1 && cfg_.R > 0; }
 
   std::int64_t steps() const { return step_; }
@@ -66,8 +76,10 @@ class Simulation {
   // run sums forces in the same order as an uninterrupted one).
   void force_rebuild_at(std::int64_t every) { rebuild_every_ = every; }
 
-  // Checkpoint state beyond the grains.
+  // Checkpoint state beyond the grains. xi holds history_stride() numbers per pair (the scalar
+  // spring in 2D, the spring vector in 3D).
   struct History { std::vector<std::int64_t> a, b; std::vector<double> xi; };
+  std::size_t history_stride() const { return three_d() ? 3 : 1; }
   History history() const;
   std::string rng_state() const;
   void restore(std::int64_t step, std::int64_t inserted, std::int64_t removed, std::int64_t next_id,
@@ -77,12 +89,16 @@ class Simulation {
   void set_next_id(std::int64_t n) { next_id_ = n; }
 
  private:
-  template <NormalLaw N, DampingLaw D, TangentialLaw T>
+  template <NormalLaw N, DampingLaw D, TangentialLaw T, bool D3>
   void contact_loop();   // particles/dem_contacts.cpp
+  template <NormalLaw N, DampingLaw D, TangentialLaw T>
+  void walls_3d(double& worst, std::int64_t& worst_id, std::int64_t& worst_other);
   void contact_forces();  // dispatch to the loop of the configured laws
   void index_contacts();  // per-entry force slots and the reverse index, after each contact-list build
   void magnet_loop();
   void far_kick();  // r-RESPA: v += (k dt / 2) F_far / m with the stored far forces
+  void kick_drift_z(double h, double dt);  // 3D: the z / x-y-rotation part of the opening half kick and drift
+  bool kick_z(double h);                   // 3D: closing half kick of the same; true if non-finite
   void rebuild_contacts();
   void rebuild_magnets();
   void rebuild_near();  // MTS: the near dipole list
@@ -93,7 +109,7 @@ class Simulation {
   Grains g_;
   HalfList clist_, mlist_, nlist_;  // contacts, dipoles to the cutoff, near dipoles (MTS)
   DipoleSum dsum_, dsum_near_;  // blocks and buffers of the dipole sums, re-cut at each list rebuild
-  std::vector<double> xi_;  // static-friction spring per contact-list entry
+  std::vector<double> xi_;  // static-friction spring per contact-list entry (3 numbers per entry in 3D)
   // Per contact-list entry, the last force call's results (pass 1 of the contact loop), and the
   // entries naming each grain as the second body (CSR: rc[rstart[k] .. rstart[k+1])).
   struct ContactTerms {
@@ -101,7 +117,8 @@ class Simulation {
     std::vector<std::uint8_t> touch;
     std::vector<std::uint32_t> rstart, rc;
   } cterms_;
-  std::unordered_map<std::uint64_t, double> stash_;
+  std::unordered_map<std::uint64_t, std::array<double, 3>> stash_;
+  const std::vector<double>* zs() const { return three_d() ? &g_.z : nullptr; }  // z for the lists (3D)
   bool stashed_ = false;
   bool insert_pending_ = false;
   std::mt19937_64 rng_;

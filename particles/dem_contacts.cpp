@@ -1,5 +1,12 @@
-// Contact forces of the 2D DEM (thesis §2.3, §2.5.4): pairs on the half contact list and the
-// left wall, with the laws chosen by keyword (one loop compiled per law combination).
+// Contact forces of the DEM (thesis §2.3, §2.5.4, §2.6): pairs on the half contact list, the
+// left wall and, in 3D, the front and back walls, with the laws chosen by keyword (one loop
+// compiled per law combination and dimension). The walls are contacts with a body of infinite
+// mass and radius (§4.3.1): r* = r, m* = m, friction walls.mu.
+//
+// In 3D the relative velocity at the contact point is dv - (l_i w_i + l_j w_j) x n and its
+// tangential part a vector (contact_laws.hpp: viscous_friction_vec, static_friction_vec); with
+// z = 0, w = w_z e_z it reduces to the 2D scalar expressions below, which the 2D loop keeps
+// as they are (bit-identical results and its speed).
 //
 // Up to kParallelGrains grains (particles/threads.hpp) the pair loop is one serial pass that
 // applies Newton's third law at once. Above, it runs in two passes so that it spreads over
@@ -9,7 +16,8 @@
 //     entry c owns it);
 //  2. per grain (parallel): its entries as the first body (-F), then the entries that name it
 //     as the second body (+F), in the fixed order of the reverse index built with the list.
-// Each grain's sum has one order, fixed by the list, whichever thread computes it.
+// Each grain's sum has one order, fixed by the list, whichever thread computes it. 3D runs (the
+// thesis's have 1000-2500 grains) always take the serial pass.
 #include <algorithm>
 #include <cmath>
 
@@ -32,25 +40,90 @@ void Simulation::index_contacts() {
     for (std::uint32_t c = clist_.start[i]; c < clist_.start[i + 1]; ++c) t.rc[fill[clist_.j[c]]++] = c;
 }
 
+// The flat walls of the 3D box (§2.6, §4.3.1): the left wall at x = 0 (normal +x), the front wall
+// at z = 0 (+z) and the back wall at z = W (-z), each a contact with a body of infinite mass and
+// radius. With n the wall normal into the grain and the contact point at -l n from the centre,
+// the contact point moves at v - l (w x n); its normal part is v.n (the wall as the first body:
+// approaching gives v_n < 0, as for pairs), the rest is the slip velocity. The front/back normal
+// force is also kept per grain (Grains::f_wall: the thesis's F_w, §4.3.3).
 template <NormalLaw N, DampingLaw D, TangentialLaw T>
+void Simulation::walls_3d(double& worst, std::int64_t& worst_id, std::int64_t& worst_other) {
+  const ContactLaws& L = cfg_.laws;
+  const double Es = L.Estar(), dt = cfg_.dt, coef = L.damping_coef, W = cfg_.width;
+  struct Wall { int axis; double sign; bool on; std::vector<double>* xi[2]; int t[2]; };
+  const Wall walls[3] = {{0, 1.0, box_.left_wall, {&g_.wall_xi, &g_.wall_xi_lz}, {1, 2}},
+                         {2, 1.0, box_.side_walls, {&g_.wall_xi_fx, &g_.wall_xi_fy}, {0, 1}},
+                         {2, -1.0, box_.side_walls, {&g_.wall_xi_bx, &g_.wall_xi_by}, {0, 1}}};
+  for (std::size_t i = 0; i < g_.size(); ++i) {
+    const double p[3] = {g_.x[i], g_.y[i], g_.z[i]};
+    const double v[3] = {g_.vx[i], g_.vy[i], g_.vz[i]}, wv[3] = {g_.wx[i], g_.wy[i], g_.w[i]};
+    const double r = g_.radius[i];
+    for (const Wall& wl : walls) {
+      if (!wl.on) continue;
+      const double delta = wl.sign > 0 ? r - p[wl.axis] : r - (W - p[wl.axis]);
+      if (delta <= 0 || g_.fixed[i]) {
+        (*wl.xi[0])[i] = (*wl.xi[1])[i] = 0;
+        continue;
+      }
+      if (delta > worst) { worst = delta; worst_id = g_.id[i]; worst_other = -1; }
+      double n[3] = {0, 0, 0};
+      n[wl.axis] = wl.sign;
+      const double l = r - 0.5 * delta, meff = 1.0 / g_.inv_mass[i];
+      const double wxn[3] = {wv[1] * n[2] - wv[2] * n[1], wv[2] * n[0] - wv[0] * n[2], wv[0] * n[1] - wv[1] * n[0]};
+      const double vn = v[wl.axis] * wl.sign;
+      double vt[3];
+      for (int a = 0; a < 3; ++a) vt[a] = v[a] - l * wxn[a] - vn * n[a];
+      const double fn = normal_elastic(N, delta, L.k, Es, r) - damping_eta(D, coef, meff, L.k, Es, r, delta) * vn;
+      const double fna = std::fabs(fn);
+      double ft[3];
+      if constexpr (T == TangentialLaw::Viscous) {
+        viscous_friction_vec(vt, fna, L.mu_wall, viscous_lambda_eff(L, g_.inv_mass[i], dt), ft);
+      } else {
+        double xi[3] = {0, 0, 0};
+        xi[wl.t[0]] = (*wl.xi[0])[i];
+        xi[wl.t[1]] = (*wl.xi[1])[i];
+        static_friction_vec(xi, vt, nullptr, dt, fna, L.mu_wall, L.kt, ft);
+        (*wl.xi[0])[i] = xi[wl.t[0]];
+        (*wl.xi[1])[i] = xi[wl.t[1]];
+      }
+      // Torque of F_t at -l n: -l (n x F_t).
+      const double nxf[3] = {n[1] * ft[2] - n[2] * ft[1], n[2] * ft[0] - n[0] * ft[2], n[0] * ft[1] - n[1] * ft[0]};
+      g_.fx[i] += fn * n[0] + ft[0];
+      g_.fy[i] += fn * n[1] + ft[1];
+      g_.fz[i] += fn * n[2] + ft[2];
+      g_.tqx[i] -= l * nxf[0];
+      g_.tqy[i] -= l * nxf[1];
+      g_.torque[i] -= l * nxf[2];
+      g_.fn_sum[i] += fna;
+      if (wl.axis == 2) g_.f_wall[i] += fn;
+      ++g_.contacts[i];
+    }
+  }
+}
+
+template <NormalLaw N, DampingLaw D, TangentialLaw T, bool D3>
 void Simulation::contact_loop() {
   const ContactLaws& L = cfg_.laws;
   const double Es = L.Estar(), dt = cfg_.dt, coef = L.damping_coef;
   const std::size_t n = g_.size();
   const double* x = g_.x.data(); const double* y = g_.y.data();
   const double* vx = g_.vx.data(); const double* vy = g_.vy.data(); const double* w = g_.w.data();
+  [[maybe_unused]] const double* z = g_.z.data(); [[maybe_unused]] const double* vz = g_.vz.data();
+  [[maybe_unused]] const double* wxa = g_.wx.data(); [[maybe_unused]] const double* wya = g_.wy.data();
+  [[maybe_unused]] double* fz = g_.fz.data(); [[maybe_unused]] double* tqx = g_.tqx.data();
+  [[maybe_unused]] double* tqy = g_.tqy.data();
   const double* rad = g_.radius.data(); const double* im = g_.inv_mass.data();
   const std::uint8_t* fixed = g_.fixed.data();
   double* fx = g_.fx.data(); double* fy = g_.fy.data(); double* tq = g_.torque.data();
   double* fns = g_.fn_sum.data();
   std::int32_t* nc = g_.contacts.data();
-  // Effective tangential mass of a sphere contact with rolling: 1/m_t = sum (1/m + r^2/I) = 3.5 sum 1/m.
-  auto lambda_eff = [&](double inv_m_sum) {
-    return L.viscous_implicit ? L.lambda / (1.0 + L.lambda * dt * 3.5 * inv_m_sum) : L.lambda;
-  };
+  auto lambda_eff = [&](double inv_m_sum) { return viscous_lambda_eff(L, inv_m_sum, dt); };
   // One listed pair: false if not touching, else its force on j and the two torques. Shared by
   // both accumulation schemes below, so there is one copy of the contact physics.
-  struct Terms { double fx, fy, ti, tj, fn, delta; };
+  struct Terms {
+    double fx, fy, ti, tj, fn, delta;
+    double fz, tix, tiy, tjx, tjy;  // 3D: the third force component and the x, y torques (ti, tj: about z)
+  };
   auto pair = [&](std::size_t i, std::uint32_t c, Terms& o) {
     const std::uint32_t j = clist_.j[c];
     const double dx = x[j] - x[i], dy = y[j] - y[i];
@@ -77,21 +150,63 @@ void Simulation::contact_loop() {
     double ft;
     if constexpr (T == TangentialLaw::Viscous) ft = viscous_friction(vt, fna, L.mu, lambda_eff(inv_m));
     else ft = static_friction(xi_[c], vt, dt, fna, L.mu, L.kt);
-    o = {fn * nx + ft * tx, fn * ny + ft * ty, -ft * li, -ft * lj, fna, delta};
+    o = {fn * nx + ft * tx, fn * ny + ft * ty, -ft * li, -ft * lj, fna, delta, 0, 0, 0, 0, 0};
+    return true;
+  };
+  // The same contact in 3D.
+  [[maybe_unused]] auto pair3 = [&](std::size_t i, std::uint32_t c, Terms& o) {
+    const std::uint32_t j = clist_.j[c];
+    const double d[3] = {x[j] - x[i], y[j] - y[i], z[j] - z[i]};
+    const double rs = rad[i] + rad[j];
+    const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    if (r2 >= rs * rs || (fixed[i] & fixed[j])) {
+      if constexpr (T == TangentialLaw::Static) xi_[3 * c] = xi_[3 * c + 1] = xi_[3 * c + 2] = 0.0;
+      return false;
+    }
+    const double r = std::sqrt(r2), inv_r = 1.0 / r;
+    const double nv[3] = {d[0] * inv_r, d[1] * inv_r, d[2] * inv_r};
+    const double delta = rs - r;
+    const double li = rad[i] - 0.5 * delta, lj = rad[j] - 0.5 * delta;
+    const double rstar = rad[i] * rad[j] / rs;
+    const double inv_m = (fixed[i] ? 0.0 : im[i]) + (fixed[j] ? 0.0 : im[j]);
+    const double meff = 1.0 / inv_m;
+    const double dv[3] = {vx[j] - vx[i], vy[j] - vy[i], vz[j] - vz[i]};
+    const double vn = dv[0] * nv[0] + dv[1] * nv[1] + dv[2] * nv[2];
+    const double Wv[3] = {li * wxa[i] + lj * wxa[j], li * wya[i] + lj * wya[j], li * w[i] + lj * w[j]};
+    const double Wxn[3] = {Wv[1] * nv[2] - Wv[2] * nv[1], Wv[2] * nv[0] - Wv[0] * nv[2], Wv[0] * nv[1] - Wv[1] * nv[0]};
+    double vt[3];
+    for (int a = 0; a < 3; ++a) vt[a] = dv[a] - vn * nv[a] - Wxn[a];  // (W x n) . n = 0
+    const double fn = normal_elastic(N, delta, L.k, Es, rstar) - damping_eta(D, coef, meff, L.k, Es, rstar, delta) * vn;
+    const double fna = std::fabs(fn);
+    double ft[3];
+    if constexpr (T == TangentialLaw::Viscous) viscous_friction_vec(vt, fna, L.mu, lambda_eff(inv_m), ft);
+    else static_friction_vec(&xi_[3 * c], vt, nv, dt, fna, L.mu, L.kt, ft);
+    // Torques: F_t acts on j at -l_j n and -F_t on i at +l_i n, so tau = -l (n x F_t) on both.
+    const double nxf[3] = {nv[1] * ft[2] - nv[2] * ft[1], nv[2] * ft[0] - nv[0] * ft[2], nv[0] * ft[1] - nv[1] * ft[0]};
+    o = {fn * nv[0] + ft[0], fn * nv[1] + ft[1], -li * nxf[2], -lj * nxf[2], fna, delta,
+         fn * nv[2] + ft[2], -li * nxf[0], -li * nxf[1], -lj * nxf[0], -lj * nxf[1]};
     return true;
   };
   double worst = 0;
   std::size_t worst_c = SIZE_MAX;
-  if (n <= kParallelGrains) {
+  if (D3 || n <= kParallelGrains) {
     // One pass, Newton's third law scattered at once (serial: the cheapest for small piles).
     Terms o;
     for (std::size_t i = 0; i < n; ++i)
       for (std::uint32_t c = clist_.start[i]; c < clist_.start[i + 1]; ++c) {
-        if (!pair(i, c, o)) continue;
+        if constexpr (D3) {
+          if (!pair3(i, c, o)) continue;
+        } else if (!pair(i, c, o)) {
+          continue;
+        }
         const std::uint32_t j = clist_.j[c];
         if (o.delta > worst) { worst = o.delta; worst_c = c; }
         fx[j] += o.fx; fy[j] += o.fy; fx[i] -= o.fx; fy[i] -= o.fy;
         tq[i] += o.ti; tq[j] += o.tj;
+        if constexpr (D3) {
+          fz[j] += o.fz; fz[i] -= o.fz;
+          tqx[i] += o.tix; tqy[i] += o.tiy; tqx[j] += o.tjx; tqy[j] += o.tjy;
+        }
         fns[i] += o.fn; fns[j] += o.fn;
         ++nc[i]; ++nc[j];
       }
@@ -138,7 +253,9 @@ void Simulation::contact_loop() {
     worst_other = g_.id[clist_.j[worst_c]];
   }
   // Left wall at x = 0: same laws with r* = r, m* = m, wall of the grains' material.
-  if (box_.left_wall)
+  if constexpr (D3) {
+    walls_3d<N, D, T>(worst, worst_id, worst_other);
+  } else if (box_.left_wall) {
     for (std::size_t i = 0; i < n; ++i) {
       const double delta = rad[i] - x[i];
       if (delta <= 0 || fixed[i]) {
@@ -161,6 +278,7 @@ void Simulation::contact_loop() {
       fns[i] += fna;
       ++nc[i];
     }
+  }
   max_overlap_ = worst / cfg_.d_mean;
   max_overlap_id_ = worst_id;
   max_overlap_other_ = worst_other;
@@ -170,10 +288,12 @@ void Simulation::contact_forces() {
   const auto& L = cfg_.laws;
   // Dispatch once per call to the loop compiled for this law combination.
   const int key = int(L.normal) * 4 + int(L.damping) * 2 + int(L.tangential);
+  const bool d3 = cfg_.dim == 3;
   switch (key) {
 #define MAGPILE_CASE(Nn, Dd, Tt)                                                         \
   case int(NormalLaw::Nn) * 4 + int(DampingLaw::Dd) * 2 + int(TangentialLaw::Tt):        \
-    contact_loop<NormalLaw::Nn, DampingLaw::Dd, TangentialLaw::Tt>();                    \
+    if (d3) contact_loop<NormalLaw::Nn, DampingLaw::Dd, TangentialLaw::Tt, true>();      \
+    else contact_loop<NormalLaw::Nn, DampingLaw::Dd, TangentialLaw::Tt, false>();        \
     break;
     MAGPILE_CASE(Linear, Linear, Viscous) MAGPILE_CASE(Linear, Linear, Static)
     MAGPILE_CASE(Linear, Nonlinear, Viscous) MAGPILE_CASE(Linear, Nonlinear, Static)

@@ -20,6 +20,24 @@ void write_configuration(H5Writer& w, const std::string& group, const Grains& g,
   w.dataset_int(p + "fixed", std::vector<std::int64_t>(g.fixed.begin(), g.fixed.end()), {g.size()}, "1",
                 "1: stuck to the adhesive base");
   w.dataset_int(p + "id", g.id, {g.size()}, "1", "grain identity (insertion order)");
+  if (g.dim == 3) {
+    w.dataset(p + "z", g.z, "m", "transverse position (0: front wall)");
+    w.dataset(p + "vz", g.vz, "m s^-1", "transverse velocity");
+    w.dataset(p + "omega_x", g.wx, "rad s^-1", "angular velocity about x");
+    w.dataset(p + "omega_y", g.wy, "rad s^-1", "angular velocity about y");
+  }
+  if (dynamics && g.dim == 3) {
+    w.dataset(p + "fz", g.fz, "N", "force z");
+    w.dataset(p + "torque_x", g.tqx, "N m", "torque about x");
+    w.dataset(p + "torque_y", g.tqy, "N m", "torque about y");
+    w.dataset(p + "ffz", g.ffz, "N", "far dipole force z of the last r-RESPA evaluation (0 without MTS)");
+    w.dataset(p + "f_wall", g.f_wall, "N", "normal force on the front/back walls at the last force call");
+    w.dataset(p + "wall_xi_lz", g.wall_xi_lz, "m", "static-friction spring of the left-wall contact, z");
+    w.dataset(p + "wall_xi_fx", g.wall_xi_fx, "m", "static-friction spring of the front-wall contact, x");
+    w.dataset(p + "wall_xi_fy", g.wall_xi_fy, "m", "static-friction spring of the front-wall contact, y");
+    w.dataset(p + "wall_xi_bx", g.wall_xi_bx, "m", "static-friction spring of the back-wall contact, x");
+    w.dataset(p + "wall_xi_by", g.wall_xi_by, "m", "static-friction spring of the back-wall contact, y");
+  }
   if (dynamics) {
     w.dataset(p + "fx", g.fx, "N", "force x");
     w.dataset(p + "fy", g.fy, "N", "force y");
@@ -42,10 +60,24 @@ void read_configuration(const H5Reader& r, const std::string& group, Simulation&
   if (fixed.size() != n || id.size() != n) throw InputError("file '" + r.path() + "': " + group + " datasets differ in length");
   Grains& g = sim.grains();
   const auto& c = sim.config();
+  const bool file3 = r.exists(p + "z");
+  if (file3 != (c.dim == 3))
+    throw InputError("file '" + r.path() + "': " + group + " holds a " + (file3 ? "3D" : "2D") + " configuration but the run has sim.dimension = " +
+                     std::to_string(c.dim));
+  // Reads a per-grain dataset of the 3D layout, checked for length.
+  auto third = [&](const std::string& name) {
+    auto v = r.doubles(p + name);
+    if (v.size() != n) throw InputError("file '" + r.path() + "': " + group + " datasets differ in length");
+    return v;
+  };
+  const std::vector<double> zero(n, 0.0);
+  const auto z = file3 ? third("z") : zero, vz = file3 ? third("vz") : zero;
+  const auto wxs = file3 ? third("omega_x") : zero, wys = file3 ? third("omega_y") : zero;
   std::int64_t next = sim.next_id();
   for (std::size_t i = 0; i < n; ++i) {
     if (!(d[i] > 0)) throw InputError("file '" + r.path() + "': grain " + std::to_string(id[i]) + " has diameter " + std::to_string(d[i]));
-    g.add(id[i], x[i], y[i], d[i], c.density, c.magnetisation);
+    g.add(id[i], x[i], y[i], z[i], d[i], c.density, c.magnetisation);
+    g.vz.back() = vz[i]; g.wx.back() = wxs[i]; g.wy.back() = wys[i];
     g.vx.back() = vx[i]; g.vy.back() = vy[i]; g.w.back() = w[i]; g.phi.back() = phi[i];
     g.fixed.back() = std::uint8_t(fixed[i] != 0);
     next = std::max(next, id[i] + 1);
@@ -55,6 +87,16 @@ void read_configuration(const H5Reader& r, const std::string& group, Simulation&
     const auto fx = r.doubles(p + "fx"), fy = r.doubles(p + "fy"), tq = r.doubles(p + "torque"), wx = r.doubles(p + "wall_xi");
     for (std::size_t i = 0; i < n; ++i) {
       g.fx[o + i] = fx[i]; g.fy[o + i] = fy[i]; g.torque[o + i] = tq[i]; g.wall_xi[o + i] = wx[i];
+    }
+    if (file3) {
+      const std::pair<const char*, std::vector<double>*> f3[] = {
+          {"fz", &g.fz}, {"torque_x", &g.tqx}, {"torque_y", &g.tqy}, {"ffz", &g.ffz}, {"f_wall", &g.f_wall},
+          {"wall_xi_lz", &g.wall_xi_lz}, {"wall_xi_fx", &g.wall_xi_fx}, {"wall_xi_fy", &g.wall_xi_fy},
+          {"wall_xi_bx", &g.wall_xi_bx}, {"wall_xi_by", &g.wall_xi_by}};
+      for (const auto& [name, dst] : f3) {
+        const auto v = third(name);
+        for (std::size_t i = 0; i < n; ++i) (*dst)[o + i] = v[i];
+      }
     }
     if (r.exists(p + "ffx")) {  // checkpoints written before multiple time stepping have none
       const auto ffx = r.doubles(p + "ffx"), ffy = r.doubles(p + "ffy");
@@ -77,7 +119,7 @@ void write_checkpoint(const std::string& path, const Params& p, const Simulation
   const auto h = sim.history();
   w.dataset_int("/state/history/a", h.a, {h.a.size()}, "1", "grain id of each static-friction spring");
   w.dataset_int("/state/history/b", h.b, {h.b.size()}, "1", "other grain id");
-  w.dataset("/state/history/xi", h.xi, "m", "tangential spring extension");
+  w.dataset("/state/history/xi", h.xi, "m", "tangential spring extension (3D: x, y, z per pair)");
   for (auto& [name, v] : obs.fields()) w.dataset("/observer/" + name, *v, "mixed", "observer state");
   w.commit();
 }

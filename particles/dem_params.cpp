@@ -79,9 +79,7 @@ double DemConfig::mass_of(double d) const { return density * magnetism::sphere_v
 
 DemConfig DemConfig::from(const Params& p) {
   DemConfig c;
-  if (p.integer("sim.dimension") != 2)
-    throw InputError("sim.dimension = " + std::to_string(p.integer("sim.dimension")) +
-                     ": the DEM is two-dimensional (thesis §2.5); 3D is not implemented");
+  c.dim = int(p.integer("sim.dimension"));
   c.d_mean = p.real("grain.diameter");
   c.d_sigma = p.real("grain.diameter_sigma");
   c.d_cut = p.real("grain.diameter_cut");
@@ -134,6 +132,19 @@ DemConfig DemConfig::from(const Params& p) {
                      std::to_string(dmax) + " m)");
   const std::string wm = p.choice("walls.model");
   c.walls = wm == "none" ? Walls::None : wm == "fraction" ? Walls::Fraction : Walls::Drag;
+  c.width = p.real("container.width");
+  if (c.dim == 3) {
+    // §2.6: the front and back walls are contacts; the §2.5.5 models stand in for them in 2D only.
+    if (c.walls != Walls::None)
+      throw InputError("walls.model = " + wm + ": the front/back wall models of §2.5.5 are for 2D runs; in 3D "
+                       "(sim.dimension = 3) the walls are contacts a container.width apart (use walls.model = none)");
+    if (c.width < dmax)
+      throw InputError("container.width = " + p.value_string("container.width") + " m: a 3D box must be wider than the "
+                       "largest grain (" + std::to_string(dmax) + " m)");
+  } else if (c.width != 0) {
+    throw InputError("container.width = " + p.value_string("container.width") +
+                     " m: a 2D run has no width (set sim.dimension = 3 for front and back walls)");
+  }
   c.walls_mu = p.real("walls.mu");
   c.walls_p = p.real("walls.p");
   c.walls_beta = p.real("walls.beta");

@@ -32,7 +32,9 @@ struct DemConfig {
   std::int64_t mts_every = 1;
   double mts_split = 3 * 0.8e-3, mts_switch = 0.8e-3;  // m
   // container
+  int dim = 2;            // sim.dimension
   double length = 40e-3;
+  double width = 0;       // 3D: front/back wall separation W (m)
   // front/back walls (§2.5.5)
   enum class Walls { None, Fraction, Drag } walls = Walls::None;
   double walls_mu = 0.5, walls_p = 0, walls_beta = 0;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
 
 #include "particles/dipole_kernel.hpp"
 #include "particles/threads.hpp"
@@ -25,11 +26,14 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
   hi_.clear();
   first_.assign(kBlocks + 1, n);
   first_[0] = 0;
+  const bool d3 = !list.z0.empty();
   bx_.assign(kBlocks * (n + kLanes), 0.0);
   by_.assign(kBlocks * (n + kLanes), 0.0);
+  bz_.assign(d3 ? kBlocks * (n + kLanes) : 0, 0.0);
   // Padding grains 1 km away with no moment: outside any cutoff, and their force is an exact 0
   // (finite r, K = 0; at r = inf the kernel would give 0 * NaN).
   px_.assign(n + kLanes, 1e3); py_.assign(n + kLanes, 1e3); pm_.assign(n + kLanes, 0.0);
+  pz_.assign(d3 ? n + kLanes : 0, 1e3);
   if (n == 0) return;
   const std::vector<double>& x = list.x0;
   const std::vector<double>& y = list.y0;
@@ -77,26 +81,48 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
   computed_ = work[n] - n;
 }
 
-template <DipolePart P>
-void DipoleSum::sum_blocks(double kc, double bx, double by, double rc2, double r_in, double inv_width) {
+template <DipolePart P, bool D3>
+void DipoleSum::sum_blocks(double kc, double bx, double by, double bz, double rc2, double r_in, double inv_width) {
   const std::size_t n = n_, stride = n + kLanes;
   const double* X = px_.data(); const double* Y = py_.data(); const double* M = pm_.data();
+  [[maybe_unused]] const double* Z = pz_.data();
+  // The pair force on j in the chosen dimension (the 2D form is the 3D one with dz = 0, tested).
+  auto force = [&](std::size_t j, double xi, double yi, [[maybe_unused]] double zi, double r2, double K) {
+    if constexpr (D3) return dipole::pair_force(X[j] - xi, Y[j] - yi, Z[j] - zi, bx, by, bz, K);
+    else {
+      const dipole::Force2 f = dipole::pair_force_2d(X[j] - xi, Y[j] - yi, bx, by, K);
+      (void)r2;
+      return dipole::Force{f.x, f.y, 0.0};
+    }
+  };
+  auto dist2 = [&](std::size_t j, double xi, double yi, [[maybe_unused]] double zi) {
+    const double dx = X[j] - xi, dy = Y[j] - yi;
+    if constexpr (D3) {
+      const double dz = Z[j] - zi;
+      return dx * dx + dy * dy + dz * dz;
+    } else {
+      return dx * dx + dy * dy;
+    }
+  };
 #pragma omp for schedule(static)
   for (std::size_t b = 0; b < kBlocks; ++b) {
     double* ox = bx_.data() + b * stride;
     double* oy = by_.data() + b * stride;
+    [[maybe_unused]] double* oz = D3 ? bz_.data() + b * stride : nullptr;
     // A block writes only to grains from its first onwards (every range lies above k), and to
     // the kLanes padding slots past the last grain.
     std::fill(ox + first_[b], ox + stride, 0.0);
     std::fill(oy + first_[b], oy + stride, 0.0);
+    if constexpr (D3) std::fill(oz + first_[b], oz + stride, 0.0);
     for (std::size_t k = first_[b]; k < first_[b + 1]; ++k) {
       const double xi = X[k], yi = Y[k], ki = kc * M[k];
-      double sx = 0, sy = 0;
-      // Near sums: whole chunks of kLanes partners, summed lane by lane into (ax, ay) and
+      const double zi = D3 ? Z[k] : 0.0;
+      double sx = 0, sy = 0, sz = 0;
+      // Near sums: whole chunks of kLanes partners, summed lane by lane into (ax, ay, az) and
       // reduced once per grain. A near range is ~10 grains long: a remainder loop would run
       // most of it scalar, and a reduction per chunk costs as much as the pairs. Lanes past u
       // get K = 0 (their +0 lands on grains of this block's own buffer or its padding).
-      [[maybe_unused]] double ax[kLanes] = {}, ay[kLanes] = {};
+      [[maybe_unused]] double ax[kLanes] = {}, ay[kLanes] = {}, az[kLanes] = {};
       for (std::uint32_t r = rstart_[k]; r < rstart_[k + 1]; ++r) {
         const std::size_t l = lo_[r], u = hi_[r];
         if constexpr (P == DipolePart::Near) {
@@ -104,29 +130,35 @@ void DipoleSum::sum_blocks(double kc, double bx, double by, double rc2, double r
 #pragma omp simd
             for (std::size_t t = 0; t < kLanes; ++t) {
               const std::size_t j = j0 + t;
-              const double dx = X[j] - xi, dy = Y[j] - yi;
-              const double r2 = dx * dx + dy * dy;
+              const double r2 = dist2(j, xi, yi, zi);
               const double K = (r2 < rc2) & (j < u) ? ki * M[j] * dipole::near_weight(std::sqrt(r2), r_in, inv_width) : 0.0;
-              const dipole::Force2 F = dipole::pair_force_2d(dx, dy, bx, by, K);
+              const dipole::Force F = force(j, xi, yi, zi, r2, K);
               ox[j] += F.x;
               oy[j] += F.y;
               ax[t] += F.x;
               ay[t] += F.y;
+              if constexpr (D3) {
+                oz[j] += F.z;
+                az[t] += F.z;
+              }
             }
           }
         } else {
           // Contiguous j: unit-stride loads and updates, no gathers or scatters.
-#pragma omp simd reduction(+ : sx, sy)
+#pragma omp simd reduction(+ : sx, sy, sz)
           for (std::size_t j = l; j < u; ++j) {
-            const double dx = X[j] - xi, dy = Y[j] - yi;
-            const double r2 = dx * dx + dy * dy;
+            const double r2 = dist2(j, xi, yi, zi);
             double K = r2 < rc2 ? ki * M[j] : 0.0;  // select, not a branch
             if constexpr (P == DipolePart::Far) K *= 1.0 - dipole::near_weight(std::sqrt(r2), r_in, inv_width);
-            const dipole::Force2 F = dipole::pair_force_2d(dx, dy, bx, by, K);
+            const dipole::Force F = force(j, xi, yi, zi, r2, K);
             ox[j] += F.x;
             oy[j] += F.y;
             sx += F.x;
             sy += F.y;
+            if constexpr (D3) {
+              oz[j] += F.z;
+              sz += F.z;
+            }
           }
         }
       }
@@ -134,11 +166,26 @@ void DipoleSum::sum_blocks(double kc, double bx, double by, double rc2, double r
         for (std::size_t t = 0; t < kLanes; ++t) {
           sx += ax[t];
           sy += ay[t];
+          if constexpr (D3) sz += az[t];
         }
       ox[k] -= sx;
       oy[k] -= sy;
+      if constexpr (D3) oz[k] -= sz;
     }
   }
+}
+
+void DipoleSum::gather(double* const f[3], int dims) {
+  // Per grain, the blocks in their fixed order (a block starting after grain k holds nothing for it).
+  const std::size_t n = n_, stride = n + kLanes;
+  const double* buf[3] = {bx_.data(), by_.data(), bz_.data()};
+#pragma omp for schedule(static)
+  for (std::size_t k = 0; k < n; ++k)
+    for (int a = 0; a < dims; ++a) {
+      double s = 0;
+      for (std::size_t b = 0; b < kBlocks && first_[b] <= k; ++b) s += buf[a][b * stride + k];
+      f[a][perm_[k]] += s;
+    }
 }
 
 void DipoleSum::add_forces(const double* x, const double* y, const double* m, double kc, double bx, double by,
@@ -149,24 +196,37 @@ void DipoleSum::add_forces(const double* x, const double* y, const double* m, do
     py_[k] = y[perm_[k]];
     pm_[k] = m[perm_[k]];
   }
+  double* const f[3] = {fx, fy, nullptr};
 #pragma omp parallel num_threads(threads())
   {
     switch (split.part) {
-      case DipolePart::All: sum_blocks<DipolePart::All>(kc, bx, by, rc2, 0, 0); break;
-      case DipolePart::Near: sum_blocks<DipolePart::Near>(kc, bx, by, rc2, split.r_in, split.inv_width); break;
-      case DipolePart::Far: sum_blocks<DipolePart::Far>(kc, bx, by, rc2, split.r_in, split.inv_width); break;
+      case DipolePart::All: sum_blocks<DipolePart::All, false>(kc, bx, by, 0, rc2, 0, 0); break;
+      case DipolePart::Near: sum_blocks<DipolePart::Near, false>(kc, bx, by, 0, rc2, split.r_in, split.inv_width); break;
+      case DipolePart::Far: sum_blocks<DipolePart::Far, false>(kc, bx, by, 0, rc2, split.r_in, split.inv_width); break;
     }
-    // Per grain, the blocks in their fixed order (a block starting after grain k holds nothing for it).
-#pragma omp for schedule(static)
-    for (std::size_t k = 0; k < n; ++k) {
-      double sx = 0, sy = 0;
-      for (std::size_t b = 0; b < kBlocks && first_[b] <= k; ++b) {
-        sx += bx_[b * (n + kLanes) + k];
-        sy += by_[b * (n + kLanes) + k];
-      }
-      fx[perm_[k]] += sx;
-      fy[perm_[k]] += sy;
+    gather(f, 2);
+  }
+}
+
+void DipoleSum::add_forces_3d(const double* x, const double* y, const double* z, const double* m, double kc,
+                              const double b[3], double rc2, double* fx, double* fy, double* fz, DipoleSplit split) {
+  const std::size_t n = n_;
+  if (pz_.size() != n + kLanes) throw std::logic_error("DipoleSum::add_forces_3d: prepared from a 2D list");
+  for (std::size_t k = 0; k < n; ++k) {
+    px_[k] = x[perm_[k]];
+    py_[k] = y[perm_[k]];
+    pz_[k] = z[perm_[k]];
+    pm_[k] = m[perm_[k]];
+  }
+  double* const f[3] = {fx, fy, fz};
+#pragma omp parallel num_threads(threads())
+  {
+    switch (split.part) {
+      case DipolePart::All: sum_blocks<DipolePart::All, true>(kc, b[0], b[1], b[2], rc2, 0, 0); break;
+      case DipolePart::Near: sum_blocks<DipolePart::Near, true>(kc, b[0], b[1], b[2], rc2, split.r_in, split.inv_width); break;
+      case DipolePart::Far: sum_blocks<DipolePart::Far, true>(kc, b[0], b[1], b[2], rc2, split.r_in, split.inv_width); break;
     }
+    gather(f, 3);
   }
 }
 

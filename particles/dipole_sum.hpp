@@ -1,4 +1,7 @@
-// The dipole force sum of the 2D DEM over a half Verlet list (thesis §2.5.3; issue 4's engine).
+// The dipole force sum of the DEM over a half Verlet list (thesis §2.5.3; issue 4's engine), 2D
+// or 3D: in 3D the windows below are the same x columns and y ranges, holding every z (the
+// thesis's containers are at most 10 d wide, less than the 12.5 d cutoff, so cutting z too would
+// save nothing), and the kernel adds dz.
 //
 // Moments are induced and aligned with one field direction b, so a pair's force depends only on
 // its separation, b and the product m_i m_j (dipole::pair_force_2d). The sum is organised for
@@ -46,20 +49,24 @@ class DipoleSum {
   // unit field direction (b_z drops out of the in-plane force, see dipole::pair_force_2d).
   void add_forces(const double* x, const double* y, const double* m, double kc, double bx, double by, double rc2,
                   double* fx, double* fy, DipoleSplit split = {});
+  // 3D: positions (x, y, z), the full unit field direction b, forces into (fx, fy, fz).
+  void add_forces_3d(const double* x, const double* y, const double* z, const double* m, double kc, const double b[3],
+                     double rc2, double* fx, double* fy, double* fz, DipoleSplit split = {});
 
  // Pairs the vector loop evaluates (the listed pairs plus the extra ones of the windows).
   std::size_t computed_pairs() const { return computed_; }
 
  private:
-  template <DipolePart P>
-  void sum_blocks(double kc, double bx, double by, double rc2, double r_in, double inv_width);
+  template <DipolePart P, bool D3>
+  void sum_blocks(double kc, double bx, double by, double bz, double rc2, double r_in, double inv_width);
+  void gather(double* const f[3], int dims);
 
   std::size_t n_ = 0, computed_ = 0;
   std::vector<std::size_t> first_;           // block b covers sorted grains [first_[b], first_[b+1])
   std::vector<std::uint32_t> perm_;          // sorted position k holds grain perm_[k]
   std::vector<std::uint32_t> rstart_, lo_, hi_;  // per sorted grain: ranges [lo, hi) of partners
-  std::vector<double> px_, py_, pm_;         // positions and moments in sorted order
-  std::vector<double> bx_, by_;              // kBlocks buffers of forces, sorted order
+  std::vector<double> px_, py_, pz_, pm_;    // positions and moments in sorted order (pz_ 3D only)
+  std::vector<double> bx_, by_, bz_;         // kBlocks buffers of forces, sorted order (bz_ 3D only)
 };
 
 }  // namespace magpile::dem

@@ -261,10 +261,10 @@ void Observer::sample_magnetic(const Simulation& sim, const SurfaceFit& s) {
     if (std::fabs(g.x[i] - xc) > hw) continue;
     double ft = 0;
     for (std::size_t j = 0; j < g.size(); ++j) {
-      const double dx = g.x[j] - g.x[i], dy = g.y[j] - g.y[i];
-      const double r2 = dx * dx + dy * dy;
+      const double dx = g.x[j] - g.x[i], dy = g.y[j] - g.y[i], dz = g.z[j] - g.z[i];  // dz = 0 in 2D
+      const double r2 = dx * dx + dy * dy + dz * dz;
       if (j == i || r2 >= rc2) continue;
-      ft += dipole::radial_force(dx, dy, 0.0, b.x, b.y, b.z, kc * g.moment[i] * g.moment[j]);
+      ft += dipole::radial_force(dx, dy, dz, b.x, b.y, b.z, kc * g.moment[i] * g.moment[j]);
     }
     ft /= c_.Fv;
     const auto bh = std::min(nh_ - 1, std::size_t(std::max(0.0, g.y[i] / ys) * double(nh_)));
@@ -291,9 +291,9 @@ void Observer::take_snapshot(const Simulation& sim) {
     for (std::size_t i = 0; i < n; ++i)
       for (std::uint32_t k = ml.start[i]; k < ml.start[i + 1]; ++k) {
         const std::size_t j = ml.j[k];
-        const double dx = g.x[j] - g.x[i], dy = g.y[j] - g.y[i];
-        if (dx * dx + dy * dy >= rc2) continue;
-        const double f = dipole::radial_force(dx, dy, 0.0, b.x, b.y, b.z, kc * g.moment[i] * g.moment[j]) / c_.Fv;
+        const double dx = g.x[j] - g.x[i], dy = g.y[j] - g.y[i], dz = g.z[j] - g.z[i];
+        if (dx * dx + dy * dy + dz * dz >= rc2) continue;
+        const double f = dipole::radial_force(dx, dy, dz, b.x, b.y, b.z, kc * g.moment[i] * g.moment[j]) / c_.Fv;
         ft[i] += f;
         ft[j] += f;
       }
