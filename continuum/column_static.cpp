@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <boost/math/tools/minima.hpp>
@@ -31,6 +32,9 @@ void validate(const ColumnSpec& c) {
   require(c.walls.beta >= 0, "walls.beta", c.walls.beta, "must be >= 0");
   require(c.walls.mu_w >= 0, "walls.mu", c.walls.mu_w, "must be >= 0");
   require(c.walls.width >= 0, "container.width", c.walls.width, "must be >= 0");
+  require(c.walls.mobilised >= 0 && c.walls.mobilised <= 1, "continuum.wall_mobilisation", c.walls.mobilised,
+          "must be in [0, 1]");
+  require(std::isfinite(c.walls.suction), "continuum.wall_attraction", c.walls.suction, "the wall suction n_w F_a must be finite");
   require(c.min_depth >= 0 && c.min_depth < c.H, "continuum.min_layer", c.min_depth / c.d,
           "the thinnest sliding layer must be >= 0 and thinner than the column");
 }
@@ -52,6 +56,10 @@ ColumnSpec column_from_params(const Params& p) {
   c.walls.width = c.dimension == 3 ? p.real("container.width") : 0.0;
   c.walls.janssen_K = p.real("continuum.janssen_K");
   c.walls.janssen = p.boolean("continuum.janssen");
+  c.walls.mobilised = p.real("continuum.wall_mobilisation");
+  if (c.dimension == 3)
+    c.walls.suction = wall_suction_stress(p.real("continuum.wall_attraction"), p.real("continuum.wall_contacts"),
+                                          p.real("magnet.R"), c.phi, c.rho, c.g, c.d);
   c.cohesion = slip::cohesion_law_from_params(p, c.mu, c.phi);
   c.min_depth = p.real("continuum.min_layer") * c.d;
   validate(c);
@@ -61,28 +69,84 @@ ColumnSpec column_from_params(const Params& p) {
 double ColumnSpec::wall_lambda() const {
   double l = 0;
   if (walls.kind == WallKind::Fraction) l += walls.mu_w * walls.p * dimension / d;
-  if (dimension == 3 && walls.width > 0) l += 2.0 * walls.mu_w * walls.janssen_K / walls.width;
+  if (real_walls()) l += walls.mobilised * 2.0 * walls.mu_w * walls.janssen_K / walls.width;
   return l;
 }
 
+namespace {
+// The pieces of the clipped 3D wall term (s_a != 0): lf the fraction walls' l, l3 = 2 m_w mu_w / W per unit
+// of sigma_w, and the normal stress sigma_0 = s_a / K at which the wall contacts come back.
+struct Clipped {
+  double lf, l3, K, sa;
+};
+Clipped clipped(const ColumnSpec& c) {
+  const auto& w = c.walls;
+  return {w.kind == WallKind::Fraction ? w.mu_w * w.p * c.dimension / c.d : 0.0, w.mobilised * 2.0 * w.mu_w / w.width,
+          w.janssen_K, w.suction};
+}
+// Janssen region 1 (sigma_w = 0): d sigma/dz = s - lf sigma.
+double janssen_free(double s, double lf, double z) { return lf * z < 1e-12 ? s * z : s * (-std::expm1(-lf * z)) / lf; }
+}  // namespace
+
+double ColumnSpec::wall_clear_depth(double alpha) const {
+  if (!real_walls() || walls.suction <= 0) return 0.0;
+  if (walls.janssen_K <= 0) return std::numeric_limits<double>::infinity();
+  const double s = unit_stress() * std::cos(alpha), sigma0 = walls.suction / walls.janssen_K;
+  if (!walls.janssen) return sigma0 / s;
+  const double lf = clipped(*this).lf;
+  if (lf <= 0) return sigma0 / s;
+  if (lf * sigma0 >= s) return std::numeric_limits<double>::infinity();  // the overburden saturates below sigma_0
+  return -std::log1p(-lf * sigma0 / s) / lf;
+}
+
 double ColumnSpec::sigma_n(double z, double alpha) const {
-  const double l = wall_lambda();
   const double s = unit_stress() * std::cos(alpha);
-  if (!walls.janssen || l * z < 1e-12) return s * z;
-  return s * (-std::expm1(-l * z)) / l;
+  if (!walls.janssen) return s * z;
+  if (!real_walls() || walls.suction == 0) {  // the unclipped Janssen form, as before the attraction existed
+    const double l = wall_lambda();
+    if (l * z < 1e-12) return s * z;
+    return s * (-std::expm1(-l * z)) / l;
+  }
+  const auto k = clipped(*this);
+  const double z0 = wall_clear_depth(alpha);
+  if (z <= z0) return janssen_free(s, k.lf, z);
+  // Region 2: d sigma/dz = (s + l3 s_a) - L sigma from sigma(z0) = max(0, sigma_0).
+  const double start = std::max(0.0, k.sa / k.K), src = s + k.l3 * k.sa, L = k.lf + k.l3 * k.K, dz = z - z0;
+  const double sig = L * dz < 1e-12 ? start + (src - L * start) * dz : src / L + (start - src / L) * std::exp(-L * dz);
+  return std::max(0.0, sig);  // a strong push onto the walls (s_a < 0) can hang the whole weight on them
+}
+
+double ColumnSpec::wall_normal_stress(double z, double alpha) const {
+  if (!real_walls()) return 0.0;
+  return std::max(0.0, walls.janssen_K * sigma_n(z, alpha) - walls.suction);
 }
 
 double ColumnSpec::wall_density(double z, double alpha) const {
   const double drag = walls.kind == WallKind::Drag ? walls.beta * unit_stress() : 0.0;
-  return wall_lambda() * sigma_n(z, alpha) + drag;
+  if (!real_walls() || walls.suction == 0) return wall_lambda() * sigma_n(z, alpha) + drag;
+  const auto k = clipped(*this);
+  const double w = k.lf * sigma_n(z, alpha) + k.l3 * wall_normal_stress(z, alpha);
+  // Janssen: the walls carry at most the weight (d sigma_n/dz >= 0), the case sigma_n clipped to 0 above.
+  return (walls.janssen ? std::min(w, unit_stress() * std::cos(alpha)) : w) + drag;
 }
 
 double ColumnSpec::wall_stress(double z, double alpha) const {
-  const double l = wall_lambda();
   const double s = unit_stress() * std::cos(alpha);
   const double drag = walls.kind == WallKind::Drag ? walls.beta * unit_stress() * z : 0.0;
-  if (!walls.janssen || l * z < 1e-8) return drag + 0.5 * l * s * z * z;
-  return drag + s * (z + std::expm1(-l * z) / l);  // int_0^z (1 - e^{-lz'}) dz'
+  if (!real_walls() || walls.suction == 0) {
+    const double l = wall_lambda();
+    if (!walls.janssen || l * z < 1e-8) return drag + 0.5 * l * s * z * z;
+    return drag + s * (z + std::expm1(-l * z) / l);  // int_0^z (1 - e^{-lz'}) dz'
+  }
+  if (walls.janssen) return drag + s * z - sigma_n(z, alpha);  // d sigma_n/dz = s - w: W is the weight not carried
+  const auto k = clipped(*this);
+  double w3 = 0;  // l3 int_0^z max(0, K s z' - s_a) dz'
+  if (k.sa < 0) w3 = k.l3 * (0.5 * k.K * s * z * z - k.sa * z);
+  else if (k.K > 0) {
+    const double over = std::max(0.0, z - wall_clear_depth(alpha));
+    w3 = 0.5 * k.l3 * k.K * s * over * over;
+  }
+  return drag + 0.5 * k.lf * s * z * z + w3;
 }
 
 double ColumnSpec::margin(double z, double alpha) const {

@@ -13,8 +13,41 @@
 // Closed forms (no walls): constant c fails first at the base, tan a_max = mu + c / (phi rho g H cos a_max);
 // at a > atan mu it yields below z* = c / (phi rho g cos a (tan a - mu)); c = k sigma_n gives tan a_max = mu + k
 // at every depth, so it fails at the surface.
+//
+// 3D walls with magnetic wall attraction (issue 7; thesis §4.3.3-4.3.5, Figs. 4.22, 4.27-4.29). A grain of the
+// wall layer is pulled off the wall by the transverse magnetic force F_a = a_w R m g (a_w = F_a/F_v,
+// continuum.wall_attraction), and the DEM's static bed shows F_a + F_w ~ constant (Fig. 4.22): the attraction
+// takes F_a off each wall contact. Per unit wall area that is n_w F_a, with n_w the wall contacts per unit
+// area. Derivation of n_w: the wall layer is one grain layer of thickness d at the bulk volume fraction phi, so
+// it holds phi d / V_grain = 6 phi / (pi d^2) grains per unit wall area (area fraction 3 phi / 2, 0.9 at
+// phi = 0.6, just under hexagonal 0.907); a fraction f_c of them (continuum.wall_contacts) touches the wall:
+//   n_w = 6 f_c phi / (pi d^2),  s_a = n_w F_a = a_w f_c R phi rho g d  (the same layer count as the magnetic c).
+// Wall normal stress (walls cannot pull): sigma_w(z) = max(0, K sigma_n(z) - s_a). The wall friction is
+// m_w mu_w sigma_w on each wall (m_w = continuum.wall_mobilisation, 1 = fully mobilised at the limit state),
+// so w_3D = 2 m_w mu_w sigma_w / W. Without Janssen, with s = phi rho g cos a, b = m_w mu_w K / W and
+//   z_0 = s_a / (K s) = a_w f_c R d / (K cos a)          (sigma_w = 0 above z_0: the attraction clears the wall),
+//   W_3D(z) = b s (z - z_0)_+^2,   M / (s z) = mu + k + c0 / (s z) + b (z - z_0)_+^2 / z - tan a
+// (c = c0 + k sigma_n). Above z_0 M/(sz) falls as c0/(sz); beyond it it is (c0/s + b z_0^2)/z + b z - 2 b z_0,
+// unimodal with its minimum at z_m = sqrt(c0 / (s b) + z_0^2). Hence, with z_1 the thinnest layer (min_depth):
+//   z_1 < z_m < H: tan a_max = mu + k + 2 b (z_m - z_0)                (interior failure at z_m)
+//   z_m <= z_1:    tan a_max = mu + k + c0 / (s z_1) + b (z_1 - z_0)_+^2 / z_1   (thinnest layer)
+//   z_m >= H:      tan a_max = mu + k + c0 / (s H) + b (H - z_0)_+^2 / H         (base)
+// all implicit in a through s and z_0. For the magnetic law (c0 = mu kappa R phi rho g d, k = 0) and constant
+// a_w, in units of d (zeta_1 = z_1/d, w = W/d): the interior branch rises with R for any a_w (d/dR of
+// sqrt(C/b + Z^2) - Z with C, Z ~ R is positive), so a dip can only come from the thinnest-layer branch, where
+//   dF/dR ~ mu kappa - 2 m_w mu_w a_w f_c (zeta_1 - Z) / w      (F = RHS - tan a at fixed a; K cancels).
+// alpha_max(R) therefore first FALLS iff a_w > a_c = mu kappa w / (2 m_w mu_w f_c zeta_1), and then has its
+// minimum where Z = z_0/d reaches Z* = zeta_1 (1 - a_c / a_w), i.e. at
+//   R* = zeta_1 K cos(a*) (1 - a_c / a_w) / (a_w f_c),
+// still on the thinnest-layer branch (there z_m^2 = z_1^2 (1 - (a_c/a_w)^2) < z_1^2), with a depth
+//   tan a(0) - tan a(R*) = b zeta_1 d (1 - a_c / a_w)^2 < b z_1 = tan a(0) - mu:
+// the dip can at most take away the walls' whole R = 0 contribution. Table 2.2 (mu = mu_w = 0.5, kappa = 0.4,
+// m_w = f_c = zeta_1 = 1): a_c = 0.6 at W = 3 d and 2 at W = 10 d, against the DEM's F_a/F_v = 0.08-0.19.
+// Negative a_w (F_a pushing grains onto the walls, W >= 6 d at R < 1.5) adds |s_a| to sigma_w at every depth.
+// Janssen (continuum.janssen): d sigma_n/dz = s - w(z) with the clipped w, solved piecewise in closed form.
 #pragma once
 #include <cmath>
+#include <numbers>
 #include <optional>
 #include <vector>
 
@@ -34,7 +67,17 @@ struct WallSpec {
   double width = 0;  // 3D: front/back wall separation W (0: none)
   double janssen_K = 1;
   bool janssen = false;  // saturate sigma_n with depth (wall friction carrying weight)
+  double mobilised = 1;  // 3D: m_w, fraction of mu_w sigma_w the static walls supply (continuum.wall_mobilisation)
+  double suction = 0;    // 3D: s_a = n_w F_a [Pa], the magnetic pull of the wall layer off each wall (> 0: off)
 };
+
+// s_a = n_w F_a [Pa]: n_w = 6 f_c phi / (pi d^2) wall contacts per unit area, each pulled off the wall by
+// F_a = a_w R m g (m = rho pi d^3 / 6); the product is a_w f_c R phi rho g d.
+inline double wall_suction_stress(double a_w, double f_c, double R, double phi, double rho, double g, double d) {
+  const double n_w = 6.0 * f_c * phi / (std::numbers::pi * d * d);
+  const double F_a = a_w * R * rho * std::numbers::pi * d * d * d / 6.0 * g;
+  return n_w * F_a;
+}
 
 struct ColumnSpec {
   double phi = 0.55, rho = 7500, g = 9.81, d = 0.8e-3, H = 16e-3, mu = 0.5;
@@ -44,8 +87,13 @@ struct ColumnSpec {
   slip::CohesionLaw cohesion;
 
   double unit_stress() const { return phi * rho * g; }  // Pa per metre of depth
-  double wall_lambda() const;                           // l above [1/m]
+  double wall_lambda() const;                           // l above [1/m] (3D part with s_a = 0)
   double sigma_n(double z, double alpha) const;
+  bool real_walls() const { return dimension == 3 && walls.width > 0; }
+  // 3D: front/back wall normal stress sigma_w = max(0, K sigma_n - s_a) [Pa] (0 without real walls).
+  double wall_normal_stress(double z, double alpha) const;
+  // 3D: depth z_0 where sigma_w reaches 0 (0 when s_a <= 0; infinite when K = 0 and s_a > 0).
+  double wall_clear_depth(double alpha) const;
   double shear(double z, double alpha) const { return unit_stress() * z * std::sin(alpha); }
   double wall_density(double z, double alpha) const;  // w(z) [Pa/m]
   double wall_stress(double z, double alpha) const;   // W(z) [Pa]

@@ -33,6 +33,22 @@ void declare_continuum_parameters(ParamSchema& s) {
       // Walls beyond the shared walls.* keys.
       .boolean("continuum.janssen", false, "Janssen redirection: wall friction saturates the overburden with depth", "issue 5")
       .real("continuum.janssen_K", 1.0, "1", 0, 10, "3D: lateral stress ratio K on the front/back walls", "Janssen")
+      .real("continuum.wall_attraction", 0.0, "F_v", -1, 1,
+            "3D: transverse magnetic force a_w = F_a/F_v on a wall-layer grain, positive towards the bulk; it takes "
+            "n_w F_a = a_w f_c R phi rho g d off the front/back wall normal stress, sigma_w = max(0, K sigma_n - n_w F_a) "
+            "(the DEM measures F_a/F_v = 0.08 at R -> 0 to 0.19 at R = 10 for W = 3 d, negative below R ~ 1.5 for "
+            "W >= 6 d; to be calibrated from the DEM's F_a as kappa is from F_net)",
+            "§4.3.3-4.3.5, Figs. 4.22, 4.27-4.29")
+      .real("continuum.wall_contacts", 1.0, "1", 0, 1,
+            "3D: fraction f_c of the wall layer's grains touching the wall; the wall layer holds 6 phi/(pi d^2) "
+            "grains per unit area (one layer of thickness d at volume fraction phi), so n_w = 6 f_c phi/(pi d^2)",
+            "column_static.hpp")
+      .real("continuum.wall_mobilisation", 1.0, "1", 0, 1,
+            "3D: fraction m_w of the Coulomb wall friction mu_w sigma_w the static column mobilises at failure. 1: "
+            "the limit state, every wall contact of the failing layer sliding (as the bulk's mu sigma_n; Jop et al. "
+            "2005 for flows). Below 1 if part of the Coulomb budget is held elsewhere, e.g. wall friction still "
+            "carrying weight vertically from the bed's settling (Janssen) must reverse before it resists the slide",
+            "§4.3.4; Jop, Forterre & Pouliquen 2005")
       // Rheology (slipmodel/rheology_fluidity.hpp).
       .choice("continuum.rheology", "nonlocal", {"nonlocal", "mu_i"}, "flow law: nonlocal granular fluidity or local mu(I)",
               "Kamrin & Koval 2012; Jop et al. 2006")

@@ -56,6 +56,9 @@ FlowSpec flow_from_params(const Params& p) {
   s.mi = {p.real("continuum.mui.mu_s"), p.real("continuum.mui.mu_2"), p.real("continuum.mui.I0")};
   s.col = column_from_params(p);
   s.hold = s.col;
+  // Flowing walls slide: the regularised Coulomb wall friction is the full mu_w sigma_w whatever part of it the
+  // static column mobilises (continuum.wall_mobilisation is a property of the held state, kept in `hold`).
+  s.col.walls.mobilised = 1;
   s.static_hold = p.boolean("continuum.static_hold");
   s.col.mu = s.mu_yield();
   s.col.cohesion = slip::cohesion_law_from_params(p, s.col.mu, s.col.phi);

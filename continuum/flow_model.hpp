@@ -14,6 +14,8 @@
 // zeta the damping ratio of the slowest mode.
 // Boundary conditions: free surface tau = 0 at z = 0; no slip v = 0 at the base z = H; dg/dz = 0 at both ends.
 // The walls resist motion only (regularised Coulomb friction), so they shape the flow but not its onset.
+// In 3D the sliding walls are fully mobilised (col.walls.mobilised = 1; the static fraction stays in `hold`) and
+// the magnetic wall attraction clips their normal stress, sigma_w = max(0, K sigma_n - n_w F_a) (column_static.hpp).
 //
 // Discretisation: N finite volumes of width dz = H/N. Cell i holds v_i and g_i at its centre
 // z_i = (i + 1/2) dz and tau_i on its lower face z = (i + 1) dz (a staggered grid): momentum is the exact
