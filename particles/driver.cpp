@@ -123,10 +123,15 @@ nlohmann::json settle_block(const Params& p, const std::string& output, bool pro
     throw InputError("settle.width = " + std::to_string(cfg.settle_width) + " d does not fit in container.length");
   std::mt19937_64 jitter(cfg.seed ^ 0x9e3779b97f4a7c15ULL);
   std::uniform_real_distribution<double> u(-0.05, 0.05);
+  // In 3D the lattice also fills the width: layers of cols x rows grains, rows across z.
+  const std::int64_t rows = cfg.dim == 3 ? std::max<std::int64_t>(1, std::int64_t(cfg.width / pitch)) : 1;
+  const double z0 = cfg.dim == 3 ? 0.5 * (cfg.width - double(rows - 1) * pitch) : 0.0;
   for (std::int64_t k = 0; k < cfg.settle_n; ++k) {
-    const double x = (double(k % cols) + 0.5) * pitch + u(jitter) * cfg.d_mean * (k % cols ? 1.0 : 0.0);
-    const double y = (double(k / cols) + 0.55) * pitch;
-    sim.add_grain(std::max(x, 0.5 * dmax), y, sim.sample_diameter());
+    const std::int64_t c = k % cols, r = (k / cols) % rows, layer = k / (cols * rows);
+    const double x = (double(c) + 0.5) * pitch + u(jitter) * cfg.d_mean * (c ? 1.0 : 0.0);
+    const double y = (double(layer) + 0.55) * pitch;
+    const double z = z0 + double(r) * pitch + (rows > 1 ? u(jitter) * cfg.d_mean : 0.0);
+    sim.add_grain(std::max(x, 0.5 * dmax), y, z, sim.sample_diameter(), false);
   }
   sim.refresh();
   const auto total = std::llround(cfg.settle_time / cfg.dt);
