@@ -39,10 +39,25 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
   const std::vector<double>& y = list.y0;
   const double reach = list.cutoff + list.skin;
   const auto [xlo, xhi] = std::minmax_element(x.begin(), x.end());
-  const double width = *xhi - *xlo;
-  const double h = std::max(reach / double(kSpan), width / double(4 * n + 64));  // caps the column count
+  // Columns of side h in x (and in 3D in z too, so that the short near-part list of multiple time
+  // stepping does not sweep the whole width of a wide box), sorted by y inside.
+  double zlo = 0, zspan = 0;
+  if (d3) {
+    const auto [a, b] = std::minmax_element(list.z0.begin(), list.z0.end());
+    zlo = *a;
+    zspan = *b - *a;
+  }
+  const double h = std::max(reach / double(kSpan), (*xhi - *xlo + zspan) / double(4 * n + 64));  // caps the column count
+  // Cut z only where that leaves some columns out of a grain's windows (more than 2 kSpan + 1 of
+  // them); otherwise the cut only shortens the ranges (k = 1 in a 10 d box: 0.62 against 0.54 ms
+  // per step, 600 grains; the near list there gains 0.44 -> 0.40).
+  const std::size_t ncz_cut = d3 ? std::size_t(zspan / h) + 1 : 1;
+  const std::size_t ncz = ncz_cut > 2 * kSpan + 1 ? ncz_cut : 1;
   std::vector<std::size_t> col(n);
-  for (std::size_t i = 0; i < n; ++i) col[i] = std::size_t((x[i] - *xlo) / h);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t cz = d3 ? std::min(ncz - 1, std::size_t((list.z0[i] - zlo) / h)) : 0;
+    col[i] = std::size_t((x[i] - *xlo) / h) * ncz + cz;
+  }
   std::sort(perm_.begin(), perm_.end(), [&](std::uint32_t a, std::uint32_t b) {
     return col[a] != col[b] ? col[a] < col[b] : y[a] != y[b] ? y[a] < y[b] : a < b;
   });
@@ -54,19 +69,27 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
     sy[k] = y[perm_[k]];
   }
   for (std::size_t c = 0; c < ncol; ++c) cstart[c + 1] += cstart[c];
-  // Per sorted grain k: the rest of its own column, and the next kSpan columns, within
-  // |dy| < reach at build time (sorted by y within a column, so each is one index range).
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::size_t c = col[perm_[k]];
-    for (std::size_t cc = c; cc <= std::min(ncol - 1, c + kSpan); ++cc) {
-      const auto b0 = sy.begin() + std::ptrdiff_t(cc == c ? k + 1 : cstart[cc]);
-      const auto b1 = sy.begin() + std::ptrdiff_t(cstart[cc + 1]);
-      const auto l = std::lower_bound(b0, b1, sy[k] - reach), u = std::lower_bound(l, b1, sy[k] + reach);
-      if (u > l) {
-        lo_.push_back(std::uint32_t(l - sy.begin()));
-        hi_.push_back(std::uint32_t(u - sy.begin()));
-      }
+  // Per sorted grain k in column (cx, cz): the rest of its own column, the next kSpan columns in z,
+  // and the next kSpan columns in x at z offsets -kSpan .. kSpan (2D: only the x ones), each
+  // within |dy| < reach at build time (sorted by y within a column, so each is one index range).
+  auto add_range = [&](std::size_t k, std::size_t cc, bool own) {
+    if (cc >= ncol) return;
+    const auto b0 = sy.begin() + std::ptrdiff_t(own ? k + 1 : cstart[cc]);
+    const auto b1 = sy.begin() + std::ptrdiff_t(cstart[cc + 1]);
+    if (b0 >= b1) return;
+    const auto l = std::lower_bound(b0, b1, sy[k] - reach), u = std::lower_bound(l, b1, sy[k] + reach);
+    if (u > l) {
+      lo_.push_back(std::uint32_t(l - sy.begin()));
+      hi_.push_back(std::uint32_t(u - sy.begin()));
     }
+  };
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t c = col[perm_[k]], cx = c / ncz, cz = c % ncz;
+    add_range(k, c, true);
+    for (std::size_t zz = cz + 1; zz <= std::min(ncz - 1, cz + kSpan); ++zz) add_range(k, cx * ncz + zz, false);
+    for (std::size_t xx = cx + 1; xx <= cx + kSpan; ++xx)
+      for (std::size_t zz = cz >= kSpan ? cz - kSpan : 0; zz <= std::min(ncz - 1, cz + kSpan); ++zz)
+        add_range(k, xx * ncz + zz, false);
     rstart_[k + 1] = std::uint32_t(lo_.size());
   }
   // Blocks of equal work (pairs computed plus one per grain): depends on the list only, never on the threads.
