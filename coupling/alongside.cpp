@@ -7,6 +7,7 @@
 #include "continuum/flow_model.hpp"
 #include "core/errors.hpp"
 #include "core/h5.hpp"
+#include "coupling/column_packing.hpp"
 #include "particles/dem.hpp"
 #include "particles/observables.hpp"
 #include "slipmodel/profile_failure.hpp"
@@ -16,17 +17,6 @@ namespace magpile::coupling {
 namespace {
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
-// Height and solid fraction of the pile at the profile column, now (as dem_run.cpp does from a file).
-void column_state(const dem::Grains& g, double xp, double d, double& H, double& phi) {
-  H = 0;
-  for (std::size_t i = 0; i < g.size(); ++i)
-    if (std::abs(g.x[i] - xp) < 2 * d) H = std::max(H, g.y[i] + g.radius[i]);
-  const double x0 = xp - 3 * d, x1 = xp + 3 * d, y0 = 1.5 * d, y1 = H - 2 * d;
-  double area = 0;
-  for (std::size_t i = 0; i < g.size(); ++i)
-    if (g.x[i] > x0 && g.x[i] < x1 && g.y[i] > y0 && g.y[i] < y1) area += std::numbers::pi * g.radius[i] * g.radius[i];
-  phi = y1 > y0 ? 2.0 * area / (3.0 * (x1 - x0) * (y1 - y0)) : 0.0;
-}
 }  // namespace
 
 Alongside::Alongside(const Params& p, double mu) : p_(p), mu_(mu) {
@@ -51,7 +41,11 @@ void Alongside::on_event(const dem::Simulation& sim, const dem::Observer& obs, s
     AlongsideRecord r;
     r.t_start = obs.ev_t[k];
     r.alpha_start_deg = data[0];
-    column_state(sim.grains(), profile_x_, d_, r.H, r.phi);
+    const auto& g = sim.grains();
+    const ColumnPacking cp = column_packing(g.x.data(), g.y.data(), g.radius.data(), g.size(), profile_x_, d_,
+                                            sim.three_d() ? sim.config().width : 0.0);
+    r.H = cp.H;
+    r.phi = cp.phi;
     if (!(r.H > 4 * d_) || !(r.phi > 0) || !(r.alpha_start_deg > 0)) return;  // no pile (or no slope) at L/4 yet
     Params p = p_;
     p.set_value("continuum.height", r.H, "alongside");

@@ -2,10 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
+#include <vector>
 
 #include "core/errors.hpp"
 #include "core/h5.hpp"
+#include "coupling/column_packing.hpp"
 #include "coupling/kappa_probe.hpp"
 
 namespace magpile::coupling {
@@ -35,19 +36,13 @@ DemRun read_dem_run(const std::string& path) {
 
   // Pile height and packing at the profile column, from the final configuration.
   const auto x = r.doubles("/final/x"), y = r.doubles("/final/y"), dia = r.doubles("/final/diameter");
-  const double half = 2.0 * run.d;
-  double top = 0;
-  for (std::size_t i = 0; i < x.size(); ++i)
-    if (std::abs(x[i] - run.profile_x) < half) top = std::max(top, y[i] + dia[i] / 2);
-  if (!(top > 4 * run.d)) throw InputError("'" + path + "': no pile at the profile column x = " + std::to_string(run.profile_x) + " m");
-  run.surface_height = top;
-  // Area fraction of the discs (sphere cross-sections) in a window of the bulk, clipped to the window.
-  const double x0 = run.profile_x - 3 * run.d, x1 = run.profile_x + 3 * run.d, y0 = 1.5 * run.d, y1 = top - 2 * run.d;
-  double area = 0;
-  for (std::size_t i = 0; i < x.size(); ++i)
-    if (x[i] > x0 && x[i] < x1 && y[i] > y0 && y[i] < y1) area += std::numbers::pi * dia[i] * dia[i] / 4;
-  const double phi_area = area / ((x1 - x0) * (y1 - y0));
-  run.solid_fraction = 2.0 * phi_area / 3.0;  // spheres of diameter d in a slab of thickness d
+  std::vector<double> rad(dia.size());
+  for (std::size_t i = 0; i < dia.size(); ++i) rad[i] = 0.5 * dia[i];
+  run.width = r.attr_double("/parameters", "container.width");
+  const ColumnPacking cp = column_packing(x.data(), y.data(), rad.data(), x.size(), run.profile_x, run.d, run.width);
+  if (!(cp.H > 4 * run.d)) throw InputError("'" + path + "': no pile at the profile column x = " + std::to_string(run.profile_x) + " m");
+  run.surface_height = cp.H;
+  run.solid_fraction = cp.phi;
 
   if (r.exists("/magnetic/F_net")) {
     const double k = bulk_kappa(r.doubles("/magnetic/height_norm"), r.doubles("/magnetic/F_net"));

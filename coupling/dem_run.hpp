@@ -18,7 +18,8 @@ struct DemRun {
   slip::Profile profile;  // depth [d], speed [m/s], sem [m/s]
   double profile_x = 0;   // [m]
   double surface_height = 0;  // pile height H at the profile column [m]
-  double solid_fraction = 0;  // volume fraction phi of the column's bulk (2D: 2/3 of the area fraction)
+  double solid_fraction = 0;  // volume fraction phi of the column's bulk (coupling/column_packing.hpp)
+  double width = 0;           // container.width (3D; 0 in 2D)
   double kappa = -1;          // |F_net| / F_v averaged over the bulk (0.2-0.8 of the height); -1: no magnetic data
 };
 
