@@ -2,6 +2,7 @@
 //   dem run     the pile protocol: grains inserted at the left, observables to HDF5, checkpoints,
 //               --resume, progress on stderr
 //   dem settle  fast mode: a block of grains collapses into a heap (tests, benchmark configurations)
+//   dem bed     3D static bed (§4.3.3): grains fall from a grid and settle; F_a and F_w (kind dem.bed)
 //   dem forces  one force evaluation (and optionally N timed steps) on a frozen configuration
 //   pile        the name issue 3 gives the run command: `dem run` under another name (same options,
 //               same function)
@@ -14,6 +15,7 @@
 #include "particles/dem_io.hpp"
 #include "particles/dem_params.hpp"
 #include "particles/driver.hpp"
+#include "particles/static_bed.hpp"
 
 namespace magpile::app {
 namespace {
@@ -140,6 +142,23 @@ const RegisterCommand reg("dem", [](CLI::App& root) {
     if (so->json) print_json(j);
     else std::cout << "settled heap: alpha = " << j["alpha_final_deg"] << " deg, " << j["grains"] << " grains, "
                    << j["ms_per_step"] << " ms/step; wrote " << so->output << "\n";
+  });
+
+  // `dem bed`: the 3D static bed of §4.3.3 (particles/static_bed.hpp).
+  auto bo = std::make_shared<SettleOpts>();
+  bo->output = "dem-bed.h5";
+  auto* bed_cmd = dem_cmd->add_subcommand("bed", "3D static bed (§4.3.3): grains fall from a grid, settle; F_a and F_w");
+  add_param_options(bed_cmd, bo->p);
+  bed_cmd->add_option("--output,-o", bo->output, "output HDF5 file (kind dem.bed)")->capture_default_str();
+  bed_cmd->add_flag("--json", bo->json, "one JSON summary on stdout");
+  bed_cmd->add_flag("--quiet,-q", bo->quiet, "no progress on stderr");
+  bed_cmd->callback([bo] {
+    auto j = dem::run_static_bed(resolve(bo->p), bo->output, !bo->quiet);
+    j["output"] = bo->output;
+    if (bo->json) print_json(j);
+    else std::cout << "static bed (R = " << j["R"] << ", W = " << j["width_d"] << " d): F_a = " << j["F_a_Fv"] << " F_v, F_w = "
+                   << j["F_w_mg"] << " m g, F_a + F_w = " << j["F_sum_mg"] << " m g; settled " << j["settled"] << " at "
+                   << j["settle_time_s"] << " s; wrote " << bo->output << "\n";
   });
 
   auto fo = std::make_shared<ForceOpts>();

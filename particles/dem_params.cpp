@@ -67,6 +67,26 @@ void declare_dem_parameters(ParamSchema& s) {
             "a threshold crossing must hold this long before an avalanche starts or stops (shorter blips are dropped)", "§4.2.7")
       .real("observables.avalanche_displacement", 0.5, "d", 0, 1e3,
             "a grain displaced more than this between an avalanche's start and stop (or gone) moved: mass moved and depth", "§4.2.7")
+      // 3D observables (§4.3.3-4.3.7; particles/observables_3d.hpp).
+      .real("observables.wall_layer", 1.0, "d", 0, 1e3,
+            "3D: grains whose centre is closer than this to the front or back wall form the near-wall layer of F_a", "§4.3.5", true)
+      .real("observables.width_bin", 0.5, "d", 0, 1e3,
+            "3D: bin width across the box (z) of the volume-fraction and transverse velocity profiles", "Figs 4.31-4.32, 4.35-4.36", true)
+      .real("observables.layer_thickness", 2.0, "d", 0, 1e3,
+            "3D: thickness of the surface layer (top half a grain above the surface line) and of the bulk layer "
+            "(centred halfway between base and surface) of the transverse profiles", "Fig 4.30b", true)
+      .real("observables.center_halfwidth", 0.5, "d", 0, 1e3,
+            "3D: the vertical velocity profile takes grains with |z - W/2| up to this", "Fig 4.30a", true)
+      // Static bed (`dem bed`, §4.3.3; particles/static_bed.hpp).
+      .integer("bed.layers", 8, 1, 1e5, "`dem bed`: layers of the grid the grains start on", "§4.3.3")
+      .real("bed.pitch", 1.1, "1", 1, 10, "`dem bed`: grid pitch, in largest grain diameters", "§4.3.3")
+      .real("bed.jitter", 0.05, "d", 0, 0.5, "`dem bed`: seeded random offset of each grid point in x and z, up to this", "§4.3.3")
+      .real("bed.ke_threshold", 1e-6, "m g d", 0, 1e6,
+            "`dem bed`: settled once the kinetic energy per mobile grain falls below this (per m g d of a mean grain)", "§4.3.3", true)
+      .real("bed.max_time", 2.0, "s", 0, 1e5, "`dem bed`: give up waiting for the threshold after this simulated time", "", true)
+      .real("bed.window", 0.05, "s", 0, 1e5, "`dem bed`: F_a and F_w are averaged over this time after settling", "§4.3.3", true)
+      .boolean("bed.right_wall", true,
+               "`dem bed`: close the open right edge with a wall of fixed grains (the box has no right wall)")
       .integer("checkpoint.every", 1000000, 0, 1e12, "steps between checkpoints (0: none)")
       .integer("settle.n", 300, 1, 1e7, "`dem settle`: grains released as a block against the left wall")
       .real("settle.width", 10, "d", 1, 1e4, "`dem settle`: width of the released block", "", true)
@@ -177,6 +197,10 @@ DemConfig DemConfig::from(const Params& p) {
   c.depth_bin = p.real("observables.depth_bin");
   c.max_depth = p.real("observables.max_depth");
   c.height_bins = p.integer("observables.height_bins");
+  c.wall_layer = p.real("observables.wall_layer");
+  c.width_bin = p.real("observables.width_bin");
+  c.layer_thickness = p.real("observables.layer_thickness");
+  c.center_halfwidth = p.real("observables.center_halfwidth");
   c.average_from = p.real("observables.average_from");
   c.wait_for_outflow = p.boolean("observables.wait_for_outflow");
   c.aval_on = p.real("observables.avalanche_on");

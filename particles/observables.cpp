@@ -17,21 +17,6 @@ namespace magpile::dem {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Means and standard errors per bin from (bin, value) pairs in sampling order.
-void per_bin(const std::vector<double>& bin, const std::vector<double>& val, std::size_t nb, std::vector<double>& mean,
-             std::vector<double>& sem, std::vector<double>& count) {
-  std::vector<std::vector<double>> s(nb);
-  for (std::size_t k = 0; k < bin.size(); ++k) s[std::size_t(bin[k])].push_back(val[k]);
-  mean.assign(nb, kNaN);
-  sem.assign(nb, kNaN);
-  count.assign(nb, 0);
-  for (std::size_t b = 0; b < nb; ++b) {
-    const auto r = mean_sem(s[b]);
-    mean[b] = r.mean;
-    sem[b] = r.sem;
-    count[b] = double(r.n);
-  }
-}
 }  // namespace
 
 const char* event_name(int kind) {
@@ -67,11 +52,12 @@ SurfaceFit fit_surface(const std::vector<double>& x, const std::vector<double>& 
 }
 
 Observer::Observer(const DemConfig& c)
-    : c_(c), nd_(std::size_t(std::ceil(c.max_depth / c.depth_bin))), nh_(std::size_t(c.height_bins)) {}
+    : c_(c), o3_(c), nd_(std::size_t(std::ceil(c.max_depth / c.depth_bin))), nh_(std::size_t(c.height_bins)) {}
 
 std::vector<std::pair<std::string, std::vector<double>*>> Observer::fields() {
   scalars_ = {avg_start_};
-  return {{"t", &t}, {"alpha", &alpha}, {"rough", &rough}, {"ke", &ke}, {"n_grains", &n_grains}, {"n_ins", &n_ins},
+  std::vector<std::pair<std::string, std::vector<double>*>> f{
+          {"t", &t}, {"alpha", &alpha}, {"rough", &rough}, {"ke", &ke}, {"n_grains", &n_grains}, {"n_ins", &n_ins},
           {"n_rem", &n_rem}, {"z_mean", &z_mean}, {"speed", &speed}, {"aval_signal", &aval_signal}, {"aval_count", &aval_count}, {"ev_t", &ev_t}, {"ev_kind", &ev_kind},
           {"ev_data", &ev_data}, {"pd_bin", &pd_bin_}, {"pd_speed", &pd_speed_}, {"pd_vx", &pd_vx_},
           {"ph_bin", &ph_bin_}, {"ph_speed", &ph_speed_}, {"ph_vx", &ph_vx_}, {"pm_bin", &pm_bin_},
@@ -80,6 +66,9 @@ std::vector<std::pair<std::string, std::vector<double>*>> Observer::fields() {
           {"scalars", &scalars_}, {"sn_t", &sn_t_}, {"sn_n", &sn_n_}, {"sn_x", &sn_x_}, {"sn_y", &sn_y_},
           {"sn_vx", &sn_vx_}, {"sn_vy", &sn_vy_}, {"sn_w", &sn_w_}, {"sn_r", &sn_r_}, {"sn_fixed", &sn_fixed_},
           {"sn_id", &sn_id_}, {"sn_fnet", &sn_fnet_}};
+  if (c_.dim == 3)
+    for (auto& [name, v] : o3_.fields()) f.emplace_back("o3_" + name, v);
+  return f;
 }
 
 void Observer::after_restore() {
@@ -121,6 +110,10 @@ void Observer::sample(Simulation& sim) {
   if (averaging() && std::isfinite(s.alpha_deg) && sim.steps() % c_.profile_every == 0) {
     sample_profile(sim, s);
     if (c_.R > 0) sample_magnetic(sim, s);
+    if (sim.three_d()) {
+      o3_.sample_walls(sim);
+      o3_.sample_profiles(sim, s.line.a, s.line.b);
+    }
   }
 }
 
@@ -368,6 +361,7 @@ nlohmann::json Observer::summary() const {
                    {"alpha_samples", a.n}, {"roughness_mean_d", rr.mean}, {"events", counts},
                    {"average_start_s", averaging() ? nlohmann::json(avg_start_) : nlohmann::json(nullptr)}};
   if (!alpha.empty()) j["alpha_last_deg"] = alpha.back();
+  if (c_.dim == 3) j.update(o3_.summary());
   return j;
 }
 
@@ -429,6 +423,8 @@ void Observer::write(H5Writer& w) const {
     w.dataset("/magnetic/F_net_sem", e, "F_v", "standard error of /magnetic/F_net");
     w.attr("/magnetic", "F_v_N", c_.Fv);
   }
+
+  if (c_.dim == 3) o3_.write(w);
 
   std::vector<std::string> kinds;
   for (double k : ev_kind) kinds.emplace_back(event_name(int(k)));

@@ -18,6 +18,8 @@
 //    (hysteresis), each crossing held for avalanche_min_duration (shorter blips are dropped);
 //    a stop records alpha before and after, the depth motion reached and the mass moved (grains
 //    displaced by more than avalanche_displacement d between start and stop).
+//  * in 3D (sim.dimension = 3) also the wall forces F_a, F_w and the transverse profiles of
+//    particles/observables_3d.hpp, on the profile samples; written under /walls and /profile3d.
 // All state is plain named vectors so a checkpoint can store and restore it exactly.
 #pragma once
 #include <cstdint>
@@ -27,6 +29,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "particles/dem.hpp"
+#include "particles/observables_3d.hpp"
 #include "particles/statistics.hpp"
 
 namespace magpile {
@@ -59,6 +62,7 @@ class Observer {
   std::size_t write_snapshots(const std::string& path, const std::string& xmf, const Params& p) const;
   nlohmann::json summary() const;
   MeanSem alpha_average() const;
+  const Observer3d& obs3d() const { return o3_; }
   bool averaging() const { return avg_start_ == avg_start_; }
 
   // Time series (one entry per sample).
@@ -79,6 +83,7 @@ class Observer {
   void close_avalanche(const Grains& g, double t_stop, double alpha_after);
 
   DemConfig c_;
+  Observer3d o3_;  // sampled and written only in 3D
   std::size_t nd_, nh_;
   double avg_start_ = std::numeric_limits<double>::quiet_NaN();
   // per-sample bin means, as (bin, value) pairs, so they serialise as flat vectors
