@@ -16,3 +16,7 @@ add_test(NAME continuum_mpi2 COMMAND mpirun --allow-run-as-root --oversubscribe 
 add_test(NAME study_quick_paired_fast COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_quick_paired.sh
   $<TARGET_FILE:magpile> ${PROJECT_SOURCE_DIR})
 set_tests_properties(study_quick_paired_fast PROPERTIES TIMEOUT 900 PROCESSORS 2)
+
+# The 3D pile through the study runner, with the regression test of its angles.
+add_test(NAME study_3d_fast COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_3d_fast.sh $<TARGET_FILE:magpile> ${PROJECT_SOURCE_DIR})
+set_tests_properties(study_3d_fast PROPERTIES TIMEOUT 600 PROCESSORS 2)

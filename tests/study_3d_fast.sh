@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# The 3D pile in the study runner (studies/fig4_24_26.toml --fast: L = 10 d, W = 3 d, R = 0 and 2, 1.5 s),
+# and the regression test of its angles against tests/reference/fig4_24_26_fast.json
+# (regenerate with: bash scripts/regenerate-references.sh).
+set -u
+bin=$(realpath "$1"); src=$(realpath "$2")
+py=/usr/bin/python3
+work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
+"$bin" study run "$src/studies/fig4_24_26.toml" --fast --jobs 2 --out "$work" --no-plot --json > "$work/study.json" 2> "$work/err" \
+  || { echo "FAIL: study run exited $?"; tail -20 "$work/err"; exit 1; }
+"$py" - "$work" "$src/tests/reference/fig4_24_26_fast.json" <<'PY'
+import json, math, os, sys
+import h5py
+work, refpath = sys.argv[1], sys.argv[2]
+ref = json.load(open(refpath))
+failed = 0
+def check(cond, what):
+    global failed
+    if not cond:
+        failed += 1
+        print("FAIL:", what)
+d = os.path.join(work, "fig4_24_26-fast")
+for p in ref["points"]:
+    f = h5py.File(os.path.join(d, f"magnet.R_{p['R']:g}.h5"), "r")
+    W = f["/parameters"].attrs["container.width"]
+    g = f["/final"]
+    z, dia = g["z"][()], g["diameter"][()]
+    # Physics: every grain between the front and back walls (overlap < 10 % of d), the pile spans the box.
+    check(len(z) > 50, f"R = {p['R']}: a pile ({len(z)} grains)")
+    check(bool((z > 0.4 * dia).all() and (z < W - 0.4 * dia).all()), f"R = {p['R']}: grains inside the walls")
+    a, s = f["/repose"].attrs["alpha_mean_deg"], f["/repose"].attrs["alpha_sem_deg"]
+    lim = 3 * math.hypot(s, p["alpha_sem_deg"]) + ref["alpha_scatter_deg"]
+    check(abs(a - p["alpha_deg"]) <= lim, f"R = {p['R']}: alpha {a:.2f} deg against the reference {p['alpha_deg']:.2f} +- {lim:.2f}")
+    print(f"R = {p['R']}: alpha = {a:.2f} +- {s:.2f} deg (reference {p['alpha_deg']:.2f}), {len(z)} grains")
+sys.exit(1 if failed else 0)
+PY
