@@ -44,6 +44,7 @@
 // the dip can at most take away the walls' whole R = 0 contribution. Table 2.2 (mu = mu_w = 0.5, kappa = 0.4,
 // m_w = f_c = zeta_1 = 1): a_c = 0.6 at W = 3 d and 2 at W = 10 d, against the DEM's F_a/F_v = 0.08-0.19.
 // Negative a_w (F_a pushing grains onto the walls, W >= 6 d at R < 1.5) adds |s_a| to sigma_w at every depth.
+// (Thesis slip: §4.3.1 says the container *length* was varied between 3 and 10 d; it is the width W, Table 2.2.)
 // Janssen (continuum.janssen): d sigma_n/dz = s - w(z) with the clipped w, solved piecewise in closed form.
 #pragma once
 #include <cmath>
