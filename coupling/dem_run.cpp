@@ -39,6 +39,11 @@ DemRun read_dem_run(const std::string& path) {
   std::vector<double> rad(dia.size());
   for (std::size_t i = 0; i < dia.size(); ++i) rad[i] = 0.5 * dia[i];
   run.width = r.attr_double("/parameters", "container.width");
+  run.dimension = int(r.attr_int("/parameters", "sim.dimension"));
+  if (run.dimension == 3 && r.exists("/walls")) {
+    const double a = r.attr_double("/walls", "F_a_Fv");
+    if (std::isfinite(a)) run.wall_attraction = a;
+  }
   const ColumnPacking cp = column_packing(x.data(), y.data(), rad.data(), x.size(), run.profile_x, run.d, run.width);
   if (!(cp.H > 4 * run.d)) throw InputError("'" + path + "': no pile at the profile column x = " + std::to_string(run.profile_x) + " m");
   run.surface_height = cp.H;

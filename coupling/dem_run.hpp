@@ -1,6 +1,8 @@
 // What the coupling layer reads from one DEM run file (kind dem.run, docs/hdf5-schema.md): the
 // angle of repose, the velocity profile at x = L/4, the magnetic cancellation F_net/F_v and, from
-// the final configuration, the pile height and packing at the profile column.
+// the final configuration, the pile height and packing at the profile column; in 3D also the
+// transverse magnetic force F_a on the near-wall grains (§4.3.5), which calibrates the continuum's
+// wall attraction the way F_net calibrates kappa.
 #pragma once
 #include <string>
 #include <vector>
@@ -19,7 +21,9 @@ struct DemRun {
   double profile_x = 0;   // [m]
   double surface_height = 0;  // pile height H at the profile column [m]
   double solid_fraction = 0;  // volume fraction phi of the column's bulk (coupling/column_packing.hpp)
+  int dimension = 2;          // sim.dimension
   double width = 0;           // container.width (3D; 0 in 2D)
+  double wall_attraction = 0; // 3D: F_a / F_v near the front/back walls (/walls@F_a_Fv; 0 if absent)
   double kappa = -1;          // |F_net| / F_v averaged over the bulk (0.2-0.8 of the height); -1: no magnetic data
 };
 

@@ -71,6 +71,10 @@ Params continuum_params(const Params& base, const DemRun& run, const Calibration
   p.set_value("walls.p", run.walls_p, origin);
   p.set_value("walls.beta", run.walls_beta, origin);
   p.set_value("walls.mu", run.walls_mu, origin);
+  p.set_value("sim.dimension", static_cast<long long>(run.dimension), origin);
+  p.set_value("container.width", run.width, origin);
+  // The continuum's F_a = a_w R m g (continuum/column_static.hpp) with the run's own F_a / F_v.
+  p.set_value("continuum.wall_attraction", std::clamp(run.wall_attraction, -1.0, 1.0), origin);
   p.set_value("continuum.height", run.surface_height, origin);
   p.set_value("continuum.phi", cal.phi, origin);
   p.set_value("continuum.kappa", cal.kappa, origin);
@@ -82,10 +86,39 @@ Params continuum_params(const Params& base, const DemRun& run, const Calibration
 
 }  // namespace
 
+namespace {
+
+// With walls (2D wall models, or the front/back walls of a 3D box) the continuum's alpha_max at R = 0
+// is atan(mu) plus the walls' share, so mu = tan alpha_r(0) would count the walls twice: mu is the
+// root of alpha_max(mu; R = 0) = alpha_r(0) instead (bisection; alpha_max rises with mu).
+void calibrate_mu_with_walls(const std::vector<DemRun>& runs, const Params& base, Calibration& cal) {
+  const auto zero = std::find_if(runs.begin(), runs.end(), [](const DemRun& r) { return r.R == 0; });
+  if (zero == runs.end() || (zero->walls == "none" && zero->dimension != 3)) return;
+  const double target = std::atan(cal.mu);
+  auto alpha_at = [&](double mu) {
+    Calibration c = cal;
+    c.mu = mu;
+    return continuum::max_stable_angle(continuum::column_from_params(continuum_params(base, *zero, c))).alpha_max;
+  };
+  double lo = 1e-3, hi = cal.mu;
+  if (alpha_at(lo) > target) {
+    cal.mu = lo;  // the walls alone hold the column above alpha_r(0)
+    return;
+  }
+  for (int k = 0; k < 60; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (alpha_at(mid) < target ? lo : hi) = mid;
+  }
+  cal.mu = 0.5 * (lo + hi);
+}
+
+}  // namespace
+
 PairedResult compare(const std::vector<DemRun>& runs_in, const Params& base, const PairedOptions& opts) {
   PairedResult res;
   res.opts = opts;
   res.cal = calibrate(runs_in, opts.kappa_default);
+  calibrate_mu_with_walls(runs_in, base, res.cal);
   auto runs = runs_in;
   std::sort(runs.begin(), runs.end(), [](const DemRun& a, const DemRun& b) { return a.R < b.R; });
   for (const auto& run : runs) {
