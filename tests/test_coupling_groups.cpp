@@ -168,3 +168,23 @@ TEST_CASE("grouped paired study end to end: d alpha/dR per container length in t
   CHECK(out["paired_groups"]["groups"].size() == 2);
   fs::remove_all(dir);
 }
+
+TEST_CASE("with front/back walls (3D) mu is calibrated so the continuum's alpha_max(R = 0) is alpha_r(0)", "[coupling]") {
+  // The walls add their own share to the continuum's alpha_max; taking mu = tan alpha_r(0) would count it twice.
+  const Params base = Params::resolve(schema(), std::string("2d"), std::nullopt, {});
+  std::vector<coupling::DemRun> runs;
+  for (double R : {0.0, 1.0, 2.0}) {
+    auto r = run(R, 30.0, 0.5, 8e-3, 20e-3);
+    r.dimension = 3;
+    r.width = 2.4e-3;
+    r.wall_attraction = 0.1;
+    runs.push_back(r);
+  }
+  const auto res = coupling::compare(runs, base, {});
+  CHECK(res.cal.mu < std::tan(30.0 * std::numbers::pi / 180) - 0.02);
+  CHECK(res.points.front().cont_alpha == Approx(30.0).margin(1e-6));
+  // Without walls the closed form stands: mu = tan alpha_r(0).
+  for (auto& r : runs) r.dimension = 2, r.width = 0;
+  const auto flat = coupling::compare(runs, base, {});
+  CHECK(flat.cal.mu == Approx(std::tan(30.0 * std::numbers::pi / 180)).epsilon(1e-12));
+}
