@@ -29,10 +29,20 @@ LABELS = {
     "/magnetic/F_total:mean": "$F_{total}/F_v$, mean over height",
     "/magnetic/F_net:mean": "$F_{net}/F_v$, mean over height",
     "/profile/speed": "speed at the surface $v(0)$ [m/s]",
+    "/walls@F_a_Fv": "$F_a/F_v$ near the front/back walls (+: towards the bulk)",
+    "/walls@F_w_mg": "$F_w/(mg)$ per wall-touching grain",
+    "/walls@F_a_mg": "$F_a/(mg)$ near the front/back walls",
+    "/walls@F_sum_mg": "$(F_a + F_w)/(mg)$",
+    "/bed@F_a_Fv": "$F_a/F_v$ (static bed)",
+    "/bed@F_w_Fv": "$F_w/F_v$ (static bed)",
+    "/bed@F_w_mg": "$F_w/(mg)$ (static bed)",
+    "/profile3d/volume_fraction_surface:mean": "surface volume fraction, mean across the width",
+    "/profile3d/volume_fraction_bulk:mean": "bulk volume fraction, mean across the width",
 }
 XLABELS = {"magnet.R": "cohesion strength R", "walls.p": "wall fraction p", "walls.beta": "wall drag $\\beta$",
            "friction.mu": "friction coefficient $\\mu$", "contact.e": "restitution e",
-           "container.length": "container length L [m]"}
+           "container.length": "container length L [m]", "container.width": "container width W [m]",
+           "walls.mu": "wall friction $\\mu_w$"}
 
 
 def text(v):
@@ -80,6 +90,8 @@ def series_label(groups, key, codes, d):
             parts.append(f"{g}={codes[g][int(v)]}")
         elif g == "container.length" and d:
             parts.append(f"L = {v / d:.4g} d")
+        elif g == "container.width" and d:
+            parts.append(f"W = {v / d:.3g} d")
         else:
             parts.append(f"{g}={v:g}")
     return ", ".join(parts) or "magpile"
@@ -127,6 +139,8 @@ def run_profiles(axes, files, fig_kind):
                 zz = np.linspace(z[ok][0], z[ok][-1], 30)
                 axes[0].plot(v[ok][0] * np.exp(-(zz - zz[0]) / 3.8), zz, "k--", lw=1,
                              label="thesis R = 0: $e^{-z/\\lambda}$, $\\lambda$ = 3.8 d")
+    if fig_kind == "profile3d":
+        return profiles_3d(axes, files)
     if fig_kind == "magnetic":
         for ax, name, ref, band in zip(axes, ("F_{total}", "F_{net}"), (-1.76, -0.4), (None, (-0.5, -0.25))):
             ax.axvline(ref, color="k", ls="--", lw=1, label=f"thesis bulk {ref:g} $F_v$")
@@ -146,6 +160,46 @@ def run_profiles(axes, files, fig_kind):
         ax.legend(fontsize=7)
 
 
+def profiles_3d(axes, files):
+    """3D box (Figs 4.31-4.36): volume fraction across the width (surface, bulk), speed against height in the
+    central strip, speed across the width (surface, bulk); one line per run."""
+    panels = [("volume_fraction_surface", "z", "volume fraction", "surface layer across the width (Fig 4.32)"),
+              ("volume_fraction_bulk", "z", "volume fraction", "bulk layer across the width (Fig 4.31)"),
+              ("speed_vs_height", "height_norm", "mean speed [m/s]", "speed against height, central strip (Figs 4.33-4.34)"),
+              ("speed_vs_z_surface", "z_norm", "mean speed [m/s]", "surface speed across the width (Fig 4.35)"),
+              ("speed_vs_z_bulk", "z_norm", "mean speed [m/s]", "bulk speed across the width (Fig 4.36)")]
+    for path in files:
+        try:
+            r = h5py.File(path, "r")
+        except OSError:
+            continue
+        if "/profile3d" not in r:
+            continue
+        R = float(r["/parameters"].attrs["magnet.R"])
+        W = float(r["/parameters"].attrs["container.width"])
+        dd = float(r["/parameters"].attrs["grain.diameter"])
+        for ax, (name, xname, ylab, title) in zip(axes, panels):
+            y, e = r["/profile3d/" + name][()], np.nan_to_num(r["/profile3d/" + name + "_sem"][()])
+            xv = r["/profile3d/" + xname][()]
+            if xname == "z":
+                xv = xv / dd
+            ok = np.isfinite(y)
+            if name == "speed_vs_height":
+                ax.errorbar(y[ok], xv[ok], xerr=e[ok], fmt="o-", ms=3, capsize=2, label=f"R = {R:g}, W = {W / dd:.3g} d")
+            else:
+                ax.errorbar(xv[ok], y[ok], yerr=e[ok], fmt="o-", ms=3, capsize=2, label=f"R = {R:g}, W = {W / dd:.3g} d")
+    for ax, (name, xname, ylab, title) in zip(axes, panels):
+        if name == "speed_vs_height":
+            ax.set_xlabel(ylab)
+            ax.set_ylabel("height / surface height")
+        else:
+            ax.set_xlabel({"z": "z [d] (front wall at 0)", "z_norm": "transverse position (0 front wall, 1 back wall)"}[xname])
+            ax.set_ylabel(ylab)
+        ax.set_title(title, fontsize=9)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+
+
 def main(summary, png):
     f = h5py.File(summary, "r")
     names, cols = [], []
@@ -161,6 +215,7 @@ def main(summary, png):
     table = dict(zip(names, cols))
     # A column "..._sem..." whose "..._mean..." partner is also aggregated becomes that column's error bars.
     errs = {n.replace("_sem", "_mean"): n for n in names if "_sem" in n and n.replace("_sem", "_mean") in names}
+    errs.update({n[:-4]: n for n in names if n.endswith("_sem") and n[:-4] in names})  # X and X_sem
     ycols = [n for n in names if n.startswith("/") and n not in errs.values()]
     # Only the parameters that vary among the runs name a series; if x itself does not vary, a varying one
     # becomes the x axis (a fast mode at R = 0 only, sweeping e.g. walls.beta).
@@ -175,6 +230,8 @@ def main(summary, png):
         extra.append(("magnetic", 2))
     if any(c.startswith("/profile/") for c in ycols):
         extra.append(("profile", 1))
+    if any(c.startswith("/profile3d/") for c in ycols):
+        extra.append(("profile3d", 5))
     grouped = "paired_groups" in f
     npan = len(ycols) + sum(n for _, n in extra) + (1 if grouped else 0)
     fig, axes = plt.subplots(npan, 1, figsize=(6.4, 3.6 * npan), squeeze=False)
