@@ -36,6 +36,8 @@ LABELS = {
     "/bed@F_a_Fv": "$F_a/F_v$ (static bed)",
     "/bed@F_w_Fv": "$F_w/F_v$ (static bed)",
     "/bed@F_w_mg": "$F_w/(mg)$ (static bed)",
+    "/bed@F_a_mg": "$F_a/(mg)$ (static bed)",
+    "/bed@F_sum_mg": "$(F_a + F_w)/(mg)$ (static bed)",
     "/profile3d/volume_fraction_surface:mean": "surface volume fraction, mean across the width",
     "/profile3d/volume_fraction_bulk:mean": "bulk volume fraction, mean across the width",
 }
