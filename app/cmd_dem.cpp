@@ -156,9 +156,12 @@ const RegisterCommand reg("dem", [](CLI::App& root) {
     auto j = dem::run_static_bed(resolve(bo->p), bo->output, !bo->quiet);
     j["output"] = bo->output;
     if (bo->json) print_json(j);
-    else std::cout << "static bed (R = " << j["R"] << ", W = " << j["width_d"] << " d): F_a = " << j["F_a_Fv"] << " F_v, F_w = "
-                   << j["F_w_mg"] << " m g, F_a + F_w = " << j["F_sum_mg"] << " m g; settled " << j["settled"] << " at "
-                   << j["settle_time_s"] << " s; wrote " << bo->output << "\n";
+    else {
+      auto num = [&](const char* k) { return j[k].is_null() ? std::string("n/a") : std::to_string(j[k].get<double>()); };
+      std::cout << "static bed (R = " << num("R") << ", W = " << num("width_d") << " d): F_a = " << num("F_a_Fv")
+                << " F_v = " << num("F_a_mg") << " m g, F_w = " << num("F_w_mg") << " m g, F_a + F_w = " << num("F_sum_mg")
+                << " m g; settled " << j["settled"] << " at " << num("settle_time_s") << " s; wrote " << bo->output << "\n";
+    }
   });
 
   auto fo = std::make_shared<ForceOpts>();

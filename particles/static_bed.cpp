@@ -198,7 +198,8 @@ nlohmann::json run_static_bed(const Params& p, const std::string& output, bool p
     h.attr("/bed", "ke_per_grain_mgd", ke);
     h.attr("/bed", "window_s", b.window);
     h.attr("/bed", "mobile_grains", std::int64_t(mobile));
-    for (const char* k : {"F_a_Fv_sem_grains", "F_a_mg_sem_grains", "F_w_mg_sem_grains"})
+    for (const char* k : {"F_a_Fv_sem_grains", "F_a_mg_sem_grains", "F_w_mg_sem_grains", "F_w_Fv_sem_grains",
+                          "F_sum_Fv_sem_grains", "F_sum_mg_sem_grains"})
       h.attr("/bed", k, j[k].is_null() ? std::numeric_limits<double>::quiet_NaN() : j[k].get<double>());
     h.attr("/bed", "wall_s", wall);
     h.commit();
