@@ -2,7 +2,8 @@
 // static bed (particles/static_bed.hpp): the sphere-slab volume against its closed form, the
 // volume fraction of a hand-built simple cubic lattice (pi/6, and the cap volumes of thinner
 // bins), the sign convention of F_a on hand-made configurations with the closed-form dipole
-// force, F_w of a grain pressed on a wall by gravity, and a tiny static bed at R = 0.
+// force, F_w of a grain pressed on a wall by gravity, a tiny static bed at R = 0, and the 3D
+// observer state through a checkpoint.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -13,6 +14,8 @@
 #include "core/errors.hpp"
 #include "core/h5.hpp"
 #include "particles/dem.hpp"
+#include "particles/dem_io.hpp"
+#include "particles/driver.hpp"
 #include "particles/observables_3d.hpp"
 #include "particles/static_bed.hpp"
 #include "test_dem_util.hpp"
@@ -161,4 +164,43 @@ TEST_CASE("bad 3D observable and bed input names the key", "[dem][obs3d]") {
   CHECK_THAT(message([] { params({"bed.pitch=0.9"}, "3d"); }), Catch::Contains("bed.pitch"));
   CHECK_THAT(message([] { run_static_bed(params({"bed.jitter=0.4"}, "3d"), "", false); }), Catch::Contains("bed.jitter"));
   CHECK_THAT(message([] { run_static_bed(params({}, "2d"), "", false); }), Catch::Contains("sim.dimension"));
+}
+
+TEST_CASE("3D pile: the wall forces and profiles survive checkpoint and resume bit for bit", "[dem][obs3d]") {
+  // The Observer carries the Observer3d state in its checkpoint fields: a run killed after the
+  // first checkpoint and resumed writes the same /walls and /profile3d as the uninterrupted run.
+  const std::vector<std::string> sets{"container.length=8e-3", "insert.interval=150", "time.duration=0.1",
+                                      "checkpoint.every=10000", "magnet.R=2", "observables.every=100",
+                                      "observables.profile_every=100", "observables.skip_left=1",
+                                      "observables.skip_right=1", "observables.min_height=0.5",
+                                      "observables.wait_for_outflow=false"};
+  const Params p = params(sets, "3d");
+  const std::string base = "/tmp/magpile_obs3d_pile_" + std::to_string(getpid());
+  RunOptions a;
+  a.output = base + "_a.h5";
+  a.checkpoint = base + "_a.ckpt.h5";
+  a.progress = false;
+  const auto ja = run_pile(p, a);
+  RunOptions b = a;
+  b.output = base + "_b.h5";
+  b.checkpoint = base + "_b.ckpt.h5";
+  b.max_steps = 10000;
+  run_pile(p, b);
+  RunOptions c = b;
+  c.max_steps = -1;
+  c.resume = b.checkpoint;
+  const auto jc = run_pile(params_from_file(H5Reader(b.checkpoint), magpile::dem::testing::schema()), c);
+  CHECK(ja["wall_samples"].get<std::size_t>() > 10);
+  CHECK(jc["F_a_Fv"] == ja["F_a_Fv"]);
+  H5Reader ra(a.output), rb(b.output);
+  for (const char* k : {"/walls/series/F_a", "/walls/series/F_w_mg", "/walls/F_a", "/profile3d/volume_fraction_bulk",
+                        "/profile3d/speed_vs_z_surface", "/profile3d/speed_vs_height"}) {
+    INFO(k);
+    const auto va = ra.doubles(k), vb = rb.doubles(k);
+    REQUIRE(va.size() == vb.size());
+    bool same = true;
+    for (std::size_t i = 0; i < va.size(); ++i) same &= (va[i] == vb[i]) || (std::isnan(va[i]) && std::isnan(vb[i]));
+    CHECK(same);
+  }
+  for (const auto& f : {a.output, a.checkpoint, b.output, b.checkpoint}) std::remove(f.c_str());
 }
