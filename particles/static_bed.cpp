@@ -198,9 +198,17 @@ nlohmann::json run_static_bed(const Params& p, const std::string& output, bool p
     h.attr("/bed", "ke_per_grain_mgd", ke);
     h.attr("/bed", "window_s", b.window);
     h.attr("/bed", "mobile_grains", std::int64_t(mobile));
-    for (const char* k : {"F_a_Fv_sem_grains", "F_a_mg_sem_grains", "F_w_mg_sem_grains", "F_w_Fv_sem_grains",
-                          "F_sum_Fv_sem_grains", "F_sum_mg_sem_grains"})
-      h.attr("/bed", k, j[k].is_null() ? std::numeric_limits<double>::quiet_NaN() : j[k].get<double>());
+    auto num = [&](const std::string& k) {
+      return !j.contains(k) || j[k].is_null() ? std::numeric_limits<double>::quiet_NaN() : j[k].get<double>();
+    };
+    // Each result X with its grain-to-grain standard error, the one that matters for a bed at rest, as
+    // /bed@X_sem_grains and again as /bed@X + /bed@X_sem (the pair the study runner and plots read;
+    // /walls@X_sem is the much smaller time-series error).
+    for (const std::string k : {"F_a_Fv", "F_a_mg", "F_w_mg", "F_w_Fv", "F_sum_Fv", "F_sum_mg"}) {
+      h.attr("/bed", k + "_sem_grains", num(k + "_sem_grains"));
+      h.attr("/bed", k, num(k));
+      h.attr("/bed", k + "_sem", num(k + "_sem_grains"));
+    }
     h.attr("/bed", "wall_s", wall);
     h.commit();
   }
