@@ -1,4 +1,4 @@
-// `magpile dem ...`: the 2D DEM pile simulator (thesis Ch. 2 §2.5, Ch. 4 §4.2).
+// `magpile dem ...`: the DEM pile simulator, 2D (thesis §2.5, §4.2) and 3D (§2.6, §4.3).
 //   dem run     the pile protocol: grains inserted at the left, observables to HDF5, checkpoints,
 //               --resume, progress on stderr
 //   dem settle  fast mode: a block of grains collapses into a heap (tests, benchmark configurations)
@@ -124,7 +124,7 @@ void add_run_command(CLI::App* parent, const std::string& name, const std::strin
 }
 
 const RegisterCommand reg("dem", [](CLI::App& root) {
-  auto* dem_cmd = root.add_subcommand("dem", "2D DEM pile simulator (thesis §2.5, §4.2)");
+  auto* dem_cmd = root.add_subcommand("dem", "DEM pile simulator, 2D (thesis §2.5, §4.2) or 3D between front and back walls (§2.6, §4.3)");
   dem_cmd->require_subcommand(1);
 
   add_run_command(dem_cmd, "run", "build a pile by inserting grains; observables to HDF5");
