@@ -128,7 +128,7 @@ const RegisterCommand reg("dem", [](CLI::App& root) {
   dem_cmd->require_subcommand(1);
 
   add_run_command(dem_cmd, "run", "build a pile by inserting grains; observables to HDF5");
-  add_run_command(&root, "pile", "2D DEM pile run (thesis §2.5.4, §4.2): the same as `magpile dem run`");
+  add_run_command(&root, "pile", "DEM pile run, 2D or 3D (thesis §2.5.4, §4.2, §4.3): the same as `magpile dem run`");
 
   auto so = std::make_shared<SettleOpts>();
   auto* settle_cmd = dem_cmd->add_subcommand("settle", "fast mode: release a block of grains and let it settle");
