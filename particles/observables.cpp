@@ -390,37 +390,25 @@ void Observer::write(H5Writer& w) const {
   w.attr("/repose", "average_start_s", averaging() ? avg_start_ : kNaN);
   w.attr("/repose", "sem_method", "sqrt(var 2 tau_int / n), tau_int with Sokal window 5 tau");
 
-  std::vector<double> m, e, n, depth(nd_), hnorm(nh_);
+  std::vector<double> depth(nd_), hnorm(nh_);
   for (std::size_t b = 0; b < nd_; ++b) depth[b] = (double(b) + 0.5) * c_.depth_bin;
   for (std::size_t b = 0; b < nh_; ++b) hnorm[b] = (double(b) + 0.5) / double(nh_);
   w.dataset("/profile/depth", depth, "d", "depth below the surface line at x = profile_x L (bin centres)");
-  per_bin(pd_bin_, pd_speed_, nd_, m, e, n);
-  w.dataset("/profile/speed", m, "m s^-1", "time-averaged mean speed against depth");
-  w.dataset("/profile/speed_sem", e, "m s^-1", "standard error of /profile/speed (autocorrelation allowed for)");
-  w.dataset("/profile/samples", n, "1", "samples in which the depth bin held grains");
-  per_bin(pd_bin_, pd_vx_, nd_, m, e, n);
-  w.dataset("/profile/vx", m, "m s^-1", "time-averaged mean horizontal velocity against depth");
-  w.dataset("/profile/vx_sem", e, "m s^-1", "standard error of /profile/vx");
+  write_binned(w, "/profile/speed", pd_bin_, pd_speed_, nd_, "m s^-1", "time-averaged mean speed against depth", "/profile/samples", "samples in which the depth bin held grains");
+  write_binned(w, "/profile/vx", pd_bin_, pd_vx_, nd_, "m s^-1", "time-averaged mean horizontal velocity against depth");
   w.dataset("/profile/height_norm", hnorm, "1", "normalised height (base 0, surface line 1), bin centres");
-  per_bin(ph_bin_, ph_speed_, nh_, m, e, n);
-  w.dataset("/profile/speed_vs_height", m, "m s^-1", "time-averaged mean speed against normalised height");
-  w.dataset("/profile/speed_vs_height_sem", e, "m s^-1", "standard error of /profile/speed_vs_height");
-  per_bin(ph_bin_, ph_vx_, nh_, m, e, n);
-  w.dataset("/profile/vx_vs_height", m, "m s^-1", "time-averaged mean horizontal velocity against normalised height");
+  write_binned(w, "/profile/speed_vs_height", ph_bin_, ph_speed_, nh_, "m s^-1", "time-averaged mean speed against normalised height");
+  write_binned(w, "/profile/vx_vs_height", ph_bin_, ph_vx_, nh_, "m s^-1", "time-averaged mean horizontal velocity against normalised height");
   w.attr("/profile", "x_m", c_.profile_x * c_.length);
   w.attr("/profile", "halfwidth_m", c_.profile_halfwidth * c_.d_mean);
 
   if (c_.R > 0) {
     w.dataset("/magnetic/height_norm", hnorm, "1", "normalised height, bin centres");
-    per_bin(pm_bin_, pm_total_, nh_, m, e, n);
-    w.dataset("/magnetic/F_total", m, "F_v", "time-averaged sum of radial dipole forces F.r^ per grain (negative: attraction)");
-    w.dataset("/magnetic/F_total_sem", e, "F_v", "standard error of /magnetic/F_total");
+    write_binned(w, "/magnetic/F_total", pm_bin_, pm_total_, nh_, "F_v", "time-averaged sum of radial dipole forces F.r^ per grain (negative: attraction)");
     std::vector<double> bin_net, val_net;
     for (std::size_t k = 0; k < pm_net_.size(); ++k)
       if (std::isfinite(pm_net_[k])) { bin_net.push_back(pm_bin_[k]); val_net.push_back(pm_net_[k]); }
-    per_bin(bin_net, val_net, nh_, m, e, n);
-    w.dataset("/magnetic/F_net", m, "F_v", "time-averaged F_total / touching neighbours per grain");
-    w.dataset("/magnetic/F_net_sem", e, "F_v", "standard error of /magnetic/F_net");
+    write_binned(w, "/magnetic/F_net", bin_net, val_net, nh_, "F_v", "time-averaged F_total / touching neighbours per grain");
     w.attr("/magnetic", "F_v_N", c_.Fv);
   }
 

@@ -38,6 +38,16 @@ void per_bin(const std::vector<double>& bin, const std::vector<double>& val, std
   }
 }
 
+void write_binned(H5Writer& w, const std::string& path, const std::vector<double>& bin, const std::vector<double>& val,
+                  std::size_t nb, const std::string& unit, const std::string& what, const std::string& samples,
+                  const std::string& samples_what) {
+  std::vector<double> m, e, n;
+  per_bin(bin, val, nb, m, e, n);
+  w.dataset(path, m, unit, what);
+  w.dataset(path + "_sem", e, unit, "standard error of " + path + " (autocorrelation allowed for)");
+  if (!samples.empty()) w.dataset(samples, n, "1", samples_what);
+}
+
 Observer3d::Observer3d(const DemConfig& c)
     : c_(c),
       x_lo_(c.skip_left * c.d_mean),
@@ -235,17 +245,11 @@ void Observer3d::write(H5Writer& w) const {
   w.dataset("/walls/series/n_layer", n_layer_, "1", "grains in the near-wall layers (bulk of the box)");
   w.dataset("/walls/series/n_touch", n_touch_, "1", "grains touching the front or back wall (bulk of the box)");
   const std::size_t nc = cells();
-  std::vector<double> xc(nc), m, e, n;
+  std::vector<double> xc(nc);
   for (std::size_t c = 0; c < nc; ++c) xc[c] = std::min(c_.length, (double(c) + 0.5) * c_.bin_width * c_.d_mean);
   w.dataset("/walls/cell_x", xc, "m", "cell centres along x (cells of observables.bin_width)");
-  per_bin(ca_bin_, ca_val_, nc, m, e, n);
-  w.dataset("/walls/F_a", m, "F_v", "time-averaged F_a per cell (near-wall grains, positive towards the bulk)");
-  w.dataset("/walls/F_a_sem", e, "F_v", "standard error of /walls/F_a (autocorrelation allowed for)");
-  w.dataset("/walls/F_a_samples", n, "1", "samples in which the cell held near-wall grains");
-  per_bin(cw_bin_, cw_val_, nc, m, e, n);
-  w.dataset("/walls/F_w_mg", m, "m g", "time-averaged F_w per wall-touching grain, per cell");
-  w.dataset("/walls/F_w_mg_sem", e, "m g", "standard error of /walls/F_w_mg");
-  w.dataset("/walls/F_w_samples", n, "1", "samples in which the cell held wall-touching grains");
+  write_binned(w, "/walls/F_a", ca_bin_, ca_val_, nc, "F_v", "time-averaged F_a per cell (near-wall grains, positive towards the bulk)", "/walls/F_a_samples", "samples in which the cell held near-wall grains");
+  write_binned(w, "/walls/F_w_mg", cw_bin_, cw_val_, nc, "m g", "time-averaged F_w per wall-touching grain, per cell", "/walls/F_w_samples", "samples in which the cell held wall-touching grains");
   auto put = [&](const std::string& key, const MeanSem& s) {
     w.attr("/walls", key, s.mean);
     w.attr("/walls", key + "_sem", s.sem);
@@ -269,25 +273,14 @@ void Observer3d::write(H5Writer& w) const {
   for (std::size_t k = 0; k < nzn_; ++k) zn[k] = (double(k) + 0.5) / double(nzn_);
   for (std::size_t k = 0; k < nh_; ++k) hn[k] = (double(k) + 0.5) / double(nh_);
   w.dataset("/profile3d/z", z, "m", "centres of the z bins (front wall z = 0)");
-  per_bin(vs_bin_, vs_val_, nz_, m, e, n);
-  w.dataset("/profile3d/volume_fraction_surface", m, "1", "time-averaged volume fraction across the width, surface layer");
-  w.dataset("/profile3d/volume_fraction_surface_sem", e, "1", "standard error of the above");
-  per_bin(vb_bin_, vb_val_, nz_, m, e, n);
-  w.dataset("/profile3d/volume_fraction_bulk", m, "1", "time-averaged volume fraction across the width, bulk layer");
-  w.dataset("/profile3d/volume_fraction_bulk_sem", e, "1", "standard error of the above");
+  write_binned(w, "/profile3d/volume_fraction_surface", vs_bin_, vs_val_, nz_, "1", "time-averaged volume fraction across the width, surface layer");
+  write_binned(w, "/profile3d/volume_fraction_bulk", vb_bin_, vb_val_, nz_, "1", "time-averaged volume fraction across the width, bulk layer");
   w.dataset("/profile3d/z_norm", zn, "1", "normalised transverse position (0 touching the front wall, 1 the back wall)");
-  per_bin(us_bin_, us_val_, nzn_, m, e, n);
-  w.dataset("/profile3d/speed_vs_z_surface", m, "m s^-1", "time-averaged speed against z_norm, surface layer");
-  w.dataset("/profile3d/speed_vs_z_surface_sem", e, "m s^-1", "standard error of the above");
-  per_bin(ub_bin_, ub_val_, nzn_, m, e, n);
-  w.dataset("/profile3d/speed_vs_z_bulk", m, "m s^-1", "time-averaged speed against z_norm, bulk layer");
-  w.dataset("/profile3d/speed_vs_z_bulk_sem", e, "m s^-1", "standard error of the above");
+  write_binned(w, "/profile3d/speed_vs_z_surface", us_bin_, us_val_, nzn_, "m s^-1", "time-averaged speed against z_norm, surface layer");
+  write_binned(w, "/profile3d/speed_vs_z_bulk", ub_bin_, ub_val_, nzn_, "m s^-1", "time-averaged speed against z_norm, bulk layer");
   w.dataset("/profile3d/height_norm", hn, "1", "normalised height (base 0, surface line 1), bin centres");
-  per_bin(uh_bin_, uh_val_, nh_, m, e, n);
-  w.dataset("/profile3d/speed_vs_height", m, "m s^-1", "time-averaged speed against normalised height, central strip");
-  w.dataset("/profile3d/speed_vs_height_sem", e, "m s^-1", "standard error of the above");
-  per_bin(uh_bin_, uh_vx_, nh_, m, e, n);
-  w.dataset("/profile3d/vx_vs_height", m, "m s^-1", "time-averaged horizontal velocity against normalised height, central strip");
+  write_binned(w, "/profile3d/speed_vs_height", uh_bin_, uh_val_, nh_, "m s^-1", "time-averaged speed against normalised height, central strip");
+  write_binned(w, "/profile3d/vx_vs_height", uh_bin_, uh_vx_, nh_, "m s^-1", "time-averaged horizontal velocity against normalised height, central strip");
   w.attr("/profile3d", "x_m", c_.profile_x * c_.length);
   w.attr("/profile3d", "halfwidth_m", c_.profile_halfwidth * c_.d_mean);
   w.attr("/profile3d", "layer_thickness_m", c_.layer_thickness * c_.d_mean);

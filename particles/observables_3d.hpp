@@ -61,6 +61,11 @@ inline int wall_side(double z, double W, double layer) {
 // sample and occupied bin); count: the samples each bin holds.
 void per_bin(const std::vector<double>& bin, const std::vector<double>& val, std::size_t nb, std::vector<double>& mean,
              std::vector<double>& sem, std::vector<double>& count);
+// per_bin's means written as `path` (described by `what`), their standard errors as `path`_sem and, if
+// `samples` is given, the per-bin sample counts as that dataset (what: `samples_what`).
+void write_binned(H5Writer& w, const std::string& path, const std::vector<double>& bin, const std::vector<double>& val,
+                  std::size_t nb, const std::string& unit, const std::string& what, const std::string& samples = "",
+                  const std::string& samples_what = "");
 
 // Time averages of the wall forces (one number each, over the bulk of the box).
 struct WallForces {
