@@ -47,7 +47,7 @@ mkdir -p "$OUT"
 cd "$OUT"
 echo "# $(date -u +%FT%TZ) $(uname -n), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "# magpile $(git -C "$ROOT" rev-parse --short HEAD) ($BUILD; uncommitted files under particles/ core/ at this moment:" \
-     "$(git -C "$ROOT" status --porcelain -- particles core | wc -l)); LAMMPS $(lmp -h | grep -m1 -o '[0-9]* [A-Z][a-z][a-z] 20[0-9][0-9]' || true)"
+     "$(git -C "$ROOT" status --porcelain -- particles core | wc -l); binary built $(date -u -r "$MAGPILE" +%FT%TZ)); LAMMPS $(lmp -h | grep -m1 -o '[0-9]* [A-Z][a-z][a-z] 20[0-9][0-9]' || true)"
 
 # The same box and laws in every magpile call (grains with x > L would be removed).
 SETS=(--preset 3d --set container.width="$WIDTH" --set container.length="$LENGTH" --set sim.seed="$SEED")
