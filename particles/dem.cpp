@@ -91,6 +91,7 @@ void Simulation::rebuild_contacts() {
   xi_.assign(s * clist_.pairs(), 0.0);
   if (!three_d() && g_.size() > kParallelGrains) index_contacts();  // the threaded contact loop's slots (dem_contacts.cpp)
   else cterms_.rstart.clear();
+  if (three_d()) index_contacts_3d();
   if (!stash_.empty())
     for (std::size_t i = 0; i < g_.size(); ++i)
       for (std::uint32_t c = clist_.start[i]; c < clist_.start[i + 1]; ++c) {
@@ -304,13 +305,14 @@ void Simulation::step() {
   if (d3) kick_drift_z(h, dt);
   ++step_;
   // Container events (§2.5.4).
-  bool changed = false;
+  bool changed = false, fixed_now = false;
   if (box_.base)
     for (std::size_t i = 0; i < n; ++i)
       if (!g_.fixed[i] && g_.y[i] - g_.radius[i] <= 0.0) {
         g_.fixed[i] = 1;
         g_.vx[i] = g_.vy[i] = g_.w[i] = 0.0;
         g_.vz[i] = g_.wx[i] = g_.wy[i] = 0.0;
+        fixed_now = true;
       }
   if (box_.open_edge) {
     gone_.assign(n, 0);
@@ -333,7 +335,8 @@ void Simulation::step() {
     }
   }
   const bool scheduled = rebuild_every_ > 0 && step_ % rebuild_every_ == 0;
-  if (changed || scheduled || clist_.needs_rebuild(g_.x, g_.y, zs())) rebuild_contacts();
+  // In 3D a grain stuck to the base changes its pairs' cached m* (index_contacts_3d): rebuild.
+  if (changed || scheduled || (d3 && fixed_now) || clist_.needs_rebuild(g_.x, g_.y, zs())) rebuild_contacts();
   if (cfg_.R > 0 && (changed || scheduled || mlist_.needs_rebuild(g_.x, g_.y, zs()))) rebuild_magnets();
   else if (mts && nlist_.needs_rebuild(g_.x, g_.y, zs())) rebuild_near();
   compute_forces();

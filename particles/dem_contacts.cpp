@@ -46,6 +46,25 @@ void Simulation::index_contacts() {
 // the contact point moves at v - l (w x n); its normal part is v.n (the wall as the first body:
 // approaching gives v_n < 0, as for pairs), the rest is the slip velocity. The front/back normal
 // force is also kept per grain (Grains::f_wall: the thesis's F_w, §4.3.3).
+void Simulation::index_contacts_3d() {
+  // Per list entry: m* = 1 / (1/m_i + 1/m_j) (a fixed grain counts as infinitely heavy), the linear
+  // damping coefficient 2 zeta sqrt(m* k) and the viscous coefficient: the same expressions as the
+  // 2D loop evaluates per call, done once per rebuild (a grain becoming fixed forces a rebuild).
+  const ContactLaws& L = cfg_.laws;
+  const std::size_t m = clist_.pairs();
+  c3_.meff.resize(m);
+  c3_.eta.resize(m);
+  c3_.lambda.resize(m);
+  for (std::size_t i = 0; i < g_.size(); ++i)
+    for (std::uint32_t c = clist_.start[i]; c < clist_.start[i + 1]; ++c) {
+      const std::uint32_t j = clist_.j[c];
+      const double inv_m = (g_.fixed[i] ? 0.0 : g_.inv_mass[i]) + (g_.fixed[j] ? 0.0 : g_.inv_mass[j]);
+      c3_.meff[c] = 1.0 / inv_m;
+      c3_.eta[c] = damping_eta(DampingLaw::Linear, L.damping_coef, c3_.meff[c], L.k, 0, 0, 0);
+      c3_.lambda[c] = viscous_lambda_eff(L, inv_m, cfg_.dt);
+    }
+}
+
 template <NormalLaw N, DampingLaw D, TangentialLaw T>
 void Simulation::walls_3d(double& worst, std::int64_t& worst_id, std::int64_t& worst_other) {
   const ContactLaws& L = cfg_.laws;
@@ -154,7 +173,7 @@ void Simulation::contact_loop() {
     return true;
   };
   // The same contact in 3D.
-  [[maybe_unused]] auto pair3 = [&](std::size_t i, std::uint32_t c, Terms& o) {
+  [[maybe_unused]] auto pair3 = [&](std::size_t i, std::uint32_t c, Terms& o) __attribute__((always_inline)) {
     const std::uint32_t j = clist_.j[c];
     const double d[3] = {x[j] - x[i], y[j] - y[i], z[j] - z[i]};
     const double rs = rad[i] + rad[j];
@@ -168,18 +187,20 @@ void Simulation::contact_loop() {
     const double delta = rs - r;
     const double li = rad[i] - 0.5 * delta, lj = rad[j] - 0.5 * delta;
     const double rstar = rad[i] * rad[j] / rs;
-    const double inv_m = (fixed[i] ? 0.0 : im[i]) + (fixed[j] ? 0.0 : im[j]);
-    const double meff = 1.0 / inv_m;
+    // The pair's effective mass, linear damping coefficient and viscous coefficient, cached per
+    // list entry at each rebuild (index_contacts_3d): they depend only on the two grains.
+    const double meff = c3_.meff[c];
     const double dv[3] = {vx[j] - vx[i], vy[j] - vy[i], vz[j] - vz[i]};
     const double vn = dv[0] * nv[0] + dv[1] * nv[1] + dv[2] * nv[2];
     const double Wv[3] = {li * wxa[i] + lj * wxa[j], li * wya[i] + lj * wya[j], li * w[i] + lj * w[j]};
     const double Wxn[3] = {Wv[1] * nv[2] - Wv[2] * nv[1], Wv[2] * nv[0] - Wv[0] * nv[2], Wv[0] * nv[1] - Wv[1] * nv[0]};
     double vt[3];
     for (int a = 0; a < 3; ++a) vt[a] = dv[a] - vn * nv[a] - Wxn[a];  // (W x n) . n = 0
-    const double fn = normal_elastic(N, delta, L.k, Es, rstar) - damping_eta(D, coef, meff, L.k, Es, rstar, delta) * vn;
+    const double eta = D == DampingLaw::Linear ? c3_.eta[c] : damping_eta(D, coef, meff, L.k, Es, rstar, delta);
+    const double fn = normal_elastic(N, delta, L.k, Es, rstar) - eta * vn;
     const double fna = std::fabs(fn);
     double ft[3];
-    if constexpr (T == TangentialLaw::Viscous) viscous_friction_vec(vt, fna, L.mu, lambda_eff(inv_m), ft);
+    if constexpr (T == TangentialLaw::Viscous) viscous_friction_vec(vt, fna, L.mu, c3_.lambda[c], ft);
     else static_friction_vec(&xi_[3 * c], vt, nv, dt, fna, L.mu, L.kt, ft);
     // Torques: F_t acts on j at -l_j n and -F_t on i at +l_i n, so tau = -l (n x F_t) on both.
     const double nxf[3] = {nv[1] * ft[2] - nv[2] * ft[1], nv[2] * ft[0] - nv[0] * ft[2], nv[0] * ft[1] - nv[1] * ft[0]};
