@@ -15,20 +15,9 @@ BUILD="${BUILD:-$ROOT/build-bench}"
 OUT="${OUT:-$ROOT/bench/out/lammps}"
 N="${N:-1040}" SEED="${SEED:-4711}" R="${R:-5}"
 STEPS_CONTACT="${STEPS_CONTACT:-20000}" STEPS_DIPOLE="${STEPS_DIPOLE:-5000}"
-MAGPILE="$BUILD/magpile"
-PY=/usr/bin/python3
-IO="$ROOT/bench/lammps_io.py"
 IN="$ROOT/bench/lammps/in.magpile"
-export OMP_NUM_THREADS=1
-
-if ! command -v lmp > /dev/null; then
-  echo "lmp not found: installing Debian's lammps" >&2
-  apt-get install -y lammps > /dev/null || { apt-get update > /dev/null && apt-get install -y lammps > /dev/null; }
-fi
-[ -x "$MAGPILE" ] || { echo "no $MAGPILE: cmake --build $BUILD --target magpile" >&2; exit 2; }
-mkdir -p "$OUT"
-cd "$OUT"
-echo "# $(date -u +%FT%TZ) $(uname -n), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
+# shellcheck source=bench/lammps_setup.sh
+source "$ROOT/bench/lammps_setup.sh"
 echo "# magpile $(git -C "$ROOT" rev-parse --short HEAD) ($BUILD); $(lmp -h | grep -m1 'Large-scale' || true) $(lmp -h | grep -m1 -o '[0-9]* [A-Z][a-z][a-z] 20[0-9][0-9]' || true)"
 
 # The same box in every magpile call (grains with x > L would be removed).
@@ -54,8 +43,6 @@ $PY "$IO" compare magpile_forces_0.h5 lammps_forces_0.dump "contacts + gravity"
 $PY "$IO" compare magpile_forces_1.h5 lammps_forces_1.dump "contacts + gravity + dipoles R=$R"
 
 # --- 3. timed steps ---------------------------------------------------------------------------
-# CPU seconds of a command (user + sys), besides its own wall-clock report.
-cpu_of() { /usr/bin/time -f '%U %S' -o cpu.txt "$@" > /dev/null; awk '{print $1 + $2}' cpu.txt; }
 lammps_ms() {  # dipoles steps -> "wall_ms cpu_ms pair_pct neigh_pct own_cpu_ms" (own: Loop time x CPU use)
   local cpu0 cpuN
   cpu0=$(cpu_of lmp -in "$IN" -var data pile.data -var dipoles "$1" -var nsteps 1 -log log.t0_$1)

@@ -32,20 +32,9 @@ N="${N:-2500}" SEED="${SEED:-4711}" R="${R:-5}" WIDTH="${WIDTH:-8e-3}" LENGTH="$
 SETTLE_WIDTH="${SETTLE_WIDTH:-20}" SETTLE_TIME="${SETTLE_TIME:-0.3}"
 STEPS_CONTACT="${STEPS_CONTACT:-5000}" STEPS_DIPOLE="${STEPS_DIPOLE:-1000}"
 MTS_K="${MTS_K:-20}" MTS_SPLIT="${MTS_SPLIT:-2.5}" SIGMA="${SIGMA:-0.05}" TOL="${TOL:-1e-6}" TWO_D="${TWO_D:-1}"
-MAGPILE="$BUILD/magpile"
-PY=/usr/bin/python3
-IO="$ROOT/bench/lammps_io.py"
 IN="$ROOT/bench/lammps/in.magpile3d"
-export OMP_NUM_THREADS=1
-
-if ! command -v lmp > /dev/null; then
-  echo "lmp not found: installing Debian's lammps" >&2
-  apt-get install -y lammps > /dev/null || { apt-get update > /dev/null && apt-get install -y lammps > /dev/null; }
-fi
-[ -x "$MAGPILE" ] || { echo "no $MAGPILE: cmake --build $BUILD --target magpile" >&2; exit 2; }
-mkdir -p "$OUT"
-cd "$OUT"
-echo "# $(date -u +%FT%TZ) $(uname -n), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
+# shellcheck source=bench/lammps_setup.sh
+source "$ROOT/bench/lammps_setup.sh"
 echo "# magpile $(git -C "$ROOT" rev-parse --short HEAD) ($BUILD; uncommitted files under particles/ core/ at this moment:" \
      "$(git -C "$ROOT" status --porcelain -- particles core | wc -l); binary built $(date -u -r "$MAGPILE" +%FT%TZ)); LAMMPS $(lmp -h | grep -m1 -o '[0-9]* [A-Z][a-z][a-z] 20[0-9][0-9]' || true)"
 
@@ -101,7 +90,6 @@ moving fast "$SIGMA" "moving (sigma $SIGMA m/s), friction: nearly all contacts a
 moving slow "$SIGMA_SLOW" "moving (sigma $SIGMA_SLOW m/s), friction on its viscous branch (coefficients differ)" report
 
 # --- 4. timed steps ---------------------------------------------------------------------------
-cpu_of() { /usr/bin/time -f '%U %S' -o cpu.txt "$@" > /dev/null; awk '{print $1 + $2}' cpu.txt; }
 lammps_ms() {  # dipoles steps -> "wall_ms cpu_ms pair_pct neigh_pct own_cpu_ms" (own: Loop time x CPU use)
   local cpu0 cpuN
   cpu0=$(cpu_of lmp -in "$IN" -var data pile3d.data -var dipoles "$1" -var nsteps 1 "${VARS[@]}" -log log.t0_$1)
