@@ -44,6 +44,20 @@ struct MpiWorld {
   }
 };
 
+// A shared run appears in this study's folder as a hard link (same file, no copy); a copy where the
+// file system refuses links. Its JSON summary and log come along when they exist.
+void link_run(const std::string& src, const std::string& dst) {
+  auto one = [](const fs::path& a, const fs::path& b) {
+    if (!fs::exists(a)) return;
+    std::error_code ec;
+    fs::create_hard_link(a, b, ec);
+    if (ec) fs::copy_file(a, b, fs::copy_options::overwrite_existing);
+  };
+  const fs::path s(src), d(dst);
+  for (const char* ext : {".json", ".log"}) one(fs::path(s).replace_extension(ext), fs::path(d).replace_extension(ext));
+  one(s, d);  // last: the .h5 marks the run complete
+}
+
 fs::path study_dir(const StudySpec& s, const RunnerOptions& o) { return fs::path(o.out_dir) / (s.name + (o.fast ? "-fast" : "")); }
 
 // "group@attr" reads an attribute; "/path" the first element of a dataset; "/path:mean" the mean of
@@ -247,12 +261,16 @@ nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts) {
   const auto initial = resolve_initial(spec, opts.fast, dir.string());
   std::vector<std::size_t> first, todo;
   std::size_t skipped = 0;
+  std::vector<std::string> reused;  // "id <- source file"
   for (std::size_t i = 0, k = 0; i < runs.size(); ++i) {
     const bool grows = initial && runs[i].id == initial->run_id;
     const bool mine = grows ? mpi.rank == 0 : static_cast<int>(k++ % static_cast<std::size_t>(mpi.size)) == mpi.rank;
     if (!mine) continue;
     if (fs::exists(dir / (runs[i].id + ".h5"))) ++skipped;
-    else (grows ? first : todo).push_back(i);
+    else if (const auto src = reusable_run(spec, runs[i], opts.fast, opts.out_dir)) {
+      link_run(*src, (dir / (runs[i].id + ".h5")).string());
+      reused.push_back(runs[i].id + " <- " + *src);
+    } else (grows ? first : todo).push_back(i);
   }
   Progress progress("study " + spec.name + (mpi.active ? " rank " + std::to_string(mpi.rank) : ""),
                     static_cast<double>(first.size() + todo.size()), "runs", 5.0);
@@ -293,7 +311,7 @@ nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts) {
   pool(todo);
   mpi.barrier();
   nlohmann::json out{{"study", spec.name}, {"fast", opts.fast}, {"dir", dir.string()}, {"runs", runs.size()},
-                     {"ran", first.size() + todo.size() - failed.size()}, {"skipped_complete", skipped}, {"failed", failed}};
+                     {"ran", first.size() + todo.size() - failed.size()}, {"skipped_complete", skipped}, {"reused", reused}, {"failed", failed}};
   if (mpi.rank == 0) {
     out["aggregate"] = aggregate_study(spec, opts);
     // The paired comparison is part of the aggregation; its keys are lifted to the top level.

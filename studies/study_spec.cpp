@@ -1,6 +1,8 @@
 #include "studies/study_spec.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -94,6 +96,16 @@ StudySpec load_study(const std::string& path) {
     const auto v = n->value<std::string>();
     if (!v) throw InputError("study file '" + path + "': [study] initial must be a string (a run name or a path)");
     s.initial = *v;
+  }
+  if (const auto* n = st->get("reuse")) {
+    const auto* arr = n->as_array();
+    if (!arr) throw InputError("study file '" + path + "': [study] reuse must be a list of study names, e.g. [\"fig4_5\"]");
+    for (const auto& e : *arr) {
+      const auto v = e.value<std::string>();
+      if (!v || v->empty()) throw InputError("study file '" + path + "': [study] reuse entries must be study names (strings)");
+      if (*v == s.name) throw InputError("study file '" + path + "': [study] reuse names the study itself ('" + *v + "')");
+      s.reuse.push_back(*v);
+    }
   }
   if (const auto* cmd = (*st)["command"].as_array())
     for (const auto& e : *cmd) s.command.push_back(e.value_or(std::string()));
@@ -204,6 +216,75 @@ std::optional<InitialPile> resolve_initial(const StudySpec& s, bool fast, const 
   throw InputError("study file '" + s.path + "': " + field + " is neither a run of this study (" +
                    (fast ? "fast mode" : "full mode") + ") nor a file: tried " + tried[0].string() + ", " +
                    tried[1].string() + " and " + tried[2].string());
+}
+
+namespace {
+
+// Two --set texts name the same value: equal as numbers where both are numbers, else equal as text.
+bool same_value(const std::string& a, const std::string& b) {
+  char* ea = nullptr;
+  char* eb = nullptr;
+  const double x = std::strtod(a.c_str(), &ea), y = std::strtod(b.c_str(), &eb);
+  const bool num_a = !a.empty() && *ea == '\0', num_b = !b.empty() && *eb == '\0';
+  if (num_a && num_b) return x == y;
+  return a == b;
+}
+
+// Every override of the run is what the file records in /parameters; a file written by an older
+// version of the other study (a different [set]) fails here.
+bool file_matches(const std::string& file, const RunPoint& run) {
+  try {
+    const H5Reader r(file);
+    if (!r.has_attr("/", "kind") || r.attr_string("/", "kind") != "dem.run") return false;
+    for (const auto& [k, v] : run.overrides) {
+      if (!r.has_attr("/parameters", k)) return false;
+      if (r.attr_is_string("/parameters", k)) {
+        if (r.attr_string("/parameters", k) != v) return false;
+        continue;
+      }
+      char* end = nullptr;
+      const double want = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0') {
+        // Booleans are stored as integers.
+        if (v == "true" || v == "false") {
+          if (r.attr_double("/parameters", k) != (v == "true" ? 1.0 : 0.0)) return false;
+          continue;
+        }
+        return false;
+      }
+      const double got = r.attr_double("/parameters", k);
+      if (std::abs(got - want) > 1e-12 * std::max(std::abs(want), 1e-300)) return false;
+    }
+    return true;
+  } catch (const InputError&) {
+    return false;  // unreadable or truncated: not reusable (the run is made again)
+  }
+}
+
+}  // namespace
+
+std::optional<std::string> reusable_run(const StudySpec& s, const RunPoint& run, bool fast, const std::string& out_dir) {
+  // A continued run also depends on the pile it starts from: only runs grown from empty are shared.
+  auto continues = [fast](const StudySpec& x) { return !(fast && x.fast_initial_given ? x.fast_initial : x.initial).empty(); };
+  if (continues(s)) return std::nullopt;
+  for (const auto& name : s.reuse) {
+    const auto other_path = std::filesystem::path(s.path).parent_path() / (name + ".toml");
+    if (!std::filesystem::exists(other_path))
+      throw InputError("study file '" + s.path + "': [study] reuse = '" + name + "': no study file " + other_path.string());
+    const StudySpec o = load_study(other_path.string());
+    if (o.command != s.command || o.preset != s.preset || continues(o)) continue;
+    for (const auto& r : expand(o, fast)) {
+      if (r.id != run.id || r.overrides.size() != run.overrides.size()) continue;
+      const bool same = std::all_of(run.overrides.begin(), run.overrides.end(), [&](const auto& kv) {
+        return std::any_of(r.overrides.begin(), r.overrides.end(),
+                           [&](const auto& ov) { return ov.first == kv.first && same_value(ov.second, kv.second); });
+      });
+      if (!same) continue;
+      const auto f = std::filesystem::path(out_dir) / (o.name + (fast ? "-fast" : "")) / (r.id + ".h5");
+      if (std::filesystem::is_regular_file(f) && file_matches(f.string(), run)) return f.string();
+    }
+  }
+  return std::nullopt;
 }
 
 }  // namespace magpile::studies

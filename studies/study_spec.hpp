@@ -10,6 +10,11 @@
 //               else a file in the study's output folder, else a path (relative to the current folder).
 //               With it the R > 0 runs continue from one grown R = 0 pile instead of each growing from
 //               empty, which saves the growth time of every run. Needs command = ["dem", "run"].
+//             reuse = ["<study>", ...]: other studies (files beside this one) whose completed runs this one
+//               shares: a run with the same id, command, preset and overrides (same [set] and sweep point),
+//               whose file exists in that study's output folder and records those overrides in /parameters,
+//               is hard-linked into this study's folder instead of being run again (fig4_13's runs are
+//               fig4_5's at R = 0, 1, 2, 5, 10).
 //   [set]     "key" = value              parameters for every run
 //   [sweep]   "key" = [v1, v2, ...]      one run per combination
 //   [[sweeps]] several such tables: the runs are the union of their products (e.g. Figs 4.6-4.9)
@@ -40,6 +45,7 @@ struct StudySpec {
   std::string preset = "2d";
   bool paired = false;
   double paired_R_min = 0;  // [study] paired_R_min: fit d alpha/dR over R >= this
+  std::vector<std::string> reuse;  // [study] reuse: names of studies whose runs this one may share
   std::string initial;      // [study] initial (empty: every run grows its pile from empty)
   bool fast_initial_given = false;
   std::string fast_initial; // [fast] initial
@@ -71,5 +77,9 @@ struct InitialPile {
   std::string run_id;  // empty: an existing file
 };
 std::optional<InitialPile> resolve_initial(const StudySpec& s, bool fast, const std::string& study_dir);
+
+// The completed run of a study named in [study] reuse that is this run (same id, command, preset and
+// overrides; its file records the overrides), or nothing. InputError if a named study has no file.
+std::optional<std::string> reusable_run(const StudySpec& s, const RunPoint& run, bool fast, const std::string& out_dir);
 
 }  // namespace magpile::studies

@@ -152,3 +152,64 @@ TEST_CASE("study initial pile end to end: the R = 0 run grows the pile, the R > 
   CHECK(s.attr_string("/", "initial") == "magnet.R_0");
   fs::remove_all(dir);
 }
+
+TEST_CASE("study reuse: a run completed by another study with the same parameters is linked, not run", "[study]") {
+  const fs::path dir = scratch();
+  const fs::path out = dir / "out";
+  auto study = [&](const std::string& name, const std::string& extra, const std::string& duration, const std::string& sweep) {
+    const fs::path f = dir / (name + ".toml");
+    std::ofstream(f) << "[study]\nname = \"" << name << "\"\ncommand = [\"dem\", \"run\"]\n" << extra
+                     << "\n[set]\n\"time.duration\" = " << duration << "\n[sweep]\n\"magnet.R\" = " << sweep << "\n";
+    return f.string();
+  };
+  // What `magpile dem run` records: the kind and every parameter under /parameters.
+  auto pile = [&](const std::string& study_name, const std::string& id, double R, double duration) {
+    fs::create_directories(out / study_name);
+    const fs::path f = out / study_name / (id + ".h5");
+    H5Writer w(f.string(), "dem.run", nullptr);
+    w.group("/parameters");
+    w.attr("/parameters", "magnet.R", R);
+    w.attr("/parameters", "time.duration", duration);
+    w.attr("/parameters", "grain.diameter", 0.8e-3);  // the summary records the grain size
+    w.dataset("/final/x", {1e-3}, "m", "x");
+    w.commit();
+    return f.string();
+  };
+  study("a", "", "0.5", "[0, 5]");
+  const auto b = studies::load_study(study("b", "reuse = [\"a\"]", "5e-1", "[0, 2]"));
+  REQUIRE(b.reuse == std::vector<std::string>{"a"});
+  const auto runs = studies::expand(b, false);
+  REQUIRE(runs.size() == 2);
+  CHECK_FALSE(studies::reusable_run(b, runs[0], false, out.string()));  // a has not run yet
+  const std::string made = pile("a", "magnet.R_0", 0.0, 0.5);
+  CHECK(studies::reusable_run(b, runs[0], false, out.string()) == made);  // 0.5 and 5e-1 are the same number
+  CHECK_FALSE(studies::reusable_run(b, runs[1], false, out.string()));   // R = 2 is not a run of a
+  CHECK_FALSE(studies::reusable_run(b, runs[0], true, out.string()));    // the fast mode looks in a-fast
+
+  // A file made by an older a (another duration) is not this run.
+  pile("a", "magnet.R_0", 0.0, 0.6);
+  CHECK_FALSE(studies::reusable_run(b, runs[0], false, out.string()));
+  pile("a", "magnet.R_0", 0.0, 0.5);
+  // Different shared parameters, or a continued pile, make different runs.
+  const auto c = studies::load_study(study("c", "reuse = [\"a\"]", "0.7", "[0]"));
+  CHECK_FALSE(studies::reusable_run(c, studies::expand(c, false)[0], false, out.string()));
+  const auto d = studies::load_study(study("d", "reuse = [\"a\"]\ninitial = \"magnet.R_0\"", "0.5", "[0]"));
+  CHECK_FALSE(studies::reusable_run(d, studies::expand(d, false)[0], false, out.string()));
+
+  // Errors name the field and value.
+  const auto e = studies::load_study(study("e", "reuse = [\"nosuch\"]", "0.5", "[0]"));
+  CHECK_THROWS_WITH(studies::reusable_run(e, studies::expand(e, false)[0], false, out.string()),
+                    Catch::Contains("reuse = 'nosuch'") && Catch::Contains("nosuch.toml"));
+  CHECK_THROWS_WITH(studies::load_study(study("f", "reuse = [\"f\"]", "0.5", "[0]")), Catch::Contains("the study itself"));
+  CHECK_THROWS_WITH(studies::load_study(study("g", "reuse = \"a\"", "0.5", "[0]")), Catch::Contains("[study] reuse must be a list"));
+
+  // Through the runner: b's R = 0 run is linked (the same file), only R = 2 would run; with the sweep
+  // narrowed to R = 0 nothing runs.
+  const std::string b0 = study("b", "reuse = [\"a\"]", "0.5", "[0]");
+  std::string err;
+  const int rc = run_cli("study run '" + b0 + "' --no-plot --out '" + out.string() + "'", err);
+  INFO(err);
+  REQUIRE(rc == 0);
+  CHECK(fs::equivalent(out / "b" / "magnet.R_0.h5", out / "a" / "magnet.R_0.h5"));
+  fs::remove_all(dir);
+}
