@@ -176,7 +176,7 @@ DipoleSplit split_of(const DemConfig& c, DipolePart part) {
 }
 }  // namespace
 
-void Simulation::magnet_loop() {
+void Simulation::magnet_loop(const std::function<void()>& alongside) {
   // K_ij = 3 mu0 m_i m_j / (4 pi); moments are induced and aligned with b (no torque).
   if (mlist_.start.size() != g_.size() + 1) rebuild_magnets();  // grains changed without refresh()
   if (three_d()) {
@@ -186,10 +186,10 @@ void Simulation::magnet_loop() {
       if (nlist_.start.size() != g_.size() + 1) rebuild_near();
       dsum_near_.add_forces_3d(g_.x.data(), g_.y.data(), g_.z.data(), g_.moment.data(), kc, b,
                                cfg_.mts_split * cfg_.mts_split, g_.fx.data(), g_.fy.data(), g_.fz.data(),
-                               split_of(cfg_, DipolePart::Near));
+                               split_of(cfg_, DipolePart::Near), alongside);
     } else {
       dsum_.add_forces_3d(g_.x.data(), g_.y.data(), g_.z.data(), g_.moment.data(), kc, b, cfg_.cutoff * cfg_.cutoff,
-                          g_.fx.data(), g_.fy.data(), g_.fz.data());
+                          g_.fx.data(), g_.fy.data(), g_.fz.data(), {}, alongside);
     }
     return;
   }
@@ -197,10 +197,10 @@ void Simulation::magnet_loop() {
     if (nlist_.start.size() != g_.size() + 1) rebuild_near();
     dsum_near_.add_forces(g_.x.data(), g_.y.data(), g_.moment.data(), dipole::prefactor(1.0, 1.0), cfg_.field_dir.x,
                           cfg_.field_dir.y, cfg_.mts_split * cfg_.mts_split, g_.fx.data(), g_.fy.data(),
-                          split_of(cfg_, DipolePart::Near));
+                          split_of(cfg_, DipolePart::Near), alongside);
   } else {
     dsum_.add_forces(g_.x.data(), g_.y.data(), g_.moment.data(), dipole::prefactor(1.0, 1.0), cfg_.field_dir.x,
-                     cfg_.field_dir.y, cfg_.cutoff * cfg_.cutoff, g_.fx.data(), g_.fy.data());
+                     cfg_.field_dir.y, cfg_.cutoff * cfg_.cutoff, g_.fx.data(), g_.fy.data(), {}, alongside);
   }
 }
 
@@ -249,21 +249,34 @@ void Simulation::far_kick() {
 
 void Simulation::compute_forces() {
   const std::size_t n = g_.size();
-  std::fill(g_.torque.begin(), g_.torque.end(), 0.0);
-  std::fill(g_.fn_sum.begin(), g_.fn_sum.end(), 0.0);
-  std::fill(g_.contacts.begin(), g_.contacts.end(), 0);
-  const double gx = cfg_.g * cfg_.g_dir.x, gy = cfg_.g * cfg_.g_dir.y;
-  for (std::size_t i = 0; i < n; ++i) {
-    g_.fx[i] = g_.mass[i] * gx;
-    g_.fy[i] = g_.mass[i] * gy;
+  // Gravity, then the contacts (on the grains' accumulators), then the dipole sum.
+  auto gravity_and_contacts = [this, n] {
+    std::fill(g_.torque.begin(), g_.torque.end(), 0.0);
+    std::fill(g_.fn_sum.begin(), g_.fn_sum.end(), 0.0);
+    std::fill(g_.contacts.begin(), g_.contacts.end(), 0);
+    const double gx = cfg_.g * cfg_.g_dir.x, gy = cfg_.g * cfg_.g_dir.y;
+    for (std::size_t i = 0; i < n; ++i) {
+      g_.fx[i] = g_.mass[i] * gx;
+      g_.fy[i] = g_.mass[i] * gy;
+    }
+    if (three_d()) {
+      const double gz = cfg_.g * cfg_.g_dir.z;
+      for (std::size_t i = 0; i < n; ++i) g_.fz[i] = g_.mass[i] * gz;
+      for (auto* v : {&g_.tqx, &g_.tqy, &g_.f_wall}) std::fill(v->begin(), v->end(), 0.0);
+    }
+    contact_forces();
+  };
+  // Up to kParallelGrains the contact loop is one serial pass (dem_contacts.cpp): it then runs, with
+  // gravity, on one thread while the other threads start on the dipole sum, which adds its forces
+  // after it (the same order of additions as on one thread: bit-identical at any thread count,
+  // tested). 1038-grain pile at R = 5 (docs/benchmarks.md): a k = 1 step 1.45x -> 1.7x faster on
+  // two threads than on one.
+  if (cfg_.R > 0 && n <= kParallelGrains) {
+    magnet_loop(gravity_and_contacts);
+  } else {
+    gravity_and_contacts();
+    if (cfg_.R > 0) magnet_loop();
   }
-  if (three_d()) {
-    const double gz = cfg_.g * cfg_.g_dir.z;
-    for (std::size_t i = 0; i < n; ++i) g_.fz[i] = g_.mass[i] * gz;
-    for (auto* v : {&g_.tqx, &g_.tqy, &g_.f_wall}) std::fill(v->begin(), v->end(), 0.0);
-  }
-  contact_forces();
-  if (cfg_.R > 0) magnet_loop();
   // Front/back walls (§2.5.5): a friction force against each grain's motion, of magnitude
   // mu_w p sum|F_n| (fraction) or beta m g (drag). Its impulse over one step is capped at the
   // grain's momentum, so that it stops a grain rather than reversing it (the discrete form of

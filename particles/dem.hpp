@@ -17,6 +17,7 @@
 // of k dt / 2 around the k inner steps. Still time-reversible and symplectic for the
 // conservative forces; the far force is slowly varying because its pairs are far apart.
 #pragma once
+#include <functional>
 #include <array>
 #include <cstdint>
 #include <random>
@@ -96,7 +97,7 @@ class Simulation {
   void contact_forces();  // dispatch to the loop of the configured laws
   void index_contacts();  // per-entry force slots and the reverse index, after each contact-list build
   void index_contacts_3d();  // 3D: per-entry m*, linear damping and viscous coefficients, after each build
-  void magnet_loop();
+  void magnet_loop(const std::function<void()>& alongside = {});  // alongside: see DipoleSum::add_forces
   void far_kick();  // r-RESPA: v += (k dt / 2) F_far / m with the stored far forces
   void kick_drift_z(double h, double dt);  // 3D: the z / x-y-rotation part of the opening half kick and drift
   bool kick_z(double h);                   // 3D: closing half kick of the same; true if non-finite

@@ -3,11 +3,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <numeric>
 #include <stdexcept>
 
 #include "particles/dipole_kernel.hpp"
 #include "particles/threads.hpp"
+
+#include <omp.h>
 
 namespace magpile::dem {
 namespace {
@@ -26,6 +29,7 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
   hi_.clear();
   first_.assign(kBlocks + 1, n);
   first_[0] = 0;
+  last_.assign(kBlocks, 0);
   const bool d3 = !list.z0.empty();
   bx_.assign(kBlocks * (n + kLanes), 0.0);
   by_.assign(kBlocks * (n + kLanes), 0.0);
@@ -61,6 +65,8 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
   std::sort(perm_.begin(), perm_.end(), [&](std::uint32_t a, std::uint32_t b) {
     return col[a] != col[b] ? col[a] < col[b] : y[a] != y[b] ? y[a] < y[b] : a < b;
   });
+  rank_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) rank_[perm_[k]] = std::uint32_t(k);
   const std::size_t ncol = col[perm_[n - 1]] + 1;
   std::vector<std::size_t> cstart(ncol + 1, 0);
   std::vector<double> sy(n);
@@ -102,6 +108,21 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
   for (std::size_t k = 0; k < n && b < kBlocks; ++k)
     while (b < kBlocks && work[k + 1] * kBlocks >= b * work[n]) first_[b++] = k + 1;
   computed_ = work[n] - n;
+  // The slots a block writes: from its first grain to past its partners' last one (+ the lanes a
+  // near chunk may run over). Only these are zeroed each call and read by the gather.
+  for (std::size_t bl = 0; bl < kBlocks; ++bl) {
+    std::size_t top = first_[bl + 1];
+    for (std::size_t k = first_[bl]; k < first_[bl + 1]; ++k)
+      for (std::uint32_t r = rstart_[k]; r < rstart_[k + 1]; ++r) top = std::max<std::size_t>(top, hi_[r]);
+    last_[bl] = std::min(n + kLanes, top + kLanes);
+  }
+  // The gather's first block per grain: the blocks before it do not reach the grain.
+  bfirst_.assign(n, 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    std::size_t bl = 0;
+    while (bl < kBlocks && first_[bl] <= k && last_[bl] <= k) ++bl;
+    bfirst_[k] = std::uint8_t(bl);
+  }
 }
 
 template <DipolePart P, bool D3>
@@ -127,16 +148,16 @@ void DipoleSum::sum_blocks(double kc, double bx, double by, double bz, double rc
       return dx * dx + dy * dy;
     }
   };
-#pragma omp for schedule(static)
+  // Dynamic: a thread that ran the caller's `alongside` work first takes the blocks left over.
+#pragma omp for schedule(dynamic, 1)
   for (std::size_t b = 0; b < kBlocks; ++b) {
     double* ox = bx_.data() + b * stride;
     double* oy = by_.data() + b * stride;
     [[maybe_unused]] double* oz = D3 ? bz_.data() + b * stride : nullptr;
-    // A block writes only to grains from its first onwards (every range lies above k), and to
-    // the kLanes padding slots past the last grain.
-    std::fill(ox + first_[b], ox + stride, 0.0);
-    std::fill(oy + first_[b], oy + stride, 0.0);
-    if constexpr (D3) std::fill(oz + first_[b], oz + stride, 0.0);
+    // A block writes only to the slots [first_[b], last_[b]) (every range lies above k).
+    std::fill(ox + first_[b], ox + last_[b], 0.0);
+    std::fill(oy + first_[b], oy + last_[b], 0.0);
+    if constexpr (D3) std::fill(oz + first_[b], oz + last_[b], 0.0);
     for (std::size_t k = first_[b]; k < first_[b + 1]; ++k) {
       const double xi = X[k], yi = Y[k], ki = kc * M[k];
       const double zi = D3 ? Z[k] : 0.0;
@@ -198,21 +219,41 @@ void DipoleSum::sum_blocks(double kc, double bx, double by, double bz, double rc
   }
 }
 
+void DipoleSum::run_alongside(const std::function<void()>& alongside, std::exception_ptr& failed) {
+  if (!alongside) return;
+  // The master thread, whose cache holds the grains (it ran the integration); the others start
+  // on the blocks, and the block loop's dynamic schedule hands it those left when it is done. An
+  // exception must not leave the parallel region: it is kept and rethrown after it.
+  if (omp_get_thread_num() != 0) return;
+  try {
+    alongside();
+  } catch (...) {
+    failed = std::current_exception();
+  }
+}
+
 void DipoleSum::gather(double* const f[3], int dims) {
   // Per grain, the blocks in their fixed order (a block starting after grain k holds nothing for it).
+  // The loop runs over the grains' own order, so each thread writes its own stretch of f (in the
+  // sorted order the threads' writes interleave on the same cache lines: the gather took 2x longer
+  // on two threads than on one).
   const std::size_t n = n_, stride = n + kLanes;
   const double* buf[3] = {bx_.data(), by_.data(), bz_.data()};
 #pragma omp for schedule(static)
-  for (std::size_t k = 0; k < n; ++k)
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t k = rank_[i];
     for (int a = 0; a < dims; ++a) {
       double s = 0;
-      for (std::size_t b = 0; b < kBlocks && first_[b] <= k; ++b) s += buf[a][b * stride + k];
-      f[a][perm_[k]] += s;
+      for (std::size_t b = bfirst_[k]; b < kBlocks && first_[b] <= k; ++b)
+        if (k < last_[b]) s += buf[a][b * stride + k];
+      f[a][i] += s;
     }
+  }
 }
 
 void DipoleSum::add_forces(const double* x, const double* y, const double* m, double kc, double bx, double by,
-                           double rc2, double* fx, double* fy, DipoleSplit split) {
+                           double rc2, double* fx, double* fy, DipoleSplit split,
+                           const std::function<void()>& alongside) {
   const std::size_t n = n_;
   for (std::size_t k = 0; k < n; ++k) {
     px_[k] = x[perm_[k]];
@@ -220,8 +261,10 @@ void DipoleSum::add_forces(const double* x, const double* y, const double* m, do
     pm_[k] = m[perm_[k]];
   }
   double* const f[3] = {fx, fy, nullptr};
+  std::exception_ptr failed;
 #pragma omp parallel num_threads(threads())
   {
+    run_alongside(alongside, failed);
     switch (split.part) {
       case DipolePart::All: sum_blocks<DipolePart::All, false>(kc, bx, by, 0, rc2, 0, 0); break;
       case DipolePart::Near: sum_blocks<DipolePart::Near, false>(kc, bx, by, 0, rc2, split.r_in, split.inv_width); break;
@@ -229,10 +272,12 @@ void DipoleSum::add_forces(const double* x, const double* y, const double* m, do
     }
     gather(f, 2);
   }
+  if (failed) std::rethrow_exception(failed);
 }
 
 void DipoleSum::add_forces_3d(const double* x, const double* y, const double* z, const double* m, double kc,
-                              const double b[3], double rc2, double* fx, double* fy, double* fz, DipoleSplit split) {
+                              const double b[3], double rc2, double* fx, double* fy, double* fz, DipoleSplit split,
+                              const std::function<void()>& alongside) {
   const std::size_t n = n_;
   if (pz_.size() != n + kLanes) throw std::logic_error("DipoleSum::add_forces_3d: prepared from a 2D list");
   for (std::size_t k = 0; k < n; ++k) {
@@ -242,8 +287,10 @@ void DipoleSum::add_forces_3d(const double* x, const double* y, const double* z,
     pm_[k] = m[perm_[k]];
   }
   double* const f[3] = {fx, fy, fz};
+  std::exception_ptr failed;
 #pragma omp parallel num_threads(threads())
   {
+    run_alongside(alongside, failed);
     switch (split.part) {
       case DipolePart::All: sum_blocks<DipolePart::All, true>(kc, b[0], b[1], b[2], rc2, 0, 0); break;
       case DipolePart::Near: sum_blocks<DipolePart::Near, true>(kc, b[0], b[1], b[2], rc2, split.r_in, split.inv_width); break;
@@ -251,6 +298,7 @@ void DipoleSum::add_forces_3d(const double* x, const double* y, const double* z,
     }
     gather(f, 3);
   }
+  if (failed) std::rethrow_exception(failed);
 }
 
 }  // namespace magpile::dem

@@ -24,6 +24,8 @@
 // valid as long as the list is (no grain moved more than skin/2).
 #pragma once
 #include <cstdint>
+#include <exception>
+#include <functional>
 #include <vector>
 
 #include "particles/neighbour_list.hpp"
@@ -37,7 +39,7 @@ struct DipoleSplit { DipolePart part = DipolePart::All; double r_in = 0, inv_wid
 
 class DipoleSum {
  public:
-  static constexpr std::size_t kBlocks = 8;
+  static constexpr std::size_t kBlocks = 16;
   static constexpr std::size_t kLanes = 8;  // partners per vector chunk (AVX-512 doubles)
 
   // Call after each rebuild of `list` (n = number of grains it was built for): uses its
@@ -47,11 +49,16 @@ class DipoleSum {
   // Adds the dipole forces to (fx, fy): K_ij = kc m_i m_j with kc = 3 mu0 / (4 pi), pairs
   // farther than sqrt(rc2) contribute exactly zero. (bx, by) are the in-plane components of the
   // unit field direction (b_z drops out of the in-plane force, see dipole::pair_force_2d).
+  // `alongside` (if given) is other work of the same force evaluation that writes none of the
+  // sum's inputs or buffers (the DEM's contact loop): one thread runs it while the others start on
+  // the blocks, and it is finished before the sum is added to (fx, fy), so the forces add in the
+  // same order as when it runs first. An exception it throws is rethrown after the sum.
   void add_forces(const double* x, const double* y, const double* m, double kc, double bx, double by, double rc2,
-                  double* fx, double* fy, DipoleSplit split = {});
+                  double* fx, double* fy, DipoleSplit split = {}, const std::function<void()>& alongside = {});
   // 3D: positions (x, y, z), the full unit field direction b, forces into (fx, fy, fz).
   void add_forces_3d(const double* x, const double* y, const double* z, const double* m, double kc, const double b[3],
-                     double rc2, double* fx, double* fy, double* fz, DipoleSplit split = {});
+                     double rc2, double* fx, double* fy, double* fz, DipoleSplit split = {},
+                     const std::function<void()>& alongside = {});
 
  // Pairs the vector loop evaluates (the listed pairs plus the extra ones of the windows).
   std::size_t computed_pairs() const { return computed_; }
@@ -60,10 +67,14 @@ class DipoleSum {
   template <DipolePart P, bool D3>
   void sum_blocks(double kc, double bx, double by, double bz, double rc2, double r_in, double inv_width);
   void gather(double* const f[3], int dims);
+  static void run_alongside(const std::function<void()>& alongside, std::exception_ptr& failed);
 
   std::size_t n_ = 0, computed_ = 0;
   std::vector<std::size_t> first_;           // block b covers sorted grains [first_[b], first_[b+1])
+  std::vector<std::size_t> last_;            // and writes its buffer's slots [first_[b], last_[b])
+  std::vector<std::uint8_t> bfirst_;         // per sorted grain: the first block whose slots reach it
   std::vector<std::uint32_t> perm_;          // sorted position k holds grain perm_[k]
+  std::vector<std::uint32_t> rank_;          // grain i sits at sorted position rank_[i]
   std::vector<std::uint32_t> rstart_, lo_, hi_;  // per sorted grain: ranges [lo, hi) of partners
   std::vector<double> px_, py_, pz_, pm_;    // positions and moments in sorted order (pz_ 3D only)
   std::vector<double> bx_, by_, bz_;         // kBlocks buffers of forces, sorted order (bz_ 3D only)

@@ -112,28 +112,42 @@ TEST_CASE("fast dipole sum is bit-identical for 1, 2 and 3 threads", "[dem][perf
 }
 
 TEST_CASE("a magnetic DEM trajectory is bit-identical at 1 and 2 threads", "[dem][perf]") {
-  auto trajectory = [](int threads) {
-    set_threads(threads);
-    const auto cfg = magpile::dem::testing::config({"magnet.R=5", "magnet.field_direction=0.3,1,0"});
-    Container box;
-    box.insertion = false;
-    Simulation sim(cfg, box);
-    std::mt19937_64 rng(3);
-    std::uniform_real_distribution<double> u(-0.02, 0.02);
-    for (int i = 0; i < 20; ++i)
-      for (int j = 0; j < 12; ++j) sim.add_grain((i + 0.6 + u(rng)) * 1.15 * d, (j + 0.6 + u(rng)) * 1.15 * d, sim.sample_diameter());
-    sim.refresh();
-    for (int s = 0; s < 400; ++s) sim.step();
-    set_threads(0);
-    REQUIRE(sim.magnet_list().pairs() > 5000);
-    return std::vector<std::vector<double>>{sim.grains().x, sim.grains().y, sim.grains().vx, sim.grains().vy};
-  };
-  const auto one = trajectory(1), two = trajectory(2);
-  CHECK(one == two);
-  // The run moved (2 ms of fall and dipole attraction), so this compares a dynamic state.
-  double vmax = 0;
-  for (double v : one[3]) vmax = std::max(vmax, std::fabs(v));
-  CHECK(vmax > 1e-3);
+  // With two threads the contact loop runs on one thread while the other starts on the dipole
+  // blocks (dem.cpp, compute_forces): k = 1, the near part of multiple time stepping, and 3D.
+  const std::vector<std::vector<std::string>> cases{
+      {}, {"magnet.mts_every=5", "magnet.mts_split=2.5", "magnet.mts_switch=1"}, {"sim.dimension=3", "container.width=0.004"}};
+  for (const auto& extra : cases) {
+    const bool d3 = extra.size() == 2;
+    INFO((extra.empty() ? std::string("k = 1") : extra.front()));
+    auto trajectory = [&](int threads) {
+      set_threads(threads);
+      std::vector<std::string> sets{"magnet.R=5", "magnet.field_direction=0.3,1,0.2"};
+      sets.insert(sets.end(), extra.begin(), extra.end());
+      const auto cfg = magpile::dem::testing::config(sets);
+      Container box;
+      box.insertion = false;
+      Simulation sim(cfg, box);
+      std::mt19937_64 rng(3);
+      std::uniform_real_distribution<double> u(-0.02, 0.02);
+      for (int i = 0; i < 20; ++i)
+        for (int j = 0; j < 12; ++j) {
+          const double x = (i + 0.6 + u(rng)) * 1.15 * d, y = (j + 0.6 + u(rng)) * 1.15 * d;
+          if (d3) sim.add_grain(x, y, (2.5 + 40 * u(rng)) * d, sim.sample_diameter(), false);
+          else sim.add_grain(x, y, sim.sample_diameter());
+        }
+      sim.refresh();
+      for (int s = 0; s < 400; ++s) sim.step();
+      set_threads(0);
+      REQUIRE(sim.magnet_list().pairs() > 5000);
+      return std::vector<std::vector<double>>{sim.grains().x, sim.grains().y, sim.grains().z, sim.grains().vx, sim.grains().vy};
+    };
+    const auto one = trajectory(1), two = trajectory(2);
+    CHECK(one == two);
+    // The run moved (2 ms of fall and dipole attraction), so this compares a dynamic state.
+    double vmax = 0;
+    for (double v : one[4]) vmax = std::max(vmax, std::fabs(v));
+    CHECK(vmax > 1e-3);
+  }
 }
 
 TEST_CASE("the threaded contact loop and kicks (above kParallelGrains) are bit-identical at 1 and 2 threads", "[dem][perf]") {

@@ -1,0 +1,25 @@
+#!/bin/bash
+# The benchmark programs in a tiny mode (issue 4: CI checks that they build and run, not how fast):
+# a 150-grain heap, a few steps of each phase, the thread probe for 0.05 s, MTS accuracy at k = 1, 5.
+# Usage: bench/tiny.sh <build dir>   (ctest: bench_tiny)
+set -euo pipefail
+BUILD="$(realpath "$1")"
+work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
+"$BUILD/magpile" dem settle --set settle.n=150 --set settle.width=12 --set container.length=0.03 --set sim.seed=7 \
+  -o "$work/heap.h5" --json > /dev/null 2> "$work/settle.err" || { cat "$work/settle.err"; exit 1; }
+"$BUILD/bench/dem_phases" "$work/heap.h5" --reps 2 --steps 20 --steps-contact 20 --set magnet.R=5 --set container.length=0.03 \
+  > "$work/phases.json"
+"$BUILD/bench/mts_accuracy" "$work/heap.h5" --steps 10 --k 1,5 --set magnet.R=5 --set container.length=0.03 > "$work/mts.json"
+OMP_NUM_THREADS=2 "$BUILD/bench/thread_probe" --seconds 0.05 > "$work/probe.json"
+/usr/bin/python3 - "$work" <<'PY'
+import json, os, sys
+w = sys.argv[1]
+ph = json.load(open(os.path.join(w, "phases.json")))
+assert 100 < ph["with_dipoles"]["grains"] <= 150 and ph["with_dipoles"]["step_ms"]["cpu"] > 0, ph
+assert ph["with_dipoles"]["magnet_pairs_inside"] > 0
+mts = [json.loads(l) for l in open(os.path.join(w, "mts.json")) if l.strip()]
+assert len(mts) == 2, mts
+pr = json.load(open(os.path.join(w, "probe.json")))
+assert pr["fma_throughput"]["speedup_two_threads"] > 0 and pr["fma_latency"]["gflops_one_thread"] > 0
+print("bench tiny: dem_phases, mts_accuracy and thread_probe ran")
+PY
