@@ -276,13 +276,23 @@ nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts) {
                     static_cast<double>(first.size() + todo.size()), "runs", 5.0);
   std::vector<std::string> failed;
   std::size_t done = 0;
+  std::vector<std::string> resumed;  // runs continued from the checkpoint of a killed study
   auto launch = [&](std::size_t i) {
     const auto& r = runs[i];
     std::vector<std::string> argv{exe};
     for (const auto& w : spec.command) argv.push_back(w);
-    argv.insert(argv.end(), {"--preset", spec.preset});
-    for (const auto& [k, v] : r.overrides) argv.insert(argv.end(), {"--set", k + "=" + v});
-    if (initial && r.id != initial->run_id) argv.insert(argv.end(), {"--initial", initial->path});
+    // A run killed with the study left its checkpoint (`dem run` writes <output>.ckpt.h5 every
+    // checkpoint.every steps): it continues from there, bit-identical to an unbroken run, if the
+    // checkpoint is this run's (its parameters record the run's overrides).
+    const fs::path ckpt = dir / (r.id + ".h5.ckpt.h5");
+    if (spec.command == std::vector<std::string>{"dem", "run"} && fs::exists(ckpt) && records_run(ckpt.string(), r, "dem.checkpoint")) {
+      argv.insert(argv.end(), {"--resume", ckpt.string()});
+      resumed.push_back(r.id);
+    } else {
+      argv.insert(argv.end(), {"--preset", spec.preset});
+      for (const auto& [k, v] : r.overrides) argv.insert(argv.end(), {"--set", k + "=" + v});
+      if (initial && r.id != initial->run_id) argv.insert(argv.end(), {"--initial", initial->path});
+    }
     argv.insert(argv.end(), {"--output", (dir / (r.id + ".h5")).string(), "--json"});
     return spawn(argv, (dir / (r.id + ".json")).string(), (dir / (r.id + ".log")).string());
   };
@@ -311,7 +321,7 @@ nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts) {
   pool(todo);
   mpi.barrier();
   nlohmann::json out{{"study", spec.name}, {"fast", opts.fast}, {"dir", dir.string()}, {"runs", runs.size()},
-                     {"ran", first.size() + todo.size() - failed.size()}, {"skipped_complete", skipped}, {"reused", reused}, {"failed", failed}};
+                     {"ran", first.size() + todo.size() - failed.size()}, {"skipped_complete", skipped}, {"reused", reused}, {"resumed", resumed}, {"failed", failed}};
   if (mpi.rank == 0) {
     out["aggregate"] = aggregate_study(spec, opts);
     // The paired comparison is part of the aggregation; its keys are lifted to the top level.

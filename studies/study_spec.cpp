@@ -230,12 +230,12 @@ bool same_value(const std::string& a, const std::string& b) {
   return a == b;
 }
 
-// Every override of the run is what the file records in /parameters; a file written by an older
-// version of the other study (a different [set]) fails here.
-bool file_matches(const std::string& file, const RunPoint& run) {
+}  // namespace
+
+bool records_run(const std::string& file, const RunPoint& run, const std::string& kind) {
   try {
     const H5Reader r(file);
-    if (!r.has_attr("/", "kind") || r.attr_string("/", "kind") != "dem.run") return false;
+    if (!r.has_attr("/", "kind") || r.attr_string("/", "kind") != kind) return false;
     for (const auto& [k, v] : run.overrides) {
       if (!r.has_attr("/parameters", k)) return false;
       if (r.attr_is_string("/parameters", k)) {
@@ -257,11 +257,9 @@ bool file_matches(const std::string& file, const RunPoint& run) {
     }
     return true;
   } catch (const InputError&) {
-    return false;  // unreadable or truncated: not reusable (the run is made again)
+    return false;  // unreadable or truncated: not this run (it is made again)
   }
 }
-
-}  // namespace
 
 std::optional<std::string> reusable_run(const StudySpec& s, const RunPoint& run, bool fast, const std::string& out_dir) {
   // A continued run also depends on the pile it starts from: only runs grown from empty are shared.
@@ -281,7 +279,7 @@ std::optional<std::string> reusable_run(const StudySpec& s, const RunPoint& run,
       });
       if (!same) continue;
       const auto f = std::filesystem::path(out_dir) / (o.name + (fast ? "-fast" : "")) / (r.id + ".h5");
-      if (std::filesystem::is_regular_file(f) && file_matches(f.string(), run)) return f.string();
+      if (std::filesystem::is_regular_file(f) && records_run(f.string(), run, "dem.run")) return f.string();
     }
   }
   return std::nullopt;

@@ -78,6 +78,10 @@ struct InitialPile {
 };
 std::optional<InitialPile> resolve_initial(const StudySpec& s, bool fast, const std::string& study_dir);
 
+// The file is of this kind (a "dem.run" result, a "dem.checkpoint") and records every override of
+// the run in /parameters; false for an unreadable or truncated file.
+bool records_run(const std::string& file, const RunPoint& run, const std::string& kind);
+
 // The completed run of a study named in [study] reuse that is this run (same id, command, preset and
 // overrides; its file records the overrides), or nothing. InputError if a named study has no file.
 std::optional<std::string> reusable_run(const StudySpec& s, const RunPoint& run, bool fast, const std::string& out_dir);

@@ -7,6 +7,8 @@
 
 #include <sys/wait.h>
 
+#include <csignal>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -211,5 +213,39 @@ TEST_CASE("study reuse: a run completed by another study with the same parameter
   INFO(err);
   REQUIRE(rc == 0);
   CHECK(fs::equivalent(out / "b" / "magnet.R_0.h5", out / "a" / "magnet.R_0.h5"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("study resume: a run killed with its study continues from its checkpoint", "[study]") {
+  const fs::path dir = scratch();
+  const fs::path f = dir / "k.toml";
+  std::ofstream(f) << "[study]\nname = \"k\"\ncommand = [\"dem\", \"run\"]\n"
+                   << "[set]\n\"container.length\" = 10e-3\n\"time.duration\" = 1.5\n\"insert.interval\" = 1000\n"
+                   << "\"checkpoint.every\" = 20000\n[sweep]\n\"magnet.R\" = [0]\n";
+  const fs::path out = dir / "out", ckpt = out / "k" / "magnet.R_0.h5.ckpt.h5";
+  // The study in its own process group, killed (runner and run) once the first checkpoint is there.
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    ::setsid();
+    const std::string bin = MAGPILE_BINARY;
+    ::execl(bin.c_str(), bin.c_str(), "study", "run", f.c_str(), "--no-plot", "--out", out.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  for (int i = 0; i < 6000 && !fs::exists(ckpt); ++i) ::usleep(10000);
+  ::kill(-pid, SIGKILL);
+  int st = 0;
+  ::waitpid(pid, &st, 0);
+  REQUIRE(fs::exists(ckpt));
+  REQUIRE_FALSE(fs::exists(out / "k" / "magnet.R_0.h5"));  // 300 000 steps: far from done at the first checkpoint
+  const std::string json = (dir / "second.json").string();
+  REQUIRE(std::system((std::string(MAGPILE_BINARY) + " study run '" + f.string() + "' --no-plot --json --out '" + out.string() +
+                       "' > '" + json + "' 2>/dev/null").c_str()) == 0);
+  std::ifstream in(json);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  CHECK_THAT(ss.str(), Catch::Contains("\"resumed\":[\"magnet.R_0\"]"));
+  const H5Reader r((out / "k" / "magnet.R_0.h5").string());
+  CHECK(r.attr_int("/summary", "steps") == 300000);
   fs::remove_all(dir);
 }
