@@ -8,9 +8,10 @@
 namespace magpile::dem {
 
 // The per-grain loops (contacts, kicks) go parallel only above this many grains. On the 2-vCPU
-// development VM, 1038 grains: the contact loop took 0.04 ms on one thread and 0.06-0.41 ms on
-// two (wake-up of the second thread costs more than the loop), the kicks gained nothing; the
-// dipole sum, ~350 pairs per grain, gains 1.3-1.4x. Measure again on a real many-core node.
+// development VM, 1038 grains: the threaded contact loop took as long on two threads as on one
+// (0.030 ms; measured again on a quiet machine), the kicks gained nothing. Below it, with R > 0,
+// the serial contact loop runs on one thread alongside the dipole sum on the others (dem.cpp).
+// Measure again on a many-core node.
 inline constexpr std::size_t kParallelGrains = 20000;
 
 // n >= 1: use n threads; n = 0: back to the default (OMP_NUM_THREADS if set, else 1).
