@@ -1,6 +1,8 @@
 // Compiled with -fno-math-errno (CMakeLists.txt): sqrt's errno side effect would keep the pair loop scalar.
 #include "particles/dipole_sum.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <exception>
@@ -9,8 +11,6 @@
 
 #include "particles/dipole_kernel.hpp"
 #include "particles/threads.hpp"
-
-#include <omp.h>
 
 namespace magpile::dem {
 namespace {

@@ -40,6 +40,7 @@ struct DipoleSplit { DipolePart part = DipolePart::All; double r_in = 0, inv_wid
 class DipoleSum {
  public:
   static constexpr std::size_t kBlocks = 16;
+  static_assert(kBlocks < 256, "bfirst_ holds block numbers in 8 bits");
   static constexpr std::size_t kLanes = 8;  // partners per vector chunk (AVX-512 doubles)
 
   // Call after each rebuild of `list` (n = number of grains it was built for): uses its
