@@ -176,7 +176,7 @@ PairedResult compare(const std::vector<DemRun>& runs_in, const Params& base, con
   if (R.size() >= 3) {
     const auto fd = slip::fit_line(R, a, s);
     res.dem_slope = fd.slope;
-    res.dem_slope_err = fd.slope_err;
+    res.dem_slope_err = slip::slope_err_with_scatter(fd);  // one pile per R: their scatter about the line counts
     slip::LineFitOptions lo;
     lo.absolute_sigma = false;
     const auto fc = slip::fit_line(R, ac, {}, lo);

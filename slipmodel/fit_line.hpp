@@ -7,6 +7,7 @@
 //  * the 95% interval of the slope uses Student's t with n-2 dof when C is scaled, the normal
 //    quantile when the sigmas are absolute.
 #pragma once
+#include <cmath>
 #include <cstddef>
 #include <limits>
 #include <vector>
@@ -30,6 +31,15 @@ struct LineFit {
   bool weighted = false, cov_scaled = false;
   std::vector<std::size_t> used;  // indices of the points inside the window
 };
+
+// The slope error to quote next to a time-averaged sweep: the fit's, times the Birge ratio
+// sqrt(chi^2 / dof) where that exceeds 1 (absolute sigmas that the points scatter beyond: e.g. one
+// pile per R, whose run-to-run spread the time averages' errors do not contain; the scale factor of
+// the Particle Data Group's averages). Unchanged where the errors were already scaled by the scatter
+// or the points lie within their errors.
+inline double slope_err_with_scatter(const LineFit& f) {
+  return f.cov_scaled || !(f.reduced_chi2 > 1.0) ? f.slope_err : f.slope_err * std::sqrt(f.reduced_chi2);
+}
 
 // InputError if the arrays differ in length, a sigma is not positive, fewer than 3 points lie in
 // the window (a line through 2 points has no error estimate), or all x in the window are equal.

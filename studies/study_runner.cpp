@@ -148,8 +148,11 @@ nlohmann::json aggregate_study(const StudySpec& spec, const RunnerOptions& opts)
       if (cmp.kind == "slope" && xs.size() >= 3) {
         const auto fit = slip::fit_line(xs, ys, ss);
         v["weighted"] = !ss.empty();
+        v["reduced_chi2"] = fit.reduced_chi2;
+        v["p_value"] = fit.p_value;
+        v["fit_uncertainty"] = fit.slope_err;
         value = fit.slope;
-        err = fit.slope_err;
+        err = slip::slope_err_with_scatter(fit);  // the runs' scatter about the line, where it exceeds their errors
       } else if (cmp.kind == "mean" && !ys.empty()) {
         double s = 0;
         for (double y : ys) s += y;

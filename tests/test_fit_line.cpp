@@ -114,3 +114,22 @@ TEST_CASE("line fits reject unusable input", "[fit]") {
   CHECK_THROWS_WITH(fit_line({2, 2, 2}, {1, 2, 3}), Catch::Contains("equal"));
   CHECK_THROWS_WITH(fit_line({1, 2, 3}, {1, 2, 3}, {1, -1, 1}), Catch::Contains("not positive"));
 }
+
+TEST_CASE("the quoted slope error grows by the Birge ratio when the points scatter beyond their errors", "[fit]") {
+  // Three points with sigma 0.1 that a line cannot pass within their errors (dof 1).
+  const std::vector<double> x{0, 1, 2}, y{0, 3, 4}, s{0.1, 0.1, 0.1};
+  const auto f = slip::fit_line(x, y, s);
+  REQUIRE(f.reduced_chi2 > 1);
+  CHECK(slip::slope_err_with_scatter(f) == Approx(f.slope_err * std::sqrt(f.chi2 / f.dof)).epsilon(1e-12));
+  // Closed form: the unweighted residuals of y = 1/3 + 2 x are (-1/3, 2/3, -1/3): chi^2 = 100 (1/9 + 4/9 + 1/9).
+  CHECK(f.chi2 == Approx(100.0 * 6.0 / 9.0).epsilon(1e-12));
+  // Points within their errors: unchanged.
+  const auto g = slip::fit_line(x, {0.0, 2.05, 3.98}, {0.5, 0.5, 0.5});
+  REQUIRE(g.reduced_chi2 < 1);
+  CHECK(slip::slope_err_with_scatter(g) == g.slope_err);
+  // Errors already scaled by the scatter (relative sigmas): unchanged.
+  slip::LineFitOptions rel;
+  rel.absolute_sigma = false;
+  const auto h = slip::fit_line(x, y, s, rel);
+  CHECK(slip::slope_err_with_scatter(h) == h.slope_err);
+}
