@@ -269,8 +269,8 @@ void Simulation::compute_forces() {
   // Up to kParallelGrains the contact loop is one serial pass (dem_contacts.cpp): it then runs, with
   // gravity, on one thread while the other threads start on the dipole sum, which adds its forces
   // after it (the same order of additions as on one thread: bit-identical at any thread count,
-  // tested). 1038-grain pile at R = 5 (docs/benchmarks.md): a k = 1 step 1.45x -> 1.7x faster on
-  // two threads than on one.
+  // tested). 1038-grain pile at R = 5, k = 1: two threads 1.42-1.66x faster than one, against 1.15x
+  // before (docs/benchmarks.md; the figure drifts with the host).
   if (cfg_.R > 0 && n <= kParallelGrains) {
     magnet_loop(gravity_and_contacts);
   } else {
