@@ -56,6 +56,28 @@ inline Force2 pair_force_2d(double dx, double dy, double bx, double by, double K
   return {a * dx + bcoef * bx, a * dy + bcoef * by};
 }
 
+// The same two forces from 1/r instead of r^2. The split parts of multiple time stepping need
+// r = sqrt(r^2) for their switch weight anyway, so 1/r costs one divide and the square root of
+// 1/r^2 is saved: two divider operations per pair instead of three, and the divider is what
+// bounds the near sum (1038-grain pile, R = 5: docs/benchmarks.md). Agrees with pair_force to
+// rounding (tested).
+inline Force pair_force_inv_r(double dx, double dy, double dz, double inv_r, double bx, double by, double bz, double K) {
+  const double inv_r2 = inv_r * inv_r;
+  const double inv_r5 = inv_r2 * inv_r2 * inv_r;
+  const double br = bx * dx + by * dy + bz * dz;
+  const double a = K * inv_r5 * (1.0 - 5.0 * br * br * inv_r2);
+  const double bcoef = 2.0 * K * inv_r5 * br;
+  return {a * dx + bcoef * bx, a * dy + bcoef * by, a * dz + bcoef * bz};
+}
+inline Force2 pair_force_2d_inv_r(double dx, double dy, double inv_r, double bx, double by, double K) {
+  const double inv_r2 = inv_r * inv_r;
+  const double inv_r5 = inv_r2 * inv_r2 * inv_r;
+  const double br = bx * dx + by * dy;
+  const double a = K * inv_r5 * (1.0 - 5.0 * br * br * inv_r2);
+  const double bcoef = 2.0 * K * inv_r5 * br;
+  return {a * dx + bcoef * bx, a * dy + bcoef * by};
+}
+
 // Weight of the near part of a pair in the r-RESPA split of the dipole force (issue 4): 1 up to
 // r_in, 0 from r_in + width on, the C1 Hermite step 1 - x^2 (3 - 2 x) between. The near force is
 // S(r) F and the far force (1 - S(r)) F: they add up to F exactly, and a pair crossing the split

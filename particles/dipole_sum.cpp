@@ -139,6 +139,14 @@ void DipoleSum::sum_blocks(double kc, double bx, double by, double bz, double rc
       return dipole::Force{f.x, f.y, 0.0};
     }
   };
+  // The same from 1/r (the split parts, which need r for the switch weight).
+  auto force_inv_r = [&](std::size_t j, double xi, double yi, [[maybe_unused]] double zi, double inv_r, double K) {
+    if constexpr (D3) return dipole::pair_force_inv_r(X[j] - xi, Y[j] - yi, Z[j] - zi, inv_r, bx, by, bz, K);
+    else {
+      const dipole::Force2 f = dipole::pair_force_2d_inv_r(X[j] - xi, Y[j] - yi, inv_r, bx, by, K);
+      return dipole::Force{f.x, f.y, 0.0};
+    }
+  };
   auto dist2 = [&](std::size_t j, double xi, double yi, [[maybe_unused]] double zi) {
     const double dx = X[j] - xi, dy = Y[j] - yi;
     if constexpr (D3) {
@@ -174,9 +182,9 @@ void DipoleSum::sum_blocks(double kc, double bx, double by, double bz, double rc
 #pragma omp simd
             for (std::size_t t = 0; t < kLanes; ++t) {
               const std::size_t j = j0 + t;
-              const double r2 = dist2(j, xi, yi, zi);
-              const double K = (r2 < rc2) & (j < u) ? ki * M[j] * dipole::near_weight(std::sqrt(r2), r_in, inv_width) : 0.0;
-              const dipole::Force F = force(j, xi, yi, zi, r2, K);
+              const double r2 = dist2(j, xi, yi, zi), dist = std::sqrt(r2);
+              const double K = (r2 < rc2) & (j < u) ? ki * M[j] * dipole::near_weight(dist, r_in, inv_width) : 0.0;
+              const dipole::Force F = force_inv_r(j, xi, yi, zi, 1.0 / dist, K);
               ox[j] += F.x;
               oy[j] += F.y;
               ax[t] += F.x;
@@ -193,8 +201,14 @@ void DipoleSum::sum_blocks(double kc, double bx, double by, double bz, double rc
           for (std::size_t j = l; j < u; ++j) {
             const double r2 = dist2(j, xi, yi, zi);
             double K = r2 < rc2 ? ki * M[j] : 0.0;  // select, not a branch
-            if constexpr (P == DipolePart::Far) K *= 1.0 - dipole::near_weight(std::sqrt(r2), r_in, inv_width);
-            const dipole::Force F = force(j, xi, yi, zi, r2, K);
+            dipole::Force F;
+            if constexpr (P == DipolePart::Far) {
+              const double dist = std::sqrt(r2);
+              K *= 1.0 - dipole::near_weight(dist, r_in, inv_width);
+              F = force_inv_r(j, xi, yi, zi, 1.0 / dist, K);
+            } else {
+              F = force(j, xi, yi, zi, r2, K);
+            }
             ox[j] += F.x;
             oy[j] += F.y;
             sx += F.x;

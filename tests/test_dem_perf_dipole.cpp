@@ -102,6 +102,26 @@ TEST_CASE("pair_force_2d is pair_force in the plane, for any field direction", "
   }
 }
 
+TEST_CASE("the 1/r forms of the pair force (the split parts) agree with pair_force to rounding", "[dem][perf]") {
+  std::mt19937_64 rng(12);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (int k = 0; k < 1000; ++k) {
+    const double dx = d * g(rng), dy = d * g(rng), dz = d * g(rng), a = g(rng), b = g(rng), z = g(rng);
+    const double s = std::sqrt(a * a + b * b + z * z), K = 1e-12 * std::fabs(g(rng));
+    const double r2 = dx * dx + dy * dy + dz * dz, scale = 8 * K / (r2 * r2);
+    const auto F = dipole::pair_force(dx, dy, dz, a / s, b / s, z / s, K);
+    const auto Fi = dipole::pair_force_inv_r(dx, dy, dz, 1.0 / std::sqrt(r2), a / s, b / s, z / s, K);
+    CHECK(std::fabs(Fi.x - F.x) <= 1e-14 * scale);
+    CHECK(std::fabs(Fi.y - F.y) <= 1e-14 * scale);
+    CHECK(std::fabs(Fi.z - F.z) <= 1e-14 * scale);
+    const double q2 = dx * dx + dy * dy;
+    const auto F2 = dipole::pair_force_2d(dx, dy, a / s, b / s, K);
+    const auto F2i = dipole::pair_force_2d_inv_r(dx, dy, 1.0 / std::sqrt(q2), a / s, b / s, K);
+    CHECK(std::fabs(F2i.x - F2.x) <= 1e-14 * 8 * K / (q2 * q2));
+    CHECK(std::fabs(F2i.y - F2.y) <= 1e-14 * 8 * K / (q2 * q2));
+  }
+}
+
 TEST_CASE("fast dipole sum is bit-identical for 1, 2 and 3 threads", "[dem][perf]") {
   const Cloud c = cloud(5, 900);
   const Sum a = fast(c, 12.5 * d, 1), b = fast(c, 12.5 * d, 2), e = fast(c, 12.5 * d, 3);
