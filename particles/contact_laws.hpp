@@ -75,10 +75,17 @@ inline double normal_elastic(NormalLaw law, double delta, double k, double Estar
   return law == NormalLaw::Linear ? k * delta : (4.0 / 3.0) * Estar * std::sqrt(rstar * delta) * delta;
 }
 
-// Damping coefficient eta (kg/s) so that F_d = -eta v_n.
+// Damping coefficient eta (kg/s) so that F_d = -eta v_n, in two factors: the part fixed by the
+// pair (a contact list stores it per entry), then eta from it at overlap delta. Split so that the
+// stored form gives the same bits as the whole expression.
+inline double damping_pair_factor(DampingLaw law, double coef, double meff, double k, double Estar) {
+  return law == DampingLaw::Linear ? 2.0 * coef * std::sqrt(meff * k) : 6.0 * meff * Estar;
+}
+inline double damping_eta_at(DampingLaw law, double coef, double pair_factor, double rstar, double delta) {
+  return law == DampingLaw::Linear ? pair_factor : coef * std::sqrt(pair_factor * std::sqrt(rstar * delta));
+}
 inline double damping_eta(DampingLaw law, double coef, double meff, double k, double Estar, double rstar, double delta) {
-  return law == DampingLaw::Linear ? 2.0 * coef * std::sqrt(meff * k)
-                                   : coef * std::sqrt(6.0 * meff * Estar * std::sqrt(rstar * delta));
+  return damping_eta_at(law, coef, damping_pair_factor(law, coef, meff, k, Estar), rstar, delta);
 }
 
 // Viscous friction (eq. 2.7), signed along the tangent, opposing v_t. With `lambda_eff` the

@@ -91,7 +91,7 @@ void Simulation::rebuild_contacts() {
   xi_.assign(s * clist_.pairs(), 0.0);
   if (!three_d() && g_.size() > kParallelGrains) index_contacts();  // the threaded contact loop's slots (dem_contacts.cpp)
   else cterms_.rstart.clear();
-  if (three_d()) index_contacts_3d();
+  index_pair_constants();
   if (!stash_.empty())
     for (std::size_t i = 0; i < g_.size(); ++i)
       for (std::uint32_t c = clist_.start[i]; c < clist_.start[i + 1]; ++c) {
@@ -348,8 +348,10 @@ void Simulation::step() {
     }
   }
   const bool scheduled = rebuild_every_ > 0 && step_ % rebuild_every_ == 0;
-  // In 3D a grain stuck to the base changes its pairs' cached m* (index_contacts_3d): rebuild.
+  // A grain stuck to the base changes its pairs' cached m* (index_pair_constants). 3D rebuilds the
+  // list then (as it always has: the same trajectories), 2D only refreshes the constants.
   if (changed || scheduled || (d3 && fixed_now) || clist_.needs_rebuild(g_.x, g_.y, zs())) rebuild_contacts();
+  else if (fixed_now) index_pair_constants();
   if (cfg_.R > 0 && (changed || scheduled || mlist_.needs_rebuild(g_.x, g_.y, zs()))) rebuild_magnets();
   else if (mts && nlist_.needs_rebuild(g_.x, g_.y, zs())) rebuild_near();
   compute_forces();

@@ -96,7 +96,7 @@ class Simulation {
   void walls_3d(double& worst, std::int64_t& worst_id, std::int64_t& worst_other);
   void contact_forces();  // dispatch to the loop of the configured laws
   void index_contacts();  // per-entry force slots and the reverse index, after each contact-list build
-  void index_contacts_3d();  // 3D: per-entry m*, linear damping and viscous coefficients, after each build
+  void index_pair_constants();  // pc_, after each build and when a grain becomes fixed
   void magnet_loop(const std::function<void()>& alongside = {});  // alongside: see DipoleSum::add_forces
   void far_kick();  // r-RESPA: v += (k dt / 2) F_far / m with the stored far forces
   void kick_drift_z(double h, double dt);  // 3D: the z / x-y-rotation part of the opening half kick and drift
@@ -119,7 +119,9 @@ class Simulation {
     std::vector<std::uint8_t> touch;
     std::vector<std::uint32_t> rstart, rc;
   } cterms_;
-  struct PairConstants { std::vector<double> meff, eta, lambda; } c3_;  // 3D, per contact-list entry
+  // Per contact-list entry, what depends only on the two grains (index_pair_constants): r*, the
+  // damping's pair factor (from m*) and the viscous coefficient.
+  struct PairConstants { std::vector<double> rstar, damp, lambda; } pc_;
   std::unordered_map<std::uint64_t, std::array<double, 3>> stash_;
   const std::vector<double>* zs() const { return three_d() ? &g_.z : nullptr; }  // z for the lists (3D)
   bool stashed_ = false;

@@ -46,22 +46,23 @@ void Simulation::index_contacts() {
 // the contact point moves at v - l (w x n); its normal part is v.n (the wall as the first body:
 // approaching gives v_n < 0, as for pairs), the rest is the slip velocity. The front/back normal
 // force is also kept per grain (Grains::f_wall: the thesis's F_w, §4.3.3).
-void Simulation::index_contacts_3d() {
-  // Per list entry: m* = 1 / (1/m_i + 1/m_j) (a fixed grain counts as infinitely heavy), the linear
-  // damping coefficient 2 zeta sqrt(m* k) and the viscous coefficient: the same expressions as the
-  // 2D loop evaluates per call, done once per rebuild (a grain becoming fixed forces a rebuild).
+void Simulation::index_pair_constants() {
+  // The same expressions the pair kernels would evaluate per call (bit-identical), once per list
+  // build: the divisions and the square root they save bound the 2D loop (1038-grain pile: a
+  // contact-only force call 0.031 -> see docs/benchmarks.md). A fixed grain counts as infinitely
+  // heavy, so a grain sticking to the base calls this again.
   const ContactLaws& L = cfg_.laws;
   const std::size_t m = clist_.pairs();
-  c3_.meff.resize(m);
-  c3_.eta.resize(m);
-  c3_.lambda.resize(m);
+  for (auto* v : {&pc_.rstar, &pc_.damp, &pc_.lambda}) v->resize(m);
+  const double Es = L.Estar();
   for (std::size_t i = 0; i < g_.size(); ++i)
     for (std::uint32_t c = clist_.start[i]; c < clist_.start[i + 1]; ++c) {
       const std::uint32_t j = clist_.j[c];
       const double inv_m = (g_.fixed[i] ? 0.0 : g_.inv_mass[i]) + (g_.fixed[j] ? 0.0 : g_.inv_mass[j]);
-      c3_.meff[c] = 1.0 / inv_m;
-      c3_.eta[c] = damping_eta(DampingLaw::Linear, L.damping_coef, c3_.meff[c], L.k, 0, 0, 0);
-      c3_.lambda[c] = viscous_lambda_eff(L, inv_m, cfg_.dt);
+      const double meff = 1.0 / inv_m;
+      pc_.rstar[c] = g_.radius[i] * g_.radius[j] / (g_.radius[i] + g_.radius[j]);
+      pc_.damp[c] = damping_pair_factor(L.damping, L.damping_coef, meff, L.k, Es);
+      pc_.lambda[c] = viscous_lambda_eff(L, inv_m, cfg_.dt);
     }
 }
 
@@ -158,16 +159,14 @@ void Simulation::contact_loop() {
     // Lever arms to the contact point, the middle of the overlap (eq. 2.10: r is the vector
     // from the centre to the contact point); with them angular momentum is conserved exactly.
     const double li = rad[i] - 0.5 * delta, lj = rad[j] - 0.5 * delta;
-    const double rstar = rad[i] * rad[j] / rs;
-    const double inv_m = (fixed[i] ? 0.0 : im[i]) + (fixed[j] ? 0.0 : im[j]);
-    const double meff = 1.0 / inv_m;
+    const double rstar = pc_.rstar[c];
     const double dvx = vx[j] - vx[i], dvy = vy[j] - vy[i];
     const double vn = dvx * nx + dvy * ny;
     const double vt = dvx * tx + dvy * ty - (w[i] * li + w[j] * lj);
-    const double fn = normal_elastic(N, delta, L.k, Es, rstar) - damping_eta(D, coef, meff, L.k, Es, rstar, delta) * vn;
+    const double fn = normal_elastic(N, delta, L.k, Es, rstar) - damping_eta_at(D, coef, pc_.damp[c], rstar, delta) * vn;
     const double fna = std::fabs(fn);
     double ft;
-    if constexpr (T == TangentialLaw::Viscous) ft = viscous_friction(vt, fna, L.mu, lambda_eff(inv_m));
+    if constexpr (T == TangentialLaw::Viscous) ft = viscous_friction(vt, fna, L.mu, pc_.lambda[c]);
     else ft = static_friction(xi_[c], vt, dt, fna, L.mu, L.kt);
     o = {fn * nx + ft * tx, fn * ny + ft * ty, -ft * li, -ft * lj, fna, delta, 0, 0, 0, 0, 0};
     return true;
@@ -186,21 +185,18 @@ void Simulation::contact_loop() {
     const double nv[3] = {d[0] * inv_r, d[1] * inv_r, d[2] * inv_r};
     const double delta = rs - r;
     const double li = rad[i] - 0.5 * delta, lj = rad[j] - 0.5 * delta;
-    const double rstar = rad[i] * rad[j] / rs;
-    // The pair's effective mass, linear damping coefficient and viscous coefficient, cached per
-    // list entry at each rebuild (index_contacts_3d): they depend only on the two grains.
-    const double meff = c3_.meff[c];
+    const double rstar = pc_.rstar[c];
     const double dv[3] = {vx[j] - vx[i], vy[j] - vy[i], vz[j] - vz[i]};
     const double vn = dv[0] * nv[0] + dv[1] * nv[1] + dv[2] * nv[2];
     const double Wv[3] = {li * wxa[i] + lj * wxa[j], li * wya[i] + lj * wya[j], li * w[i] + lj * w[j]};
     const double Wxn[3] = {Wv[1] * nv[2] - Wv[2] * nv[1], Wv[2] * nv[0] - Wv[0] * nv[2], Wv[0] * nv[1] - Wv[1] * nv[0]};
     double vt[3];
     for (int a = 0; a < 3; ++a) vt[a] = dv[a] - vn * nv[a] - Wxn[a];  // (W x n) . n = 0
-    const double eta = D == DampingLaw::Linear ? c3_.eta[c] : damping_eta(D, coef, meff, L.k, Es, rstar, delta);
+    const double eta = damping_eta_at(D, coef, pc_.damp[c], rstar, delta);
     const double fn = normal_elastic(N, delta, L.k, Es, rstar) - eta * vn;
     const double fna = std::fabs(fn);
     double ft[3];
-    if constexpr (T == TangentialLaw::Viscous) viscous_friction_vec(vt, fna, L.mu, c3_.lambda[c], ft);
+    if constexpr (T == TangentialLaw::Viscous) viscous_friction_vec(vt, fna, L.mu, pc_.lambda[c], ft);
     else static_friction_vec(&xi_[3 * c], vt, nv, dt, fna, L.mu, L.kt, ft);
     // Torques: F_t acts on j at -l_j n and -F_t on i at +l_i n, so tau = -l (n x F_t) on both.
     const double nxf[3] = {nv[1] * ft[2] - nv[2] * ft[1], nv[2] * ft[0] - nv[0] * ft[2], nv[0] * ft[1] - nv[1] * ft[0]};
