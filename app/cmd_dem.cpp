@@ -89,7 +89,7 @@ void forces(const ForceOpts& o) {
   const auto& g = sim.grains();
   nlohmann::json j{{"grains", g.size()},
                    {"contact_pairs_listed", sim.contact_list().pairs()},
-                   {"magnet_pairs_listed", sim.magnet_list().pairs()},
+                   {"magnet_pairs_listed", sim.magnet_pair_list().pairs()},
                    {"first_call_ms", 1e3 * t_force}};
   if (o.output) {
     H5Writer w(*o.output, "dem.forces", &p);

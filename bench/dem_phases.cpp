@@ -68,7 +68,7 @@ dem::Simulation load(const Params& p, const std::string& path) {
 // Pairs whose centres are closer than the cutoff (the listed pairs include the skin).
 long long pairs_inside(const dem::Simulation& sim) {
   const auto& g = sim.grains();
-  const auto& l = sim.magnet_list();
+  const dem::HalfList l = sim.magnet_pair_list();
   const double rc2 = sim.config().cutoff * sim.config().cutoff;
   long long n = 0;
   for (std::size_t i = 0; i + 1 < l.start.size(); ++i)
@@ -91,7 +91,7 @@ nlohmann::json phase(const Params& p, const std::string& path, long long reps, l
                    {"forces_ns_per_particle_cpu", 1e9 * f.cpu / n},
                    {"rebuild_ms", {{"cpu", 1e3 * (r.cpu - f.cpu)}, {"wall", 1e3 * (r.wall - f.wall)}}}};
   if (sim.config().R > 0) {
-    j["magnet_pairs_listed"] = sim.magnet_list().pairs();
+    j["magnet_pairs_listed"] = sim.magnet_pair_list().pairs();
     j["magnet_pairs_inside"] = pairs_inside(sim);
   }
   if (!out.empty()) {

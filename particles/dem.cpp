@@ -104,15 +104,21 @@ void Simulation::rebuild_contacts() {
 }
 
 void Simulation::rebuild_magnets() {
-  mlist_.build(g_.x, g_.y, zs(), nullptr, cfg_.cutoff, cfg_.magnet_skin * cfg_.d_mean);
+  mlist_.anchor(g_.x, g_.y, zs(), cfg_.cutoff, cfg_.magnet_skin * cfg_.d_mean);
   dsum_.prepare(mlist_, g_.size());
   if (multiple_time_stepping()) rebuild_near();
 }
 
 void Simulation::rebuild_near() {
   // Its own, thinner skin: the near sum runs every step, so its windows are worth keeping tight.
-  nlist_.build(g_.x, g_.y, zs(), nullptr, cfg_.mts_split, cfg_.near_skin * cfg_.d_mean);
+  nlist_.anchor(g_.x, g_.y, zs(), cfg_.mts_split, cfg_.near_skin * cfg_.d_mean);
   dsum_near_.prepare(nlist_, g_.size());
+}
+
+HalfList Simulation::magnet_pair_list() const {
+  HalfList l;
+  l.build(g_.x, g_.y, zs(), nullptr, cfg_.cutoff, cfg_.magnet_skin * cfg_.d_mean);
+  return l;
 }
 
 void Simulation::refresh() {

@@ -70,8 +70,12 @@ class Simulation {
   double kinetic_energy() const;  // translational + rotational, mobile grains
   double max_overlap() const { return max_overlap_; }  // last force call, in d_mean
   const HalfList& contact_list() const { return clist_; }
+  // The dipole lists hold their build-time positions and reach but no pairs (HalfList::anchor):
+  // the dipole sums find their partners in sorted windows. magnet_pair_list() lists the pairs
+  // within the cutoff + skin at the current positions, for observables and reports.
   const HalfList& magnet_list() const { return mlist_; }
   const HalfList& near_list() const { return nlist_; }  // MTS only
+  HalfList magnet_pair_list() const;
   std::vector<InsertEvent> take_insert_events() { return std::exchange(inserts_, {}); }
   // A rebuild forced at this step regardless of the skin (checkpoint steps, so that a resumed
   // run sums forces in the same order as an uninterrupted one).

@@ -74,9 +74,8 @@ void build_3d(HalfList& l, const std::vector<double>& x, const std::vector<doubl
 
 }  // namespace
 
-void HalfList::build(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>* z,
-                     const double* radius, double cut, double skin_len) {
-  const std::size_t n = x.size();
+void HalfList::anchor(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>* z,
+                      double cut, double skin_len) {
   cutoff = cut;
   skin = skin_len;
   ++builds;
@@ -84,8 +83,14 @@ void HalfList::build(const std::vector<double>& x, const std::vector<double>& y,
   y0 = y;
   if (z) z0 = *z;
   else z0.clear();
-  start.assign(n + 1, 0);
+  start.assign(x.size() + 1, 0);
   j.clear();
+}
+
+void HalfList::build(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>* z,
+                     const double* radius, double cut, double skin_len) {
+  const std::size_t n = x.size();
+  anchor(x, y, z, cut, skin_len);
   if (n == 0) return;
   double rmax = 0;
   if (radius)

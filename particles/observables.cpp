@@ -277,7 +277,7 @@ void Observer::take_snapshot(const Simulation& sim) {
   const std::size_t n = g.size();
   // Per-grain F_total over the magnetic half list (each pair adds to both grains), F_net by contacts.
   std::vector<double> ft(n, 0.0);
-  const auto& ml = sim.magnet_list();
+  const HalfList ml = c_.R > 0 && c_.Fv > 0 ? sim.magnet_pair_list() : HalfList{};
   if (c_.R > 0 && c_.Fv > 0 && ml.start.size() == n + 1) {
     const double kc = dipole::prefactor(1.0, 1.0), rc2 = c_.cutoff * c_.cutoff;
     const Vec3 b = c_.field_dir;

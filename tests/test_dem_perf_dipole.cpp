@@ -158,7 +158,7 @@ TEST_CASE("a magnetic DEM trajectory is bit-identical at 1 and 2 threads", "[dem
       sim.refresh();
       for (int s = 0; s < 400; ++s) sim.step();
       set_threads(0);
-      REQUIRE(sim.magnet_list().pairs() > 5000);
+      REQUIRE(sim.magnet_pair_list().pairs() > 5000);
       return std::vector<std::vector<double>>{sim.grains().x, sim.grains().y, sim.grains().z, sim.grains().vx, sim.grains().vy};
     };
     const auto one = trajectory(1), two = trajectory(2);
