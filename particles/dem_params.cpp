@@ -39,7 +39,7 @@ void declare_dem_parameters(ParamSchema& s) {
             "width of the smooth near-to-far switch ending at magnet.mts_split", "issue 4", true)
       .real("neighbour.contact_skin", 0.1, "d", 0, 10, "Verlet skin of the contact list", "§2.5.1", true)
       .real("neighbour.magnet_skin", 1.0, "d", 0, 100, "Verlet skin of the magnetic list", "§2.5.1", true)
-      .real("neighbour.near_skin", 0.5, "d", 0, 100, "Verlet skin of the near dipole list (multiple time stepping)", "issue 4", true)
+      .real("neighbour.near_skin", 0.25, "d", 0, 100, "Verlet skin of the near dipole list (multiple time stepping)", "issue 4", true)
       .integer("observables.every", 200, 1, 1e12, "steps between samples of alpha, energy, counts and the avalanche signal")
       .integer("observables.profile_every", 2000, 1, 1e12,
                "steps between samples of the velocity profile and magnetic forces (a multiple of observables.every)")
