@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "particles/dipole_kernel.hpp"
+#include "particles/dipole_block_avx512.hpp"
 #include "particles/threads.hpp"
 
 namespace magpile::dem {
@@ -98,6 +99,18 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
         add_range(k, xx * ncz + zz, false);
     rstart_[k + 1] = std::uint32_t(lo_.size());
   }
+  // The near sum's flat chunk list: kLanes partners from j0, those below u real.
+  cstart_.assign(n + 1, 0);
+  chunk_j0_.clear();
+  chunk_u_.clear();
+  for (std::size_t k = 0; k < n; ++k) {
+    for (std::uint32_t r = rstart_[k]; r < rstart_[k + 1]; ++r)
+      for (std::uint32_t j0 = lo_[r]; j0 < hi_[r]; j0 += std::uint32_t(kLanes)) {
+        chunk_j0_.push_back(j0);
+        chunk_u_.push_back(hi_[r]);
+      }
+    cstart_[k + 1] = std::uint32_t(chunk_j0_.size());
+  }
   // Blocks of equal work (pairs computed plus one per grain): depends on the list only, never on the threads.
   std::vector<std::size_t> work(n + 1, 0);
   for (std::size_t k = 0; k < n; ++k) {
@@ -166,6 +179,13 @@ void DipoleSum::sum_blocks(double kc, double bx, double by, double bz, double rc
     std::fill(ox + first_[b], ox + last_[b], 0.0);
     std::fill(oy + first_[b], oy + last_[b], 0.0);
     if constexpr (D3) std::fill(oz + first_[b], oz + last_[b], 0.0);
+#if defined(__AVX512F__)
+    if constexpr (!D3) {
+      avx512::block_2d<P>(X, Y, M, cstart_.data(), chunk_j0_.data(), chunk_u_.data(), first_[b], first_[b + 1], kc, bx,
+                          by, rc2, r_in, inv_width, ox, oy);
+      continue;
+    }
+#endif
     for (std::size_t k = first_[b]; k < first_[b + 1]; ++k) {
       const double xi = X[k], yi = Y[k], ki = kc * M[k];
       const double zi = D3 ? Z[k] : 0.0;

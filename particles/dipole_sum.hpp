@@ -15,6 +15,11 @@
 //    outside the cutoff give exactly 0) and vectorised with `omp simd`; it adds +F to j and
 //    sums -F into k (Newton's third law). The windows evaluate more pairs than the list holds
 //    (computed_pairs()), but each costs far less than a gathered one;
+//  * where the compiler targets AVX-512 (the default -march=native build on this project's
+//    machines), the 2D sums run the hand-vectorised block of dipole_block_avx512.hpp instead:
+//    each grain's ranges as one flat list of 8-lane chunks (cstart_, chunk_j0_, chunk_u_), the
+//    i-side sums in registers (k = 1 force call 0.233 -> 0.183 ms, MTS near call 0.076 -> 0.063
+//    ms with the contacts, 1038 grains); elsewhere, and in 3D, the portable loops;
 //  * the sorted grains are cut into a FIXED number of contiguous blocks of equal work
 //    (kBlocks, independent of the thread count); each block adds into its own force buffer, and
 //    the buffers are summed per grain in block order. Which thread runs a block never changes a
@@ -77,6 +82,7 @@ class DipoleSum {
   std::vector<std::uint32_t> perm_;          // sorted position k holds grain perm_[k]
   std::vector<std::uint32_t> rank_;          // grain i sits at sorted position rank_[i]
   std::vector<std::uint32_t> rstart_, lo_, hi_;  // per sorted grain: ranges [lo, hi) of partners
+  std::vector<std::uint32_t> cstart_, chunk_j0_, chunk_u_;  // the same as kLanes-wide chunks (the near sum)
   std::vector<double> px_, py_, pz_, pm_;    // positions and moments in sorted order (pz_ 3D only)
   std::vector<double> bx_, by_, bz_;         // kBlocks buffers of forces, sorted order (bz_ 3D only)
 };

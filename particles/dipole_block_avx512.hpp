@@ -1,0 +1,86 @@
+// One block of the 2D dipole sum (DipoleSum::sum_blocks) written with AVX-512 intrinsics: the
+// whole force (k = 1), or the near or far part of multiple time stepping (issue 4). It computes
+// what the portable `omp simd` loops of dipole_sum.cpp compute, with the same pair arithmetic
+// (dipole::pair_force_2d, pair_force_2d_inv_r, near_weight), over the same windows, but
+//  * each grain's partner ranges are cut into one flat list of 8-lane chunks (DipoleSum::prepare;
+//    lanes past a range's end get K = 0), so the chunk loop ends once per grain. Ranges hold 1-2
+//    chunks in the near sum, and ending a loop per range cost a branch misprediction each;
+//  * the i-side accumulators stay in registers and are reduced once per grain by a shuffle tree.
+//    GCC 12 kept the portable near loop's per-lane sums in a stack array and reloaded them as
+//    eight scalars per grain, loads the store buffer cannot forward (~16 % of the near sum's
+//    samples, perf annotate on the full-length R = 5 pile).
+// Measured on the 1038-grain pile at R = 5, MTS k = 20, one thread (docs/benchmarks.md, "Session
+// 5"): a force call (contacts + near part) 0.0759 -> 0.0630 ms.
+//
+// Only the order of the i-side additions differs from the portable loops, so the forces agree to
+// rounding (tests/test_dem_perf_dipole.cpp and test_dem_mts.cpp: against the reference pair
+// kernel and near + far = whole sum, 1e-12); the blocks are the same, so the result is still
+// independent of the thread count (tested).
+#pragma once
+#if defined(__AVX512F__)
+#include <immintrin.h>
+
+#include <cstddef>
+#include <cstdint>
+
+#include "particles/dipole_sum.hpp"
+
+namespace magpile::dem::avx512 {
+
+// Sorted grains [k0, k1): chunk c of grain k (cstart[k] <= c < cstart[k + 1]) covers partners
+// j0 = cj0[c] .. j0 + 7, of which those below cu[c] are real. Forces on partners add into
+// (ox, oy), minus their sum into (ox, oy)[k]. Arrays are padded by 8 past the last grain.
+template <DipolePart P>
+inline void block_2d(const double* X, const double* Y, const double* M, const std::uint32_t* cstart,
+                     const std::uint32_t* cj0, const std::uint32_t* cu, std::size_t k0, std::size_t k1, double kc,
+                     double bx, double by, double rc2, double r_in, double inv_width, double* ox, double* oy) {
+  const __m512d vbx = _mm512_set1_pd(bx), vby = _mm512_set1_pd(by), vrc2 = _mm512_set1_pd(rc2);
+  const __m512d vrin = _mm512_set1_pd(r_in), viw = _mm512_set1_pd(inv_width);
+  const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0), two = _mm512_set1_pd(2.0);
+  const __m512d three = _mm512_set1_pd(3.0), five = _mm512_set1_pd(5.0);
+  for (std::size_t k = k0; k < k1; ++k) {
+    const __m512d xi = _mm512_set1_pd(X[k]), yi = _mm512_set1_pd(Y[k]), ki = _mm512_set1_pd(kc * M[k]);
+    __m512d ax = zero, ay = zero;
+    for (std::uint32_t c = cstart[k]; c < cstart[k + 1]; ++c) {
+      const std::size_t j0 = cj0[c], left = cu[c] - j0;
+      const __mmask8 live = left >= 8 ? __mmask8(0xFF) : __mmask8((1u << left) - 1u);
+      const __m512d dx = _mm512_sub_pd(_mm512_loadu_pd(X + j0), xi);
+      const __m512d dy = _mm512_sub_pd(_mm512_loadu_pd(Y + j0), yi);
+      const __m512d r2 = _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dx, dx));
+      const __mmask8 in = live & _mm512_cmp_pd_mask(r2, vrc2, _CMP_LT_OQ);
+      const __m512d kij = _mm512_mul_pd(ki, _mm512_loadu_pd(M + j0));
+      __m512d K, inv_r, inv_r2;
+      if constexpr (P == DipolePart::All) {
+        K = _mm512_maskz_mov_pd(in, kij);
+        inv_r2 = _mm512_div_pd(one, r2);  // pair_force_2d's order: 1/r^2, then its root
+        inv_r = _mm512_sqrt_pd(inv_r2);
+      } else {
+        const __m512d dist = _mm512_sqrt_pd(r2);
+        // near_weight: x = clamp((r - r_in) / w, 0, 1), S = 1 - x^2 (3 - 2 x).
+        __m512d x = _mm512_mul_pd(_mm512_sub_pd(dist, vrin), viw);
+        x = _mm512_min_pd(_mm512_max_pd(x, zero), one);
+        const __m512d S = _mm512_fnmadd_pd(_mm512_mul_pd(x, x), _mm512_fnmadd_pd(two, x, three), one);
+        K = _mm512_maskz_mul_pd(in, kij, P == DipolePart::Near ? S : _mm512_sub_pd(one, S));
+        inv_r = _mm512_div_pd(one, dist);
+        inv_r2 = _mm512_mul_pd(inv_r, inv_r);
+      }
+      const __m512d inv_r5 = _mm512_mul_pd(_mm512_mul_pd(inv_r2, inv_r2), inv_r);
+      const __m512d br = _mm512_fmadd_pd(vby, dy, _mm512_mul_pd(vbx, dx));
+      const __m512d Kr5 = _mm512_mul_pd(K, inv_r5);
+      const __m512d a = _mm512_mul_pd(Kr5, _mm512_fnmadd_pd(_mm512_mul_pd(five, _mm512_mul_pd(br, br)), inv_r2, one));
+      const __m512d bc = _mm512_mul_pd(_mm512_mul_pd(two, Kr5), br);
+      const __m512d fx = _mm512_fmadd_pd(a, dx, _mm512_mul_pd(bc, vbx));
+      const __m512d fy = _mm512_fmadd_pd(a, dy, _mm512_mul_pd(bc, vby));
+      // Lanes past the range add +0 to grains of this block's buffer or its padding, as in the portable loop.
+      _mm512_storeu_pd(ox + j0, _mm512_add_pd(_mm512_loadu_pd(ox + j0), fx));
+      _mm512_storeu_pd(oy + j0, _mm512_add_pd(_mm512_loadu_pd(oy + j0), fy));
+      ax = _mm512_add_pd(ax, fx);
+      ay = _mm512_add_pd(ay, fy);
+    }
+    ox[k] -= _mm512_reduce_add_pd(ax);
+    oy[k] -= _mm512_reduce_add_pd(ay);
+  }
+}
+
+}  // namespace magpile::dem::avx512
+#endif
