@@ -129,13 +129,7 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
       for (std::uint32_t r = rstart_[k]; r < rstart_[k + 1]; ++r) top = std::max<std::size_t>(top, hi_[r]);
     last_[bl] = std::min(n + kLanes, top + kLanes);
   }
-  // The gather's first block per grain: the blocks before it do not reach the grain.
-  bfirst_.assign(n, 0);
-  for (std::size_t k = 0; k < n; ++k) {
-    std::size_t bl = 0;
-    while (bl < kBlocks && first_[bl] <= k && last_[bl] <= k) ++bl;
-    bfirst_[k] = std::uint8_t(bl);
-  }
+  sum_.assign(3 * (n + kLanes), 0.0);
 }
 
 template <DipolePart P, bool D3>
@@ -267,21 +261,33 @@ void DipoleSum::run_alongside(const std::function<void()>& alongside, std::excep
 }
 
 void DipoleSum::gather(double* const f[3], int dims) {
-  // Per grain, the blocks in their fixed order (a block starting after grain k holds nothing for it).
-  // The loop runs over the grains' own order, so each thread writes its own stretch of f (in the
-  // sorted order the threads' writes interleave on the same cache lines: the gather took 2x longer
-  // on two threads than on one).
+  // Per sorted grain, the blocks' slots in the fixed block order, then onto f in the grains' own
+  // order. The first pass runs block by block over contiguous slots (vectorised, no branch per
+  // grain: the per-grain loop over blocks it replaced mispredicted its exit for each grain); each
+  // grain's sum still adds its blocks in order, from 0, as before: the same bits. The second pass
+  // writes f in the grains' order, so each thread writes its own stretch of f (in the sorted order
+  // the threads' writes shared cache lines: the gather took 2x longer on two threads than on one).
   const std::size_t n = n_, stride = n + kLanes;
   const double* buf[3] = {bx_.data(), by_.data(), bz_.data()};
+  constexpr std::size_t kStretches = 16;
+#pragma omp for schedule(static)
+  for (std::size_t q = 0; q < kStretches; ++q) {
+    const std::size_t k0 = q * n / kStretches, k1 = (q + 1) * n / kStretches;
+    for (int a = 0; a < dims; ++a) {
+      double* s = sum_.data() + std::size_t(a) * stride;
+      std::fill(s + k0, s + k1, 0.0);
+      for (std::size_t b = 0; b < kBlocks; ++b) {
+        const std::size_t lo = std::max(k0, first_[b]), hi = std::min(k1, last_[b]);
+        const double* o = buf[a] + b * stride;
+#pragma omp simd
+        for (std::size_t k = lo; k < hi; ++k) s[k] += o[k];
+      }
+    }
+  }
 #pragma omp for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t k = rank_[i];
-    for (int a = 0; a < dims; ++a) {
-      double s = 0;
-      for (std::size_t b = bfirst_[k]; b < kBlocks && first_[b] <= k; ++b)
-        if (k < last_[b]) s += buf[a][b * stride + k];
-      f[a][i] += s;
-    }
+    for (int a = 0; a < dims; ++a) f[a][i] += sum_[std::size_t(a) * stride + k];
   }
 }
 

@@ -45,7 +45,6 @@ struct DipoleSplit { DipolePart part = DipolePart::All; double r_in = 0, inv_wid
 class DipoleSum {
  public:
   static constexpr std::size_t kBlocks = 16;
-  static_assert(kBlocks < 256, "bfirst_ holds block numbers in 8 bits");
   static constexpr std::size_t kLanes = 8;  // partners per vector chunk (AVX-512 doubles)
 
   // Call after each rebuild of `list` (n = number of grains it was built for): uses its
@@ -78,7 +77,7 @@ class DipoleSum {
   std::size_t n_ = 0, computed_ = 0;
   std::vector<std::size_t> first_;           // block b covers sorted grains [first_[b], first_[b+1])
   std::vector<std::size_t> last_;            // and writes its buffer's slots [first_[b], last_[b])
-  std::vector<std::uint8_t> bfirst_;         // per sorted grain: the first block whose slots reach it
+  std::vector<double> sum_;                  // per sorted grain, the blocks' forces added in block order (gather)
   std::vector<std::uint32_t> perm_;          // sorted position k holds grain perm_[k]
   std::vector<std::uint32_t> rank_;          // grain i sits at sorted position rank_[i]
   std::vector<std::uint32_t> rstart_, lo_, hi_;  // per sorted grain: ranges [lo, hi) of partners
