@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <exception>
 #include <numeric>
@@ -247,6 +248,10 @@ void DipoleSum::sum_blocks(double kc, double bx, double by, double bz, double rc
   }
 }
 
+int DipoleSum::loader(bool alongside) {
+  return alongside && omp_get_num_threads() > 1 ? 1 : 0;
+}
+
 void DipoleSum::run_alongside(const std::function<void()>& alongside, std::exception_ptr& failed) {
   if (!alongside) return;
   // The master thread, whose cache holds the grains (it ran the integration); the others start
@@ -269,76 +274,82 @@ void DipoleSum::gather(double* const f[3], int dims) {
   // the threads' writes shared cache lines: the gather took 2x longer on two threads than on one).
   const std::size_t n = n_, stride = n + kLanes;
   const double* buf[3] = {bx_.data(), by_.data(), bz_.data()};
-  constexpr std::size_t kStretches = 16;
-#pragma omp for schedule(static)
-  for (std::size_t q = 0; q < kStretches; ++q) {
-    const std::size_t k0 = q * n / kStretches, k1 = (q + 1) * n / kStretches;
-    for (int a = 0; a < dims; ++a) {
-      double* s = sum_.data() + std::size_t(a) * stride;
-      std::fill(s + k0, s + k1, 0.0);
-      for (std::size_t b = 0; b < kBlocks; ++b) {
-        const std::size_t lo = std::max(k0, first_[b]), hi = std::min(k1, last_[b]);
-        const double* o = buf[a] + b * stride;
+  // One stretch of sorted grains per thread; the master takes the last one: it joins the blocks
+  // late (it runs the contacts first), so it has computed the high-numbered blocks.
+  const std::size_t nt = std::size_t(omp_get_num_threads()), q = nt - 1 - std::size_t(omp_get_thread_num());
+  const std::size_t k0 = q * n / nt, k1 = (q + 1) * n / nt;
+  for (int a = 0; a < dims; ++a) {
+    double* s = sum_.data() + std::size_t(a) * stride;
+    std::fill(s + k0, s + k1, 0.0);
+    for (std::size_t b = 0; b < kBlocks; ++b) {
+      const std::size_t lo = std::max(k0, first_[b]), hi = std::min(k1, last_[b]);
+      const double* o = buf[a] + b * stride;
 #pragma omp simd
-        for (std::size_t k = lo; k < hi; ++k) s[k] += o[k];
-      }
+      for (std::size_t k = lo; k < hi; ++k) s[k] += o[k];
     }
   }
-#pragma omp for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t k = rank_[i];
-    for (int a = 0; a < dims; ++a) f[a][i] += sum_[std::size_t(a) * stride + k];
+#pragma omp barrier
+  // The master alone adds the sums onto f: it wrote f (gravity, contacts) and the integrator reads
+  // it next, so f's cache lines stay with it.
+  if (omp_get_thread_num() == 0)
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t k = rank_[i];
+      for (int a = 0; a < dims; ++a) f[a][i] += sum_[std::size_t(a) * stride + k];
+    }
+}
+
+void DipoleSum::load_sorted(const double* x, const double* y, const double* z, const double* m) {
+  for (std::size_t k = 0; k < n_; ++k) {
+    px_[k] = x[perm_[k]];
+    py_[k] = y[perm_[k]];
+    pm_[k] = m[perm_[k]];
   }
+  if (z)
+    for (std::size_t k = 0; k < n_; ++k) pz_[k] = z[perm_[k]];
+}
+
+template <bool D3>
+void DipoleSum::run(const double* const pos[3], const double* m, double kc, const double b[3], double rc2,
+                    double* const f[3], DipoleSplit split, const std::function<void()>& alongside) {
+  std::exception_ptr failed;
+  std::atomic<bool> loaded{false};
+#pragma omp parallel num_threads(threads())
+  {
+    // The positions in sorted order: loaded by a thread other than the master when the master has
+    // `alongside` work (the contacts), so that the copy overlaps it; everyone waits for it before
+    // the blocks. 1038 grains, MTS, two threads: the force call 0.0505 -> 0.0433 ms.
+    if (omp_get_thread_num() == loader(bool(alongside))) {
+      load_sorted(pos[0], pos[1], D3 ? pos[2] : nullptr, m);
+      loaded.store(true, std::memory_order_release);
+    }
+    run_alongside(alongside, failed);
+    while (!loaded.load(std::memory_order_acquire)) {}
+    switch (split.part) {
+      case DipolePart::All: sum_blocks<DipolePart::All, D3>(kc, b[0], b[1], b[2], rc2, 0, 0); break;
+      case DipolePart::Near: sum_blocks<DipolePart::Near, D3>(kc, b[0], b[1], b[2], rc2, split.r_in, split.inv_width); break;
+      case DipolePart::Far: sum_blocks<DipolePart::Far, D3>(kc, b[0], b[1], b[2], rc2, split.r_in, split.inv_width); break;
+    }
+    gather(f, D3 ? 3 : 2);
+  }
+  if (failed) std::rethrow_exception(failed);
 }
 
 void DipoleSum::add_forces(const double* x, const double* y, const double* m, double kc, double bx, double by,
                            double rc2, double* fx, double* fy, DipoleSplit split,
                            const std::function<void()>& alongside) {
-  const std::size_t n = n_;
-  for (std::size_t k = 0; k < n; ++k) {
-    px_[k] = x[perm_[k]];
-    py_[k] = y[perm_[k]];
-    pm_[k] = m[perm_[k]];
-  }
+  const double* const pos[3] = {x, y, nullptr};
+  const double b[3] = {bx, by, 0.0};
   double* const f[3] = {fx, fy, nullptr};
-  std::exception_ptr failed;
-#pragma omp parallel num_threads(threads())
-  {
-    run_alongside(alongside, failed);
-    switch (split.part) {
-      case DipolePart::All: sum_blocks<DipolePart::All, false>(kc, bx, by, 0, rc2, 0, 0); break;
-      case DipolePart::Near: sum_blocks<DipolePart::Near, false>(kc, bx, by, 0, rc2, split.r_in, split.inv_width); break;
-      case DipolePart::Far: sum_blocks<DipolePart::Far, false>(kc, bx, by, 0, rc2, split.r_in, split.inv_width); break;
-    }
-    gather(f, 2);
-  }
-  if (failed) std::rethrow_exception(failed);
+  run<false>(pos, m, kc, b, rc2, f, split, alongside);
 }
 
 void DipoleSum::add_forces_3d(const double* x, const double* y, const double* z, const double* m, double kc,
                               const double b[3], double rc2, double* fx, double* fy, double* fz, DipoleSplit split,
                               const std::function<void()>& alongside) {
-  const std::size_t n = n_;
-  if (pz_.size() != n + kLanes) throw std::logic_error("DipoleSum::add_forces_3d: prepared from a 2D list");
-  for (std::size_t k = 0; k < n; ++k) {
-    px_[k] = x[perm_[k]];
-    py_[k] = y[perm_[k]];
-    pz_[k] = z[perm_[k]];
-    pm_[k] = m[perm_[k]];
-  }
+  if (pz_.size() != n_ + kLanes) throw std::logic_error("DipoleSum::add_forces_3d: prepared from a 2D list");
+  const double* const pos[3] = {x, y, z};
   double* const f[3] = {fx, fy, fz};
-  std::exception_ptr failed;
-#pragma omp parallel num_threads(threads())
-  {
-    run_alongside(alongside, failed);
-    switch (split.part) {
-      case DipolePart::All: sum_blocks<DipolePart::All, true>(kc, b[0], b[1], b[2], rc2, 0, 0); break;
-      case DipolePart::Near: sum_blocks<DipolePart::Near, true>(kc, b[0], b[1], b[2], rc2, split.r_in, split.inv_width); break;
-      case DipolePart::Far: sum_blocks<DipolePart::Far, true>(kc, b[0], b[1], b[2], rc2, split.r_in, split.inv_width); break;
-    }
-    gather(f, 3);
-  }
-  if (failed) std::rethrow_exception(failed);
+  run<true>(pos, m, kc, b, rc2, f, split, alongside);
 }
 
 }  // namespace magpile::dem

@@ -72,6 +72,11 @@ class DipoleSum {
   template <DipolePart P, bool D3>
   void sum_blocks(double kc, double bx, double by, double bz, double rc2, double r_in, double inv_width);
   void gather(double* const f[3], int dims);
+  template <bool D3>
+  void run(const double* const pos[3], const double* m, double kc, const double b[3], double rc2, double* const f[3],
+           DipoleSplit split, const std::function<void()>& alongside);
+  void load_sorted(const double* x, const double* y, const double* z, const double* m);  // z = nullptr: 2D
+  static int loader(bool alongside);
   static void run_alongside(const std::function<void()>& alongside, std::exception_ptr& failed);
 
   std::size_t n_ = 0, computed_ = 0;
