@@ -275,8 +275,8 @@ void Simulation::compute_forces() {
   // Up to kParallelGrains the contact loop is one serial pass (dem_contacts.cpp): it then runs, with
   // gravity, on one thread while the other threads start on the dipole sum, which adds its forces
   // after it (the same order of additions as on one thread: bit-identical at any thread count,
-  // tested). 1038-grain pile at R = 5, k = 1: two threads 1.42-1.66x faster than one, against 1.15x
-  // before (docs/benchmarks.md; the figure drifts with the host).
+  // tested). 1038-grain pile at R = 5, k = 1: two threads 1.46x faster than one (docs/benchmarks.md,
+  // "Session 5"; 1.15x before this overlap; the figure drifts with the host).
   if (cfg_.R > 0 && n <= kParallelGrains) {
     magnet_loop(gravity_and_contacts);
   } else {
@@ -311,15 +311,22 @@ void Simulation::step() {
   if (mts && step_ % cfg_.mts_every == 0) far_kick();  // opening half kick of the outer step
   const std::size_t n = g_.size();
   const bool d3 = three_d();
-#pragma omp parallel for num_threads(threads()) schedule(static) if (n > kParallelGrains)
+  // Plain pointers: through the vectors, every store made GCC reload the arrays' addresses (a
+  // grain's `fixed` flag is a char, which may alias anything), and the loops ran scalar.
+  double* vx = g_.vx.data(); double* vy = g_.vy.data(); double* w = g_.w.data();
+  double* x = g_.x.data(); double* y = g_.y.data(); double* phi = g_.phi.data();
+  const double* fx = g_.fx.data(); const double* fy = g_.fy.data(); const double* tq = g_.torque.data();
+  const double* im = g_.inv_mass.data(); const double* ii = g_.inv_inertia.data();
+  const std::uint8_t* fixed = g_.fixed.data();
+#pragma omp parallel for simd num_threads(threads()) schedule(static) if (n > kParallelGrains)
   for (std::size_t i = 0; i < n; ++i) {
-    if (g_.fixed[i]) continue;
-    g_.vx[i] += h * g_.fx[i] * g_.inv_mass[i];
-    g_.vy[i] += h * g_.fy[i] * g_.inv_mass[i];
-    g_.w[i] += h * g_.torque[i] * g_.inv_inertia[i];
-    g_.x[i] += dt * g_.vx[i];
-    g_.y[i] += dt * g_.vy[i];
-    g_.phi[i] += dt * g_.w[i];
+    if (fixed[i]) continue;
+    vx[i] += h * fx[i] * im[i];
+    vy[i] += h * fy[i] * im[i];
+    w[i] += h * tq[i] * ii[i];
+    x[i] += dt * vx[i];
+    y[i] += dt * vy[i];
+    phi[i] += dt * w[i];
   }
   if (d3) kick_drift_z(h, dt);
   ++step_;
@@ -334,11 +341,13 @@ void Simulation::step() {
         fixed_now = true;
       }
   if (box_.open_edge) {
-    gone_.assign(n, 0);
     std::int64_t out = 0;
-    for (std::size_t i = 0; i < n; ++i)
-      if (g_.x[i] > cfg_.length) { gone_[i] = 1; ++out; }
+    const double L = cfg_.length;
+#pragma omp simd reduction(+ : out)
+    for (std::size_t i = 0; i < n; ++i) out += x[i] > L ? 1 : 0;
     if (out) {
+      gone_.assign(n, 0);
+      for (std::size_t i = 0; i < n; ++i) gone_[i] = x[i] > L ? 1 : 0;
       stash_history();
       g_.remove_flagged(gone_);
       removed_ += out;
@@ -361,16 +370,20 @@ void Simulation::step() {
   if (cfg_.R > 0 && (changed || scheduled || mlist_.needs_rebuild(g_.x, g_.y, zs()))) rebuild_magnets();
   else if (mts && nlist_.needs_rebuild(g_.x, g_.y, zs())) rebuild_near();
   compute_forces();
-  const std::size_t m = g_.size();
-  bool bad = false;
-#pragma omp parallel for num_threads(threads()) schedule(static) reduction(|| : bad) if (m > kParallelGrains)
+  const std::size_t m = g_.size();  // the grain set may have changed: the arrays again
+  vx = g_.vx.data(); vy = g_.vy.data(); w = g_.w.data(); x = g_.x.data(); y = g_.y.data();
+  fx = g_.fx.data(); fy = g_.fy.data(); tq = g_.torque.data(); im = g_.inv_mass.data(); ii = g_.inv_inertia.data();
+  fixed = g_.fixed.data();
+  int nonfinite = 0;
+#pragma omp parallel for simd num_threads(threads()) schedule(static) reduction(| : nonfinite) if (m > kParallelGrains)
   for (std::size_t i = 0; i < m; ++i) {
-    if (g_.fixed[i]) continue;
-    g_.vx[i] += h * g_.fx[i] * g_.inv_mass[i];
-    g_.vy[i] += h * g_.fy[i] * g_.inv_mass[i];
-    g_.w[i] += h * g_.torque[i] * g_.inv_inertia[i];
-    bad |= !std::isfinite(g_.x[i] + g_.y[i] + g_.vx[i] + g_.vy[i] + g_.w[i]);
+    if (fixed[i]) continue;
+    vx[i] += h * fx[i] * im[i];
+    vy[i] += h * fy[i] * im[i];
+    w[i] += h * tq[i] * ii[i];
+    nonfinite |= std::isfinite(x[i] + y[i] + vx[i] + vy[i] + w[i]) ? 0 : 1;
   }
+  bool bad = nonfinite != 0;
   if (d3) bad |= kick_z(h);
   if (mts && step_ % cfg_.mts_every == 0) {  // closing half kick with the far forces at the new positions
     compute_far_forces();

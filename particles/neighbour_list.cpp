@@ -153,16 +153,28 @@ bool HalfList::needs_rebuild(const std::vector<double>& x, const std::vector<dou
                              const std::vector<double>* z) const {
   if (x.size() != x0.size() || (z != nullptr) != !z0.empty()) return true;
   const double lim2 = 0.25 * skin * skin;
-  if (z) {
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      const double dx = x[i] - x0[i], dy = y[i] - y0[i], dz = (*z)[i] - z0[i];
-      if (dx * dx + dy * dy + dz * dz > lim2) return true;
+  // The largest displacement in stretches of 256 grains (a vectorised max; an exit per grain kept
+  // the loop scalar), leaving at the first stretch past the limit.
+  const std::size_t n = x.size();
+  const double *px = x.data(), *py = y.data(), *qx = x0.data(), *qy = y0.data();
+  const double *pz = z ? z->data() : nullptr, *qz = z0.data();
+  for (std::size_t a = 0; a < n; a += 256) {
+    const std::size_t b = std::min(n, a + 256);
+    double worst = 0;
+    if (pz) {
+#pragma omp simd reduction(max : worst)
+      for (std::size_t i = a; i < b; ++i) {
+        const double dx = px[i] - qx[i], dy = py[i] - qy[i], dz = pz[i] - qz[i];
+        worst = std::max(worst, dx * dx + dy * dy + dz * dz);
+      }
+    } else {
+#pragma omp simd reduction(max : worst)
+      for (std::size_t i = a; i < b; ++i) {
+        const double dx = px[i] - qx[i], dy = py[i] - qy[i];
+        worst = std::max(worst, dx * dx + dy * dy);
+      }
     }
-    return false;
-  }
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const double dx = x[i] - x0[i], dy = y[i] - y0[i];
-    if (dx * dx + dy * dy > lim2) return true;
+    if (worst > lim2) return true;
   }
   return false;
 }
