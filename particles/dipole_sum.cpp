@@ -134,7 +134,8 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
 }
 
 template <DipolePart P, bool D3>
-void DipoleSum::sum_blocks(double kc, double bx, double by, double bz, double rc2, double r_in, double inv_width) {
+void DipoleSum::sum_blocks(bool team, double kc, double bx, double by, double bz, double rc2, double r_in,
+                           double inv_width) {
   const std::size_t n = n_, stride = n + kLanes;
   const double* X = px_.data(); const double* Y = py_.data(); const double* M = pm_.data();
   [[maybe_unused]] const double* Z = pz_.data();
@@ -164,9 +165,7 @@ void DipoleSum::sum_blocks(double kc, double bx, double by, double bz, double rc
       return dx * dx + dy * dy;
     }
   };
-  // Dynamic: a thread that ran the caller's `alongside` work first takes the blocks left over.
-#pragma omp for schedule(dynamic, 1)
-  for (std::size_t b = 0; b < kBlocks; ++b) {
+  auto one_block = [&](std::size_t b) {
     double* ox = bx_.data() + b * stride;
     double* oy = by_.data() + b * stride;
     [[maybe_unused]] double* oz = D3 ? bz_.data() + b * stride : nullptr;
@@ -178,7 +177,7 @@ void DipoleSum::sum_blocks(double kc, double bx, double by, double bz, double rc
     if constexpr (!D3) {
       avx512::block_2d<P>(X, Y, M, cstart_.data(), chunk_j0_.data(), chunk_u_.data(), first_[b], first_[b + 1], kc, bx,
                           by, rc2, r_in, inv_width, ox, oy);
-      continue;
+      return;
     }
 #endif
     for (std::size_t k = first_[b]; k < first_[b + 1]; ++k) {
@@ -245,6 +244,13 @@ void DipoleSum::sum_blocks(double kc, double bx, double by, double bz, double rc
       oy[k] -= sy;
       if constexpr (D3) oz[k] -= sz;
     }
+  };
+  // Dynamic: a thread that ran the caller's `alongside` work first takes the blocks left over.
+  if (team) {
+#pragma omp for schedule(dynamic, 1)
+    for (std::size_t b = 0; b < kBlocks; ++b) one_block(b);
+  } else {
+    for (std::size_t b = 0; b < kBlocks; ++b) one_block(b);
   }
 }
 
@@ -265,7 +271,7 @@ void DipoleSum::run_alongside(const std::function<void()>& alongside, std::excep
   }
 }
 
-void DipoleSum::gather(double* const f[3], int dims) {
+void DipoleSum::gather(bool team, double* const f[3], int dims) {
   // Per sorted grain, the blocks' slots in the fixed block order, then onto f in the grains' own
   // order. The first pass runs block by block over contiguous slots (vectorised, no branch per
   // grain: the per-grain loop over blocks it replaced mispredicted its exit for each grain); each
@@ -276,7 +282,8 @@ void DipoleSum::gather(double* const f[3], int dims) {
   const double* buf[3] = {bx_.data(), by_.data(), bz_.data()};
   // One stretch of sorted grains per thread; the master takes the last one: it joins the blocks
   // late (it runs the contacts first), so it has computed the high-numbered blocks.
-  const std::size_t nt = std::size_t(omp_get_num_threads()), q = nt - 1 - std::size_t(omp_get_thread_num());
+  const std::size_t nt = team ? std::size_t(omp_get_num_threads()) : 1;
+  const std::size_t q = team ? nt - 1 - std::size_t(omp_get_thread_num()) : 0;
   const std::size_t k0 = q * n / nt, k1 = (q + 1) * n / nt;
   for (int a = 0; a < dims; ++a) {
     double* s = sum_.data() + std::size_t(a) * stride;
@@ -288,10 +295,12 @@ void DipoleSum::gather(double* const f[3], int dims) {
       for (std::size_t k = lo; k < hi; ++k) s[k] += o[k];
     }
   }
+  if (team) {
 #pragma omp barrier
+  }
   // The master alone adds the sums onto f: it wrote f (gravity, contacts) and the integrator reads
   // it next, so f's cache lines stay with it.
-  if (omp_get_thread_num() == 0)
+  if (!team || omp_get_thread_num() == 0)
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t k = rank_[i];
       for (int a = 0; a < dims; ++a) f[a][i] += sum_[std::size_t(a) * stride + k];
@@ -311,6 +320,26 @@ void DipoleSum::load_sorted(const double* x, const double* y, const double* z, c
 template <bool D3>
 void DipoleSum::run(const double* const pos[3], const double* m, double kc, const double b[3], double rc2,
                     double* const f[3], DipoleSplit split, const std::function<void()>& alongside) {
+  auto sum = [&](bool team) {
+    switch (split.part) {
+      case DipolePart::All: sum_blocks<DipolePart::All, D3>(team, kc, b[0], b[1], b[2], rc2, 0, 0); break;
+      case DipolePart::Near:
+        sum_blocks<DipolePart::Near, D3>(team, kc, b[0], b[1], b[2], rc2, split.r_in, split.inv_width);
+        break;
+      case DipolePart::Far:
+        sum_blocks<DipolePart::Far, D3>(team, kc, b[0], b[1], b[2], rc2, split.r_in, split.inv_width);
+        break;
+    }
+    gather(team, f, D3 ? 3 : 2);
+  };
+  if (threads() == 1) {
+    // One thread: no parallel region and no work-sharing calls into the OpenMP runtime (~3 % of a
+    // one-thread MTS step went to libgomp). The same operations in the same order.
+    if (alongside) alongside();
+    load_sorted(pos[0], pos[1], D3 ? pos[2] : nullptr, m);
+    sum(false);
+    return;
+  }
   std::exception_ptr failed;
   std::atomic<bool> loaded{false};
 #pragma omp parallel num_threads(threads())
@@ -324,12 +353,7 @@ void DipoleSum::run(const double* const pos[3], const double* m, double kc, cons
     }
     run_alongside(alongside, failed);
     while (!loaded.load(std::memory_order_acquire)) {}
-    switch (split.part) {
-      case DipolePart::All: sum_blocks<DipolePart::All, D3>(kc, b[0], b[1], b[2], rc2, 0, 0); break;
-      case DipolePart::Near: sum_blocks<DipolePart::Near, D3>(kc, b[0], b[1], b[2], rc2, split.r_in, split.inv_width); break;
-      case DipolePart::Far: sum_blocks<DipolePart::Far, D3>(kc, b[0], b[1], b[2], rc2, split.r_in, split.inv_width); break;
-    }
-    gather(f, D3 ? 3 : 2);
+    sum(true);
   }
   if (failed) std::rethrow_exception(failed);
 }

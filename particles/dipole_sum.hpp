@@ -70,8 +70,9 @@ class DipoleSum {
 
  private:
   template <DipolePart P, bool D3>
-  void sum_blocks(double kc, double bx, double by, double bz, double rc2, double r_in, double inv_width);
-  void gather(double* const f[3], int dims);
+  // team: called by every thread of a parallel region (work-shared); else by one thread alone.
+  void sum_blocks(bool team, double kc, double bx, double by, double bz, double rc2, double r_in, double inv_width);
+  void gather(bool team, double* const f[3], int dims);
   template <bool D3>
   void run(const double* const pos[3], const double* m, double kc, const double b[3], double rc2, double* const f[3],
            DipoleSplit split, const std::function<void()>& alongside);
