@@ -8,12 +8,13 @@
 #      drift of the shared machine's speed hits both alike; the median of the per-pair ratios.
 # Usage: bench/threads.sh   (env: BUILD=build-bench OUT=bench/out/threads REPS=5 STEPS=3000
 #        CONFIG=<a magpile file with /final>; default: bench/out/lammps/frozen.h5, made by
-#        bench/lammps_compare.sh, else a 1040-grain heap settled here)
+#        bench/lammps_compare.sh, else a 1040-grain heap settled here; LENGTH=0.08, the container
+#        length in m: 0.3 for bench/scaling.sh's heaps)
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 BUILD="${BUILD:-$ROOT/build-bench}"
 OUT="${OUT:-$ROOT/bench/out/threads}"
-REPS="${REPS:-5}" STEPS="${STEPS:-3000}"
+REPS="${REPS:-5}" STEPS="${STEPS:-3000}" LENGTH="${LENGTH:-0.08}"
 PY=/usr/bin/python3
 for exe in magpile bench/dem_phases bench/thread_probe; do
   [ -x "$BUILD/$exe" ] || { echo "no $BUILD/$exe: cmake --build $BUILD --target magpile dem_phases thread_probe" >&2; exit 2; }
@@ -39,7 +40,7 @@ for rep in $(seq "$REPS"); do
     extra=(); [ "$case" = mts20 ] && extra=("${MTS[@]}")
     for t in 1 2; do
       OMP_NUM_THREADS=$t "$BUILD/bench/dem_phases" "$CONFIG" --steps "$STEPS" --steps-contact 1000 --set magnet.R=5 \
-        --set container.length=0.08 "${extra[@]}" 2> /dev/null > "$OUT/${case}_t${t}_r${rep}.json"
+        --set container.length="$LENGTH" "${extra[@]}" 2> /dev/null > "$OUT/${case}_t${t}_r${rep}.json"
     done
   done
 done
