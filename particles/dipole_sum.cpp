@@ -16,6 +16,11 @@
 
 namespace magpile::dem {
 namespace {
+#if defined(__AVX512F__)
+constexpr bool kBlockKernel = true;  // the 2D sums run dipole_block_avx512.hpp
+#else
+constexpr bool kBlockKernel = false;
+#endif
 // Columns half the list's reach wide: a pair closer than the reach is at most 2 columns apart
 // (measured on the 1098-grain pile: 1, 2, 3, 4 columns gave 0.251, 0.249, 0.257, 0.269 ms/step).
 // A loop index of 32 bits would make GCC gather and scatter even over unit stride (wrap-around).
@@ -100,11 +105,12 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
         add_range(k, xx * ncz + zz, false);
     rstart_[k + 1] = std::uint32_t(lo_.size());
   }
-  // The near sum's flat chunk list: kLanes partners from j0, those below u real.
+  // The flat chunk list of the AVX-512 block kernel (2D only): kLanes partners from j0, those
+  // below u real.
   cstart_.assign(n + 1, 0);
   chunk_j0_.clear();
   chunk_u_.clear();
-  for (std::size_t k = 0; k < n; ++k) {
+  for (std::size_t k = 0; k < n && kBlockKernel && !d3; ++k) {
     for (std::uint32_t r = rstart_[k]; r < rstart_[k + 1]; ++r)
       for (std::uint32_t j0 = lo_[r]; j0 < hi_[r]; j0 += std::uint32_t(kLanes)) {
         chunk_j0_.push_back(j0);
