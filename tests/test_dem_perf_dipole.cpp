@@ -122,6 +122,42 @@ TEST_CASE("the 1/r forms of the pair force (the split parts) agree with pair_for
   }
 }
 
+TEST_CASE("a list is valid until some grain has moved more than half its skin, wherever it sits (2D and 3D)", "[dem][perf]") {
+  // The skin rule of neighbour_list.hpp: a grain anywhere in the arrays (the check runs in stretches
+  // of 256) moving 0.499 skin keeps the list, 0.501 skin asks for a rebuild; an anchored list
+  // (positions and reach only, as the dipole sums use) follows the same rule.
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<double> x, y, z;
+  for (int k = 0; k < 700; ++k) {
+    x.push_back(40 * d * u(rng));
+    y.push_back(20 * d * u(rng));
+    z.push_back(10 * d * u(rng));
+  }
+  const double skin = 0.25 * d;
+  for (const bool d3 : {false, true}) {
+    const std::vector<double>* zp = d3 ? &z : nullptr;
+    HalfList built, anchored;
+    built.build(x, y, zp, nullptr, 3 * d, skin);
+    anchored.anchor(x, y, zp, 3 * d, skin);
+    CHECK(anchored.pairs() == 0);
+    CHECK(built.pairs() > 0);
+    for (const std::size_t i : {std::size_t(0), std::size_t(255), std::size_t(256), std::size_t(511), std::size_t(699)})
+      for (const double f : {0.499, 0.501}) {
+        // Displaced by f skin along a diagonal of the plane (or of space in 3D).
+        const double step = f * skin / std::sqrt(d3 ? 3.0 : 2.0);
+        auto mx = x, my = y, mz = z;
+        mx[i] += step;
+        my[i] -= step;
+        mz[i] += step;
+        const std::vector<double>* mzp = d3 ? &mz : nullptr;
+        INFO("grain " << i << ", moved " << f << " skin, 3D " << d3);
+        CHECK(built.needs_rebuild(mx, my, mzp) == (f > 0.5));
+        CHECK(anchored.needs_rebuild(mx, my, mzp) == (f > 0.5));
+      }
+  }
+}
+
 TEST_CASE("fast dipole sum is bit-identical for 1, 2 and 3 threads", "[dem][perf]") {
   const Cloud c = cloud(5, 900);
   const Sum a = fast(c, 12.5 * d, 1), b = fast(c, 12.5 * d, 2), e = fast(c, 12.5 * d, 3);
