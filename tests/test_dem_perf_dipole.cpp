@@ -126,14 +126,10 @@ TEST_CASE("a list is valid until some grain has moved more than half its skin, w
   // The skin rule of neighbour_list.hpp: a grain anywhere in the arrays (the check runs in stretches
   // of 256) moving 0.499 skin keeps the list, 0.501 skin asks for a rebuild; an anchored list
   // (positions and reach only, as the dipole sums use) follows the same rule.
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::vector<double> x, y, z;
-  for (int k = 0; k < 700; ++k) {
-    x.push_back(40 * d * u(rng));
-    y.push_back(20 * d * u(rng));
-    z.push_back(10 * d * u(rng));
-  }
+  const Cloud c = cloud(5, 700);
+  const std::vector<double>&x = c.x, &y = c.y;
+  std::vector<double> z(x.size());
+  for (std::size_t k = 0; k < z.size(); ++k) z[k] = 10 * d * double(k % 97) / 97.0;  // a slab 10 d thick in 3D
   const double skin = 0.25 * d;
   for (const bool d3 : {false, true}) {
     const std::vector<double>* zp = d3 ? &z : nullptr;
