@@ -40,17 +40,11 @@ void Simulation::index_contacts() {
     for (std::uint32_t c = clist_.start[i]; c < clist_.start[i + 1]; ++c) t.rc[fill[clist_.j[c]]++] = c;
 }
 
-// The flat walls of the 3D box (§2.6, §4.3.1): the left wall at x = 0 (normal +x), the front wall
-// at z = 0 (+z) and the back wall at z = W (-z), each a contact with a body of infinite mass and
-// radius. With n the wall normal into the grain and the contact point at -l n from the centre,
-// the contact point moves at v - l (w x n); its normal part is v.n (the wall as the first body:
-// approaching gives v_n < 0, as for pairs), the rest is the slip velocity. The front/back normal
-// force is also kept per grain (Grains::f_wall: the thesis's F_w, §4.3.3).
 void Simulation::index_pair_constants() {
   // The same expressions the pair kernels would evaluate per call (bit-identical), once per list
-  // build: the divisions and the square root they save bound the 2D loop (1038-grain pile: a
-  // contact-only force call 0.031 -> see docs/benchmarks.md). A fixed grain counts as infinitely
-  // heavy, so a grain sticking to the base calls this again.
+  // build: the divisions they save bound the 2D loop (1038-grain pile: a contact-only force call
+  // 0.0305 -> 0.0259 ms, docs/benchmarks.md "Session 5"). A fixed grain counts as infinitely heavy,
+  // so a grain sticking to the base calls this again.
   const ContactLaws& L = cfg_.laws;
   const std::size_t m = clist_.pairs();
   for (auto* v : {&pc_.rstar, &pc_.damp, &pc_.lambda}) v->resize(m);
@@ -66,6 +60,12 @@ void Simulation::index_pair_constants() {
     }
 }
 
+// The flat walls of the 3D box (§2.6, §4.3.1): the left wall at x = 0 (normal +x), the front wall
+// at z = 0 (+z) and the back wall at z = W (-z), each a contact with a body of infinite mass and
+// radius. With n the wall normal into the grain and the contact point at -l n from the centre,
+// the contact point moves at v - l (w x n); its normal part is v.n (the wall as the first body:
+// approaching gives v_n < 0, as for pairs), the rest is the slip velocity. The front/back normal
+// force is also kept per grain (Grains::f_wall: the thesis's F_w, §4.3.3).
 template <NormalLaw N, DampingLaw D, TangentialLaw T>
 void Simulation::walls_3d(double& worst, std::int64_t& worst_id, std::int64_t& worst_other) {
   const ContactLaws& L = cfg_.laws;
