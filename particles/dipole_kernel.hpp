@@ -29,53 +29,48 @@ inline constexpr double prefactor(double m_i, double m_j) {
 
 struct Force { double x, y, z; };
 
-// Force on j from i, with separation (dx, dy, dz) = x_j - x_i and unit field direction (bx, by, bz).
-inline Force pair_force(double dx, double dy, double dz, double bx, double by, double bz, double K) {
-  const double r2 = dx * dx + dy * dy + dz * dz;
-  const double inv_r2 = 1.0 / r2;
-  const double inv_r = std::sqrt(inv_r2);
+// The force from 1/r and 1/r^2 (each caller forms them in its own order, below).
+inline Force pair_force_from(double dx, double dy, double dz, double inv_r, double inv_r2, double bx, double by,
+                             double bz, double K) {
   const double inv_r5 = inv_r2 * inv_r2 * inv_r;
   const double br = bx * dx + by * dy + bz * dz;
   const double a = K * inv_r5 * (1.0 - 5.0 * br * br * inv_r2);
   const double bcoef = 2.0 * K * inv_r5 * br;
   return {a * dx + bcoef * bx, a * dy + bcoef * by, a * dz + bcoef * bz};
+}
+
+// Force on j from i, with separation (dx, dy, dz) = x_j - x_i and unit field direction (bx, by, bz).
+inline Force pair_force(double dx, double dy, double dz, double bx, double by, double bz, double K) {
+  const double inv_r2 = 1.0 / (dx * dx + dy * dy + dz * dz);
+  return pair_force_from(dx, dy, dz, std::sqrt(inv_r2), inv_r2, bx, by, bz, K);
 }
 
 // The in-plane components of pair_force for an in-plane separation (dz = 0), any b: the same
 // operations in the same order, so the two agree to rounding (tested). b_z drops out because
 // b.r = b_x dx + b_y dy. This is the form the 2D force loop vectorises (dipole_sum.cpp).
 struct Force2 { double x, y; };
-inline Force2 pair_force_2d(double dx, double dy, double bx, double by, double K) {
-  const double r2 = dx * dx + dy * dy;
-  const double inv_r2 = 1.0 / r2;
-  const double inv_r = std::sqrt(inv_r2);
+inline Force2 pair_force_2d_from(double dx, double dy, double inv_r, double inv_r2, double bx, double by, double K) {
   const double inv_r5 = inv_r2 * inv_r2 * inv_r;
   const double br = bx * dx + by * dy;
   const double a = K * inv_r5 * (1.0 - 5.0 * br * br * inv_r2);
   const double bcoef = 2.0 * K * inv_r5 * br;
   return {a * dx + bcoef * bx, a * dy + bcoef * by};
+}
+inline Force2 pair_force_2d(double dx, double dy, double bx, double by, double K) {
+  const double inv_r2 = 1.0 / (dx * dx + dy * dy);
+  return pair_force_2d_from(dx, dy, std::sqrt(inv_r2), inv_r2, bx, by, K);
 }
 
 // The same two forces from 1/r instead of r^2. The split parts of multiple time stepping need
 // r = sqrt(r^2) for their switch weight anyway, so 1/r costs one divide and the square root of
-// 1/r^2 is saved: two divider operations per pair instead of three, and the divider is what
-// bounds the near sum (1038-grain pile, R = 5: docs/benchmarks.md). Agrees with pair_force to
+// 1/r^2 is saved: two divider operations per pair instead of three (MTS force call 0.101 ->
+// 0.086 ms on the 1038-grain pile, docs/benchmarks.md "Session 5"). Agrees with pair_force to
 // rounding (tested).
 inline Force pair_force_inv_r(double dx, double dy, double dz, double inv_r, double bx, double by, double bz, double K) {
-  const double inv_r2 = inv_r * inv_r;
-  const double inv_r5 = inv_r2 * inv_r2 * inv_r;
-  const double br = bx * dx + by * dy + bz * dz;
-  const double a = K * inv_r5 * (1.0 - 5.0 * br * br * inv_r2);
-  const double bcoef = 2.0 * K * inv_r5 * br;
-  return {a * dx + bcoef * bx, a * dy + bcoef * by, a * dz + bcoef * bz};
+  return pair_force_from(dx, dy, dz, inv_r, inv_r * inv_r, bx, by, bz, K);
 }
 inline Force2 pair_force_2d_inv_r(double dx, double dy, double inv_r, double bx, double by, double K) {
-  const double inv_r2 = inv_r * inv_r;
-  const double inv_r5 = inv_r2 * inv_r2 * inv_r;
-  const double br = bx * dx + by * dy;
-  const double a = K * inv_r5 * (1.0 - 5.0 * br * br * inv_r2);
-  const double bcoef = 2.0 * K * inv_r5 * br;
-  return {a * dx + bcoef * bx, a * dy + bcoef * by};
+  return pair_force_2d_from(dx, dy, inv_r, inv_r * inv_r, bx, by, K);
 }
 
 // Weight of the near part of a pair in the r-RESPA split of the dipole force (issue 4): 1 up to
