@@ -312,21 +312,29 @@ void Simulation::step() {
   const std::size_t n = g_.size();
   const bool d3 = three_d();
   // Plain pointers: through the vectors, every store made GCC reload the arrays' addresses (a
-  // grain's `fixed` flag is a char, which may alias anything), and the loops ran scalar.
-  double* vx = g_.vx.data(); double* vy = g_.vy.data(); double* w = g_.w.data();
-  double* x = g_.x.data(); double* y = g_.y.data(); double* phi = g_.phi.data();
-  const double* fx = g_.fx.data(); const double* fy = g_.fy.data(); const double* tq = g_.torque.data();
-  const double* im = g_.inv_mass.data(); const double* ii = g_.inv_inertia.data();
-  const std::uint8_t* fixed = g_.fixed.data();
+  // grain's `fixed` flag is a char, which may alias anything), and the loops ran scalar. Taken
+  // again after the container events, which may change the grain set.
+  struct Arrays {
+    double *vx, *vy, *w, *x, *y, *phi;
+    const double *fx, *fy, *tq, *im, *ii;
+    const std::uint8_t* fixed;
+  };
+  auto arrays = [this] {
+    return Arrays{g_.vx.data(), g_.vy.data(), g_.w.data(), g_.x.data(), g_.y.data(), g_.phi.data(), g_.fx.data(),
+                  g_.fy.data(), g_.torque.data(), g_.inv_mass.data(), g_.inv_inertia.data(), g_.fixed.data()};
+  };
+  {
+    const Arrays a = arrays();
 #pragma omp parallel for simd num_threads(threads()) schedule(static) if (n > kParallelGrains)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (fixed[i]) continue;
-    vx[i] += h * fx[i] * im[i];
-    vy[i] += h * fy[i] * im[i];
-    w[i] += h * tq[i] * ii[i];
-    x[i] += dt * vx[i];
-    y[i] += dt * vy[i];
-    phi[i] += dt * w[i];
+    for (std::size_t i = 0; i < n; ++i) {
+      if (a.fixed[i]) continue;
+      a.vx[i] += h * a.fx[i] * a.im[i];
+      a.vy[i] += h * a.fy[i] * a.im[i];
+      a.w[i] += h * a.tq[i] * a.ii[i];
+      a.x[i] += dt * a.vx[i];
+      a.y[i] += dt * a.vy[i];
+      a.phi[i] += dt * a.w[i];
+    }
   }
   if (d3) kick_drift_z(h, dt);
   ++step_;
@@ -342,7 +350,7 @@ void Simulation::step() {
       }
   if (box_.open_edge) {
     std::int64_t out = 0;
-    const double L = cfg_.length;
+    const double L = cfg_.length, *x = g_.x.data();
 #pragma omp simd reduction(+ : out)
     for (std::size_t i = 0; i < n; ++i) out += x[i] > L ? 1 : 0;
     if (out) {
@@ -370,18 +378,16 @@ void Simulation::step() {
   if (cfg_.R > 0 && (changed || scheduled || mlist_.needs_rebuild(g_.x, g_.y, zs()))) rebuild_magnets();
   else if (mts && nlist_.needs_rebuild(g_.x, g_.y, zs())) rebuild_near();
   compute_forces();
-  const std::size_t m = g_.size();  // the grain set may have changed: the arrays again
-  vx = g_.vx.data(); vy = g_.vy.data(); w = g_.w.data(); x = g_.x.data(); y = g_.y.data();
-  fx = g_.fx.data(); fy = g_.fy.data(); tq = g_.torque.data(); im = g_.inv_mass.data(); ii = g_.inv_inertia.data();
-  fixed = g_.fixed.data();
+  const std::size_t m = g_.size();
+  const Arrays a = arrays();
   int nonfinite = 0;
 #pragma omp parallel for simd num_threads(threads()) schedule(static) reduction(| : nonfinite) if (m > kParallelGrains)
   for (std::size_t i = 0; i < m; ++i) {
-    if (fixed[i]) continue;
-    vx[i] += h * fx[i] * im[i];
-    vy[i] += h * fy[i] * im[i];
-    w[i] += h * tq[i] * ii[i];
-    nonfinite |= std::isfinite(x[i] + y[i] + vx[i] + vy[i] + w[i]) ? 0 : 1;
+    if (a.fixed[i]) continue;
+    a.vx[i] += h * a.fx[i] * a.im[i];
+    a.vy[i] += h * a.fy[i] * a.im[i];
+    a.w[i] += h * a.tq[i] * a.ii[i];
+    nonfinite |= std::isfinite(a.x[i] + a.y[i] + a.vx[i] + a.vy[i] + a.w[i]) ? 0 : 1;
   }
   bool bad = nonfinite != 0;
   if (d3) bad |= kick_z(h);
