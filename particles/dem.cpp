@@ -371,9 +371,8 @@ void Simulation::step() {
     }
   }
   const bool scheduled = rebuild_every_ > 0 && step_ % rebuild_every_ == 0;
-  // A grain stuck to the base changes its pairs' cached m* (index_pair_constants). 3D rebuilds the
-  // list then (as it always has: the same trajectories), 2D only refreshes the constants.
-  if (changed || scheduled || (d3 && fixed_now) || clist_.needs_rebuild(g_.x, g_.y, zs())) rebuild_contacts();
+  // A grain stuck to the base changes its pairs' cached m* (index_pair_constants): refresh them.
+  if (changed || scheduled || clist_.needs_rebuild(g_.x, g_.y, zs())) rebuild_contacts();
   else if (fixed_now) index_pair_constants();
   if (cfg_.R > 0 && (changed || scheduled || mlist_.needs_rebuild(g_.x, g_.y, zs()))) rebuild_magnets();
   else if (mts && nlist_.needs_rebuild(g_.x, g_.y, zs())) rebuild_near();
