@@ -140,8 +140,8 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
 }
 
 template <DipolePart P, bool D3>
-void DipoleSum::sum_blocks(bool team, double kc, double bx, double by, double bz, double rc2, double r_in,
-                           double inv_width) {
+void DipoleSum::sum_blocks(bool team, Claims& claims, double kc, double bx, double by, double bz, double rc2,
+                           double r_in, double inv_width) {
   const std::size_t n = n_, stride = n + kLanes;
   const double* X = px_.data(); const double* Y = py_.data(); const double* M = pm_.data();
   [[maybe_unused]] const double* Z = pz_.data();
@@ -251,13 +251,30 @@ void DipoleSum::sum_blocks(bool team, double kc, double bx, double by, double bz
       if constexpr (D3) oz[k] -= sz;
     }
   };
-  // Dynamic: a thread that ran the caller's `alongside` work first takes the blocks left over.
-  if (team) {
-#pragma omp for schedule(dynamic, 1)
+  if (!team) {
     for (std::size_t b = 0; b < kBlocks; ++b) one_block(b);
-  } else {
-    for (std::size_t b = 0; b < kBlocks; ++b) one_block(b);
+    return;
   }
+  // Claimed from both ends: the master (which ran the caller's `alongside` work first) from the
+  // last block down, the other threads from the first up, until they meet. Each thread then
+  // computes nearly the same blocks at every call, so a block's buffer stays in one core's cache;
+  // with the dynamic schedule it replaced, a buffer written by the other core the call before
+  // had to be fetched back before each write (1038-grain pile, two threads: a k = 1 step 0.136 ->
+  // 0.128 ms, MTS 0.070 -> 0.067 ms; docs/benchmarks.md, "Session 6").
+  if (omp_get_thread_num() == 0) {
+    for (std::size_t b = kBlocks; b-- > 0;) {
+      if (claims.taken[b].exchange(1, std::memory_order_acq_rel)) break;  // the rest went to the others
+      claims.master_low.store(b, std::memory_order_relaxed);
+      one_block(b);
+    }
+  } else {
+    for (;;) {
+      const std::size_t b = claims.front.fetch_add(1, std::memory_order_relaxed);
+      if (b >= kBlocks || claims.taken[b].exchange(1, std::memory_order_acq_rel)) break;  // the master's from here
+      one_block(b);
+    }
+  }
+  claims.barrier.wait();
 }
 
 int DipoleSum::loader(bool alongside) {
@@ -267,7 +284,7 @@ int DipoleSum::loader(bool alongside) {
 void DipoleSum::run_alongside(const std::function<void()>& alongside, std::exception_ptr& failed) {
   if (!alongside) return;
   // The master thread, whose cache holds the grains (it ran the integration); the others start
-  // on the blocks, and the block loop's dynamic schedule hands it those left when it is done. An
+  // on the blocks from the first, and it claims those left from the last when it is done. An
   // exception must not leave the parallel region: it is kept and rethrown after it.
   if (omp_get_thread_num() != 0) return;
   try {
@@ -277,7 +294,7 @@ void DipoleSum::run_alongside(const std::function<void()>& alongside, std::excep
   }
 }
 
-void DipoleSum::gather(bool team, double* const f[3], int dims) {
+void DipoleSum::gather(bool team, Claims& claims, double* const f[3], int dims) {
   // Per sorted grain, the blocks' slots in the fixed block order, then onto f in the grains' own
   // order. The first pass runs block by block over contiguous slots (vectorised, no branch per
   // grain: the per-grain loop over blocks it replaced mispredicted its exit for each grain); each
@@ -286,11 +303,21 @@ void DipoleSum::gather(bool team, double* const f[3], int dims) {
   // the threads' writes shared cache lines: the gather took 2x longer on two threads than on one).
   const std::size_t n = n_, stride = n + kLanes;
   const double* buf[3] = {bx_.data(), by_.data(), bz_.data()};
-  // One stretch of sorted grains per thread; the master takes the last one: it joins the blocks
-  // late (it runs the contacts first), so it has computed the high-numbered blocks.
-  const std::size_t nt = team ? std::size_t(omp_get_num_threads()) : 1;
-  const std::size_t q = team ? nt - 1 - std::size_t(omp_get_thread_num()) : 0;
-  const std::size_t k0 = q * n / nt, k1 = (q + 1) * n / nt;
+  // One stretch of sorted grains per thread, where its own blocks wrote: the master's from the
+  // first grain of its lowest block on, the others' the slots below, shared evenly. Which thread
+  // adds a grain's sum changes none of its bits.
+  std::size_t k0 = 0, k1 = n;
+  if (team) {
+    const std::size_t low = claims.master_low.load(std::memory_order_relaxed);
+    const std::size_t split = low < kBlocks ? first_[low] : n;
+    const std::size_t nt = std::size_t(omp_get_num_threads()), t = std::size_t(omp_get_thread_num());
+    if (t == 0) {
+      k0 = split;
+    } else {
+      k0 = (t - 1) * split / (nt - 1);
+      k1 = t * split / (nt - 1);
+    }
+  }
   for (int a = 0; a < dims; ++a) {
     double* s = sum_.data() + std::size_t(a) * stride;
     std::fill(s + k0, s + k1, 0.0);
@@ -301,9 +328,7 @@ void DipoleSum::gather(bool team, double* const f[3], int dims) {
       for (std::size_t k = lo; k < hi; ++k) s[k] += o[k];
     }
   }
-  if (team) {
-#pragma omp barrier
-  }
+  if (team) claims.barrier.wait();
   // The master alone adds the sums onto f: it wrote f (gravity, contacts) and the integrator reads
   // it next, so f's cache lines stay with it.
   if (!team || omp_get_thread_num() == 0)
@@ -326,17 +351,18 @@ void DipoleSum::load_sorted(const double* x, const double* y, const double* z, c
 template <bool D3>
 void DipoleSum::run(const double* const pos[3], const double* m, double kc, const double b[3], double rc2,
                     double* const f[3], DipoleSplit split, const std::function<void()>& alongside) {
+  Claims claims;
   auto sum = [&](bool team) {
     switch (split.part) {
-      case DipolePart::All: sum_blocks<DipolePart::All, D3>(team, kc, b[0], b[1], b[2], rc2, 0, 0); break;
+      case DipolePart::All: sum_blocks<DipolePart::All, D3>(team, claims, kc, b[0], b[1], b[2], rc2, 0, 0); break;
       case DipolePart::Near:
-        sum_blocks<DipolePart::Near, D3>(team, kc, b[0], b[1], b[2], rc2, split.r_in, split.inv_width);
+        sum_blocks<DipolePart::Near, D3>(team, claims, kc, b[0], b[1], b[2], rc2, split.r_in, split.inv_width);
         break;
       case DipolePart::Far:
-        sum_blocks<DipolePart::Far, D3>(team, kc, b[0], b[1], b[2], rc2, split.r_in, split.inv_width);
+        sum_blocks<DipolePart::Far, D3>(team, claims, kc, b[0], b[1], b[2], rc2, split.r_in, split.inv_width);
         break;
     }
-    gather(team, f, D3 ? 3 : 2);
+    gather(team, claims, f, D3 ? 3 : 2);
   };
   if (threads() == 1) {
     // One thread: no parallel region and no work-sharing calls into the OpenMP runtime (~3 % of a
@@ -355,6 +381,7 @@ void DipoleSum::run(const double* const pos[3], const double* m, double kc, cons
     // the blocks. 1038 grains, MTS, two threads: the force call 0.0505 -> 0.0433 ms.
     if (omp_get_thread_num() == loader(bool(alongside))) {
       load_sorted(pos[0], pos[1], D3 ? pos[2] : nullptr, m);
+      claims.barrier.set_size(omp_get_num_threads());  // everyone waits for `loaded` before it
       loaded.store(true, std::memory_order_release);
     }
     run_alongside(alongside, failed);

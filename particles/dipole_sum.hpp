@@ -28,12 +28,14 @@
 // The windows and blocks are recomputed only when the list is rebuilt (prepare()): they are
 // valid as long as the list is (no grain moved more than skin/2).
 #pragma once
+#include <atomic>
 #include <cstdint>
 #include <exception>
 #include <functional>
 #include <vector>
 
 #include "particles/neighbour_list.hpp"
+#include "particles/threads.hpp"
 
 namespace magpile::dem {
 
@@ -69,10 +71,18 @@ class DipoleSum {
   std::size_t computed_pairs() const { return computed_; }
 
  private:
+  // Which thread computes which block, in one call (sum_blocks): claimed from both ends.
+  struct Claims {
+    SpinBarrier barrier;  // after the blocks and after the first gather pass; sized by the loader
+    std::atomic<std::uint8_t> taken[kBlocks] = {};
+    std::atomic<std::size_t> front{0};            // the next block for the non-master threads
+    std::atomic<std::size_t> master_low{kBlocks};  // the master's lowest block (kBlocks: none)
+  };
   template <DipolePart P, bool D3>
   // team: called by every thread of a parallel region (work-shared); else by one thread alone.
-  void sum_blocks(bool team, double kc, double bx, double by, double bz, double rc2, double r_in, double inv_width);
-  void gather(bool team, double* const f[3], int dims);
+  void sum_blocks(bool team, Claims& claims, double kc, double bx, double by, double bz, double rc2, double r_in,
+                  double inv_width);
+  void gather(bool team, Claims& claims, double* const f[3], int dims);
   template <bool D3>
   void run(const double* const pos[3], const double* m, double kc, const double b[3], double rc2, double* const f[3],
            DipoleSplit split, const std::function<void()>& alongside);

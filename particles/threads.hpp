@@ -3,7 +3,9 @@
 // 2.2x slower per step than two 1-thread runs, measured), so the DEM uses one thread unless
 // OMP_NUM_THREADS is set explicitly or set_threads() says otherwise.
 #pragma once
+#include <atomic>
 #include <cstddef>
+#include <thread>
 
 namespace magpile::dem {
 
@@ -13,6 +15,32 @@ namespace magpile::dem {
 // the serial contact loop runs on one thread alongside the dipole sum on the others (dem.cpp).
 // Measure again on a many-core node.
 inline constexpr std::size_t kParallelGrains = 20000;
+
+// A barrier for the threads of one parallel region that spin on a shared word: its release costs
+// one cache-line transfer between the cores. In place of the dipole sum's two `omp barrier`s
+// (1038-grain pile, k = 1, two threads): force call 0.1065 -> 0.1047 ms, median of 5 alternations
+// (docs/benchmarks.md, "Session 6"). A waiter that has spun long yields its core, so that
+// oversubscribed runs still progress.
+class SpinBarrier {
+ public:
+  // The number of threads that wait: set before any of them can reach wait().
+  void set_size(int n) { n_ = n; }
+  void wait() {
+    const unsigned g = generation_.load(std::memory_order_acquire);
+    if (arrived_.fetch_add(1, std::memory_order_acq_rel) == n_ - 1) {
+      arrived_.store(0, std::memory_order_relaxed);  // before the release: nobody re-enters earlier
+      generation_.store(g + 1, std::memory_order_release);
+      return;
+    }
+    for (unsigned spins = 0; generation_.load(std::memory_order_acquire) == g;)
+      if (++spins > (1u << 16)) std::this_thread::yield();
+  }
+
+ private:
+  int n_ = 1;
+  alignas(64) std::atomic<int> arrived_{0};
+  alignas(64) std::atomic<unsigned> generation_{0};
+};
 
 // n >= 1: use n threads; n = 0: back to the default (OMP_NUM_THREADS if set, else 1).
 void set_threads(int n);
