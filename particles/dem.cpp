@@ -327,13 +327,15 @@ void Simulation::step() {
     const Arrays a = arrays();
 #pragma omp parallel for simd num_threads(threads()) schedule(static) if (n > kParallelGrains)
     for (std::size_t i = 0; i < n; ++i) {
-      if (a.fixed[i]) continue;
-      a.vx[i] += h * a.fx[i] * a.im[i];
-      a.vy[i] += h * a.fy[i] * a.im[i];
-      a.w[i] += h * a.tq[i] * a.ii[i];
-      a.x[i] += dt * a.vx[i];
-      a.y[i] += dt * a.vy[i];
-      a.phi[i] += dt * a.w[i];
+      const std::int64_t f = a.fixed[i];
+      const double vx0 = a.vx[i], vy0 = a.vy[i], w0 = a.w[i], x0 = a.x[i], y0 = a.y[i], p0 = a.phi[i];
+      const double vx = vx0 + h * a.fx[i] * a.im[i], vy = vy0 + h * a.fy[i] * a.im[i], w = w0 + h * a.tq[i] * a.ii[i];
+      a.vx[i] = f ? vx0 : vx;
+      a.vy[i] = f ? vy0 : vy;
+      a.w[i] = f ? w0 : w;
+      a.x[i] = f ? x0 : x0 + dt * vx;
+      a.y[i] = f ? y0 : y0 + dt * vy;
+      a.phi[i] = f ? p0 : p0 + dt * w;
     }
   }
   if (d3) kick_drift_z(h, dt);
@@ -382,11 +384,13 @@ void Simulation::step() {
   int nonfinite = 0;
 #pragma omp parallel for simd num_threads(threads()) schedule(static) reduction(| : nonfinite) if (m > kParallelGrains)
   for (std::size_t i = 0; i < m; ++i) {
-    if (a.fixed[i]) continue;
-    a.vx[i] += h * a.fx[i] * a.im[i];
-    a.vy[i] += h * a.fy[i] * a.im[i];
-    a.w[i] += h * a.tq[i] * a.ii[i];
-    nonfinite |= std::isfinite(a.x[i] + a.y[i] + a.vx[i] + a.vy[i] + a.w[i]) ? 0 : 1;
+    const std::int64_t f = a.fixed[i];
+    const double vx0 = a.vx[i], vy0 = a.vy[i], w0 = a.w[i];
+    const double vx = vx0 + h * a.fx[i] * a.im[i], vy = vy0 + h * a.fy[i] * a.im[i], w = w0 + h * a.tq[i] * a.ii[i];
+    a.vx[i] = f ? vx0 : vx;
+    a.vy[i] = f ? vy0 : vy;
+    a.w[i] = f ? w0 : w;
+    nonfinite |= f || std::isfinite(a.x[i] + a.y[i] + vx + vy + w) ? 0 : 1;
   }
   bool bad = nonfinite != 0;
   if (d3) bad |= kick_z(h);
