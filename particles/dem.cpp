@@ -313,7 +313,9 @@ void Simulation::step() {
   const bool d3 = three_d();
   // Plain pointers: through the vectors, every store made GCC reload the arrays' addresses (a
   // grain's `fixed` flag is a char, which may alias anything), and the loops ran scalar. Taken
-  // again after the container events, which may change the grain set.
+  // again after the container events, which may change the grain set. A fixed grain keeps its
+  // old values by a select on a 64-bit flag: with `continue` GCC used masked stores, with a
+  // select on the char flag it kept the loop scalar (both measured slower).
   struct Arrays {
     double *vx, *vy, *w, *x, *y, *phi;
     const double *fx, *fy, *tq, *im, *ii;
