@@ -14,13 +14,25 @@
 //     vCPU does not run at all" (an over-committed host).
 // A 2x/2x pair means two real cores (then a parallel kernel that gains less is the code's fault); a
 // ~1x/~2x pair means one core's two hardware threads, where no compute-bound kernel can reach 1.7x.
+//
+// Then what sharing data between the two threads costs (core_to_core; needs two processors):
+//   * ping_pong_ns: the round trip of one cache line, thread 0 -> thread 1 -> thread 0;
+//   * per 8 KB array (the size of one per-grain array of a 1000-grain pile), in microseconds:
+//     reading it after the other thread wrote it, and writing it after the other thread read it
+//     (the writer must first take every line back from the other core's cache), each against the
+//     same access to an array the thread itself touched last.
+// A DEM step that hands its arrays from one core to the other pays these on every step; on a
+// machine where they are large, splitting a small pile's step over two threads gains little.
 #include <omp.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -72,6 +84,96 @@ nlohmann::json probe(const char* name, K kernel, double seconds, double flops_pe
           {"gflops_one_thread", flops_per_iter * static_cast<double>(iters) / t1 * 1e-9}, {"speedup_two_threads", 2 * t1 / t2}};
 }
 
+// Waits until `flag` holds `value` (spinning; yields after a while, so an oversubscribed machine
+// still progresses).
+void await(const std::atomic<long>& flag, long value) {
+  for (unsigned spins = 0; flag.load(std::memory_order_acquire) != value;)
+    if (++spins > (1u << 16)) std::this_thread::yield();
+}
+
+__attribute__((noinline)) double read_array(const double* v, std::size_t n) {
+  double s[8] = {};
+  for (std::size_t i = 0; i < n; i += 8)
+#pragma omp simd
+    for (std::size_t k = 0; k < 8; ++k) s[k] += v[i + k];
+  return s[0] + s[1] + s[2] + s[3] + s[4] + s[5] + s[6] + s[7];
+}
+
+__attribute__((noinline)) void write_array(double* v, std::size_t n) {
+#pragma omp simd
+  for (std::size_t i = 0; i < n; ++i) v[i] += 1.0;
+}
+
+nlohmann::json core_to_core(double seconds, double& sink) {
+  if (omp_get_num_procs() < 2) return nullptr;
+  using clock = std::chrono::steady_clock;
+  alignas(64) std::atomic<long> ping{0};
+  alignas(64) std::atomic<long> pong{0};
+  const long trips = std::max(1000L, static_cast<long>(seconds * 2e5));
+  double t_trip = 0;
+  // Array hand-overs: thread 1 touches the array, thread 0 then times its own access.
+  constexpr std::size_t n = 1024;
+  std::vector<double> v(n, 1.0);
+  const long reps = std::max(100L, static_cast<long>(seconds * 2e4));
+  double t_read_other = 0, t_write_other = 0;
+#pragma omp parallel num_threads(2)
+  {
+    const bool master = omp_get_thread_num() == 0;
+    if (omp_get_num_threads() == 2) {
+      const auto t0 = clock::now();
+      for (long i = 1; i <= trips; ++i) {
+        if (master) {
+          ping.store(i, std::memory_order_release);
+          await(pong, i);
+        } else {
+          await(ping, i);
+          pong.store(i, std::memory_order_release);
+        }
+      }
+      if (master) t_trip = std::chrono::duration<double, std::nano>(clock::now() - t0).count() / double(trips);
+#pragma omp barrier
+      ping = 0;
+      pong = 0;
+#pragma omp barrier
+      double local = 0;
+      for (long r = 1; r <= 2 * reps; ++r) {
+        const bool write_test = r > reps;  // first reps: thread 1 writes, 0 reads; then 1 reads, 0 writes
+        if (master) {
+          await(pong, r);
+          const auto ta = clock::now();
+          if (write_test) write_array(v.data(), n);
+          else local += read_array(v.data(), n);
+          (write_test ? t_write_other : t_read_other) += std::chrono::duration<double, std::micro>(clock::now() - ta).count();
+          ping.store(r, std::memory_order_release);
+        } else {
+          if (write_test) local += read_array(v.data(), n);
+          else write_array(v.data(), n);
+          pong.store(r, std::memory_order_release);
+          await(ping, r);
+        }
+      }
+#pragma omp atomic
+      sink += local;
+    }
+  }
+  if (t_trip == 0) return nullptr;
+  // The same accesses after the thread's own: read after its write, write after its read.
+  double t_read_self = 0, t_write_self = 0;
+  for (long r = 0; r < reps; ++r) {
+    write_array(v.data(), n);
+    const auto t_r = clock::now();
+    sink += read_array(v.data(), n);
+    const auto t_w = clock::now();
+    t_read_self += std::chrono::duration<double, std::micro>(t_w - t_r).count();
+    write_array(v.data(), n);
+    t_write_self += std::chrono::duration<double, std::micro>(clock::now() - t_w).count();
+  }
+  const double rr = double(reps);
+  return {{"ping_pong_ns", t_trip},
+          {"read_8KB_after_other_core_wrote_us", t_read_other / rr}, {"read_8KB_after_own_write_us", t_read_self / rr},
+          {"write_8KB_after_other_core_read_us", t_write_other / rr}, {"write_8KB_after_own_read_us", t_write_self / rr}};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -94,6 +196,7 @@ int main(int argc, char** argv) {
   nlohmann::json out{{"omp_max_threads", omp_get_max_threads()}, {"omp_num_procs", omp_get_num_procs()}};
   out["fma_throughput"] = probe("fma_throughput", fma_throughput, seconds, 128.0, sink);
   out["fma_latency"] = probe("fma_latency", fma_latency, seconds, 2.0, sink);
+  out["core_to_core"] = core_to_core(seconds, sink);
   out["checksum"] = sink;  // keeps the kernels' results alive
   std::cout << out.dump(2) << "\n";
   return 0;

@@ -2,7 +2,9 @@
 # Two threads against one (issue 4), in one run of this script:
 #   1. bench/thread_probe: what a second thread gives this machine for register-only arithmetic
 #      (FMA throughput and latency chains): ~2x on two real cores, ~1x (throughput) on the two
-#      hardware threads of one core;
+#      hardware threads of one core; and what handing data between the cores costs (the
+#      development VM's two vCPUs move between host placements: a cache-line round trip of
+#      ~120 ns in one, ~550 ns in the other, and the two-thread speed-ups below follow it);
 #   2. bench/dem_phases on the frozen 1038-grain pile of bench/lammps_compare.sh at R = 5, k = 1 and
 #      multiple time stepping (k = 20), OMP_NUM_THREADS = 1 and 2 alternating REPS times, so that a
 #      drift of the shared machine's speed hits both alike; the median of the per-pair ratios.
@@ -33,6 +35,11 @@ import json, sys
 p = json.load(open(sys.argv[1]))
 for k in ("fma_throughput", "fma_latency"):
     print(f"probe {k:15s} one thread {p[k]['gflops_one_thread']:7.1f} GFLOP/s   two threads {p[k]['speedup_two_threads']:.2f}x")
+c = p.get("core_to_core")
+if c:
+    print(f"probe core_to_core    ping-pong {c['ping_pong_ns']:.0f} ns; 8 KB read after the other core wrote it "
+          f"{c['read_8KB_after_other_core_wrote_us']:.2f} us (own {c['read_8KB_after_own_write_us']:.2f}), "
+          f"written after it read it {c['write_8KB_after_other_core_read_us']:.2f} us (own {c['write_8KB_after_own_read_us']:.2f})")
 PY
 MTS=(--set magnet.mts_every=20 --set magnet.mts_split=2.5 --set magnet.mts_switch=1)
 for rep in $(seq "$REPS"); do

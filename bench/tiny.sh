@@ -21,5 +21,6 @@ mts = [json.loads(l) for l in open(os.path.join(w, "mts.json")) if l.strip()]
 assert len(mts) == 2, mts
 pr = json.load(open(os.path.join(w, "probe.json")))
 assert pr["fma_throughput"]["speedup_two_threads"] > 0 and pr["fma_latency"]["gflops_one_thread"] > 0
+assert pr["core_to_core"] is None or pr["core_to_core"]["ping_pong_ns"] > 0, pr
 print("bench tiny: dem_phases, mts_accuracy and thread_probe ran")
 PY
