@@ -8,8 +8,9 @@
 // z = 0, w = w_z e_z it reduces to the 2D scalar expressions below, which the 2D loop keeps
 // as they are (bit-identical results and its speed).
 //
-// Up to kParallelGrains grains (particles/threads.hpp) the pair loop is one serial pass that
-// applies Newton's third law at once. Above, it runs in two passes so that it spreads over
+// Up to kParallelGrains grains (particles/threads.hpp) the pair loop is serial and applies Newton's
+// third law at once; a first pass picks the touching entries without a branch (frozen 1038-grain
+// pile: a contact-only force call 0.0258 -> 0.0240 ms, docs/benchmarks.md "Session 6"). Above, it runs in two passes so that it spreads over
 // threads with no data race and gives bit-identical forces at any thread count:
 //  1. per listed pair (parallel over grains i): the contact force, its two torques and |F_n|
 //     into per-entry slots; the static-friction spring of entry c is updated in place (only
@@ -207,26 +208,55 @@ void Simulation::contact_loop() {
   double worst = 0;
   std::size_t worst_c = SIZE_MAX;
   if (D3 || n <= kParallelGrains) {
-    // One pass, Newton's third law scattered at once (serial: the cheapest for small piles).
-    Terms o;
+    // Serial, Newton's third law scattered at once (the cheapest for small piles), in two passes:
+    // first the touching entries, without a branch (about half the listed pairs touch, so a test
+    // per pair mispredicted about every other time), then the contacts themselves, in list order.
+    auto& te = touching_;
+    te.entry.resize(clist_.pairs());
+    te.row.resize(clist_.pairs());
+    std::size_t nt = 0;
     for (std::size_t i = 0; i < n; ++i)
       for (std::uint32_t c = clist_.start[i]; c < clist_.start[i + 1]; ++c) {
-        if constexpr (D3) {
-          if (!pair3(i, c, o)) continue;
-        } else if (!pair(i, c, o)) {
-          continue;
-        }
         const std::uint32_t j = clist_.j[c];
-        if (o.delta > worst) { worst = o.delta; worst_c = c; }
-        fx[j] += o.fx; fy[j] += o.fy; fx[i] -= o.fx; fy[i] -= o.fy;
-        tq[i] += o.ti; tq[j] += o.tj;
+        const double dx = x[j] - x[i], dy = y[j] - y[i], rs = rad[i] + rad[j];
+        double r2;  // as in pair and pair3, so both decide alike
         if constexpr (D3) {
-          fz[j] += o.fz; fz[i] -= o.fz;
-          tqx[i] += o.tix; tqy[i] += o.tiy; tqx[j] += o.tjx; tqy[j] += o.tjy;
+          const double dz = z[j] - z[i];
+          r2 = dx * dx + dy * dy + dz * dz;
+        } else {
+          r2 = dx * dx + dy * dy;
         }
-        fns[i] += o.fn; fns[j] += o.fn;
-        ++nc[i]; ++nc[j];
+        const bool t = r2 < rs * rs && !(fixed[i] & fixed[j]);
+        if constexpr (T == TangentialLaw::Static) {  // a spring ends when its contact does (as in pair)
+          if constexpr (D3)
+            for (int a = 0; a < 3; ++a) xi_[3 * c + a] = t ? xi_[3 * c + a] : 0.0;
+          else
+            xi_[c] = t ? xi_[c] : 0.0;
+        }
+        te.entry[nt] = c;
+        te.row[nt] = std::uint32_t(i);
+        nt += t ? 1 : 0;
       }
+    Terms o;
+    for (std::size_t q = 0; q < nt; ++q) {
+      const std::size_t i = te.row[q];
+      const std::uint32_t c = te.entry[q];
+      if constexpr (D3) {
+        if (!pair3(i, c, o)) continue;
+      } else if (!pair(i, c, o)) {
+        continue;
+      }
+      const std::uint32_t j = clist_.j[c];
+      if (o.delta > worst) { worst = o.delta; worst_c = c; }
+      fx[j] += o.fx; fy[j] += o.fy; fx[i] -= o.fx; fy[i] -= o.fy;
+      tq[i] += o.ti; tq[j] += o.tj;
+      if constexpr (D3) {
+        fz[j] += o.fz; fz[i] -= o.fz;
+        tqx[i] += o.tix; tqy[i] += o.tiy; tqx[j] += o.tjx; tqy[j] += o.tjy;
+      }
+      fns[i] += o.fn; fns[j] += o.fn;
+      ++nc[i]; ++nc[j];
+    }
   } else {
     if (cterms_.fx.size() != clist_.pairs() || cterms_.rstart.size() != n + 1) index_contacts();
     auto& t = cterms_;
