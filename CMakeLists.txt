@@ -68,8 +68,10 @@ foreach(lib particles continuum slipmodel coupling studies)
 endforeach()
 if(TARGET magpile_particles)
   target_link_libraries(magpile_particles PUBLIC magpile_core OpenMP::OpenMP_CXX)
-  # The dipole pair loop vectorises only when sqrt has no errno side effect (never triggered there: r^2 > 0).
-  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/particles/dipole_sum.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+  # The dipole pair loop and the contact terms' loop vectorise only when sqrt has no errno side effect
+  # (never triggered there: r^2 > 0).
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/particles/dipole_sum.cpp
+                              ${CMAKE_CURRENT_SOURCE_DIR}/particles/contact_pair_2d.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 endif()
 if(TARGET magpile_slipmodel)
   target_link_libraries(magpile_slipmodel PUBLIC magpile_core Eigen3::Eigen)

@@ -127,7 +127,10 @@ class Simulation {
   // damping's pair factor (from m*) and the viscous coefficient.
   struct PairConstants { std::vector<double> rstar, damp, lambda; } pc_;
   // The serial contact loop's first pass: the touching entries of this call and their rows.
-  struct TouchingEntries { std::vector<std::uint32_t> entry, row; } touching_;
+  struct TouchingEntries {
+    std::vector<std::uint32_t> entry, row;
+    std::vector<double> fx, fy, ti, tj, fn, delta;  // 2D: each one's force on j, torques, |F_n|, overlap
+  } touching_;
   std::unordered_map<std::uint64_t, std::array<double, 3>> stash_;
   const std::vector<double>* zs() const { return three_d() ? &g_.z : nullptr; }  // z for the lists (3D)
   bool stashed_ = false;

@@ -9,8 +9,10 @@
 // as they are (bit-identical results and its speed).
 //
 // Up to kParallelGrains grains (particles/threads.hpp) the pair loop is serial and applies Newton's
-// third law at once; a first pass picks the touching entries without a branch (frozen 1038-grain
-// pile: a contact-only force call 0.0258 -> 0.0240 ms, docs/benchmarks.md "Session 6"). Above, it runs in two passes so that it spreads over
+// third law at once, in three passes: the touching entries, picked without a branch; in 2D their
+// terms, as one vectorised loop (contact_pair_2d.hpp); the sums onto the grains in list order
+// (frozen 1038-grain pile, a contact-only force call: 0.0258 ms as one pass, 0.0240 ms with the
+// first, 0.0195 ms with the second; docs/benchmarks.md "Session 6"). Above, it runs in two passes so that it spreads over
 // threads with no data race and gives bit-identical forces at any thread count:
 //  1. per listed pair (parallel over grains i): the contact force, its two torques and |F_n|
 //     into per-entry slots; the static-friction spring of entry c is updated in place (only
@@ -22,6 +24,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "particles/contact_pair_2d.hpp"
 #include "particles/dem.hpp"
 #include "particles/threads.hpp"
 
@@ -145,31 +148,21 @@ void Simulation::contact_loop() {
     double fx, fy, ti, tj, fn, delta;
     double fz, tix, tiy, tjx, tjy;  // 3D: the third force component and the x, y torques (ti, tj: about z)
   };
+  const ContactArrays2D arr{x, y, vx, vy, w, rad, clist_.j.data(), pc_.rstar.data(), pc_.damp.data(),
+                            pc_.lambda.data(), xi_.data(), L.k, Es, coef, L.mu, L.kt, dt};
+  auto terms = [&](std::size_t i, std::uint32_t c, Terms& o) {
+    o = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+    contact_terms_2d<N, D, T>(arr, i, c, o.fx, o.fy, o.ti, o.tj, o.fn, o.delta);
+  };
   auto pair = [&](std::size_t i, std::uint32_t c, Terms& o) {
     const std::uint32_t j = clist_.j[c];
     const double dx = x[j] - x[i], dy = y[j] - y[i];
     const double rs = rad[i] + rad[j];
-    const double r2 = dx * dx + dy * dy;
-    if (r2 >= rs * rs || (fixed[i] & fixed[j])) {
+    if (dx * dx + dy * dy >= rs * rs || (fixed[i] & fixed[j])) {
       if constexpr (T == TangentialLaw::Static) xi_[c] = 0.0;
       return false;
     }
-    const double r = std::sqrt(r2), inv_r = 1.0 / r;
-    const double nx = dx * inv_r, ny = dy * inv_r, tx = -ny, ty = nx;
-    const double delta = rs - r;
-    // Lever arms to the contact point, the middle of the overlap (eq. 2.10: r is the vector
-    // from the centre to the contact point); with them angular momentum is conserved exactly.
-    const double li = rad[i] - 0.5 * delta, lj = rad[j] - 0.5 * delta;
-    const double rstar = pc_.rstar[c];
-    const double dvx = vx[j] - vx[i], dvy = vy[j] - vy[i];
-    const double vn = dvx * nx + dvy * ny;
-    const double vt = dvx * tx + dvy * ty - (w[i] * li + w[j] * lj);
-    const double fn = normal_elastic(N, delta, L.k, Es, rstar) - damping_eta_at(D, coef, pc_.damp[c], rstar, delta) * vn;
-    const double fna = std::fabs(fn);
-    double ft;
-    if constexpr (T == TangentialLaw::Viscous) ft = viscous_friction(vt, fna, L.mu, pc_.lambda[c]);
-    else ft = static_friction(xi_[c], vt, dt, fna, L.mu, L.kt);
-    o = {fn * nx + ft * tx, fn * ny + ft * ty, -ft * li, -ft * lj, fna, delta, 0, 0, 0, 0, 0};
+    terms(i, c, o);
     return true;
   };
   // The same contact in 3D.
@@ -208,9 +201,9 @@ void Simulation::contact_loop() {
   double worst = 0;
   std::size_t worst_c = SIZE_MAX;
   if (D3 || n <= kParallelGrains) {
-    // Serial, Newton's third law scattered at once (the cheapest for small piles), in two passes:
-    // first the touching entries, without a branch (about half the listed pairs touch, so a test
-    // per pair mispredicted about every other time), then the contacts themselves, in list order.
+    // Serial, Newton's third law scattered at once (the cheapest for small piles). First the
+    // touching entries, without a branch: about half the listed pairs touch, in no order a branch
+    // predictor could learn.
     auto& te = touching_;
     te.entry.resize(clist_.pairs());
     te.row.resize(clist_.pairs());
@@ -237,14 +230,20 @@ void Simulation::contact_loop() {
         te.row[nt] = std::uint32_t(i);
         nt += t ? 1 : 0;
       }
+    if constexpr (!D3) {
+      // 2D: the terms of all touching entries at once (vectorised; agree with `terms` to rounding).
+      for (auto* v : {&te.fx, &te.fy, &te.ti, &te.tj, &te.fn, &te.delta}) v->resize(nt);
+      contact_terms_2d_many<N, D, T>(arr, te.row.data(), te.entry.data(), nt,
+                                     {te.fx.data(), te.fy.data(), te.ti.data(), te.tj.data(), te.fn.data(), te.delta.data()});
+    }
     Terms o;
     for (std::size_t q = 0; q < nt; ++q) {
       const std::size_t i = te.row[q];
       const std::uint32_t c = te.entry[q];
       if constexpr (D3) {
         if (!pair3(i, c, o)) continue;
-      } else if (!pair(i, c, o)) {
-        continue;
+      } else {
+        o.fx = te.fx[q]; o.fy = te.fy[q]; o.ti = te.ti[q]; o.tj = te.tj[q]; o.fn = te.fn[q]; o.delta = te.delta[q];
       }
       const std::uint32_t j = clist_.j[c];
       if (o.delta > worst) { worst = o.delta; worst_c = c; }

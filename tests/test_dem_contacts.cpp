@@ -1,5 +1,6 @@
 // [dem] contact laws: restitution calibration, Hertz contact time, elastic energy conservation,
-// Coulomb cap, Newton's third law, dipole contact force, a grain resting on a fixed grain.
+// Coulomb cap, Newton's third law, dipole contact force, a grain resting on a fixed grain, the
+// vectorised contact kernel against the per-pair one.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -8,6 +9,7 @@
 
 #include "core/errors.hpp"
 #include "core/magnetism.hpp"
+#include "particles/contact_pair_2d.hpp"
 #include "particles/dem.hpp"
 #include "test_dem_util.hpp"
 
@@ -263,5 +265,65 @@ TEST_CASE("a grain bouncing off the left wall keeps the requested restitution", 
     sim.refresh();
     for (int s = 0; s < 4000; ++s) sim.step();
     CHECK(sim.grains().vx[0] / 0.1 == Approx(e).epsilon(0.02));
+  }
+}
+
+namespace {
+// The contact kernel over many touching pairs (vectorised) against one call per pair, for one law
+// combination: the same numbers to rounding. They differ in the last bit where GCC fused a
+// multiply and an add differently in the two loops, nowhere more.
+template <NormalLaw N, DampingLaw D, TangentialLaw T>
+void many_matches_single(std::size_t count) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const std::size_t n = count + 1;
+  std::vector<double> x(n), y(n), vx(n), vy(n), w(n), rad(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    rad[i] = 0.5 * d * (1 + 0.01 * u(rng));
+    x[i] = double(i) * 0.97 * d + 1e-6 * u(rng);  // each grain overlaps the next by ~3 % of d
+    y[i] = 1e-5 * u(rng);
+    vx[i] = 0.1 * u(rng);
+    vy[i] = 0.1 * u(rng);
+    w[i] = 50 * u(rng);
+  }
+  std::vector<std::uint32_t> j(count), row(count), entry(count);
+  std::vector<double> rstar(count), damp(count), lambda(count), xi(count);
+  for (std::size_t c = 0; c < count; ++c) {
+    j[c] = std::uint32_t(c + 1);
+    row[c] = entry[c] = std::uint32_t(c);
+    rstar[c] = rad[c] * rad[c + 1] / (rad[c] + rad[c + 1]);
+    damp[c] = D == DampingLaw::Linear ? 2.0 * 0.2 * std::sqrt(2e-7 * 9425) : 6.0 * 2e-7 * 8e6;
+    lambda[c] = 5.0;
+    xi[c] = 2e-6 * u(rng);
+  }
+  std::vector<double> xi_many = xi;
+  const ContactArrays2D one{x.data(), y.data(), vx.data(), vy.data(), w.data(), rad.data(), j.data(),
+                            rstar.data(), damp.data(), lambda.data(), xi.data(), 9425, 8e6, 0.02, 0.5, 9425, 5e-6};
+  ContactArrays2D many = one;
+  many.xi = xi_many.data();
+  std::vector<double> f[6];
+  for (auto& v : f) v.assign(count, 0.0);
+  contact_terms_2d_many<N, D, T>(many, row.data(), entry.data(), count,
+                                 {f[0].data(), f[1].data(), f[2].data(), f[3].data(), f[4].data(), f[5].data()});
+  for (std::size_t q = 0; q < count; ++q) {
+    double g[6];
+    contact_terms_2d<N, D, T>(one, row[q], entry[q], g[0], g[1], g[2], g[3], g[4], g[5]);
+    REQUIRE(g[5] > 0);  // touching
+    for (int k = 0; k < 6; ++k) CHECK(f[k][q] == Approx(g[k]).epsilon(1e-13).margin(1e-300));
+    CHECK(xi_many[q] == Approx(xi[q]).epsilon(1e-13).margin(1e-300));
+  }
+}
+}  // namespace
+
+TEST_CASE("the vectorised contact kernel gives the per-pair kernel's numbers for every law", "[dem]") {
+  for (std::size_t count : {1u, 7u, 8u, 9u, 61u}) {
+    many_matches_single<NormalLaw::Hertz, DampingLaw::Nonlinear, TangentialLaw::Viscous>(count);
+    many_matches_single<NormalLaw::Hertz, DampingLaw::Nonlinear, TangentialLaw::Static>(count);
+    many_matches_single<NormalLaw::Hertz, DampingLaw::Linear, TangentialLaw::Viscous>(count);
+    many_matches_single<NormalLaw::Hertz, DampingLaw::Linear, TangentialLaw::Static>(count);
+    many_matches_single<NormalLaw::Linear, DampingLaw::Nonlinear, TangentialLaw::Viscous>(count);
+    many_matches_single<NormalLaw::Linear, DampingLaw::Nonlinear, TangentialLaw::Static>(count);
+    many_matches_single<NormalLaw::Linear, DampingLaw::Linear, TangentialLaw::Viscous>(count);
+    many_matches_single<NormalLaw::Linear, DampingLaw::Linear, TangentialLaw::Static>(count);
   }
 }
