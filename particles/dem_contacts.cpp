@@ -12,8 +12,9 @@
 // third law at once, in three passes: the touching entries, picked without a branch; in 2D their
 // terms, as one vectorised loop (contact_pair_2d.hpp); the sums onto the grains in list order
 // (frozen 1038-grain pile, a contact-only force call: 0.0258 ms as one pass, 0.0240 ms with the
-// first, 0.0195 ms with the second; docs/benchmarks.md "Session 6"). Above, it runs in two passes so that it spreads over
-// threads with no data race and gives bit-identical forces at any thread count:
+// first, 0.0195 ms with the second; docs/benchmarks.md "Session 6"). Above, it runs in two passes
+// so that it spreads over threads with no data race and gives bit-identical forces at any thread
+// count:
 //  1. per listed pair (parallel over grains i): the contact force, its two torques and |F_n|
 //     into per-entry slots; the static-friction spring of entry c is updated in place (only
 //     entry c owns it);
