@@ -97,15 +97,28 @@ TEST_CASE("alongside: kappa fed from the DEM's F_net/F_v lies in the range the D
     if (!rec.kappa_measured) CHECK(rec.kappa == 0.4);
     else CHECK((rec.kappa >= lo && rec.kappa <= hi));
   }
-  // The columns asked in the grown pile all used the DEM's kappa, within the DEM's own range.
+  // The columns asked once the DEM averages all used the DEM's kappa: the running bulk value of the
+  // samples taken so far. Those of the run's second half, when the pile has grown, lie within the
+  // DEM's own final range; an earlier one rests on a few samples of a younger pile (at t = 0.25 s it
+  // was 1.12 against the final 0.46-1.09 on a build without -march=native, whose rounding gives
+  // another chaotic pile).
   REQUIRE(probe.records().size() >= 3);
+  std::size_t late = 0;
   for (const auto& rec : probe.records()) {
     INFO("column at t = " << rec.t_start << " s used kappa = " << rec.kappa);
     CHECK(rec.kappa_measured);
-    CHECK(rec.kappa >= lo);
-    CHECK(rec.kappa <= hi);
+    double running = NAN;
+    for (const auto& smp : probe.kappa_series())
+      if (smp.t <= rec.t_start) running = smp.kappa_running;
+    CHECK(rec.kappa == Approx(std::min(running, 10.0)).epsilon(1e-12));
+    if (rec.t_start >= 0.5) {
+      ++late;
+      CHECK(rec.kappa >= lo);
+      CHECK(rec.kappa <= hi);
+    }
     CHECK(rec.cont_alpha_max_deg > std::atan(0.4) * 180 / 3.141592653589793);  // cohesion raises alpha_max
   }
+  CHECK(late >= 2);
 
   // The alongside file records kappa per avalanche and per sampled event.
   const std::string ap = stem + ".alongside.h5";
