@@ -143,8 +143,8 @@ void Simulation::contact_loop() {
   double* fns = g_.fn_sum.data();
   std::int32_t* nc = g_.contacts.data();
   auto lambda_eff = [&](double inv_m_sum) { return viscous_lambda_eff(L, inv_m_sum, dt); };
-  // One listed pair: false if not touching, else its force on j and the two torques. Shared by
-  // both accumulation schemes below, so there is one copy of the contact physics.
+  // A contact's force on j, the two torques, |F_n| and the overlap. Shared by both accumulation
+  // schemes below, so there is one copy of the contact physics.
   struct Terms {
     double fx, fy, ti, tj, fn, delta;
     double fz, tix, tiy, tjx, tjy;  // 3D: the third force component and the x, y torques (ti, tj: about z)
@@ -155,27 +155,34 @@ void Simulation::contact_loop() {
     o = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
     contact_terms_2d<N, D, T>(arr, i, c, o.fx, o.fy, o.ti, o.tj, o.fn, o.delta);
   };
-  auto pair = [&](std::size_t i, std::uint32_t c, Terms& o) {
+  // Whether listed entry c touches (two fixed grains never do), and the end of its static-friction
+  // spring when it does not: the one test every pass below uses.
+  auto touching = [&](std::size_t i, std::uint32_t c) {
     const std::uint32_t j = clist_.j[c];
-    const double dx = x[j] - x[i], dy = y[j] - y[i];
-    const double rs = rad[i] + rad[j];
-    if (dx * dx + dy * dy >= rs * rs || (fixed[i] & fixed[j])) {
-      if constexpr (T == TangentialLaw::Static) xi_[c] = 0.0;
-      return false;
+    const double dx = x[j] - x[i], dy = y[j] - y[i], rs = rad[i] + rad[j];
+    double r2;
+    if constexpr (D3) {
+      const double dz = z[j] - z[i];
+      r2 = dx * dx + dy * dy + dz * dz;
+    } else {
+      r2 = dx * dx + dy * dy;
     }
-    terms(i, c, o);
-    return true;
+    return r2 < rs * rs && !(fixed[i] & fixed[j]);
   };
-  // The same contact in 3D.
-  [[maybe_unused]] auto pair3 = [&](std::size_t i, std::uint32_t c, Terms& o) __attribute__((always_inline)) {
+  auto keep_spring = [&](std::uint32_t c, bool t) {  // a select, not a branch
+    if constexpr (T == TangentialLaw::Static) {
+      if constexpr (D3)
+        for (int a = 0; a < 3; ++a) xi_[3 * c + a] = t ? xi_[3 * c + a] : 0.0;
+      else
+        xi_[c] = t ? xi_[c] : 0.0;
+    }
+  };
+  // The terms of a touching pair in 3D.
+  [[maybe_unused]] auto terms3 = [&](std::size_t i, std::uint32_t c, Terms& o) __attribute__((always_inline)) {
     const std::uint32_t j = clist_.j[c];
     const double d[3] = {x[j] - x[i], y[j] - y[i], z[j] - z[i]};
     const double rs = rad[i] + rad[j];
     const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-    if (r2 >= rs * rs || (fixed[i] & fixed[j])) {
-      if constexpr (T == TangentialLaw::Static) xi_[3 * c] = xi_[3 * c + 1] = xi_[3 * c + 2] = 0.0;
-      return false;
-    }
     const double r = std::sqrt(r2), inv_r = 1.0 / r;
     const double nv[3] = {d[0] * inv_r, d[1] * inv_r, d[2] * inv_r};
     const double delta = rs - r;
@@ -197,7 +204,13 @@ void Simulation::contact_loop() {
     const double nxf[3] = {nv[1] * ft[2] - nv[2] * ft[1], nv[2] * ft[0] - nv[0] * ft[2], nv[0] * ft[1] - nv[1] * ft[0]};
     o = {fn * nv[0] + ft[0], fn * nv[1] + ft[1], -li * nxf[2], -lj * nxf[2], fna, delta,
          fn * nv[2] + ft[2], -li * nxf[0], -li * nxf[1], -lj * nxf[0], -lj * nxf[1]};
-    return true;
+  };
+  // One listed pair (the threaded pass): false if not touching, else its terms.
+  auto pair = [&](std::size_t i, std::uint32_t c, Terms& o) {
+    const bool t = touching(i, c);
+    keep_spring(c, t);
+    if (t) terms(i, c, o);
+    return t;
   };
   double worst = 0;
   std::size_t worst_c = SIZE_MAX;
@@ -211,22 +224,8 @@ void Simulation::contact_loop() {
     std::size_t nt = 0;
     for (std::size_t i = 0; i < n; ++i)
       for (std::uint32_t c = clist_.start[i]; c < clist_.start[i + 1]; ++c) {
-        const std::uint32_t j = clist_.j[c];
-        const double dx = x[j] - x[i], dy = y[j] - y[i], rs = rad[i] + rad[j];
-        double r2;  // as in pair and pair3, so both decide alike
-        if constexpr (D3) {
-          const double dz = z[j] - z[i];
-          r2 = dx * dx + dy * dy + dz * dz;
-        } else {
-          r2 = dx * dx + dy * dy;
-        }
-        const bool t = r2 < rs * rs && !(fixed[i] & fixed[j]);
-        if constexpr (T == TangentialLaw::Static) {  // a spring ends when its contact does (as in pair)
-          if constexpr (D3)
-            for (int a = 0; a < 3; ++a) xi_[3 * c + a] = t ? xi_[3 * c + a] : 0.0;
-          else
-            xi_[c] = t ? xi_[c] : 0.0;
-        }
+        const bool t = touching(i, c);
+        keep_spring(c, t);
         te.entry[nt] = c;
         te.row[nt] = std::uint32_t(i);
         nt += t ? 1 : 0;
@@ -242,7 +241,7 @@ void Simulation::contact_loop() {
       const std::size_t i = te.row[q];
       const std::uint32_t c = te.entry[q];
       if constexpr (D3) {
-        if (!pair3(i, c, o)) continue;
+        terms3(i, c, o);
       } else {
         o.fx = te.fx[q]; o.fy = te.fy[q]; o.ti = te.ti[q]; o.tj = te.tj[q]; o.fn = te.fn[q]; o.delta = te.delta[q];
       }
