@@ -157,8 +157,10 @@ void Simulation::contact_loop() {
   };
   // Whether listed entry c touches (two fixed grains never do), and the end of its static-friction
   // spring when it does not: the one test every pass below uses.
-  auto touching = [&](std::size_t i, std::uint32_t c) {
-    const std::uint32_t j = clist_.j[c];
+  // (Captured by value: with the pointers captured by reference the first pass ran ~3 % slower.)
+  auto touching = [x, y, z, rad, fixed, jl = clist_.j.data()](std::size_t i, std::uint32_t c)
+                      __attribute__((always_inline)) {
+    const std::uint32_t j = jl[c];
     const double dx = x[j] - x[i], dy = y[j] - y[i], rs = rad[i] + rad[j];
     double r2;
     if constexpr (D3) {
@@ -169,7 +171,7 @@ void Simulation::contact_loop() {
     }
     return r2 < rs * rs && !(fixed[i] & fixed[j]);
   };
-  auto keep_spring = [&](std::uint32_t c, bool t) {  // a select, not a branch
+  auto keep_spring = [&](std::uint32_t c, bool t) __attribute__((always_inline)) {  // a select, not a branch
     if constexpr (T == TangentialLaw::Static) {
       if constexpr (D3)
         for (int a = 0; a < 3; ++a) xi_[3 * c + a] = t ? xi_[3 * c + a] : 0.0;
