@@ -9,7 +9,6 @@
 #include <exception>
 #include <numeric>
 #include <stdexcept>
-#include <thread>
 
 #include "particles/dipole_kernel.hpp"
 #include "particles/dipole_block_avx512.hpp"
@@ -386,8 +385,7 @@ void DipoleSum::run(const double* const pos[3], const double* m, double kc, cons
       loaded.store(true, std::memory_order_release);
     }
     run_alongside(alongside, failed);
-    for (unsigned spins = 0; !loaded.load(std::memory_order_acquire);)
-      if (++spins > (1u << 16)) std::this_thread::yield();  // as SpinBarrier: oversubscribed runs progress
+    spin_until([&] { return loaded.load(std::memory_order_acquire); });
     sum(true);
   }
   if (failed) std::rethrow_exception(failed);

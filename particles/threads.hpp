@@ -19,8 +19,15 @@ inline constexpr std::size_t kParallelGrains = 20000;
 // A barrier for the threads of one parallel region that spin on a shared word: its release costs
 // one cache-line transfer between the cores. In place of the dipole sum's two `omp barrier`s
 // (1038-grain pile, k = 1, two threads): force call 0.1065 -> 0.1047 ms, median of 5 alternations
-// (docs/benchmarks.md, "Session 6"). A waiter that has spun long yields its core, so that
-// oversubscribed runs still progress.
+// (docs/benchmarks.md, "Session 6").
+// Spins until done() holds; after a long spin it yields its core each time, so that an
+// oversubscribed machine still runs the thread it waits for.
+template <class Done>
+inline void spin_until(Done done) {
+  for (unsigned spins = 0; !done();)
+    if (++spins > (1u << 16)) std::this_thread::yield();
+}
+
 class SpinBarrier {
  public:
   // The number of threads that wait: set before any of them can reach wait().
@@ -32,8 +39,7 @@ class SpinBarrier {
       generation_.store(g + 1, std::memory_order_release);
       return;
     }
-    for (unsigned spins = 0; generation_.load(std::memory_order_acquire) == g;)
-      if (++spins > (1u << 16)) std::this_thread::yield();
+    spin_until([&] { return generation_.load(std::memory_order_acquire) != g; });
   }
 
  private:
