@@ -16,10 +16,6 @@ namespace magpile::dem {
 // Measure again on a many-core node.
 inline constexpr std::size_t kParallelGrains = 20000;
 
-// A barrier for the threads of one parallel region that spin on a shared word: its release costs
-// one cache-line transfer between the cores. In place of the dipole sum's two `omp barrier`s
-// (1038-grain pile, k = 1, two threads): force call 0.1065 -> 0.1047 ms, median of 5 alternations
-// (docs/benchmarks.md, "Session 6").
 // Spins until done() holds; after a long spin it yields its core each time, so that an
 // oversubscribed machine still runs the thread it waits for.
 template <class Done>
@@ -28,6 +24,10 @@ inline void spin_until(Done done) {
     if (++spins > (1u << 16)) std::this_thread::yield();
 }
 
+// A barrier for the threads of one parallel region that spin on a shared word: its release costs
+// one cache-line transfer between the cores. In place of the dipole sum's two `omp barrier`s
+// (1038-grain pile, k = 1, two threads): force call 0.1065 -> 0.1047 ms, median of 5 alternations
+// (docs/benchmarks.md, "Session 6").
 class SpinBarrier {
  public:
   // The number of threads that wait: set before any of them can reach wait().
