@@ -84,13 +84,34 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
   for (std::size_t c = 0; c < ncol; ++c) cstart[c + 1] += cstart[c];
   // Per sorted grain k in column (cx, cz): the rest of its own column, the next kSpan columns in z,
   // and the next kSpan columns in x at z offsets -kSpan .. kSpan (2D: only the x ones), each
-  // within |dy| < reach at build time (sorted by y within a column, so each is one index range).
+  // within |dy| < e at build time (sorted by y within a column, so each is one index range). In its
+  // own column e = reach; in another, e = sqrt(reach^2 - p^2) with p the distance across, in x and
+  // z, from grain k to the column's nearest edge: every grain of the column is at least p away
+  // across, so one closer than the reach has dy^2 < reach^2 - p^2. On the 1033-grain pile this
+  // leaves out 16 % of the near windows' pairs (two columns away, p averages 3/4 of the reach).
+  auto across = [&](double from, double lo_edge, double hi_edge) {  // distance to [lo_edge, hi_edge), 0 inside
+    const double margin = 1e-9 * h;  // the column index came from a floor of a rounded quotient
+    return std::max(0.0, std::max(lo_edge - from, from - hi_edge) - margin);
+  };
   auto add_range = [&](std::size_t k, std::size_t cc, bool own) {
     if (cc >= ncol) return;
     const auto b0 = sy.begin() + std::ptrdiff_t(own ? k + 1 : cstart[cc]);
     const auto b1 = sy.begin() + std::ptrdiff_t(cstart[cc + 1]);
     if (b0 >= b1) return;
-    const auto l = std::lower_bound(b0, b1, sy[k] - reach), u = std::lower_bound(l, b1, sy[k] + reach);
+    double e = reach;
+    if (!own) {
+      const std::size_t g = perm_[k];
+      const double xc = *xlo + double(cc / ncz) * h, px = across(x[g], xc, xc + h);
+      double pz = 0;
+      if (ncz > 1) {
+        const double zc = zlo + double(cc % ncz) * h;
+        pz = across(list.z0[g], zc, zc + h);
+      }
+      const double e2 = reach * reach - px * px - pz * pz;
+      if (!(e2 > 0)) return;
+      e = std::sqrt(e2);
+    }
+    const auto l = std::lower_bound(b0, b1, sy[k] - e), u = std::lower_bound(l, b1, sy[k] + e);
     if (u > l) {
       lo_.push_back(std::uint32_t(l - sy.begin()));
       hi_.push_back(std::uint32_t(u - sy.begin()));

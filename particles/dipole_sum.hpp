@@ -9,8 +9,9 @@
 //  * spatial sorting: at each list rebuild the grains are sorted (internally; the Grains order
 //    is untouched) into columns half the list's reach (cutoff + skin) wide, by y within a
 //    column. Every partner of sorted grain k that the half list can hold then lies in the rest
-//    of k's column or in the next two columns, inside |dy| < reach at build time: a few
-//    contiguous index ranges. The inner loop runs over such a range with unit stride (no
+//    of k's column or in the next two columns, inside |dy| < reach at build time (narrower in a
+//    column farther across, where the reach leaves less of a circle): a few contiguous index
+//    ranges. The inner loop runs over such a range with unit stride (no
 //    gathers or scatters), is branch-free (the cutoff is a select on K; pairs of the window
 //    outside the cutoff give exactly 0) and vectorised with `omp simd`; it adds +F to j and
 //    sums -F into k (Newton's third law). The windows evaluate more pairs than the list holds
