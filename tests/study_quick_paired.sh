@@ -51,16 +51,18 @@ an = json.load(open(os.path.join(work, "analyze.json")))
 check(abs(an["alpha_r_deg"] - pts[5]["dem_alpha_deg"]) < 1e-12, "analyze: alpha_r as the paired table")
 check(abs(an["lambda_exp_d"] - pts[5]["dem_lambda_d"]) < 1e-6 * pts[5]["dem_lambda_d"], "analyze: the same exp decay length")
 check(an["inserted"] - an["removed"] > 50 and an["events"] > an["inserted"], "analyze: grains inserted and removed, events recorded")
-# Regression against the stored references.
+# Regression against the stored references: this run (the default seed) against the mean of an
+# ensemble of seeds, within 3 of its standard deviations (scripts/regenerate-references.sh says why).
 ref = json.load(open(refpath))
+widen = 3 * math.sqrt(1 + 1 / ref["seeds"])
 for r in ref["points"]:
     p = pts.get(r["R"])
     if p is None:
         check(False, f"R={r['R']} missing"); continue
-    tol_a = 3 * r["alpha_sem_deg"] + ref["alpha_scatter_deg"]
+    tol_a = widen * r["alpha_sd_deg"]
     check(abs(p["dem_alpha_deg"] - r["alpha_deg"]) <= tol_a,
           f"R={r['R']}: alpha {p['dem_alpha_deg']:.3f} vs reference {r['alpha_deg']:.3f} +- {tol_a:.2f} ({ref['command']})")
-    tol_l = 3 * r["lambda_err_d"] + ref["lambda_scatter_rel"] * r["lambda_d"]
+    tol_l = widen * r["lambda_sd_d"]
     check(abs(p["dem_lambda_d"] - r["lambda_d"]) <= tol_l,
           f"R={r['R']}: lambda {p['dem_lambda_d']:.3f} vs reference {r['lambda_d']:.3f} +- {tol_l:.2f} ({ref['command']})")
 print(f"{passed} passed, {failed} failed")

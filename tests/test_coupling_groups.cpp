@@ -119,10 +119,14 @@ TEST_CASE("grouped paired study end to end: d alpha/dR per container length in t
   const fs::path dir = fs::temp_directory_path() / ("magpile-test-groups-" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const fs::path f = dir / "size.toml";
-  // fig4_15_16 in miniature: two container lengths x R = 0, 2, 4, short piles.
+  // fig4_15_16 in miniature: two container lengths x R = 0, 4, 8, short piles. One 1.2 s pile's
+  // alpha scatters by ~4-6 deg between seeds (scripts/regenerate-references.sh), so the R range is
+  // wide enough for the slope to stand out of that: with R = 0, 2, 4 its sign flipped with the last
+  // bits of the forces (-0.67 +- 1.82 and -3.03 +- 1.11 deg at L = 10 mm, while 0, 4, 8 gave
+  // 0.52 +- 0.81 and 0.53 +- 1.62 with the same two builds).
   std::ofstream(f) << "[study]\nname = \"size\"\ncommand = [\"dem\", \"run\"]\npaired = true\n"
                    << "[set]\n\"time.duration\" = 1.2\n\"insert.interval\" = 1000\n"
-                   << "[sweep]\n\"container.length\" = [10e-3, 12e-3]\n\"magnet.R\" = [0, 2, 4]\n"
+                   << "[sweep]\n\"container.length\" = [10e-3, 12e-3]\n\"magnet.R\" = [0, 4, 8]\n"
                    << "[aggregate]\nx = \"magnet.R\"\ncolumns = [\"/repose@alpha_mean_deg\", \"/repose@alpha_sem_deg\"]\n"
                    << "[compare]\n\"/repose@alpha_mean_deg\" = { slope = 0.5, tolerance = 0.3 }\n";
   // The figures are drawn as well (they are checked by eye in the studies' fast modes, docs/coupling.md).
@@ -152,8 +156,8 @@ TEST_CASE("grouped paired study end to end: d alpha/dR per container length in t
     CHECK(std::isfinite(err[k]));
     CHECK(err[k] > 0);
     // Cohesion raises the angle of repose in both containers. These 1.2 s piles measure the slope
-    // only to +-1-3 deg, so its sign alone flips with the last bit of the contact forces (it did,
-    // when the contact loop was vectorised): assert that they do not contradict it at 2 sigma.
+    // only to +-1-2 deg (their error, from each pile's own standard error, is an underestimate):
+    // assert that they do not contradict it at 2 sigma.
     CHECK(slope[k] > -2 * err[k]);
     CHECK(cont[k] > -0.5);
     CHECK(law[k] > 0);
