@@ -27,28 +27,38 @@
 
 namespace magpile::dem::avx512 {
 
-// Sorted grains [k0, k1): chunk c of grain k (cstart[k] <= c < cstart[k + 1]) covers partners
-// j0 = cj0[c] .. j0 + 7, of which those below cu[c] are real. Forces on partners add into
-// (ox, oy), minus their sum into (ox, oy)[k]. Arrays are padded by 8 past the last grain.
-template <DipolePart P>
+// Sorted grains [k0, k1): chunk c of grain k (cstart[k] <= c < cstart[k + 1]) covers the partners
+// of DipoleSum::Chunk: lanes t < a are j = ja + t, lanes a <= t < n are j = jb + t. Each part is
+// one masked load per array, and the forces on the partners add into (ox, oy) through the same
+// masks; minus their sum goes into (ox, oy)[k]. Arrays are padded by 8 past the last grain.
+template <DipolePart P, bool Two>
 inline void block_2d(const double* X, const double* Y, const double* M, const std::uint32_t* cstart,
-                     const std::uint32_t* cj0, const std::uint32_t* cu, std::size_t k0, std::size_t k1, double kc,
-                     double bx, double by, double rc2, double r_in, double inv_width, double* ox, double* oy) {
+                     const DipoleSum::Chunk* chunks, std::size_t k0, std::size_t k1, double kc, double bx, double by,
+                     double rc2, double r_in, double inv_width, double* ox, double* oy) {
   const __m512d vbx = _mm512_set1_pd(bx), vby = _mm512_set1_pd(by), vrc2 = _mm512_set1_pd(rc2);
   const __m512d vrin = _mm512_set1_pd(r_in), viw = _mm512_set1_pd(inv_width);
   const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0), two = _mm512_set1_pd(2.0);
   const __m512d three = _mm512_set1_pd(3.0), five = _mm512_set1_pd(5.0);
+  // Empty lanes read `fill`: for positions 1 km away, like the arrays' padding, so that their r^2
+  // is finite and their force an exact 0 (K = 0 there); 0 for the rest.
+  const __m512d far = _mm512_set1_pd(1e3);
+  auto load = [](const double* v, __mmask8 ma, __mmask8 mb, std::size_t ja, std::size_t jb, __m512d fill) {
+    if constexpr (Two) return _mm512_mask_loadu_pd(_mm512_mask_loadu_pd(fill, ma, v + ja), mb, v + jb);
+    else return (void)ma, (void)mb, (void)jb, (void)fill, _mm512_loadu_pd(v + ja);  // past n: real grains or padding
+  };
   for (std::size_t k = k0; k < k1; ++k) {
     const __m512d xi = _mm512_set1_pd(X[k]), yi = _mm512_set1_pd(Y[k]), ki = _mm512_set1_pd(kc * M[k]);
     __m512d ax = zero, ay = zero;
     for (std::uint32_t c = cstart[k]; c < cstart[k + 1]; ++c) {
-      const std::size_t j0 = cj0[c], left = cu[c] - j0;
-      const __mmask8 live = left >= 8 ? __mmask8(0xFF) : __mmask8((1u << left) - 1u);
-      const __m512d dx = _mm512_sub_pd(_mm512_loadu_pd(X + j0), xi);
-      const __m512d dy = _mm512_sub_pd(_mm512_loadu_pd(Y + j0), yi);
+      const DipoleSum::Chunk ch = chunks[c];
+      const std::size_t ja = ch.ja, jb = ch.jb;
+      const __mmask8 ma = __mmask8((1u << ch.a) - 1u), live = __mmask8((1u << ch.n) - 1u);
+      const __mmask8 mb = live & __mmask8(~ma);
+      const __m512d dx = _mm512_sub_pd(load(X, ma, mb, ja, jb, far), xi);
+      const __m512d dy = _mm512_sub_pd(load(Y, ma, mb, ja, jb, far), yi);
       const __m512d r2 = _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dx, dx));
       const __mmask8 in = live & _mm512_cmp_pd_mask(r2, vrc2, _CMP_LT_OQ);
-      const __m512d kij = _mm512_mul_pd(ki, _mm512_loadu_pd(M + j0));
+      const __m512d kij = _mm512_mul_pd(ki, load(M, ma, mb, ja, jb, zero));
       __m512d K, inv_r, inv_r2;
       if constexpr (P == DipolePart::All) {
         K = _mm512_maskz_mov_pd(in, kij);
@@ -71,9 +81,17 @@ inline void block_2d(const double* X, const double* Y, const double* M, const st
       const __m512d bc = _mm512_mul_pd(_mm512_mul_pd(two, Kr5), br);
       const __m512d fx = _mm512_fmadd_pd(a, dx, _mm512_mul_pd(bc, vbx));
       const __m512d fy = _mm512_fmadd_pd(a, dy, _mm512_mul_pd(bc, vby));
-      // Lanes past the range add +0 to grains of this block's buffer or its padding, as in the portable loop.
-      _mm512_storeu_pd(ox + j0, _mm512_add_pd(_mm512_loadu_pd(ox + j0), fx));
-      _mm512_storeu_pd(oy + j0, _mm512_add_pd(_mm512_loadu_pd(oy + j0), fy));
+      if constexpr (Two) {
+        const __m512d sx = _mm512_add_pd(load(ox, ma, mb, ja, jb, zero), fx);
+        const __m512d sy = _mm512_add_pd(load(oy, ma, mb, ja, jb, zero), fy);
+        _mm512_mask_storeu_pd(ox + ja, ma, sx);
+        _mm512_mask_storeu_pd(ox + jb, mb, sx);
+        _mm512_mask_storeu_pd(oy + ja, ma, sy);
+        _mm512_mask_storeu_pd(oy + jb, mb, sy);
+      } else {  // empty lanes carry an exact 0
+        _mm512_storeu_pd(ox + ja, _mm512_add_pd(_mm512_loadu_pd(ox + ja), fx));
+        _mm512_storeu_pd(oy + ja, _mm512_add_pd(_mm512_loadu_pd(oy + ja), fy));
+      }
       ax = _mm512_add_pd(ax, fx);
       ay = _mm512_add_pd(ay, fy);
     }

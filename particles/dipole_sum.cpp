@@ -88,7 +88,7 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
   // own column e = reach; in another, e = sqrt(reach^2 - p^2) with p the distance across, in x and
   // z, from grain k to the column's nearest edge: every grain of the column is at least p away
   // across, so one closer than the reach has dy^2 < reach^2 - p^2. On the 1033-grain pile this
-  // leaves out 16 % of the near windows' pairs (two columns away, p averages 3/4 of the reach).
+  // leaves out 17 % of the near windows' pairs and 9 % of the whole list's (measured).
   auto across = [&](double from, double lo_edge, double hi_edge) {  // distance to [lo_edge, hi_edge), 0 inside
     const double margin = 1e-9 * h;  // the column index came from a floor of a rounded quotient
     return std::max(0.0, std::max(lo_edge - from, from - hi_edge) - margin);
@@ -126,19 +126,47 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
         add_range(k, xx * ncz + zz, false);
     rstart_[k + 1] = std::uint32_t(lo_.size());
   }
-  // The flat chunk list of the AVX-512 block kernel (2D only): kLanes partners from j0, those
-  // below u real.
-  cstart_.assign(n + 1, 0);
-  chunk_j0_.clear();
-  chunk_u_.clear();
-  for (std::size_t k = 0; k < n && kBlockKernel && !d3; ++k) {
-    for (std::uint32_t r = rstart_[k]; r < rstart_[k + 1]; ++r)
-      for (std::uint32_t j0 = lo_[r]; j0 < hi_[r]; j0 += std::uint32_t(kLanes)) {
-        chunk_j0_.push_back(j0);
-        chunk_u_.push_back(hi_[r]);
+  // The flat chunk list of the AVX-512 block kernel (2D only): a grain's ranges one after the
+  // other, cut into chunks of kLanes partners. With `two`, a chunk may take the end of one range
+  // and the start of the next (lanes t < a: j = ja + t; a <= t < n: j = jb + t), so that only a
+  // grain's last chunk runs partly empty; it costs two loads per array and two updates per force
+  // component. The near windows' ranges hold ~5 grains each, and one chunk per range left ~40 % of
+  // their lanes empty; the whole list's ranges are long. So two-part chunks are used where they
+  // save at least a fifth of the chunks (1038-grain pile: the near list's MTS force call 0.0470 ->
+  // 0.0458 ms; on the whole list, 5 % fewer chunks, they made the k = 1 call 14 % slower).
+  auto cut = [&](bool two) {
+    cstart_.assign(n + 1, 0);
+    chunks_.clear();
+    for (std::size_t k = 0; k < n && kBlockKernel && !d3; ++k) {
+      std::uint32_t r = rstart_[k], at = r < rstart_[k + 1] ? lo_[r] : 0;
+      auto take = [&](std::uint32_t want, std::uint32_t& from) {  // up to `want` partners from the current range
+        const std::uint32_t got = std::min(want, hi_[r] - at);
+        from = at;
+        at += got;
+        if (at == hi_[r] && ++r < rstart_[k + 1]) at = lo_[r];
+        return got;
+      };
+      while (r < rstart_[k + 1]) {
+        Chunk c{};
+        const std::uint32_t a = take(std::uint32_t(kLanes), c.ja);
+        c.a = c.n = std::uint8_t(a);
+        c.jb = c.ja;  // no second part: its mask is empty
+        // A second part from the next range; its base jb = start - a must not fall below the arrays.
+        if (two && a < kLanes && r < rstart_[k + 1] && at >= a) {
+          std::uint32_t from = 0;
+          const std::uint32_t b = take(std::uint32_t(kLanes) - a, from);
+          c.jb = from - a;
+          c.n = std::uint8_t(a + b);
+        }
+        chunks_.push_back(c);
       }
-    cstart_[k + 1] = std::uint32_t(chunk_j0_.size());
-  }
+      cstart_[k + 1] = std::uint32_t(chunks_.size());
+    }
+    return chunks_.size();
+  };
+  const std::size_t one_part = cut(false);
+  two_part_ = 5 * cut(true) <= 4 * one_part;
+  if (!two_part_) cut(false);
   // Blocks of equal work (pairs computed plus one per grain): depends on the list only, never on the threads.
   std::vector<std::size_t> work(n + 1, 0);
   for (std::size_t k = 0; k < n; ++k) {
@@ -202,8 +230,12 @@ void DipoleSum::sum_blocks(bool team, Claims& claims, double kc, double bx, doub
     if constexpr (D3) std::fill(oz + first_[b], oz + last_[b], 0.0);
 #if defined(__AVX512F__)
     if constexpr (!D3) {
-      avx512::block_2d<P>(X, Y, M, cstart_.data(), chunk_j0_.data(), chunk_u_.data(), first_[b], first_[b + 1], kc, bx,
-                          by, rc2, r_in, inv_width, ox, oy);
+      if (two_part_)
+        avx512::block_2d<P, true>(X, Y, M, cstart_.data(), chunks_.data(), first_[b], first_[b + 1], kc, bx, by, rc2,
+                                  r_in, inv_width, ox, oy);
+      else
+        avx512::block_2d<P, false>(X, Y, M, cstart_.data(), chunks_.data(), first_[b], first_[b + 1], kc, bx, by, rc2,
+                                   r_in, inv_width, ox, oy);
       return;
     }
 #endif

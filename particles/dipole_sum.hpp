@@ -18,7 +18,7 @@
 //    (computed_pairs()), but each costs far less than a gathered one;
 //  * where the compiler targets AVX-512 (the default -march=native build on this project's
 //    machines), the 2D sums run the hand-vectorised block of dipole_block_avx512.hpp instead:
-//    each grain's ranges as one flat list of 8-lane chunks (cstart_, chunk_j0_, chunk_u_), the
+//    each grain's ranges as one flat list of 8-lane chunks (cstart_, chunks_), the
 //    i-side sums in registers (k = 1 force call 0.233 -> 0.183 ms, MTS near call 0.076 -> 0.063
 //    ms with the contacts, 1038 grains); elsewhere, and in 3D, the portable loops;
 //  * the sorted grains are cut into a FIXED number of contiguous blocks of equal work
@@ -49,6 +49,9 @@ class DipoleSum {
  public:
   static constexpr std::size_t kBlocks = 16;
   static constexpr std::size_t kLanes = 8;  // partners per vector chunk (AVX-512 doubles)
+  // kLanes partners of one grain: lanes t < a are j = ja + t, lanes a <= t < n are j = jb + t (the
+  // start of its next range), lanes from n on are empty.
+  struct Chunk { std::uint32_t ja, jb; std::uint8_t a, n; };
 
   // Call after each rebuild of `list` (n = number of grains it was built for): uses its
   // build-time positions, cutoff and skin, so add_forces covers every pair the list covers.
@@ -98,7 +101,9 @@ class DipoleSum {
   std::vector<std::uint32_t> perm_;          // sorted position k holds grain perm_[k]
   std::vector<std::uint32_t> rank_;          // grain i sits at sorted position rank_[i]
   std::vector<std::uint32_t> rstart_, lo_, hi_;  // per sorted grain: ranges [lo, hi) of partners
-  std::vector<std::uint32_t> cstart_, chunk_j0_, chunk_u_;  // the same as kLanes-wide chunks (the near sum)
+  std::vector<std::uint32_t> cstart_;  // sorted grain k's chunks: chunks_[cstart_[k] .. cstart_[k+1])
+  std::vector<Chunk> chunks_;          // the AVX-512 block kernel's kLanes-wide chunks (2D)
+  bool two_part_ = false;              // chunks_ may take two ranges (prepare says when)
   std::vector<double> px_, py_, pz_, pm_;    // positions and moments in sorted order (pz_ 3D only)
   std::vector<double> bx_, by_, bz_;         // kBlocks buffers of forces, sorted order (bz_ 3D only)
 };
