@@ -327,8 +327,7 @@ void Simulation::step() {
   };
   {
     const Arrays a = arrays();
-#pragma omp parallel for simd num_threads(threads()) schedule(static) if (n > kParallelGrains)
-    for (std::size_t i = 0; i < n; ++i) {
+    auto kick_drift = [&a, h, dt](std::size_t i) __attribute__((always_inline)) {
       const std::int64_t f = a.fixed[i];
       const double vx0 = a.vx[i], vy0 = a.vy[i], w0 = a.w[i], x0 = a.x[i], y0 = a.y[i], p0 = a.phi[i];
       const double vx = vx0 + h * a.fx[i] * a.im[i], vy = vy0 + h * a.fy[i] * a.im[i], w = w0 + h * a.tq[i] * a.ii[i];
@@ -338,6 +337,15 @@ void Simulation::step() {
       a.x[i] = f ? x0 : x0 + dt * vx;
       a.y[i] = f ? y0 : y0 + dt * vy;
       a.phi[i] = f ? p0 : p0 + dt * w;
+    };
+    // Not an `if` clause on the parallel loop: even when false it enters the OpenMP runtime at
+    // each call (1 % of a one-thread MTS step, with the closing kick's loop).
+    if (n > kParallelGrains && threads() > 1) {
+#pragma omp parallel for simd num_threads(threads()) schedule(static)
+      for (std::size_t i = 0; i < n; ++i) kick_drift(i);
+    } else {
+#pragma omp simd
+      for (std::size_t i = 0; i < n; ++i) kick_drift(i);
     }
   }
   if (d3) kick_drift_z(h, dt);
@@ -384,15 +392,21 @@ void Simulation::step() {
   const std::size_t m = g_.size();
   const Arrays a = arrays();
   int nonfinite = 0;
-#pragma omp parallel for simd num_threads(threads()) schedule(static) reduction(| : nonfinite) if (m > kParallelGrains)
-  for (std::size_t i = 0; i < m; ++i) {
+  auto kick = [&a, h](std::size_t i) __attribute__((always_inline)) {
     const std::int64_t f = a.fixed[i];
     const double vx0 = a.vx[i], vy0 = a.vy[i], w0 = a.w[i];
     const double vx = vx0 + h * a.fx[i] * a.im[i], vy = vy0 + h * a.fy[i] * a.im[i], w = w0 + h * a.tq[i] * a.ii[i];
     a.vx[i] = f ? vx0 : vx;
     a.vy[i] = f ? vy0 : vy;
     a.w[i] = f ? w0 : w;
-    nonfinite |= f || std::isfinite(a.x[i] + a.y[i] + vx + vy + w) ? 0 : 1;
+    return f || std::isfinite(a.x[i] + a.y[i] + vx + vy + w) ? 0 : 1;
+  };
+  if (m > kParallelGrains && threads() > 1) {
+#pragma omp parallel for simd num_threads(threads()) schedule(static) reduction(| : nonfinite)
+    for (std::size_t i = 0; i < m; ++i) nonfinite |= kick(i);
+  } else {
+#pragma omp simd reduction(| : nonfinite)
+    for (std::size_t i = 0; i < m; ++i) nonfinite |= kick(i);
   }
   bool bad = nonfinite != 0;
   if (d3) bad |= kick_z(h);
