@@ -134,9 +134,10 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
   // their lanes empty; the whole list's ranges are long. So two-part chunks are used where they
   // save at least a fifth of the chunks (1038-grain pile: the near list's MTS force call 0.0470 ->
   // 0.0458 ms; on the whole list, 5 % fewer chunks, they made the k = 1 call 14 % slower).
-  auto cut = [&](bool two) {
+  auto cut = [&](bool two, bool keep) {  // keep = false: only count them
     cstart_.assign(n + 1, 0);
     chunks_.clear();
+    std::size_t count = 0;
     for (std::size_t k = 0; k < n && kBlockKernel && !d3; ++k) {
       std::uint32_t r = rstart_[k], at = r < rstart_[k + 1] ? lo_[r] : 0;
       auto take = [&](std::uint32_t want, std::uint32_t& from) {  // up to `want` partners from the current range
@@ -158,15 +159,17 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
           c.jb = from - a;
           c.n = std::uint8_t(a + b);
         }
-        chunks_.push_back(c);
+        ++count;
+        if (keep) chunks_.push_back(c);
       }
-      cstart_[k + 1] = std::uint32_t(chunks_.size());
+      cstart_[k + 1] = std::uint32_t(count);
     }
-    return chunks_.size();
+    return count;
   };
-  const std::size_t one_part = cut(false);
-  two_part_ = 5 * cut(true) <= 4 * one_part;
-  if (!two_part_) cut(false);
+  std::size_t one_part = 0;  // one chunk per started kLanes of each range
+  for (std::size_t r = 0; r < lo_.size(); ++r) one_part += (hi_[r] - lo_[r] + kLanes - 1) / kLanes;
+  two_part_ = 5 * cut(true, false) <= 4 * one_part;
+  cut(two_part_, true);
   // Blocks of equal work (pairs computed plus one per grain): depends on the list only, never on the threads.
   std::vector<std::size_t> work(n + 1, 0);
   for (std::size_t k = 0; k < n; ++k) {
