@@ -327,7 +327,7 @@ void Simulation::step() {
   };
   {
     const Arrays a = arrays();
-    auto kick_drift = [&a, h, dt](std::size_t i) __attribute__((always_inline)) {
+    auto kick_drift = [a, h, dt](std::size_t i) __attribute__((always_inline)) {  // a by value: no reloads
       const std::int64_t f = a.fixed[i];
       const double vx0 = a.vx[i], vy0 = a.vy[i], w0 = a.w[i], x0 = a.x[i], y0 = a.y[i], p0 = a.phi[i];
       const double vx = vx0 + h * a.fx[i] * a.im[i], vy = vy0 + h * a.fy[i] * a.im[i], w = w0 + h * a.tq[i] * a.ii[i];
@@ -392,14 +392,14 @@ void Simulation::step() {
   const std::size_t m = g_.size();
   const Arrays a = arrays();
   int nonfinite = 0;
-  auto kick = [&a, h](std::size_t i) __attribute__((always_inline)) {
+  auto kick = [a, h](std::size_t i) __attribute__((always_inline)) {
     const std::int64_t f = a.fixed[i];
     const double vx0 = a.vx[i], vy0 = a.vy[i], w0 = a.w[i];
     const double vx = vx0 + h * a.fx[i] * a.im[i], vy = vy0 + h * a.fy[i] * a.im[i], w = w0 + h * a.tq[i] * a.ii[i];
     a.vx[i] = f ? vx0 : vx;
     a.vy[i] = f ? vy0 : vy;
     a.w[i] = f ? w0 : w;
-    return f || std::isfinite(a.x[i] + a.y[i] + vx + vy + w) ? 0 : 1;
+    return int(f == 0) & int(!std::isfinite(a.x[i] + a.y[i] + vx + vy + w));  // & rather than ||: no branch
   };
   if (m > kParallelGrains && threads() > 1) {
 #pragma omp parallel for simd num_threads(threads()) schedule(static) reduction(| : nonfinite)
