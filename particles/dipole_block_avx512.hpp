@@ -95,8 +95,12 @@ inline void block_2d(const double* X, const double* Y, const double* M, const st
       ax = _mm512_add_pd(ax, fx);
       ay = _mm512_add_pd(ay, fy);
     }
-    ox[k] -= _mm512_reduce_add_pd(ax);
-    oy[k] -= _mm512_reduce_add_pd(ay);
+    // Both sums in one tree: (x0+x1, y0+y1, x2+x3, ...), then the halves folded onto (x, y).
+    const __m512d p = _mm512_add_pd(_mm512_unpacklo_pd(ax, ay), _mm512_unpackhi_pd(ax, ay));
+    const __m256d q = _mm256_add_pd(_mm512_castpd512_pd256(p), _mm512_extractf64x4_pd(p, 1));
+    const __m128d xy = _mm_add_pd(_mm256_castpd256_pd128(q), _mm256_extractf128_pd(q, 1));
+    ox[k] -= _mm_cvtsd_f64(xy);
+    oy[k] -= _mm_cvtsd_f64(_mm_unpackhi_pd(xy, xy));
   }
 }
 
