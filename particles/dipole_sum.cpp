@@ -166,10 +166,33 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
     }
     return count;
   };
-  std::size_t one_part = 0;  // one chunk per started kLanes of each range
-  for (std::size_t r = 0; r < lo_.size(); ++r) one_part += (hi_[r] - lo_[r] + kLanes - 1) / kLanes;
-  two_part_ = 5 * cut(true, false) <= 4 * one_part;
-  cut(two_part_, true);
+  // One-part chunks: one per started kLanes of each range. Two-part chunks need at least one per
+  // started kLanes of a grain's partners; only where that bound leaves them a chance are they
+  // counted (a rebuild of the whole list took ~0.5 ms, most of it cutting its ~26 000 chunks).
+  std::size_t one_part = 0, bound = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    std::size_t partners = 0;
+    for (std::uint32_t r = rstart_[k]; r < rstart_[k + 1]; ++r) {
+      one_part += (hi_[r] - lo_[r] + kLanes - 1) / kLanes;
+      partners += hi_[r] - lo_[r];
+    }
+    bound += (partners + kLanes - 1) / kLanes;
+  }
+  two_part_ = 5 * bound <= 4 * one_part && 5 * cut(true, false) <= 4 * one_part;
+  if (two_part_) {
+    cut(true, true);
+  } else {
+    cstart_.assign(n + 1, 0);
+    chunks_.clear();
+    for (std::size_t k = 0; k < n && kBlockKernel && !d3; ++k) {
+      for (std::uint32_t r = rstart_[k]; r < rstart_[k + 1]; ++r)
+        for (std::uint32_t j0 = lo_[r]; j0 < hi_[r]; j0 += std::uint32_t(kLanes)) {
+          const auto a = std::uint8_t(std::min<std::uint32_t>(std::uint32_t(kLanes), hi_[r] - j0));
+          chunks_.push_back({j0, j0, a, a});
+        }
+      cstart_[k + 1] = std::uint32_t(chunks_.size());
+    }
+  }
   // Blocks of equal work (pairs computed plus one per grain): depends on the list only, never on the threads.
   std::vector<std::size_t> work(n + 1, 0);
   for (std::size_t k = 0; k < n; ++k) {
