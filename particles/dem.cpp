@@ -305,6 +305,39 @@ void Simulation::compute_forces() {
                    std::to_string(cfg_.max_overlap) + " d); reduce time.dt or stiffen the contacts");
 }
 
+namespace {
+// The grain arrays of a step's kick and drift loops as plain pointers, and one grain's update in
+// each (Simulation::step). As functions of a local copy, so that GCC sees the pointers fixed over
+// the loop: as lambdas capturing them, it reloaded them per grain and kept both loops scalar.
+struct StepArrays {
+  double *vx, *vy, *w, *x, *y, *phi;
+  const double *fx, *fy, *tq, *im, *ii;
+  const std::uint8_t* fixed;
+};
+// Opening half kick and drift.
+inline __attribute__((always_inline)) void kick_drift(const StepArrays& a, std::size_t i, double h, double dt) {
+  const std::int64_t f = a.fixed[i];
+  const double vx0 = a.vx[i], vy0 = a.vy[i], w0 = a.w[i], x0 = a.x[i], y0 = a.y[i], p0 = a.phi[i];
+  const double vx = vx0 + h * a.fx[i] * a.im[i], vy = vy0 + h * a.fy[i] * a.im[i], w = w0 + h * a.tq[i] * a.ii[i];
+  a.vx[i] = f ? vx0 : vx;
+  a.vy[i] = f ? vy0 : vy;
+  a.w[i] = f ? w0 : w;
+  a.x[i] = f ? x0 : x0 + dt * vx;
+  a.y[i] = f ? y0 : y0 + dt * vy;
+  a.phi[i] = f ? p0 : p0 + dt * w;
+}
+// Closing half kick; 1 if a mobile grain's state is no longer finite.
+inline __attribute__((always_inline)) int kick(const StepArrays& a, std::size_t i, double h) {
+  const std::int64_t f = a.fixed[i];
+  const double vx0 = a.vx[i], vy0 = a.vy[i], w0 = a.w[i];
+  const double vx = vx0 + h * a.fx[i] * a.im[i], vy = vy0 + h * a.fy[i] * a.im[i], w = w0 + h * a.tq[i] * a.ii[i];
+  a.vx[i] = f ? vx0 : vx;
+  a.vy[i] = f ? vy0 : vy;
+  a.w[i] = f ? w0 : w;
+  return int(f == 0) & int(!std::isfinite(a.x[i] + a.y[i] + vx + vy + w));  // & rather than ||: no branch
+}
+}  // namespace
+
 void Simulation::step() {
   const double dt = cfg_.dt, h = 0.5 * dt;
   const bool mts = multiple_time_stepping();
@@ -316,36 +349,20 @@ void Simulation::step() {
   // again after the container events, which may change the grain set. A fixed grain keeps its
   // old values by a select on a 64-bit flag: with `continue` GCC used masked stores, with a
   // select on the char flag it kept the loop scalar (both measured slower).
-  struct Arrays {
-    double *vx, *vy, *w, *x, *y, *phi;
-    const double *fx, *fy, *tq, *im, *ii;
-    const std::uint8_t* fixed;
-  };
   auto arrays = [this] {
-    return Arrays{g_.vx.data(), g_.vy.data(), g_.w.data(), g_.x.data(), g_.y.data(), g_.phi.data(), g_.fx.data(),
+    return StepArrays{g_.vx.data(), g_.vy.data(), g_.w.data(), g_.x.data(), g_.y.data(), g_.phi.data(), g_.fx.data(),
                   g_.fy.data(), g_.torque.data(), g_.inv_mass.data(), g_.inv_inertia.data(), g_.fixed.data()};
   };
   {
-    const Arrays a = arrays();
-    auto kick_drift = [a, h, dt](std::size_t i) __attribute__((always_inline)) {  // a by value: no reloads
-      const std::int64_t f = a.fixed[i];
-      const double vx0 = a.vx[i], vy0 = a.vy[i], w0 = a.w[i], x0 = a.x[i], y0 = a.y[i], p0 = a.phi[i];
-      const double vx = vx0 + h * a.fx[i] * a.im[i], vy = vy0 + h * a.fy[i] * a.im[i], w = w0 + h * a.tq[i] * a.ii[i];
-      a.vx[i] = f ? vx0 : vx;
-      a.vy[i] = f ? vy0 : vy;
-      a.w[i] = f ? w0 : w;
-      a.x[i] = f ? x0 : x0 + dt * vx;
-      a.y[i] = f ? y0 : y0 + dt * vy;
-      a.phi[i] = f ? p0 : p0 + dt * w;
-    };
+    const StepArrays a = arrays();
     // Not an `if` clause on the parallel loop: even when false it enters the OpenMP runtime at
     // each call (1 % of a one-thread MTS step, with the closing kick's loop).
     if (n > kParallelGrains && threads() > 1) {
 #pragma omp parallel for simd num_threads(threads()) schedule(static)
-      for (std::size_t i = 0; i < n; ++i) kick_drift(i);
+      for (std::size_t i = 0; i < n; ++i) kick_drift(a, i, h, dt);
     } else {
 #pragma omp simd
-      for (std::size_t i = 0; i < n; ++i) kick_drift(i);
+      for (std::size_t i = 0; i < n; ++i) kick_drift(a, i, h, dt);
     }
   }
   if (d3) kick_drift_z(h, dt);
@@ -390,23 +407,14 @@ void Simulation::step() {
   else if (mts && nlist_.needs_rebuild(g_.x, g_.y, zs())) rebuild_near();
   compute_forces();
   const std::size_t m = g_.size();
-  const Arrays a = arrays();
+  const StepArrays a = arrays();
   int nonfinite = 0;
-  auto kick = [a, h](std::size_t i) __attribute__((always_inline)) {
-    const std::int64_t f = a.fixed[i];
-    const double vx0 = a.vx[i], vy0 = a.vy[i], w0 = a.w[i];
-    const double vx = vx0 + h * a.fx[i] * a.im[i], vy = vy0 + h * a.fy[i] * a.im[i], w = w0 + h * a.tq[i] * a.ii[i];
-    a.vx[i] = f ? vx0 : vx;
-    a.vy[i] = f ? vy0 : vy;
-    a.w[i] = f ? w0 : w;
-    return int(f == 0) & int(!std::isfinite(a.x[i] + a.y[i] + vx + vy + w));  // & rather than ||: no branch
-  };
   if (m > kParallelGrains && threads() > 1) {
 #pragma omp parallel for simd num_threads(threads()) schedule(static) reduction(| : nonfinite)
-    for (std::size_t i = 0; i < m; ++i) nonfinite |= kick(i);
+    for (std::size_t i = 0; i < m; ++i) nonfinite |= kick(a, i, h);
   } else {
 #pragma omp simd reduction(| : nonfinite)
-    for (std::size_t i = 0; i < m; ++i) nonfinite |= kick(i);
+    for (std::size_t i = 0; i < m; ++i) nonfinite |= kick(a, i, h);
   }
   bool bad = nonfinite != 0;
   if (d3) bad |= kick_z(h);
