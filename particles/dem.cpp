@@ -369,7 +369,16 @@ void Simulation::step() {
   ++step_;
   // Container events (§2.5.4).
   bool changed = false, fixed_now = false;
-  if (box_.base)
+  // A vectorised test first: grains reach the base rarely, and the loop that sticks them reloads
+  // the arrays after each store (a char flag may alias anything).
+  std::int64_t at_base = 0;
+  if (box_.base) {
+    const double *y = g_.y.data(), *r = g_.radius.data();
+    const std::uint8_t* fx = g_.fixed.data();
+#pragma omp simd reduction(+ : at_base)
+    for (std::size_t i = 0; i < n; ++i) at_base += (fx[i] == 0) & (y[i] - r[i] <= 0.0) ? 1 : 0;
+  }
+  if (at_base)
     for (std::size_t i = 0; i < n; ++i)
       if (!g_.fixed[i] && g_.y[i] - g_.radius[i] <= 0.0) {
         g_.fixed[i] = 1;
