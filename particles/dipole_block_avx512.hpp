@@ -35,10 +35,16 @@ template <DipolePart P, bool Two>
 inline void block_2d(const double* X, const double* Y, const double* M, const std::uint32_t* cstart,
                      const DipoleSum::Chunk* chunks, std::size_t k0, std::size_t k1, double kc, double bx, double by,
                      double rc2, double r_in, double inv_width, double* ox, double* oy) {
-  const __m512d vbx = _mm512_set1_pd(bx), vby = _mm512_set1_pd(by), vrc2 = _mm512_set1_pd(rc2);
+  // F = K / r^5 [(1 - 5 (b.r)^2 / r^2) r + 2 (b.r) b] with the constants folded into b: with
+  // s = sqrt(5) b.r, 5 (b.r)^2 = s^2 and 2 (b.r) b = s (2 / sqrt(5)) b (two multiplies fewer per
+  // chunk; the last bits differ from dipole::pair_force_2d, tested to 1e-12).
+  const double r5 = 2.23606797749978969641;  // sqrt(5)
+  const __m512d v5bx = _mm512_set1_pd(r5 * bx), v5by = _mm512_set1_pd(r5 * by);
+  const __m512d v2bx = _mm512_set1_pd(2.0 / r5 * bx), v2by = _mm512_set1_pd(2.0 / r5 * by);
+  const __m512d vrc2 = _mm512_set1_pd(rc2);
   const __m512d vrin = _mm512_set1_pd(r_in), viw = _mm512_set1_pd(inv_width);
   const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0), two = _mm512_set1_pd(2.0);
-  const __m512d three = _mm512_set1_pd(3.0), five = _mm512_set1_pd(5.0);
+  const __m512d three = _mm512_set1_pd(3.0);
   // Empty lanes read `fill`: for positions 1 km away, like the arrays' padding, so that their r^2
   // is finite and their force an exact 0 (K = 0 there); 0 for the rest.
   const __m512d far = _mm512_set1_pd(1e3);
@@ -75,12 +81,12 @@ inline void block_2d(const double* X, const double* Y, const double* M, const st
         inv_r2 = _mm512_mul_pd(inv_r, inv_r);
       }
       const __m512d inv_r5 = _mm512_mul_pd(_mm512_mul_pd(inv_r2, inv_r2), inv_r);
-      const __m512d br = _mm512_fmadd_pd(vby, dy, _mm512_mul_pd(vbx, dx));
+      const __m512d sr = _mm512_fmadd_pd(v5by, dy, _mm512_mul_pd(v5bx, dx));
       const __m512d Kr5 = _mm512_mul_pd(K, inv_r5);
-      const __m512d a = _mm512_mul_pd(Kr5, _mm512_fnmadd_pd(_mm512_mul_pd(five, _mm512_mul_pd(br, br)), inv_r2, one));
-      const __m512d bc = _mm512_mul_pd(_mm512_mul_pd(two, Kr5), br);
-      const __m512d fx = _mm512_fmadd_pd(a, dx, _mm512_mul_pd(bc, vbx));
-      const __m512d fy = _mm512_fmadd_pd(a, dy, _mm512_mul_pd(bc, vby));
+      const __m512d a = _mm512_mul_pd(Kr5, _mm512_fnmadd_pd(_mm512_mul_pd(sr, sr), inv_r2, one));
+      const __m512d bc = _mm512_mul_pd(Kr5, sr);
+      const __m512d fx = _mm512_fmadd_pd(a, dx, _mm512_mul_pd(bc, v2bx));
+      const __m512d fy = _mm512_fmadd_pd(a, dy, _mm512_mul_pd(bc, v2by));
       if constexpr (Two) {
         const __m512d sx = _mm512_add_pd(load(ox, ma, mb, ja, jb, zero), fx);
         const __m512d sy = _mm512_add_pd(load(oy, ma, mb, ja, jb, zero), fy);
