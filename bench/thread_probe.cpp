@@ -23,6 +23,12 @@
 //     same access to an array the thread itself touched last.
 // A DEM step that hands its arrays from one core to the other pays these on every step; on a
 // machine where they are large, splitting a small pile's step over two threads gains little.
+//
+// Where the build targets AVX-512, vector_ops: one thread's throughput, in ns per 8-lane
+// instruction, of what the dipole and contact kernels are made of (multiply-add, square root,
+// division, the 14-bit reciprocal square root, and a gather of 8 doubles from an L1-resident
+// array at random indices), each from 8 independent streams. It says how far a kernel is from
+// being bound by one of them (docs/benchmarks.md, "Session 7").
 #include <omp.h>
 
 #include <atomic>
@@ -35,6 +41,10 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 namespace {
 
@@ -174,6 +184,69 @@ nlohmann::json core_to_core(double seconds, double& sink) {
           {"write_8KB_after_other_core_read_us", t_write_other / rr}, {"write_8KB_after_own_read_us", t_write_self / rr}};
 }
 
+#if defined(__AVX512F__)
+// ns per instruction of `op` (8 independent streams per iteration); the inputs pass an empty asm
+// so that the compiler can neither hoist nor fold them.
+// `iters` rounds of 8 instructions, one per stream; the accumulators stay in registers (no call
+// inside the loop).
+template <class Op>
+void rounds(Op op, const __m512d (&in)[8], __m512d (&acc)[8], long iters) {
+  __m512d a0 = acc[0], a1 = acc[1], a2 = acc[2], a3 = acc[3], a4 = acc[4], a5 = acc[5], a6 = acc[6], a7 = acc[7];
+  for (long i = 0; i < iters; ++i) {
+    __m512d x0 = in[0], x1 = in[1], x2 = in[2], x3 = in[3], x4 = in[4], x5 = in[5], x6 = in[6], x7 = in[7];
+    asm volatile("" : "+v"(x0), "+v"(x1), "+v"(x2), "+v"(x3), "+v"(x4), "+v"(x5), "+v"(x6), "+v"(x7));
+    a0 = _mm512_add_pd(a0, op(x0, 0)); a1 = _mm512_add_pd(a1, op(x1, 1));
+    a2 = _mm512_add_pd(a2, op(x2, 2)); a3 = _mm512_add_pd(a3, op(x3, 3));
+    a4 = _mm512_add_pd(a4, op(x4, 4)); a5 = _mm512_add_pd(a5, op(x5, 5));
+    a6 = _mm512_add_pd(a6, op(x6, 6)); a7 = _mm512_add_pd(a7, op(x7, 7));
+  }
+  acc[0] = a0; acc[1] = a1; acc[2] = a2; acc[3] = a3; acc[4] = a4; acc[5] = a5; acc[6] = a6; acc[7] = a7;
+}
+
+// ns per instruction of `op` from 8 independent streams; the inputs pass an empty asm so that the
+// compiler can neither hoist nor fold them.
+template <class Op>
+double ns_per_op(Op op, double seconds, double& sink) {
+  __m512d in[8], acc[8];
+  for (int k = 0; k < 8; ++k) {
+    in[k] = _mm512_set1_pd(1.0 + 0.37 * k);
+    acc[k] = _mm512_setzero_pd();
+  }
+  const long iters = 1 << 14;
+  long done = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  double t = 0;
+  while (t < 0.2 * seconds) {
+    rounds(op, in, acc, iters);
+    done += iters;
+    t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  for (int k = 0; k < 8; ++k) sink += _mm512_reduce_add_pd(acc[k]);
+  return t / double(8 * done) * 1e9;
+}
+
+nlohmann::json vector_ops(double seconds, double& sink) {
+  static double table[1024];
+  static std::int32_t idx[8 * 64];
+  for (int i = 0; i < 1024; ++i) table[i] = 0.5 * i;
+  unsigned r = 12345;
+  for (auto& v : idx) v = std::int32_t((r = r * 1103515245u + 12345u) >> 22);  // 0 .. 1023
+  const __m512d m = _mm512_set1_pd(g_a), c = _mm512_set1_pd(g_b), one = _mm512_set1_pd(1.0);
+  nlohmann::json j;
+  j["fma_ns"] = ns_per_op([&](__m512d a, int) { return _mm512_fmadd_pd(a, m, c); }, seconds, sink);
+  j["sqrt_ns"] = ns_per_op([](__m512d a, int) { return _mm512_sqrt_pd(a); }, seconds, sink);
+  j["div_ns"] = ns_per_op([&](__m512d a, int) { return _mm512_div_pd(one, a); }, seconds, sink);
+  j["rsqrt14_ns"] = ns_per_op([](__m512d a, int) { return _mm512_rsqrt14_pd(a); }, seconds, sink);
+  j["gather8_ns"] = ns_per_op(
+      [&](__m512d a, int k) {  // index sets depend on the stream and on a (folded to 0 .. 7 by the asm barrier)
+        const int off = (k + int(_mm512_cvtsd_f64(a))) & 63;
+        return _mm512_i32gather_pd(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx + 8 * off)), table, 8);
+      },
+      seconds, sink);
+  return j;
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -197,6 +270,11 @@ int main(int argc, char** argv) {
   out["fma_throughput"] = probe("fma_throughput", fma_throughput, seconds, 128.0, sink);
   out["fma_latency"] = probe("fma_latency", fma_latency, seconds, 2.0, sink);
   out["core_to_core"] = core_to_core(seconds, sink);
+#if defined(__AVX512F__)
+  out["vector_ops"] = vector_ops(seconds, sink);
+#else
+  out["vector_ops"] = nullptr;
+#endif
   out["checksum"] = sink;  // keeps the kernels' results alive
   std::cout << out.dump(2) << "\n";
   return 0;
