@@ -127,14 +127,15 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
     rstart_[k + 1] = std::uint32_t(lo_.size());
   }
   // The flat chunk list of the AVX-512 block kernel (2D only): a grain's ranges one after the
-  // other, cut into chunks of kLanes partners. With `two`, a chunk may take the end of one range
-  // and the start of the next (lanes t < a: j = ja + t; a <= t < n: j = jb + t), so that only a
-  // grain's last chunk runs partly empty; it costs two loads per array and two updates per force
-  // component. The near windows' ranges hold ~5 grains each, and one chunk per range left ~40 % of
-  // their lanes empty; the whole list's ranges are long. So two-part chunks are used where they
-  // save at least a fifth of the chunks (1038-grain pile: the near list's MTS force call 0.0470 ->
-  // 0.0458 ms; on the whole list, 5 % fewer chunks, they made the k = 1 call 14 % slower).
-  auto cut = [&](bool two, bool keep) {  // keep = false: only count them
+  // other, cut into chunks of kLanes partners, one-part (each chunk within one range) or two-part:
+  // a chunk may take the end of one range and the start of the next (lanes t < a: j = ja + t;
+  // a <= t < n: j = jb + t), so that only a grain's last chunk runs partly empty, at the cost of two
+  // loads per array and two updates per force component. The near windows' ranges hold ~5 grains
+  // each, and one chunk per range left ~40 % of their lanes empty; the whole list's ranges are long.
+  // So two-part chunks are used where they save at least a fifth of the chunks (1038-grain pile: the
+  // near list's MTS force call 0.0479 -> 0.0464 ms; on the whole list, 5 % fewer chunks, they made
+  // the k = 1 call 14 % slower).
+  auto cut_two_part = [&](bool keep) {  // keep = false: only count them
     cstart_.assign(n + 1, 0);
     chunks_.clear();
     std::size_t count = 0;
@@ -153,7 +154,7 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
         c.a = c.n = std::uint8_t(a);
         c.jb = c.ja;  // no second part: its mask is empty
         // A second part from the next range; its base jb = start - a must not fall below the arrays.
-        if (two && a < kLanes && r < rstart_[k + 1] && at >= a) {
+        if (a < kLanes && r < rstart_[k + 1] && at >= a) {
           std::uint32_t from = 0;
           const std::uint32_t b = take(std::uint32_t(kLanes) - a, from);
           c.jb = from - a;
@@ -178,9 +179,9 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
     }
     bound += (partners + kLanes - 1) / kLanes;
   }
-  two_part_ = 5 * bound <= 4 * one_part && 5 * cut(true, false) <= 4 * one_part;
+  two_part_ = 5 * bound <= 4 * one_part && 5 * cut_two_part(false) <= 4 * one_part;
   if (two_part_) {
-    cut(true, true);
+    cut_two_part(true);
   } else {
     cstart_.assign(n + 1, 0);
     chunks_.clear();
