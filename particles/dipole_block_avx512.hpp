@@ -4,7 +4,8 @@
 // (dipole::pair_force_2d, pair_force_2d_inv_r, near_weight), over the same windows, but
 //  * each grain's partner ranges are cut into one flat list of 8-lane chunks (DipoleSum::prepare;
 //    lanes past a range's end get K = 0), so the chunk loop ends once per grain. Ranges hold 1-2
-//    chunks in the near sum, and ending a loop per range cost a branch misprediction each;
+//    chunks in the near sum, and ending a loop per range cost a branch misprediction each. In the
+//    near sum a chunk may span two ranges (Two: two masked parts; session 7: 27 % fewer chunks);
 //  * the i-side accumulators stay in registers and are reduced once per grain by a shuffle tree.
 //    GCC 12 kept the portable near loop's per-lane sums in a stack array and reloaded them as
 //    eight scalars per grain, loads the store buffer cannot forward (~16 % of the near sum's
@@ -12,8 +13,8 @@
 // Measured on the 1038-grain pile at R = 5, MTS k = 20, one thread (docs/benchmarks.md, "Session
 // 5"): a force call (contacts + near part) 0.0759 -> 0.0630 ms.
 //
-// Only the order of the i-side additions differs from the portable loops, so the forces agree to
-// rounding (tests/test_dem_perf_dipole.cpp and test_dem_mts.cpp: against the reference pair
+// The order of the i-side additions and the folded constants below differ from the portable loops,
+// so the forces agree to rounding (tests/test_dem_perf_dipole.cpp and test_dem_mts.cpp: against the reference pair
 // kernel and near + far = whole sum, 1e-12); the blocks are the same, so the result is still
 // independent of the thread count (tested).
 #pragma once
