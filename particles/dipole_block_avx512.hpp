@@ -46,12 +46,13 @@ inline void block_2d(const double* X, const double* Y, const double* M, const st
   const __m512d vrin = _mm512_set1_pd(r_in), viw = _mm512_set1_pd(inv_width);
   const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0), two = _mm512_set1_pd(2.0);
   const __m512d three = _mm512_set1_pd(3.0);
-  // Empty lanes read `fill`: for positions 1 km away, like the arrays' padding, so that their r^2
-  // is finite and their force an exact 0 (K = 0 there); 0 for the rest.
-  const __m512d far = _mm512_set1_pd(1e3);
-  auto load = [](const double* v, __mmask8 ma, __mmask8 mb, std::size_t ja, std::size_t jb, __m512d fill) {
-    if constexpr (Two) return _mm512_mask_loadu_pd(_mm512_mask_loadu_pd(fill, ma, v + ja), mb, v + jb);
-    else return (void)ma, (void)mb, (void)jb, (void)fill, _mm512_loadu_pd(v + ja);  // past n: real grains or padding
+  // A two-part load is two plain loads and a blend: both stay inside the padded arrays (ja, jb >= 0
+  // and below n), and lanes past n keep what the second load found there (real grains farther up
+  // the sorted order, or padding: never grain k, so r^2 > 0, and K = 0 there). Two dependent masked
+  // loads cost 2-3 % more of the near sum (same bits).
+  auto load = [](const double* v, __mmask8 ma, std::size_t ja, std::size_t jb) {
+    if constexpr (Two) return _mm512_mask_blend_pd(ma, _mm512_loadu_pd(v + jb), _mm512_loadu_pd(v + ja));
+    else return (void)jb, _mm512_loadu_pd(v + ja);  // past n: real grains or padding
   };
   for (std::size_t k = k0; k < k1; ++k) {
     const __m512d xi = _mm512_set1_pd(X[k]), yi = _mm512_set1_pd(Y[k]), ki = _mm512_set1_pd(kc * M[k]);
@@ -61,11 +62,11 @@ inline void block_2d(const double* X, const double* Y, const double* M, const st
       const std::size_t ja = ch.ja, jb = ch.jb;
       const __mmask8 ma = __mmask8((1u << ch.a) - 1u), live = __mmask8((1u << ch.n) - 1u);
       const __mmask8 mb = live & __mmask8(~ma);
-      const __m512d dx = _mm512_sub_pd(load(X, ma, mb, ja, jb, far), xi);
-      const __m512d dy = _mm512_sub_pd(load(Y, ma, mb, ja, jb, far), yi);
+      const __m512d dx = _mm512_sub_pd(load(X, ma, ja, jb), xi);
+      const __m512d dy = _mm512_sub_pd(load(Y, ma, ja, jb), yi);
       const __m512d r2 = _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dx, dx));
       const __mmask8 in = live & _mm512_cmp_pd_mask(r2, vrc2, _CMP_LT_OQ);
-      const __m512d kij = _mm512_mul_pd(ki, load(M, ma, mb, ja, jb, zero));
+      const __m512d kij = _mm512_mul_pd(ki, load(M, ma, ja, jb));
       __m512d K, inv_r, inv_r2;
       if constexpr (P == DipolePart::All) {
         K = _mm512_maskz_mov_pd(in, kij);
@@ -89,8 +90,8 @@ inline void block_2d(const double* X, const double* Y, const double* M, const st
       const __m512d fx = _mm512_fmadd_pd(a, dx, _mm512_mul_pd(bc, v2bx));
       const __m512d fy = _mm512_fmadd_pd(a, dy, _mm512_mul_pd(bc, v2by));
       if constexpr (Two) {
-        const __m512d sx = _mm512_add_pd(load(ox, ma, mb, ja, jb, zero), fx);
-        const __m512d sy = _mm512_add_pd(load(oy, ma, mb, ja, jb, zero), fy);
+        const __m512d sx = _mm512_add_pd(load(ox, ma, ja, jb), fx);
+        const __m512d sy = _mm512_add_pd(load(oy, ma, ja, jb), fy);
         _mm512_mask_storeu_pd(ox + ja, ma, sx);
         _mm512_mask_storeu_pd(ox + jb, mb, sx);
         _mm512_mask_storeu_pd(oy + ja, ma, sy);
