@@ -72,6 +72,12 @@ if(TARGET magpile_particles)
   # (never triggered there: r^2 > 0).
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/particles/dipole_sum.cpp
                               ${CMAKE_CURRENT_SOURCE_DIR}/particles/contact_pair_2d.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+  # GCC does not schedule instructions before register allocation on x86 by default; the dipole
+  # blocks' long dependency chains (square root, division, then a dozen multiplies per chunk) run
+  # faster when it interleaves independent work (near sum 8 %, whole sum 5 % faster, same bits;
+  # docs/benchmarks.md, "Session 8").
+  set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/particles/dipole_sum.cpp APPEND PROPERTY COMPILE_OPTIONS
+               -fschedule-insns -fsched-pressure)
 endif()
 if(TARGET magpile_slipmodel)
   target_link_libraries(magpile_slipmodel PUBLIC magpile_core Eigen3::Eigen)
