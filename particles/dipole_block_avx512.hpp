@@ -5,7 +5,7 @@
 //  * each grain's partner ranges are cut into one flat list of 8-lane chunks (DipoleSum::prepare;
 //    lanes past a range's end get K = 0), so the chunk loop ends once per grain. Ranges hold 1-2
 //    chunks in the near sum, and ending a loop per range cost a branch misprediction each. In the
-//    near sum a chunk may span two ranges (Two: two masked parts; session 7: 27 % fewer chunks);
+//    near sum a chunk may span two ranges (Two: two parts; session 7: 27 % fewer chunks);
 //  * the i-side accumulators stay in registers and are reduced once per grain by a shuffle tree.
 //    GCC 12 kept the portable near loop's per-lane sums in a stack array and reloaded them as
 //    eight scalars per grain, loads the store buffer cannot forward (~16 % of the near sum's
@@ -29,9 +29,10 @@
 namespace magpile::dem::avx512 {
 
 // Sorted grains [k0, k1): chunk c of grain k (cstart[k] <= c < cstart[k + 1]) covers the partners
-// of DipoleSum::Chunk: lanes t < a are j = ja + t, lanes a <= t < n are j = jb + t. Each part is
-// one masked load per array, and the forces on the partners add into (ox, oy) through the same
-// masks; minus their sum goes into (ox, oy)[k]. Arrays are padded by 8 past the last grain.
+// of DipoleSum::Chunk: lanes t < a are j = ja + t, lanes a <= t < n are j = jb + t. Each array is
+// read by one plain load per part, blended, and the forces on the partners add into (ox, oy)
+// through masked stores; minus their sum goes into (ox, oy)[k]. Arrays are padded by 8 past the
+// last grain.
 template <DipolePart P, bool Two>
 inline void block_2d(const double* X, const double* Y, const double* M, const std::uint32_t* cstart,
                      const DipoleSum::Chunk* chunks, std::size_t k0, std::size_t k1, double kc, double bx, double by,
