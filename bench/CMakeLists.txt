@@ -2,6 +2,8 @@
 # scripts in this folder (docs/benchmarks.md).
 add_executable(dem_phases dem_phases.cpp)
 target_link_libraries(dem_phases PRIVATE magpile_particles magpile_core magpile_warnings)
+add_executable(dipole_sum_bench dipole_sum_bench.cpp)
+target_link_libraries(dipole_sum_bench PRIVATE magpile_particles magpile_core magpile_warnings)
 add_executable(mts_accuracy mts_accuracy.cpp)
 target_link_libraries(mts_accuracy PRIVATE magpile_particles magpile_core magpile_warnings)
 add_executable(thread_probe thread_probe.cpp)

@@ -73,6 +73,8 @@ class DipoleSum {
 
  // Pairs the vector loop evaluates (the listed pairs plus the extra ones of the windows).
   std::size_t computed_pairs() const { return computed_; }
+  // The AVX-512 block kernel's 8-lane chunks (0 where the portable loops run).
+  std::size_t chunks() const { return chunks_.size(); }
 
  private:
   // Which thread computes which block, in one call (sum_blocks): claimed from both ends.
