@@ -45,6 +45,8 @@ inline void block_2d(const double* X, const double* Y, const double* M, const st
   const __m512d v2bx = _mm512_set1_pd(2.0 / r5 * bx), v2by = _mm512_set1_pd(2.0 / r5 * by);
   const __m512d vrc2 = _mm512_set1_pd(rc2);
   const __m512d vrin = _mm512_set1_pd(r_in), viw = _mm512_set1_pd(inv_width);
+  const double r_out = r_in + 1.0 / inv_width;  // where the switch ends (S = 0 beyond)
+  const __m512d vrout2 = _mm512_set1_pd(r_out * r_out);
   const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0), two = _mm512_set1_pd(2.0);
   const __m512d three = _mm512_set1_pd(3.0);
   // A two-part load is two plain loads and a blend: both stay inside the padded arrays (ja, jb >= 0
@@ -69,7 +71,11 @@ inline void block_2d(const double* X, const double* Y, const double* M, const st
       const __mmask8 in = live & _mm512_cmp_pd_mask(r2, vrc2, _CMP_LT_OQ);
       const __m512d kij = _mm512_mul_pd(ki, load(M, ma, ja, jb));
       __m512d K, inv_r, inv_r2;
-      if constexpr (P == DipolePart::All) {
+      // The far part of a chunk with no live partner inside the switch's outer end has weight
+      // 1 - S = 1 in every lane, so it takes the whole sum's arithmetic (~90 % of the far list's
+      // chunks; the far call ~1.3x faster, docs/benchmarks.md "Session 8").
+      if (P == DipolePart::All ||
+          (P == DipolePart::Far && !(live & _mm512_cmp_pd_mask(r2, vrout2, _CMP_LT_OQ)))) {
         K = _mm512_maskz_mov_pd(in, kij);
         inv_r2 = _mm512_div_pd(one, r2);  // pair_force_2d's order: 1/r^2, then its root
         inv_r = _mm512_sqrt_pd(inv_r2);
