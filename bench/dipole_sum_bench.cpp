@@ -19,6 +19,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench/bench_main.hpp"
+
 #include "core/common_params.hpp"
 #include "core/errors.hpp"
 #include "core/h5.hpp"
@@ -98,14 +100,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const InputError& e) {
-    std::cerr << "dipole_sum_bench: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "dipole_sum_bench: " << e.what() << "\n";
-    return 3;
-  }
-}
+int main(int argc, char** argv) { return magpile::bench::guarded_main("dipole_sum_bench", argc, argv, run); }

@@ -17,6 +17,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench/bench_main.hpp"
+
 #include "core/common_params.hpp"
 #include "core/errors.hpp"
 #include "core/h5.hpp"
@@ -101,11 +103,4 @@ int run(int argc, char** argv) {
 }
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const InputError& e) {
-    std::cerr << "mts_accuracy: " << e.what() << "\n";
-    return 2;
-  }
-}
+int main(int argc, char** argv) { return magpile::bench::guarded_main("mts_accuracy", argc, argv, run); }
