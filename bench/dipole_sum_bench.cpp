@@ -68,8 +68,8 @@ int run(int argc, char** argv) {
   else list.anchor(g.x, g.y, nullptr, cfg.cutoff, cfg.magnet_skin * cfg.d_mean);
   dem::DipoleSum sum;
   sum.prepare(list, g.size());
-  const dem::DipoleSplit split{part == "all" ? dem::DipolePart::All : near ? dem::DipolePart::Near : dem::DipolePart::Far,
-                               cfg.mts_split - cfg.mts_switch, cfg.mts_switch > 0 ? 1.0 / cfg.mts_switch : 1e300};
+  const dem::DipoleSplit split =
+      dem::split_of(cfg, part == "all" ? dem::DipolePart::All : near ? dem::DipolePart::Near : dem::DipolePart::Far);
   const double rc = near ? cfg.mts_split : cfg.cutoff;
   std::vector<double> fx(g.size()), fy(g.size());
   double best = 1e300;

@@ -176,11 +176,9 @@ void Simulation::restore(std::int64_t step, std::int64_t inserted, std::int64_t 
   if (cfg_.R > 0) rebuild_magnets();
 }
 
-namespace {
 DipoleSplit split_of(const DemConfig& c, DipolePart part) {
   return {part, c.mts_split - c.mts_switch, c.mts_switch > 0 ? 1.0 / c.mts_switch : 1e300};
 }
-}  // namespace
 
 void Simulation::magnet_loop(const std::function<void()>& alongside) {
   // K_ij = 3 mu0 m_i m_j / (4 pi); moments are induced and aligned with b (no torque).

@@ -39,6 +39,10 @@ struct InsertEvent { double time; std::int64_t id; double x, y, d, z; };
 // side_walls: the 3D front and back walls.
 struct Container { bool base = true, left_wall = true, open_edge = true, insertion = true, side_walls = true; };
 
+// The part of the dipole sum a call adds, with the configuration's r-RESPA switch (magnet.mts_split,
+// magnet.mts_switch): what the simulation passes to DipoleSum::add_forces.
+DipoleSplit split_of(const DemConfig& c, DipolePart part);
+
 class Simulation {
  public:
   explicit Simulation(DemConfig cfg, Container box = {});

@@ -45,7 +45,7 @@ inline void block_2d(const double* X, const double* Y, const double* M, const st
   const __m512d v2bx = _mm512_set1_pd(2.0 / r5 * bx), v2by = _mm512_set1_pd(2.0 / r5 * by);
   const __m512d vrc2 = _mm512_set1_pd(rc2);
   const __m512d vrin = _mm512_set1_pd(r_in), viw = _mm512_set1_pd(inv_width);
-  const double r_out = r_in + 1.0 / inv_width;  // where the switch ends (S = 0 beyond)
+  const double r_out = P == DipolePart::Far ? r_in + 1.0 / inv_width : 0.0;  // where the switch ends (S = 0 beyond)
   const __m512d vrout2 = _mm512_set1_pd(r_out * r_out);
   const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0), two = _mm512_set1_pd(2.0);
   const __m512d three = _mm512_set1_pd(3.0);
