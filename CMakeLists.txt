@@ -58,6 +58,24 @@ endfunction()
 magpile_library(magpile_core core)
 target_link_libraries(magpile_core PUBLIC PkgConfig::HDF5 MPI::MPI_C PkgConfig::TOMLPP nlohmann_json::nlohmann_json)
 target_compile_definitions(magpile_core PUBLIC MAGPILE_VERSION="${PROJECT_VERSION}")
+# Provenance (core/provenance.hpp): the git commit is read at every build, the build's flags at configure time.
+set(MAGPILE_GENERATED ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_custom_target(magpile_git_header
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_CURRENT_SOURCE_DIR} -DOUT=${MAGPILE_GENERATED}/magpile_git.hpp
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/provenance.cmake
+  BYPRODUCTS ${MAGPILE_GENERATED}/magpile_git.hpp
+  COMMENT "magpile: recording the git commit")
+add_dependencies(magpile_core magpile_git_header)
+target_include_directories(magpile_core PRIVATE ${MAGPILE_GENERATED})
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
+set(_flags "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}}")
+if(MAGPILE_NATIVE AND _bt STREQUAL "RELEASE")
+  string(APPEND _flags " -march=native")
+endif()
+string(STRIP "${_flags}" _flags)
+set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/core/provenance.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  MAGPILE_BUILD_TYPE="${CMAKE_BUILD_TYPE}" MAGPILE_BUILD_FLAGS="${_flags}"
+  MAGPILE_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
 
 foreach(lib particles continuum slipmodel coupling studies)
   file(GLOB _has CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/*.cpp)

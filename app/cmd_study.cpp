@@ -16,6 +16,7 @@ struct Opts {
   bool json = false;
   bool aggregate_only = false;
   std::string dir = "studies";
+  std::vector<std::string> only;
 };
 
 void run(const Opts& o) {
@@ -26,6 +27,20 @@ void run(const Opts& o) {
   const Params base = Params::resolve(full_schema(), spec.preset, std::nullopt, sets);
   auto r = o.r;
   r.base = &base;
+  for (const auto& e : o.only) {
+    const auto eq = e.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == e.size())
+      throw InputError("--only '" + e + "': expected key=value[,value...], e.g. --only magnet.R=0,5,10");
+    std::vector<std::string> vals;
+    std::string rest = e.substr(eq + 1);
+    for (std::size_t a = 0; a <= rest.size();) {
+      const auto c = rest.find(',', a);
+      vals.push_back(rest.substr(a, c == std::string::npos ? std::string::npos : c - a));
+      if (c == std::string::npos) break;
+      a = c + 1;
+    }
+    r.only.emplace_back(e.substr(0, eq), vals);
+  }
   const auto out = o.aggregate_only ? studies::aggregate_study(spec, r) : studies::run_study(spec, r);
   if (o.json) {
     print_json(out);
@@ -57,6 +72,7 @@ const RegisterCommand reg("study", [](CLI::App& root) {
   r->add_flag("--fast", o->r.fast, "the study's fast mode (small, for tests)");
   r->add_option("--jobs,-j", o->r.jobs, "runs at once (per MPI rank under mpirun)")->capture_default_str();
   r->add_option("--out", o->r.out_dir, "output folder")->capture_default_str();
+  r->add_option("--only", o->only, "run only the points with these sweep values: --only magnet.R=0,5,10 (repeatable)");
   r->add_flag("--aggregate-only", o->aggregate_only, "do not run; aggregate the runs already there");
   r->add_flag("!--no-plot", o->r.plot, "skip the PNG figure");
   r->add_flag("--json", o->json, "one JSON object on stdout");

@@ -5,6 +5,7 @@
 #include "app/command.hpp"
 #include "core/common_params.hpp"
 #include "core/errors.hpp"
+#include "core/provenance.hpp"
 
 namespace magpile::app {
 
@@ -61,6 +62,7 @@ bool has_subcommand(CLI::App& root, const std::string& name) {
 
 int main(int argc, char** argv) {
   using namespace magpile;
+  set_command_line(argc, argv);
   CLI::App root{"magpile: magnetic cohesion and the stability of granular slopes (DEM + continuum)"};
   root.require_subcommand(1);
   root.set_version_flag("--version", std::string("magpile ") + MAGPILE_VERSION);

@@ -1,4 +1,5 @@
 #include "core/h5.hpp"
+#include "core/provenance.hpp"
 
 #include <unistd.h>
 
@@ -91,6 +92,14 @@ H5Writer::H5Writer(std::string path, std::string kind, const Params* params) : p
   attr("/", "magpile_version", MAGPILE_VERSION);
   attr("/", "kind", kind);
   attr("/", "created_utc", utc_now());
+  const Provenance& prov = provenance();
+  attr("/", "git_commit", prov.git_commit);
+  attr("/", "git_dirty", std::int64_t(prov.git_dirty));
+  attr("/", "build_type", prov.build_type);
+  attr("/", "build_flags", prov.build_flags);
+  attr("/", "compiler", prov.compiler);
+  attr("/", "vector_isa", prov.vector_isa);
+  attr("/", "command_line", prov.command_line);
   if (params) {
     group("/parameters/units");
     const hid_t g = open_object(static_cast<hid_t>(file_), "/parameters");

@@ -107,7 +107,7 @@ void read_configuration(const H5Reader& r, const std::string& group, Simulation&
   sim.set_next_id(next);
 }
 
-void write_checkpoint(const std::string& path, const Params& p, const Simulation& sim, Observer& obs) {
+void write_checkpoint(const std::string& path, const Params& p, const Simulation& sim, Observer& obs, RunCost cost) {
   H5Writer w(path, "dem.checkpoint", &p);
   write_configuration(w, "/state", sim.grains(), true);
   w.attr("/state", "step", sim.steps());
@@ -116,6 +116,8 @@ void write_checkpoint(const std::string& path, const Params& p, const Simulation
   w.attr("/state", "next_id", sim.next_id());
   w.attr("/state", "insert_pending", std::int64_t(sim.insert_pending()));
   w.attr("/state", "rng", sim.rng_state());
+  w.attr("/state", "wall_s", cost.wall_s);
+  w.attr("/state", "cpu_s", cost.cpu_s);
   const auto h = sim.history();
   w.dataset_int("/state/history/a", h.a, {h.a.size()}, "1", "grain id of each static-friction spring");
   w.dataset_int("/state/history/b", h.b, {h.b.size()}, "1", "other grain id");
@@ -124,7 +126,7 @@ void write_checkpoint(const std::string& path, const Params& p, const Simulation
   w.commit();
 }
 
-void read_checkpoint(const std::string& path, Simulation& sim, Observer& obs) {
+RunCost read_checkpoint(const std::string& path, Simulation& sim, Observer& obs) {
   H5Reader r(path);
   if (r.attr_string("/", "kind") != "dem.checkpoint")
     throw InputError("--resume " + path + ": not a DEM checkpoint (kind '" + r.attr_string("/", "kind") + "')");
@@ -137,6 +139,10 @@ void read_checkpoint(const std::string& path, Simulation& sim, Observer& obs) {
   obs.after_restore();
   sim.restore(r.attr_int("/state", "step"), r.attr_int("/state", "inserted"), r.attr_int("/state", "removed"),
               r.attr_int("/state", "next_id"), r.attr_int("/state", "insert_pending") != 0, r.attr_string("/state", "rng"), h);
+  RunCost cost;
+  if (r.has_attr("/state", "wall_s")) cost.wall_s = r.attr_double("/state", "wall_s");
+  if (r.has_attr("/state", "cpu_s")) cost.cpu_s = r.attr_double("/state", "cpu_s");
+  return cost;
 }
 
 Params params_from_file(const H5Reader& r, const ParamSchema& schema) {

@@ -17,8 +17,13 @@ void write_configuration(H5Writer& w, const std::string& group, const Grains& g,
 // Appends the grains of `group` to sim (ids kept; sim's next id set past them).
 void read_configuration(const H5Reader& r, const std::string& group, Simulation& sim, bool dynamics = false);
 
-void write_checkpoint(const std::string& path, const Params& p, const Simulation& sim, Observer& obs);
-void read_checkpoint(const std::string& path, Simulation& sim, Observer& obs);
+// cost_s: the wall and CPU seconds the run has used so far (all its parts), kept so that a resumed run's
+// record counts the whole run; read_checkpoint returns them (zeros for a checkpoint that has none).
+struct RunCost {
+  double wall_s = 0, cpu_s = 0;
+};
+void write_checkpoint(const std::string& path, const Params& p, const Simulation& sim, Observer& obs, RunCost cost = {});
+RunCost read_checkpoint(const std::string& path, Simulation& sim, Observer& obs);
 
 // The parameter set recorded in a magpile HDF5 file, resolved against `schema`.
 Params params_from_file(const H5Reader& r, const ParamSchema& schema);

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "core/errors.hpp"
+#include "core/provenance.hpp"
 #include "particles/dem_io.hpp"
 
 namespace magpile::dem {
@@ -34,7 +35,7 @@ struct Progress {
 };
 
 void write_run(const std::string& path, const std::string& kind, const Params& p, const Simulation& sim,
-               const Observer& obs, double wall, std::int64_t steps_here) {
+               const Observer& obs, double wall, std::int64_t steps_here, RunCost total) {
   H5Writer w(path, kind, &p);
   obs.write(w);
   write_configuration(w, "/final", sim.grains());
@@ -45,11 +46,13 @@ void write_run(const std::string& path, const std::string& kind, const Params& p
   w.attr("/summary", "removed", sim.removed());
   w.attr("/summary", "wall_s", wall);
   w.attr("/summary", "ms_per_step", steps_here > 0 ? 1e3 * wall / double(steps_here) : 0.0);
+  w.attr("/summary", "total_wall_s", total.wall_s);
+  w.attr("/summary", "total_cpu_s", total.cpu_s);
   w.attr("/summary", "damping_coef", sim.config().laws.damping_coef);
   w.commit();
 }
 
-nlohmann::json summary_json(const Simulation& sim, const Observer& obs, double wall, std::int64_t steps_here) {
+nlohmann::json summary_json(const Simulation& sim, const Observer& obs, double wall, std::int64_t steps_here, RunCost total) {
   nlohmann::json j = obs.summary();
   j["steps"] = sim.steps();
   j["time_s"] = sim.time();
@@ -58,6 +61,8 @@ nlohmann::json summary_json(const Simulation& sim, const Observer& obs, double w
   j["removed"] = sim.removed();
   j["wall_s"] = wall;
   j["ms_per_step"] = steps_here > 0 ? 1e3 * wall / double(steps_here) : 0.0;
+  j["total_wall_s"] = total.wall_s;
+  j["total_cpu_s"] = total.cpu_s;
   j["damping_coef"] = sim.config().laws.damping_coef;
   return j;
 }
@@ -69,8 +74,9 @@ nlohmann::json run_pile(const Params& p, const RunOptions& o) {
   Simulation sim(cfg);
   Observer obs(cfg);
   sim.force_rebuild_at(cfg.checkpoint_every);
+  RunCost before;  // what earlier parts of a resumed run cost
   if (o.resume) {
-    read_checkpoint(*o.resume, sim, obs);
+    before = read_checkpoint(*o.resume, sim, obs);
   } else {
     if (o.initial) {
       H5Reader r(*o.initial);
@@ -81,6 +87,8 @@ nlohmann::json run_pile(const Params& p, const RunOptions& o) {
     sim.refresh();
   }
   Progress prog(sim.steps());
+  const double cpu0 = process_cpu_seconds();
+  const auto cost_so_far = [&] { return RunCost{before.wall_s + prog.elapsed(), before.cpu_s + process_cpu_seconds() - cpu0}; };
   std::int64_t here = 0;
   std::size_t events_seen = obs.ev_t.size();  // after a resume, only new events reach the hook
   while (sim.steps() < cfg.steps && (o.max_steps < 0 || here < o.max_steps)) {
@@ -93,13 +101,14 @@ nlohmann::json run_pile(const Params& p, const RunOptions& o) {
         for (; events_seen < obs.ev_t.size(); ++events_seen) o.on_event(sim, obs, events_seen);
     }
     if (cfg.checkpoint_every > 0 && s % cfg.checkpoint_every == 0 && !o.checkpoint.empty())
-      write_checkpoint(o.checkpoint, p, sim, obs);
+      write_checkpoint(o.checkpoint, p, sim, obs, cost_so_far());
     if (o.progress && s % cfg.progress_every == 0) prog.print(sim, cfg.steps);
   }
   const double wall = prog.elapsed();
-  nlohmann::json j = summary_json(sim, obs, wall, here);
+  const RunCost total = cost_so_far();
+  nlohmann::json j = summary_json(sim, obs, wall, here, total);
   if (!o.output.empty()) {
-    write_run(o.output, "dem.run", p, sim, obs, wall, here);
+    write_run(o.output, "dem.run", p, sim, obs, wall, here, total);
     const std::string base = o.output.size() > 3 && o.output.ends_with(".h5") ? o.output.substr(0, o.output.size() - 3) : o.output;
     if (const auto n = obs.write_snapshots(base + ".snap.h5", base + ".snap.xmf", p)) {
       j["snapshots"] = n;
@@ -142,8 +151,8 @@ nlohmann::json settle_block(const Params& p, const std::string& output, bool pro
     if (progress && sim.steps() % cfg.progress_every == 0) prog.print(sim, total);
   }
   const double wall = prog.elapsed();
-  if (!output.empty()) write_run(output, "dem.settle", p, sim, obs, wall, sim.steps());
-  auto j = summary_json(sim, obs, wall, sim.steps());
+  if (!output.empty()) write_run(output, "dem.settle", p, sim, obs, wall, sim.steps(), RunCost{wall, process_cpu_seconds()});
+  auto j = summary_json(sim, obs, wall, sim.steps(), RunCost{wall, process_cpu_seconds()});
   const SurfaceFit s = fit_surface(sim.grains().x, sim.grains().y, cfg);
   j["alpha_final_deg"] = s.alpha_deg;
   j["roughness_final_d"] = s.roughness_d;

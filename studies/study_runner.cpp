@@ -265,9 +265,29 @@ nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts) {
   std::vector<std::size_t> first, todo;
   std::size_t skipped = 0;
   std::vector<std::string> reused;  // "id <- source file"
-  for (std::size_t i = 0, k = 0; i < runs.size(); ++i) {
-    const bool grows = initial && runs[i].id == initial->run_id;
-    const bool mine = grows ? mpi.rank == 0 : static_cast<int>(k++ % static_cast<std::size_t>(mpi.size)) == mpi.rank;
+  auto selected = [&](const RunPoint& r) {
+    if (r.is_base) return true;
+    for (const auto& [key, values] : opts.only) {
+      const auto it = std::find_if(r.overrides.begin(), r.overrides.end(), [&](const auto& kv) { return kv.first == key; });
+      if (it == r.overrides.end()) return false;
+      if (std::none_of(values.begin(), values.end(), [&](const std::string& v) { return same_value(v, it->second); })) return false;
+    }
+    return true;
+  };
+  for (const auto& [key, values] : opts.only)
+    if (std::none_of(runs.begin(), runs.end(), [&](const RunPoint& r) {
+          return !r.is_base && std::any_of(r.overrides.begin(), r.overrides.end(), [&](const auto& kv) { return kv.first == key; });
+        }))
+      throw InputError("--only " + key + ": no run of study " + spec.name + " sets " + key);
+  std::size_t not_selected = 0;
+  for (std::size_t i = 0, k = 0, kb = 0; i < runs.size(); ++i) {
+    if (!selected(runs[i])) {
+      ++not_selected;
+      continue;
+    }
+    const bool grows = (initial && runs[i].id == initial->run_id) || runs[i].is_base;
+    const bool mine = grows ? (runs[i].is_base ? static_cast<int>(kb++ % static_cast<std::size_t>(mpi.size)) == mpi.rank : mpi.rank == 0)
+                            : static_cast<int>(k++ % static_cast<std::size_t>(mpi.size)) == mpi.rank;
     if (!mine) continue;
     if (fs::exists(dir / (runs[i].id + ".h5"))) ++skipped;
     else if (const auto src = reusable_run(spec, runs[i], opts.fast, opts.out_dir)) {
@@ -294,7 +314,8 @@ nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts) {
     } else {
       argv.insert(argv.end(), {"--preset", spec.preset});
       for (const auto& [k, v] : r.overrides) argv.insert(argv.end(), {"--set", k + "=" + v});
-      if (initial && r.id != initial->run_id) argv.insert(argv.end(), {"--initial", initial->path});
+      if (!r.base_id.empty()) argv.insert(argv.end(), {"--initial", (dir / (r.base_id + ".h5")).string()});
+      else if (initial && r.id != initial->run_id) argv.insert(argv.end(), {"--initial", initial->path});
     }
     argv.insert(argv.end(), {"--output", (dir / (r.id + ".h5")).string(), "--json"});
     return spawn(argv, (dir / (r.id + ".json")).string(), (dir / (r.id + ".log")).string());
@@ -321,10 +342,19 @@ nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts) {
   if (initial && !fs::exists(initial->path))
     throw RunError("the initial pile '" + initial->path + "' was not made" +
                    (failed.empty() ? std::string() : ": " + failed.front()) + "; the runs that start from it were not started");
-  pool(todo);
+  // A realisation whose base pile was not made cannot run its points: they are reported, the others run.
+  std::vector<std::size_t> ready;
+  for (auto i : todo) {
+    if (!runs[i].base_id.empty() && !fs::exists(dir / (runs[i].base_id + ".h5"))) {
+      failed.push_back(runs[i].id + " (not started: its base pile " + runs[i].base_id + " was not made)");
+      continue;
+    }
+    ready.push_back(i);
+  }
+  pool(ready);
   mpi.barrier();
   nlohmann::json out{{"study", spec.name}, {"fast", opts.fast}, {"dir", dir.string()}, {"runs", runs.size()},
-                     {"ran", first.size() + todo.size() - failed.size()}, {"skipped_complete", skipped}, {"reused", reused}, {"resumed", resumed}, {"failed", failed}};
+                     {"ran", first.size() + todo.size() - std::min(failed.size(), first.size() + todo.size())}, {"skipped_complete", skipped}, {"not_selected", not_selected}, {"reused", reused}, {"resumed", resumed}, {"failed", failed}};
   if (mpi.rank == 0) {
     out["aggregate"] = aggregate_study(spec, opts);
     // The paired comparison is part of the aggregation; its keys are lifted to the top level.

@@ -5,6 +5,8 @@
 // numbers, and draws the PNG figure with the study's plotting script.
 #pragma once
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -20,6 +22,9 @@ struct RunnerOptions {
   bool plot = true;
   std::string exe;  // the magpile binary that runs each point (default: this executable)
   const Params* base = nullptr;  // continuum keys for a paired study (the CLI's resolved defaults)
+  // --only key=v1,v2: run only the points whose sweep value of key is one of these (base piles always run);
+  // a campaign can do its most wanted points first. The aggregate still covers every completed run.
+  std::vector<std::pair<std::string, std::vector<std::string>>> only;
 };
 
 // Returns a JSON summary: runs (done, skipped, failed), files written, comparison verdicts.

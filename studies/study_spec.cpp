@@ -74,11 +74,11 @@ StudySpec load_study(const std::string& path) {
     os << "study file '" << path << "' line " << e.source().begin.line << ": " << e.description();
     throw InputError(os.str());
   }
-  static const std::vector<std::string> known = {"study", "set", "sweep", "sweeps", "fast", "aggregate", "compare", "plot"};
+  static const std::vector<std::string> known = {"study", "set", "sweep", "sweeps", "fast", "base", "aggregate", "compare", "plot"};
   for (const auto& [k, v] : t)
     if (std::find(known.begin(), known.end(), std::string(k.str())) == known.end())
       throw InputError("study file '" + path + "': unknown section '" + std::string(k.str()) +
-                       "'; valid: study, set, sweep, sweeps, fast, aggregate, compare, plot");
+                       "'; valid: study, set, sweep, sweeps, fast, base, aggregate, compare, plot");
   StudySpec s;
   s.path = path;
   const auto* st = t["study"].as_table();
@@ -107,6 +107,14 @@ StudySpec load_study(const std::string& path) {
       s.reuse.push_back(*v);
     }
   }
+  auto read_count = [&](const toml::node* n, const std::string& field) {
+    if (!n) return 0;
+    const auto v = n->value<int64_t>();
+    if (!n->is_integer() || !v || *v < 1 || *v > 10000)
+      throw InputError("study file '" + path + "': " + field + " must be a whole number from 1 to 10000");
+    return static_cast<int>(*v);
+  };
+  s.realisations = read_count(st->get("realisations"), "[study] realisations");
   if (const auto* cmd = (*st)["command"].as_array())
     for (const auto& e : *cmd) s.command.push_back(e.value_or(std::string()));
   if (s.command.empty()) throw InputError("study file '" + path + "': [study] command = [\"dem\", \"run\"] (for example) is required");
@@ -120,12 +128,22 @@ StudySpec load_study(const std::string& path) {
   if (const auto* f = t["fast"].as_table()) {
     s.fast_set = read_set((*f)["set"].as_table(), path + ": fast.set");
     s.fast_sweep = read_sweep((*f)["sweep"].as_table(), path + ": fast.sweep");
+    s.fast_realisations = read_count(f->get("realisations"), "[fast] realisations");
+    s.fast_base_set = read_set((*f)["base_set"].as_table(), path + ": fast.base_set");
     if (const auto* n = f->get("initial")) {
       const auto v = n->value<std::string>();
       if (!v) throw InputError("study file '" + path + "': [fast] initial must be a string (a run name, a path or \"\")");
       s.fast_initial_given = true;
       s.fast_initial = *v;
     }
+  }
+  if (const auto* b = t["base"].as_table()) {
+    s.has_base = true;
+    s.base_set = read_set((*b)["set"].as_table(), path + ": base.set");
+    if (s.command != std::vector<std::string>{"dem", "run"})
+      throw InputError("study file '" + path + "': [base] needs command = [\"dem\", \"run\"]");
+    if (s.realisations < 1) throw InputError("study file '" + path + "': [base] needs [study] realisations (each realisation grows its own base pile)");
+    if (!s.initial.empty()) throw InputError("study file '" + path + "': [base] and [study] initial cannot both be given");
   }
   if (const auto* a = t["aggregate"].as_table()) {
     s.x = (*a)["x"].value_or(std::string());
@@ -151,7 +169,64 @@ StudySpec load_study(const std::string& path) {
   return s;
 }
 
+namespace {
+void merge_set(std::vector<std::pair<std::string, std::string>>& set, const std::vector<std::pair<std::string, std::string>>& over) {
+  for (const auto& [k, v] : over) {
+    bool replaced = false;
+    for (auto& e : set) if (e.first == k) { e.second = v; replaced = true; }
+    if (!replaced) set.emplace_back(k, v);
+  }
+}
+
+std::vector<RunPoint> expand_points(const StudySpec& s, bool fast);
+}  // namespace
+
+int realisations_of(const StudySpec& s, bool fast) { return fast && s.fast_realisations > 0 ? s.fast_realisations : s.realisations; }
+
 std::vector<RunPoint> expand(const StudySpec& s, bool fast) {
+  auto points = expand_points(s, fast);
+  const int n = realisations_of(s, fast);
+  if (n < 1) {
+    for (auto& p : points) p.point = p.id;
+    return points;
+  }
+  // seed0: the study's own sim.seed if it sets one (fast mode's if that does), else 1.
+  long long seed0 = 1;
+  auto set = s.set;
+  if (fast) merge_set(set, s.fast_set);
+  for (const auto& [k, v] : set)
+    if (k == "sim.seed") seed0 = std::atoll(v.c_str());
+  std::vector<RunPoint> out;
+  auto with_seed = [&](RunPoint r, int k) {
+    r.realisation = k;
+    bool replaced = false;
+    for (auto& e : r.overrides) if (e.first == "sim.seed") { e.second = std::to_string(seed0 + k); replaced = true; }
+    if (!replaced) r.overrides.emplace_back("sim.seed", std::to_string(seed0 + k));
+    r.id = r.point + ".r" + std::to_string(k);
+    return r;
+  };
+  if (s.has_base) {
+    auto bset = set;
+    merge_set(bset, s.base_set);
+    if (fast) merge_set(bset, s.fast_base_set);
+    for (int k = 0; k < n; ++k) {
+      RunPoint b{bset, "", "base", -1, true, ""};
+      out.push_back(with_seed(b, k));
+    }
+  }
+  for (int k = 0; k < n; ++k)
+    for (const auto& p : points) {
+      RunPoint r = p;
+      r.point = p.id;
+      r = with_seed(r, k);
+      if (s.has_base) r.base_id = "base.r" + std::to_string(k);
+      out.push_back(r);
+    }
+  return out;
+}
+
+namespace {
+std::vector<RunPoint> expand_points(const StudySpec& s, bool fast) {
   auto set = s.set;
   auto sweep = s.sweep;
   if (fast) {
@@ -193,6 +268,7 @@ std::vector<RunPoint> expand(const StudySpec& s, bool fast) {
   }
   return all;
 }
+}  // namespace
 
 std::optional<InitialPile> resolve_initial(const StudySpec& s, bool fast, const std::string& study_dir) {
   const std::string name = fast && s.fast_initial_given ? s.fast_initial : s.initial;
@@ -218,8 +294,6 @@ std::optional<InitialPile> resolve_initial(const StudySpec& s, bool fast, const 
                    tried[1].string() + " and " + tried[2].string());
 }
 
-namespace {
-
 // Two --set texts name the same value: equal as numbers where both are numbers, else equal as text.
 bool same_value(const std::string& a, const std::string& b) {
   char* ea = nullptr;
@@ -229,8 +303,6 @@ bool same_value(const std::string& a, const std::string& b) {
   if (num_a && num_b) return x == y;
   return a == b;
 }
-
-}  // namespace
 
 bool records_run(const std::string& file, const RunPoint& run, const std::string& kind) {
   try {
@@ -263,14 +335,14 @@ bool records_run(const std::string& file, const RunPoint& run, const std::string
 
 std::optional<std::string> reusable_run(const StudySpec& s, const RunPoint& run, bool fast, const std::string& out_dir) {
   // A continued run also depends on the pile it starts from: only runs grown from empty are shared.
-  auto continues = [fast](const StudySpec& x) { return !(fast && x.fast_initial_given ? x.fast_initial : x.initial).empty(); };
-  if (continues(s)) return std::nullopt;
+  auto continues = [fast](const StudySpec& x) { return x.has_base || !(fast && x.fast_initial_given ? x.fast_initial : x.initial).empty(); };
+  if (continues(s) && !run.is_base) return std::nullopt;
   for (const auto& name : s.reuse) {
     const auto other_path = std::filesystem::path(s.path).parent_path() / (name + ".toml");
     if (!std::filesystem::exists(other_path))
       throw InputError("study file '" + s.path + "': [study] reuse = '" + name + "': no study file " + other_path.string());
     const StudySpec o = load_study(other_path.string());
-    if (o.command != s.command || o.preset != s.preset || continues(o)) continue;
+    if (o.command != s.command || o.preset != s.preset || (continues(o) && !run.is_base)) continue;
     for (const auto& r : expand(o, fast)) {
       if (r.id != run.id || r.overrides.size() != run.overrides.size()) continue;
       const bool same = std::all_of(run.overrides.begin(), run.overrides.end(), [&](const auto& kv) {

@@ -18,8 +18,16 @@
 //   [set]     "key" = value              parameters for every run
 //   [sweep]   "key" = [v1, v2, ...]      one run per combination
 //   [[sweeps]] several such tables: the runs are the union of their products (e.g. Figs 4.6-4.9)
+//             realisations = N: every sweep point is run N times, realisation k with sim.seed = seed0 + k
+//               (seed0: [set] "sim.seed" if given, else 1); its runs are <point>.r<k>. The aggregate reports
+//               the mean over realisations, their sd and sem beside the within-run error (docs/results.md).
+//   [base]    set = {...}: with realisations, each realisation k first grows its own pile, base.r<k>, from
+//             empty with the study's [set] and these overrides (e.g. R = 0 for 180 s, the thesis's protocol),
+//             and every point of realisation k continues from base.r<k>'s /final pile (the cheaper protocol
+//             of docs/results.md). Needs command = ["dem", "run"] and realisations.
 //   [fast]    set = {...}, sweep = {...} replacements in --fast mode; initial = "..." replaces (or, "",
-//             removes) [study] initial there
+//             removes) [study] initial there; realisations = N replaces [study] realisations; base_set =
+//             {...} is merged over [base] set
 //   [aggregate] x = "magnet.R", columns = ["/repose@alpha_mean_deg", "/series/roughness_d:mean", ...]
 //             (group@attribute, a dataset's first element, or dataset:mean, the mean of its finite values)
 //   [compare] "<column>" = {slope = 0.5, tolerance = 0.2, x_min = 2}  thesis numbers and tolerances
@@ -54,6 +62,10 @@ struct StudySpec {
   std::vector<std::vector<std::pair<std::string, std::vector<std::string>>>> sweeps;  // [[sweeps]]: union
   std::vector<std::pair<std::string, std::string>> fast_set;
   std::vector<std::pair<std::string, std::vector<std::string>>> fast_sweep;
+  int realisations = 0;       // [study] realisations (0: one run per point, no seed axis)
+  int fast_realisations = 0;  // [fast] realisations (0: as in full mode)
+  bool has_base = false;      // a [base] table: each realisation grows its own pile first
+  std::vector<std::pair<std::string, std::string>> base_set, fast_base_set;
   std::string x;                      // parameter key on the x axis of the summary
   std::vector<std::string> columns;   // values read from each run file
   std::vector<Comparison> compare;
@@ -66,8 +78,13 @@ StudySpec load_study(const std::string& path);  // InputError naming the file an
 struct RunPoint {
   std::vector<std::pair<std::string, std::string>> overrides;
   std::string id;
+  std::string point;     // the sweep point's id (id without the realisation suffix; "base" for a base pile)
+  int realisation = -1;  // k of <point>.r<k>; -1 in a study without realisations
+  bool is_base = false;  // the pile of [base] that realisation k's points continue
+  std::string base_id;   // for a point of a study with [base]: the id of the pile it continues
 };
-std::vector<RunPoint> expand(const StudySpec& s, bool fast);
+int realisations_of(const StudySpec& s, bool fast);
+std::vector<RunPoint> expand(const StudySpec& s, bool fast);  // base piles (if any) first
 
 // The pile the runs start from, if the study names one: its file and, if one of the study's own runs
 // grows it, that run's id (the runner runs it first). InputError naming [study] initial and its value if it
@@ -80,6 +97,9 @@ std::optional<InitialPile> resolve_initial(const StudySpec& s, bool fast, const 
 
 // The file is of this kind (a "dem.run" result, a "dem.checkpoint") and records every override of
 // the run in /parameters; false for an unreadable or truncated file.
+// Two --set texts name the same value: equal as numbers where both are numbers, else equal as text.
+bool same_value(const std::string& a, const std::string& b);
+
 bool records_run(const std::string& file, const RunPoint& run, const std::string& kind);
 
 // The completed run of a study named in [study] reuse that is this run (same id, command, preset and
