@@ -27,6 +27,11 @@ void run(const Opts& o) {
   const Params base = Params::resolve(full_schema(), spec.preset, std::nullopt, sets);
   auto r = o.r;
   r.base = &base;
+  r.resolve = [](const std::string& preset, const std::vector<std::pair<std::string, std::string>>& kv) {
+    std::vector<std::string> texts;
+    for (const auto& [k, v] : kv) texts.push_back(k + "=" + v);
+    return Params::resolve(full_schema(), preset, std::nullopt, texts).to_json();
+  };
   for (const auto& e : o.only) {
     const auto eq = e.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == e.size())
@@ -72,6 +77,7 @@ const RegisterCommand reg("study", [](CLI::App& root) {
   r->add_flag("--fast", o->r.fast, "the study's fast mode (small, for tests)");
   r->add_option("--jobs,-j", o->r.jobs, "runs at once (per MPI rank under mpirun)")->capture_default_str();
   r->add_option("--out", o->r.out_dir, "output folder")->capture_default_str();
+  r->add_option("--ledger", o->r.ledger_dir, "results ledger folder (default: results/ beside studies/; fast mode: inside the output folder)");
   r->add_option("--only", o->only, "run only the points with these sweep values: --only magnet.R=0,5,10 (repeatable)");
   r->add_flag("--aggregate-only", o->aggregate_only, "do not run; aggregate the runs already there");
   r->add_flag("!--no-plot", o->r.plot, "skip the PNG figure");

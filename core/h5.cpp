@@ -100,6 +100,7 @@ H5Writer::H5Writer(std::string path, std::string kind, const Params* params) : p
   attr("/", "compiler", prov.compiler);
   attr("/", "vector_isa", prov.vector_isa);
   attr("/", "command_line", prov.command_line);
+  attr("/", "cpu_model", prov.cpu_model);
   if (params) {
     group("/parameters/units");
     const hid_t g = open_object(static_cast<hid_t>(file_), "/parameters");

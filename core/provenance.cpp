@@ -2,6 +2,8 @@
 
 #include <sys/resource.h>
 
+#include <fstream>
+
 #include "magpile_git.hpp"
 
 namespace magpile {
@@ -26,6 +28,14 @@ Provenance& mutable_provenance() {
 #else
     q.vector_isa = "scalar";
 #endif
+    q.cpu_model = "unknown";
+    std::ifstream info("/proc/cpuinfo");
+    for (std::string line; std::getline(info, line);)
+      if (line.rfind("model name", 0) == 0) {
+        const auto c = line.find(':');
+        if (c != std::string::npos && c + 2 <= line.size()) q.cpu_model = line.substr(c + 2);
+        break;
+      }
     return q;
   }();
   return p;
@@ -49,7 +59,7 @@ nlohmann::json provenance_json() {
   const auto& p = provenance();
   return {{"git_commit", p.git_commit}, {"git_dirty", p.git_dirty}, {"build_type", p.build_type},
           {"build_flags", p.build_flags}, {"compiler", p.compiler}, {"vector_isa", p.vector_isa},
-          {"command_line", p.command_line}};
+          {"command_line", p.command_line}, {"cpu_model", p.cpu_model}};
 }
 
 double process_cpu_seconds() {

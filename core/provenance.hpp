@@ -16,6 +16,7 @@ struct Provenance {
   std::string compiler;      // compiler id and version
   std::string vector_isa;    // the widest x86 vector extension compiled in: avx512, avx2, sse2, or the machine
   std::string command_line;  // argv of this process, space-joined ("" for a library caller)
+  std::string cpu_model;     // the machine's processor (/proc/cpuinfo "model name"; "unknown" elsewhere)
 };
 
 const Provenance& provenance();

@@ -15,6 +15,8 @@
 #include "core/h5.hpp"
 #include "core/progress.hpp"
 #include "slipmodel/fit_line.hpp"
+#include "studies/ensemble_table.hpp"
+#include "studies/ledger.hpp"
 #include "studies/process.hpp"
 #include "studies/study_paired.hpp"
 
@@ -89,7 +91,36 @@ double param_value(const H5Reader& r, const std::string& key, std::map<std::stri
   return static_cast<double>(c.size() - 1);
 }
 
+bool is_pile_study(const StudySpec& spec) { return spec.command == std::vector<std::string>{"dem", "run"}; }
+
+// Each run's parameter hash (studies/ledger.hpp), every run resolved before any starts (an InputError
+// names the run). A continued run's hash covers its base pile's.
+std::map<std::string, std::string> run_hashes(const StudySpec& spec, const RunnerOptions& opts, const std::vector<RunPoint>& runs,
+                                              const std::string& initial_hash) {
+  std::map<std::string, std::string> h;
+  if (!opts.resolve) return h;
+  auto values = [&](const RunPoint& r) {
+    try {
+      return parameter_values(opts.resolve(spec.preset, r.overrides));
+    } catch (const InputError& e) {
+      throw InputError("study file '" + spec.path + "': run " + r.id + ": " + e.what());
+    }
+  };
+  for (const auto& r : runs)
+    if (r.base_id.empty()) h[r.id] = parameter_hash(values(r), initial_hash);
+  for (const auto& r : runs)
+    if (!r.base_id.empty()) h[r.id] = parameter_hash(values(r), h.at(r.base_id));
+  return h;
+}
+
 }  // namespace
+
+std::string ledger_dir_for(const StudySpec& spec, const RunnerOptions& opts) {
+  if (!opts.ledger_dir.empty()) return opts.ledger_dir;
+  const fs::path folder = fs::absolute(fs::path(spec.path)).parent_path();
+  if (!opts.fast && folder.filename() == "studies") return (folder.parent_path() / "results").string();
+  return (study_dir(spec, opts) / "ledger").string();
+}
 
 nlohmann::json aggregate_study(const StudySpec& spec, const RunnerOptions& opts) {
   const fs::path dir = study_dir(spec, opts);
@@ -106,6 +137,7 @@ nlohmann::json aggregate_study(const StudySpec& spec, const RunnerOptions& opts)
   std::map<std::string, std::vector<double>> table;  // column -> values, one per completed run
   std::map<std::string, std::vector<std::string>> codes;  // choice parameters: value names by index
   for (const auto& run : runs) {
+    if (run.is_base) continue;  // base piles are the ensemble's "base" point, not a sweep point
     const fs::path f = dir / (run.id + ".h5");
     if (!fs::exists(f)) continue;
     H5Reader r(f.string());
@@ -120,7 +152,9 @@ nlohmann::json aggregate_study(const StudySpec& spec, const RunnerOptions& opts)
 
   // Comparisons with the thesis: slopes (d column / d x, grouped by the other sweep keys) and means.
   nlohmann::json verdicts = nlohmann::json::array();
+  const bool ensemble_study = realisations_of(spec, opts.fast) > 0;
   for (const auto& cmp : spec.compare) {
+    if (ensemble_study && !table.count(cmp.column)) continue;  // an observable of the ensemble table (below)
     if (!table.count(cmp.column)) throw InputError(spec.path + ": compare." + cmp.column + " is not an aggregated column");
     std::map<std::string, std::vector<std::size_t>> groups;
     for (std::size_t i = 0; i < files.size(); ++i) {
@@ -166,6 +200,24 @@ nlohmann::json aggregate_study(const StudySpec& spec, const RunnerOptions& opts)
     }
   }
   out["comparisons"] = verdicts;
+  if (ensemble_study && is_pile_study(spec)) {
+    // The ensemble over realisations, from this study's ledger records of the current parameter sets.
+    const Ledger ledger(ledger_dir_for(spec, opts));
+    const auto hashes = run_hashes(spec, opts, expand(spec, opts.fast), "");
+    std::vector<nlohmann::json> recs;
+    for (const auto& run : expand(spec, opts.fast)) {
+      auto rec = ledger.find(spec.name, run.id);
+      if (rec && (hashes.empty() || rec->value("param_hash", std::string()) == hashes.at(run.id))) recs.push_back(*rec);
+    }
+    const auto et = ensemble_table(spec, recs);
+    out["ensemble"] = et;
+    out["ensemble_table"] = ensemble_markdown(et);
+    for (const auto& f : et["fits"]) verdicts.push_back(f);
+    out["comparisons"] = verdicts;
+    std::ofstream(dir / "ensemble.json") << et.dump(1) << "\n";
+    std::ofstream(dir / "ensemble.md") << "# " << spec.name << ": " << spec.title << "\n\n" << out["ensemble_table"].get<std::string>();
+    out["ensemble_json"] = (dir / "ensemble.json").string();
+  }
   PairedPart paired;
   if (spec.paired && opts.base) {
     paired = paired_part(spec, opts, dir, files, sweep_keys, table, codes);
@@ -226,6 +278,7 @@ nlohmann::json aggregate_study(const StudySpec& spec, const RunnerOptions& opts)
     if (!verdicts.empty()) {
       md << "\n| comparison | group | magpile | ± | thesis | tolerance | verdict |\n|---|---|---|---|---|---|---|\n";
       for (const auto& v : verdicts)
+        if (v.contains("kind"))
         md << "| " << v["kind"].get<std::string>() << " of " << v["column"].get<std::string>() << " | " << v["group"].get<std::string>()
            << " | " << v["value"] << " | " << v["uncertainty"] << " | " << v["thesis"] << " | " << v["tolerance"] << " | "
            << v["verdict"].get<std::string>() << " |\n";
@@ -262,6 +315,62 @@ nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts) {
   // A named initial pile: checked before anything runs; a run of the study that grows it runs first
   // (on rank 0) and the others start from its /final configuration once it is complete.
   const auto initial = resolve_initial(spec, opts.fast, dir.string());
+  std::string initial_hash;
+  if (initial && initial->run_id.empty()) initial_hash = file_hash(initial->path);
+  auto hashes = run_hashes(spec, opts, runs, initial_hash);
+  if (initial && !initial->run_id.empty() && !hashes.empty()) {  // runs continuing one of the study's own runs
+    const auto grown = hashes.at(initial->run_id);
+    hashes = run_hashes(spec, opts, runs, grown);
+    hashes[initial->run_id] = grown;
+  }
+  const bool use_ledger = is_pile_study(spec) && !hashes.empty();
+  const Ledger ledger(use_ledger ? ledger_dir_for(spec, opts) : std::string());
+  auto base_of = [&](const RunPoint& r) {
+    if (!r.base_id.empty()) return std::make_pair(r.base_id, hashes.at(r.base_id));
+    if (initial && r.id != initial->run_id) return std::make_pair(initial->run_id.empty() ? initial->path : initial->run_id, initial_hash.empty() && !initial->run_id.empty() ? hashes.at(initial->run_id) : initial_hash);
+    return std::make_pair(std::string(), std::string());
+  };
+  // A record or a run file made with other parameters is never mixed in, nor silently replaced.
+  std::vector<std::string> in_ledger, recorded;
+  if (use_ledger) {
+    std::vector<std::string> clash;
+    for (const auto& r : runs) {
+      const auto rec = ledger.find(spec.name, r.id);
+      if (rec && rec->value("param_hash", std::string()) != hashes.at(r.id))
+        clash.push_back("the ledger's record " + ledger.record_path(spec.name, r.id).string() + " has parameter hash " +
+                        rec->value("param_hash", std::string("?")) + ", this study's run " + r.id + " has " + hashes.at(r.id));
+      const fs::path f = dir / (r.id + ".h5");
+      if (fs::exists(f)) {
+        std::string fh;
+        try {
+          fh = file_hash(f.string(), base_of(r).second);
+        } catch (const InputError&) {
+          fh = "unreadable";
+        }
+        if (fh != hashes.at(r.id))
+          clash.push_back("the run file " + f.string() + " was made with other parameters (hash " + fh + ", this study's run has " + hashes.at(r.id) + ")");
+      }
+    }
+    if (!clash.empty()) {
+      std::string msg = "study " + spec.name + ": " + std::to_string(clash.size()) + " run(s) exist with other parameters than the study now asks for: ";
+      for (std::size_t i = 0; i < clash.size() && i < 3; ++i) msg += clash[i] + "; ";
+      throw InputError(msg + "nothing was run. To keep both, give the changed study another name, or use --out and --ledger "
+                             "folders of its own; to replace the old results, remove them deliberately (git rm the records).");
+    }
+    // Complete run files without a record (made before the ledger, or by a runner that was stopped between
+    // the run and its record) get their records now.
+    for (const auto& r : runs) {
+      const fs::path f = dir / (r.id + ".h5");
+      if (!ledger.find(spec.name, r.id) && fs::exists(f) && records_run(f.string(), r, "dem.run")) {
+        const auto [bid, bh] = base_of(r);
+        if (ledger.append(make_record(spec, r, f.string(), hashes.at(r.id), bid, bh))) recorded.push_back(r.id);
+      }
+    }
+  }
+  // A base pile is needed as a file while a point of its realisation has still to run.
+  std::set<std::string> bases_needed;
+  for (const auto& r : runs)
+    if (!r.base_id.empty() && !(use_ledger && ledger.find(spec.name, r.id)) && !fs::exists(dir / (r.id + ".h5"))) bases_needed.insert(r.base_id);
   std::vector<std::size_t> first, todo;
   std::size_t skipped = 0;
   std::vector<std::string> reused;  // "id <- source file"
@@ -290,6 +399,7 @@ nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts) {
                             : static_cast<int>(k++ % static_cast<std::size_t>(mpi.size)) == mpi.rank;
     if (!mine) continue;
     if (fs::exists(dir / (runs[i].id + ".h5"))) ++skipped;
+    else if (use_ledger && ledger.find(spec.name, runs[i].id) && !bases_needed.count(runs[i].id)) in_ledger.push_back(runs[i].id);
     else if (const auto src = reusable_run(spec, runs[i], opts.fast, opts.out_dir)) {
       link_run(*src, (dir / (runs[i].id + ".h5")).string());
       reused.push_back(runs[i].id + " <- " + *src);
@@ -333,6 +443,16 @@ nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts) {
       const auto it = running.find(pid);
       if (it == running.end()) continue;
       if (code != 0) failed.push_back(runs[it->second].id + " (exit " + std::to_string(code) + ", see " + (dir / (runs[it->second].id + ".log")).string() + ")");
+      else if (use_ledger) {
+        const RunPoint& r = runs[it->second];
+        const std::string f = (dir / (r.id + ".h5")).string();
+        const auto [bid, bh] = base_of(r);
+        const std::string got = file_hash(f, bh);
+        if (got != hashes.at(r.id))
+          failed.push_back(r.id + " (its file records parameter hash " + got + ", not the resolved " + hashes.at(r.id) + ": not recorded)");
+        else if (ledger.append(make_record(spec, r, f, got, bid, bh)))
+          recorded.push_back(r.id);
+      }
       running.erase(it);
       progress.update(static_cast<double>(++done));
     }
@@ -354,7 +474,8 @@ nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts) {
   pool(ready);
   mpi.barrier();
   nlohmann::json out{{"study", spec.name}, {"fast", opts.fast}, {"dir", dir.string()}, {"runs", runs.size()},
-                     {"ran", first.size() + todo.size() - std::min(failed.size(), first.size() + todo.size())}, {"skipped_complete", skipped}, {"not_selected", not_selected}, {"reused", reused}, {"resumed", resumed}, {"failed", failed}};
+                     {"ran", first.size() + todo.size() - std::min(failed.size(), first.size() + todo.size())}, {"skipped_complete", skipped}, {"not_selected", not_selected}, {"in_ledger", in_ledger}, {"recorded", recorded},
+                     {"ledger", use_ledger ? ledger.dir().string() : std::string()}, {"reused", reused}, {"resumed", resumed}, {"failed", failed}};
   if (mpi.rank == 0) {
     out["aggregate"] = aggregate_study(spec, opts);
     // The paired comparison is part of the aggregation; its keys are lifted to the top level.

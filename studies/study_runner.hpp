@@ -4,6 +4,7 @@
 // Then aggregates the runs into summary.h5 / summary.csv / summary.md, compares with the thesis's
 // numbers, and draws the PNG figure with the study's plotting script.
 #pragma once
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -25,10 +26,19 @@ struct RunnerOptions {
   // --only key=v1,v2: run only the points whose sweep value of key is one of these (base piles always run);
   // a campaign can do its most wanted points first. The aggregate still covers every completed run.
   std::vector<std::pair<std::string, std::vector<std::string>>> only;
+  // The results ledger (studies/ledger.hpp). Empty: <repo>/results for a study file in a folder named
+  // studies/ (full mode), else <out>/<study>[-fast]/ledger (fast mode never writes the repository's ledger).
+  std::string ledger_dir;
+  // Resolves one run's parameters (preset, --set pairs) to Params::to_json: every run is resolved, and so
+  // checked, before the first one starts; the ledger identifies runs by the hash of what it returns.
+  std::function<nlohmann::json(const std::string& preset, const std::vector<std::pair<std::string, std::string>>& sets)> resolve;
 };
 
 // Returns a JSON summary: runs (done, skipped, failed), files written, comparison verdicts.
 nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts);
+
+// The ledger folder a run of this study writes to (RunnerOptions::ledger_dir's rule).
+std::string ledger_dir_for(const StudySpec& spec, const RunnerOptions& opts);
 
 // Aggregation alone (also used after runs): reads the run files, writes the summary files.
 nlohmann::json aggregate_study(const StudySpec& spec, const RunnerOptions& opts);

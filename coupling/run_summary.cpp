@@ -1,0 +1,129 @@
+#include "coupling/run_summary.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "core/h5.hpp"
+#include "coupling/dem_run.hpp"
+#include "particles/statistics.hpp"
+#include "slipmodel/decay_length.hpp"
+#include "slipmodel/ensemble.hpp"
+#include "slipmodel/profile_failure.hpp"
+
+namespace magpile::coupling {
+namespace {
+
+// Six significant digits: the profiles' own errors are at the per-cent level, and the ledger stays small.
+nlohmann::json compact(const std::vector<double>& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (double x : v) {
+    if (!std::isfinite(x)) {
+      a.push_back(nullptr);
+      continue;
+    }
+    char b[32];
+    std::snprintf(b, sizeof b, "%.6g", x);
+    a.push_back(std::strtod(b, nullptr));
+  }
+  return a;
+}
+
+nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+// The signed mean over the bulk, 0.2-0.8 of the height (Fig 4.12; the band bulk_kappa averages).
+double bulk_mean(const std::vector<double>& h, const std::vector<double>& f) {
+  double s = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < h.size() && i < f.size(); ++i)
+    if (h[i] >= 0.2 && h[i] <= 0.8 && std::isfinite(f[i])) { s += f[i]; ++n; }
+  return n ? s / n : NAN;
+}
+
+}  // namespace
+
+nlohmann::json summarize_dem_run(const std::string& path) {
+  const DemRun run = read_dem_run(path);  // InputError for a missing, truncated or foreign file
+  const H5Reader r(path);
+  nlohmann::json obs, prof;
+
+  // alpha_r: MSER truncation of alpha(t), not before the observer's own averaging start.
+  const auto t = r.doubles("/series/time"), alpha = r.doubles("/series/alpha_deg"), rough = r.doubles("/series/roughness_d");
+  const double avg_start = r.attr_double("/repose", "average_start_s");
+  std::size_t from = 0;
+  if (std::isfinite(avg_start))
+    while (from < t.size() && t[from] < avg_start) ++from;
+  else
+    from = t.size();  // the run never started averaging (the pile never spanned the container)
+  std::vector<double> tail_alpha, tail_rough, tail_t;
+  for (std::size_t k = from; k < t.size(); ++k) {
+    tail_t.push_back(t[k]);
+    tail_alpha.push_back(alpha[k]);
+    tail_rough.push_back(k < rough.size() ? rough[k] : NAN);
+  }
+  const auto cut = slip::mser_truncation(tail_alpha);
+  std::vector<double> a, ro;
+  for (std::size_t k = cut.first; k < tail_alpha.size(); ++k) {
+    if (std::isfinite(tail_alpha[k])) a.push_back(tail_alpha[k]);
+    if (std::isfinite(tail_rough[k])) ro.push_back(tail_rough[k]);
+  }
+  const auto am = dem::mean_sem(a), rm = dem::mean_sem(ro);
+  obs["alpha_r_deg"] = num(am.mean);
+  obs["alpha_r_sem_deg"] = num(am.sem);
+  obs["alpha_tau_samples"] = num(am.tau_int);
+  obs["alpha_samples"] = a.size();
+  obs["alpha_from_s"] = num(cut.first < tail_t.size() ? tail_t[cut.first] : NAN);
+  obs["alpha_settled"] = cut.settled;
+  obs["alpha_observer_mean_deg"] = num(run.alpha_deg);
+  obs["alpha_observer_sem_deg"] = num(run.alpha_sem_deg);
+  obs["average_start_s"] = num(avg_start);
+  obs["roughness_d"] = num(rm.mean);
+  obs["roughness_sem_d"] = num(rm.sem);
+
+  const double H = run.surface_height / run.d;
+  obs["pile_height_d"] = num(H);
+  obs["solid_fraction"] = num(run.solid_fraction);
+  const auto lam = slip::decay_length(run.profile, H);
+  obs["lambda_d"] = lam.found ? num(lam.lambda) : nlohmann::json(nullptr);
+  obs["lambda_err_d"] = lam.found ? num(lam.lambda_err) : nlohmann::json(nullptr);
+  obs["lambda_reduced_chi2"] = lam.found ? num(lam.reduced_chi2) : nlohmann::json(nullptr);
+  if (!lam.found) obs["lambda_reason"] = lam.reason;
+  {
+    std::vector<double> d, v;
+    for (std::size_t i = 0; i < run.profile.depth.size(); ++i)
+      if (run.profile.depth[i] <= lam.window_d && std::isfinite(run.profile.speed[i])) {
+        d.push_back(run.profile.depth[i]);
+        v.push_back(run.profile.speed[i]);
+      }
+    double fd = NAN;
+    if (d.size() >= 2) {
+      const auto f = slip::failure_depth_from_data(d, v, 0.1);
+      if (f.found) fd = f.depth;
+    }
+    obs["failure_depth_d"] = num(fd);  // where v first falls to 0.1 v(0), read off the data
+  }
+  if (r.exists("/magnetic/F_net")) {
+    const auto h = r.doubles("/magnetic/height_norm");
+    obs["F_net_bulk_Fv"] = num(bulk_mean(h, r.doubles("/magnetic/F_net")));
+    obs["F_total_bulk_Fv"] = num(bulk_mean(h, r.doubles("/magnetic/F_total")));
+    prof["height_norm"] = compact(h);
+    prof["F_total_Fv"] = compact(r.doubles("/magnetic/F_total"));
+    prof["F_net_Fv"] = compact(r.doubles("/magnetic/F_net"));
+  }
+  if (run.dimension == 3) obs["wall_attraction_Fa_Fv"] = num(run.wall_attraction);
+  obs["grains"] = r.doubles("/final/x").size();
+  prof["depth_d"] = compact(run.profile.depth);
+  prof["speed_m_s"] = compact(run.profile.speed);
+  prof["speed_sem_m_s"] = compact(run.profile.sem);
+  prof["profile_x_m"] = run.profile_x;
+
+  nlohmann::json cost;
+  for (const char* k : {"steps", "inserted", "removed"}) cost[k] = r.attr_int("/summary", k);
+  cost["time_s"] = r.attr_double("/summary", "time_s");
+  cost["ms_per_step"] = r.attr_double("/summary", "ms_per_step");
+  cost["wall_s"] = r.has_attr("/summary", "total_wall_s") ? r.attr_double("/summary", "total_wall_s") : r.attr_double("/summary", "wall_s");
+  cost["cpu_s"] = r.has_attr("/summary", "total_cpu_s") ? num(r.attr_double("/summary", "total_cpu_s")) : nlohmann::json(nullptr);
+  return {{"observables", obs}, {"profiles", prof}, {"cost", cost}};
+}
+
+}  // namespace magpile::coupling

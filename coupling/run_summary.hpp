@@ -1,0 +1,19 @@
+// The summary of one DEM pile run that the results ledger keeps (docs/results.md): every observable a
+// figure of thesis §4.2-4.3 needs, with its within-run error, and the compact profiles behind them
+// (v(z) at L/4, F_total and F_net against height), read from a dem.run file.
+//
+// The angle of repose alpha_r is the mean of the surface angle alpha(t) after its initial transient, cut
+// by MSER (slipmodel/ensemble.hpp) but never before the run's own averaging start (observables.
+// average_from, the outflow); its error is the autocorrelation-corrected sem of that mean. Roughness is
+// averaged over the same samples. lambda is slipmodel/decay_length.hpp's definition.
+#pragma once
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace magpile::coupling {
+
+// InputError for a file that is missing, truncated or not a dem.run file.
+nlohmann::json summarize_dem_run(const std::string& path);
+
+}  // namespace magpile::coupling

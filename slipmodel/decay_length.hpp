@@ -1,0 +1,34 @@
+// The decay length of a run: the one definition magpile reports as lambda (analyze, the coupling, the
+// results ledger). Thesis §4.2.7 (Fig 4.13) fits v(z) = v0 exp(-z/lambda) to the time-averaged speed
+// against depth below the surface at x = L/4. magpile's definition, stated in full:
+//   profile  the DEM's /profile/speed (mean speed of the grains in 0.5 d depth bins, 3 d either side of
+//            x = L/4, time-averaged over the averaging window), with its standard errors /profile/speed_sem;
+//   window   depths 0 <= z <= 0.8 H, H the pile height at x = L/4 (the lowest fifth is the sticky base's
+//            creep, which the exponential does not describe);
+//   model    exp (slipmodel/profile_exp.hpp), least squares weighted by the standard errors;
+//   error    the fit's covariance; an ensemble's lambda is the mean over realisations with their sem.
+// Other models and windows (`magpile fit`) are variants reported beside it under their own names.
+#pragma once
+#include <string>
+
+#include "slipmodel/fit_profile.hpp"
+
+namespace magpile::slip {
+
+inline constexpr double kDecayWindowFraction = 0.8;  // of the pile height H
+inline constexpr const char* kDecayModel = "exp";
+
+struct DecayLength {
+  bool found = false;
+  std::string reason;  // why not found ("fewer than 4 points in the window", "fit did not converge", ...)
+  double lambda = 0, lambda_err = 0;  // [d]
+  double window_d = 0;                // the depth window's lower edge 0.8 H [d]
+  std::size_t points = 0;
+  double reduced_chi2 = 0;
+  double surface_speed = 0;  // fitted v0 [m/s]
+};
+
+// profile in depth units of d; pile_height_d = H / d.
+DecayLength decay_length(const Profile& profile, double pile_height_d);
+
+}  // namespace magpile::slip

@@ -1,0 +1,180 @@
+#include "studies/ensemble_table.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include "core/errors.hpp"
+#include "slipmodel/ensemble.hpp"
+#include "slipmodel/fit_line.hpp"
+
+namespace magpile::studies {
+
+const std::vector<ObservableColumn>& ensemble_columns() {
+  static const std::vector<ObservableColumn> c = {
+      {"alpha_r_deg", "alpha_r_sem_deg", "deg", "angle of repose (MSER-truncated mean of alpha(t))"},
+      {"roughness_d", "roughness_sem_d", "d", "rms distance of the surface grains from the surface line"},
+      {"lambda_d", "lambda_err_d", "d", "decay length of v(z) at L/4 (exp fit over 0-0.8 H)"},
+      {"failure_depth_d", "", "d", "depth where v first falls to 0.1 v(0)"},
+      {"F_total_bulk_Fv", "", "F_v", "dipole force per grain, bulk 0.2-0.8 H (Fig 4.12)"},
+      {"F_net_bulk_Fv", "", "F_v", "dipole force per contact, bulk 0.2-0.8 H (Fig 4.12)"},
+      {"pile_height_d", "", "d", "pile height at L/4"},
+      {"solid_fraction", "", "1", "solid fraction at L/4"},
+      {"grains", "", "1", "grains in the final pile"},
+  };
+  return c;
+}
+
+namespace {
+
+double get(const nlohmann::json& obj, const std::string& key) {
+  if (!obj.contains(key) || !obj[key].is_number()) return NAN;
+  return obj[key].get<double>();
+}
+
+nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+nlohmann::json stat_json(const slip::EnsembleStat& e) {
+  return {{"n", e.n}, {"mean", num(e.mean)}, {"sd", num(e.sd)}, {"sem", num(e.sem)}, {"within_sem", num(e.within_sem)},
+          {"dominant", e.dominant}};
+}
+
+std::string x_key_of(const StudySpec& spec) {
+  if (!spec.x.empty()) return spec.x;
+  return spec.sweep.empty() ? std::string() : spec.sweep.front().first;
+}
+
+}  // namespace
+
+nlohmann::json ensemble_table(const StudySpec& spec, const std::vector<nlohmann::json>& records) {
+  const std::string xkey = x_key_of(spec);
+  // point -> records
+  std::map<std::string, std::vector<const nlohmann::json*>> by_point;
+  for (const auto& r : records) by_point[r.value("point", std::string("?"))].push_back(&r);
+  nlohmann::json points = nlohmann::json::array();
+  struct Pt {
+    double x;
+    std::map<std::string, slip::EnsembleStat> s;
+    std::map<int, double> per_real;  // realisation -> alpha etc. filled per observable below
+  };
+  std::vector<std::pair<std::string, Pt>> pts;
+  for (const auto& [point, recs] : by_point) {
+    nlohmann::json pj{{"point", point}, {"realisations", recs.size()}};
+    Pt pt{NAN, {}, {}};
+    if (point != "base" && !recs.empty() && recs.front()->contains("swept")) {
+      const auto& sw = (*recs.front())["swept"];
+      pj["swept"] = sw;
+      if (!xkey.empty() && sw.contains(xkey) && sw[xkey].is_number()) pt.x = sw[xkey].get<double>();
+    }
+    pj["x"] = num(pt.x);
+    nlohmann::json obs;
+    double cpu = 0;
+    int ncpu = 0;
+    for (const auto& col : ensemble_columns()) {
+      std::vector<double> v, e;
+      for (const auto* r : recs) {
+        const auto& o = (*r)["observables"];
+        v.push_back(get(o, col.name));
+        e.push_back(col.within_err[0] ? get(o, col.within_err) : NAN);
+      }
+      const auto st = slip::ensemble(v, col.within_err[0] ? e : std::vector<double>{});
+      pt.s[col.name] = st;
+      obs[col.name] = stat_json(st);
+    }
+    for (const auto* r : recs)
+      if (const double c = get((*r)["cost"], "cpu_s"); std::isfinite(c)) { cpu += c; ++ncpu; }
+    pj["cpu_s_mean"] = ncpu ? num(cpu / ncpu) : nlohmann::json(nullptr);
+    pj["observables"] = obs;
+    points.push_back(pj);
+    if (point != "base") pts.emplace_back(point, pt);
+  }
+  std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.second.x < b.second.x; });
+
+  nlohmann::json fits = nlohmann::json::array();
+  for (const auto& cmp : spec.compare) {
+    if (cmp.kind != "slope") continue;
+    const std::string obs = cmp.column;
+    bool known = false;
+    for (const auto& c : ensemble_columns()) known = known || obs == c.name;
+    if (!known) continue;  // a per-file column of the older aggregate
+    nlohmann::json f{{"observable", obs}, {"x", xkey}, {"x_min", std::max(cmp.x_min, -1e300)}, {"thesis", cmp.expected},
+                     {"tolerance", cmp.tolerance}};
+    std::vector<double> xs, ys, ss;
+    for (const auto& [id, p] : pts) {
+      const auto& st = p.s.at(obs);
+      if (!(p.x >= cmp.x_min && p.x <= cmp.x_max) || !std::isfinite(st.mean) || !(st.sem > 0)) continue;
+      xs.push_back(p.x);
+      ys.push_back(st.mean);
+      ss.push_back(st.sem);
+    }
+    f["points"] = xs.size();
+    double value = NAN, err = NAN;
+    if (xs.size() >= 3) {
+      const auto fit = slip::fit_line(xs, ys, ss);
+      value = fit.slope;
+      err = slip::slope_err_with_scatter(fit);
+      f["fit_error"] = num(fit.slope_err);
+      f["reduced_chi2"] = num(fit.reduced_chi2);
+      f["p_value"] = num(fit.p_value);
+    }
+    // Each realisation's own slope (its points share one base pile, so their errors are correlated; the
+    // spread of these slopes carries that correlation).
+    std::map<int, std::pair<std::vector<double>, std::vector<double>>> per;
+    for (const auto& r : records) {
+      if (r.value("point", std::string()) == "base") continue;
+      const auto& sw = r["swept"];
+      if (!sw.contains(xkey) || !sw[xkey].is_number()) continue;
+      const double x = sw[xkey].get<double>();
+      const double y = get(r["observables"], obs);
+      if (!(x >= cmp.x_min && x <= cmp.x_max) || !std::isfinite(y)) continue;
+      per[r.value("realisation", -1)].first.push_back(x);
+      per[r.value("realisation", -1)].second.push_back(y);
+    }
+    std::vector<double> slopes;
+    for (const auto& [k, xy] : per)
+      if (xy.first.size() >= 3) slopes.push_back(slip::fit_line(xy.first, xy.second, {}, {.absolute_sigma = false}).slope);
+    const auto rs = slip::ensemble(slopes);
+    f["realisation_slopes"] = {{"n", rs.n}, {"mean", num(rs.mean)}, {"sd", num(rs.sd)}, {"sem", num(rs.sem)}};
+    f["value"] = num(value);
+    f["error"] = num(err);
+    f["verdict"] = slip::verdict(value, err, cmp.expected, cmp.tolerance);
+    fits.push_back(f);
+  }
+  return {{"study", spec.name}, {"title", spec.title}, {"reproduces", spec.reproduces}, {"x", xkey},
+          {"records", records.size()}, {"points", points}, {"fits", fits}};
+}
+
+std::string ensemble_markdown(const nlohmann::json& t) {
+  auto fmt = [](const nlohmann::json& v, int prec) {
+    if (!v.is_number()) return std::string("-");
+    char b[32];
+    std::snprintf(b, sizeof b, "%.*f", prec, v.get<double>());
+    return std::string(b);
+  };
+  std::ostringstream md;
+  md << "| point | n | alpha_r [deg] | sd | within-run | dominant | roughness [d] | lambda [d] | failure depth [d] | F_net bulk [F_v] | CPU per run [s] |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& p : t["points"]) {
+    const auto& o = p["observables"];
+    const auto& a = o["alpha_r_deg"];
+    md << "| " << p["point"].get<std::string>() << " | " << a["n"] << " | " << fmt(a["mean"], 2) << " ± " << fmt(a["sem"], 2) << " | "
+       << fmt(a["sd"], 2) << " | " << fmt(a["within_sem"], 2) << " | " << a["dominant"].get<std::string>() << " | "
+       << fmt(o["roughness_d"]["mean"], 2) << " ± " << fmt(o["roughness_d"]["sem"], 2) << " | " << fmt(o["lambda_d"]["mean"], 2) << " ± "
+       << fmt(o["lambda_d"]["sem"], 2) << " | " << fmt(o["failure_depth_d"]["mean"], 1) << " ± " << fmt(o["failure_depth_d"]["sem"], 1) << " | "
+       << fmt(o["F_net_bulk_Fv"]["mean"], 3) << " | " << fmt(p["cpu_s_mean"], 0) << " |\n";
+  }
+  if (!t["fits"].empty()) {
+    md << "\n| slope of | over | magpile | chi^2/dof | realisations' own slopes | thesis | tolerance | verdict |\n|---|---|---|---|---|---|---|---|\n";
+    for (const auto& f : t["fits"]) {
+      const auto& rs = f["realisation_slopes"];
+      md << "| " << f["observable"].get<std::string>() << " | " << f["x"].get<std::string>() << " >= " << fmt(f["x_min"], 0) << " | "
+         << fmt(f["value"], 3) << " ± " << fmt(f["error"], 3) << " | " << fmt(f["reduced_chi2"], 2) << " | " << fmt(rs["mean"], 3) << " ± "
+         << fmt(rs["sem"], 3) << " (n = " << rs["n"] << ") | " << fmt(f["thesis"], 2) << " | " << fmt(f["tolerance"], 2) << " | "
+         << f["verdict"].get<std::string>() << " |\n";
+    }
+  }
+  return md.str();
+}
+
+}  // namespace magpile::studies
