@@ -85,6 +85,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     root.exit(e);  // prints the message and usage hint
     return kExitInputError;
+  } catch (const ExitCode& e) {
+    return e.code;
   } catch (const InputError& e) {
     std::cerr << "magpile: error: " << e.what() << "\n";
     return kExitInputError;

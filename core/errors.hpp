@@ -21,4 +21,10 @@ class RunError : public std::runtime_error {
   explicit RunError(const std::string& what) : std::runtime_error(what) {}
 };
 
+// A command that ran correctly and answers with an exit code of its own (a check that failed: 1), having
+// printed its report. Not an error: main() exits with the code and prints nothing more.
+struct ExitCode {
+  int code;
+};
+
 }  // namespace magpile

@@ -1,5 +1,6 @@
 #include "coupling/run_summary.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -61,9 +62,13 @@ nlohmann::json summarize_dem_run(const std::string& path) {
     tail_alpha.push_back(alpha[k]);
     tail_rough.push_back(k < rough.size() ? rough[k] : NAN);
   }
-  const auto cut = slip::mser_truncation(tail_alpha);
+  // Batches of 1/200 of the series: alpha(t) is correlated over ~1 s (hundreds of samples), and MSER on
+  // batches much shorter than that chases the slow fluctuations of a stationary pile. Where MSER finds no
+  // end of a transient in the first half, the series is kept from the averaging start.
+  const auto cut = slip::mser_truncation(tail_alpha, std::max<std::size_t>(5, tail_alpha.size() / 200));
+  const std::size_t first = cut.settled ? cut.first : 0;
   std::vector<double> a, ro;
-  for (std::size_t k = cut.first; k < tail_alpha.size(); ++k) {
+  for (std::size_t k = first; k < tail_alpha.size(); ++k) {
     if (std::isfinite(tail_alpha[k])) a.push_back(tail_alpha[k]);
     if (std::isfinite(tail_rough[k])) ro.push_back(tail_rough[k]);
   }
@@ -72,7 +77,7 @@ nlohmann::json summarize_dem_run(const std::string& path) {
   obs["alpha_r_sem_deg"] = num(am.sem);
   obs["alpha_tau_samples"] = num(am.tau_int);
   obs["alpha_samples"] = a.size();
-  obs["alpha_from_s"] = num(cut.first < tail_t.size() ? tail_t[cut.first] : NAN);
+  obs["alpha_from_s"] = num(first < tail_t.size() ? tail_t[first] : NAN);
   obs["alpha_settled"] = cut.settled;
   obs["alpha_observer_mean_deg"] = num(run.alpha_deg);
   obs["alpha_observer_sem_deg"] = num(run.alpha_sem_deg);

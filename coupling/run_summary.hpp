@@ -3,8 +3,10 @@
 // (v(z) at L/4, F_total and F_net against height), read from a dem.run file.
 //
 // The angle of repose alpha_r is the mean of the surface angle alpha(t) after its initial transient, cut
-// by MSER (slipmodel/ensemble.hpp) but never before the run's own averaging start (observables.
-// average_from, the outflow); its error is the autocorrelation-corrected sem of that mean. Roughness is
+// by MSER (slipmodel/ensemble.hpp, on batches of 1/200 of the series) but never before the run's own
+// averaging start (observables.average_from, the outflow), and not at all where MSER finds no end of a
+// transient in the series' first half (alpha_settled false); its error is the autocorrelation-corrected
+// sem of that mean. Roughness is
 // averaged over the same samples. lambda is slipmodel/decay_length.hpp's definition.
 #pragma once
 #include <string>

@@ -41,6 +41,17 @@ std::string file_hash(const std::string& run_file, const std::string& base_hash)
   return parameter_hash(parameter_values(nlohmann::json::parse(r.attr_string("/parameters", "json"))), base_hash);
 }
 
+bool same_parameters(const nlohmann::json& recorded_values, const nlohmann::json& current_values,
+                     const std::vector<std::pair<std::string, std::string>>& overrides) {
+  for (const auto& [k, v] : recorded_values.items())
+    if (!current_values.contains(k) || current_values[k] != v) return false;
+  for (const auto& [k, v] : current_values.items())
+    if (!recorded_values.contains(k) &&
+        std::any_of(overrides.begin(), overrides.end(), [&](const auto& kv) { return kv.first == k; }))
+      return false;
+  return true;
+}
+
 fs::path Ledger::record_path(const std::string& study, const std::string& run_id) const { return dir_ / study / (run_id + ".json"); }
 
 std::optional<nlohmann::json> Ledger::find(const std::string& study, const std::string& run_id) const {

@@ -27,6 +27,13 @@ nlohmann::json parameter_values(const nlohmann::json& params_json);
 // covers the hash of the pile it continues (base_hash), so it names the whole history of the run.
 std::string parameter_hash(const nlohmann::json& values, const std::string& base_hash = "");
 
+// A record made before a parameter was added to the schema still describes the same run when every
+// parameter it records has the same value now and every parameter it lacks is one the run leaves at its
+// default (not among its overrides). Its hash differs; this is what `study run` and the results commands
+// then accept as the same parameter set.
+bool same_parameters(const nlohmann::json& recorded_values, const nlohmann::json& current_values,
+                     const std::vector<std::pair<std::string, std::string>>& overrides);
+
 class Ledger {
  public:
   explicit Ledger(std::filesystem::path dir) : dir_(std::move(dir)) {}

@@ -23,7 +23,7 @@ std::string file_safe(const std::string& s) {
 std::string plot_paired(const StudySpec& spec, const RunnerOptions& opts, const std::string& h5, const std::string& png) {
   const fs::path ps = fs::path(spec.path).parent_path() / "plot_paired.py";
   if (!opts.plot || !fs::exists(ps)) return "";
-  const std::string cmd = "/usr/bin/python3 '" + ps.string() + "' '" + h5 + "' '" + png + "'";
+  const std::string cmd = std::string(MAGPILE_PYTHON) + " '" + ps.string() + "' '" + h5 + "' '" + png + "'";
   return std::system(cmd.c_str()) == 0 ? png : "";
 }
 

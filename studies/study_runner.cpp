@@ -113,7 +113,37 @@ std::map<std::string, std::string> run_hashes(const StudySpec& spec, const Runne
   return h;
 }
 
+// The record describes this run as the study now defines it (see current_records).
+bool record_is_current(const StudySpec& spec, const RunnerOptions& opts, const std::vector<RunPoint>& runs,
+                       const std::map<std::string, std::string>& hashes, const Ledger& ledger, const RunPoint& run,
+                       const nlohmann::json& rec) {
+  if (rec.value("param_hash", std::string()) == hashes.at(run.id)) return true;
+  if (!opts.resolve || !rec.contains("parameters")) return false;
+  if (!same_parameters(rec["parameters"], parameter_values(opts.resolve(spec.preset, run.overrides)), run.overrides)) return false;
+  if (run.base_id.empty()) return true;
+  const auto base = std::find_if(runs.begin(), runs.end(), [&](const RunPoint& r) { return r.id == run.base_id; });
+  const auto base_rec = ledger.find(spec.name, run.base_id);
+  return base != runs.end() && base_rec && rec["protocol"].value("base_hash", std::string()) == base_rec->value("param_hash", std::string()) &&
+         record_is_current(spec, opts, runs, hashes, ledger, *base, *base_rec);
+}
+
 }  // namespace
+
+std::vector<nlohmann::json> current_records(const StudySpec& spec, const RunnerOptions& opts, std::size_t* stale) {
+  const Ledger ledger(ledger_dir_for(spec, opts));
+  const auto runs = expand(spec, opts.fast);
+  const auto hashes = run_hashes(spec, opts, runs, "");
+  std::vector<nlohmann::json> out;
+  std::size_t old = 0;
+  for (const auto& run : runs) {
+    const auto rec = ledger.find(spec.name, run.id);
+    if (!rec) continue;
+    if (hashes.empty() || record_is_current(spec, opts, runs, hashes, ledger, run, *rec)) out.push_back(*rec);
+    else ++old;
+  }
+  if (stale) *stale = old;
+  return out;
+}
 
 std::string ledger_dir_for(const StudySpec& spec, const RunnerOptions& opts) {
   if (!opts.ledger_dir.empty()) return opts.ledger_dir;
@@ -202,14 +232,7 @@ nlohmann::json aggregate_study(const StudySpec& spec, const RunnerOptions& opts)
   out["comparisons"] = verdicts;
   if (ensemble_study && is_pile_study(spec)) {
     // The ensemble over realisations, from this study's ledger records of the current parameter sets.
-    const Ledger ledger(ledger_dir_for(spec, opts));
-    const auto hashes = run_hashes(spec, opts, expand(spec, opts.fast), "");
-    std::vector<nlohmann::json> recs;
-    for (const auto& run : expand(spec, opts.fast)) {
-      auto rec = ledger.find(spec.name, run.id);
-      if (rec && (hashes.empty() || rec->value("param_hash", std::string()) == hashes.at(run.id))) recs.push_back(*rec);
-    }
-    const auto et = ensemble_table(spec, recs);
+    const auto et = ensemble_table(spec, current_records(spec, opts));
     out["ensemble"] = et;
     out["ensemble_table"] = ensemble_markdown(et);
     for (const auto& f : et["fits"]) verdicts.push_back(f);
@@ -294,7 +317,7 @@ nlohmann::json aggregate_study(const StudySpec& spec, const RunnerOptions& opts)
   const fs::path script = fs::path(spec.path).parent_path() / "plot_study.py";
   if (opts.plot && fs::exists(script)) {
     const std::string png = (dir / (spec.name + ".png")).string();
-    const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + (dir / "summary.h5").string() + "' '" + png + "'";
+    const std::string cmd = std::string(MAGPILE_PYTHON) + " '" + script.string() + "' '" + (dir / "summary.h5").string() + "' '" + png + "'";
     if (std::system(cmd.c_str()) == 0) out["figure"] = png;
     else out["figure_error"] = "plotting failed: " + cmd;
   }
@@ -326,7 +349,11 @@ nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts) {
   const bool use_ledger = is_pile_study(spec) && !hashes.empty();
   const Ledger ledger(use_ledger ? ledger_dir_for(spec, opts) : std::string());
   auto base_of = [&](const RunPoint& r) {
-    if (!r.base_id.empty()) return std::make_pair(r.base_id, hashes.at(r.base_id));
+    if (!r.base_id.empty()) {
+      // The hash the base pile's record carries (it may predate a parameter added since, see same_parameters).
+      const auto rec = use_ledger ? ledger.find(spec.name, r.base_id) : std::nullopt;
+      return std::make_pair(r.base_id, rec ? rec->value("param_hash", hashes.at(r.base_id)) : hashes.at(r.base_id));
+    }
     if (initial && r.id != initial->run_id) return std::make_pair(initial->run_id.empty() ? initial->path : initial->run_id, initial_hash.empty() && !initial->run_id.empty() ? hashes.at(initial->run_id) : initial_hash);
     return std::make_pair(std::string(), std::string());
   };
@@ -336,7 +363,7 @@ nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts) {
     std::vector<std::string> clash;
     for (const auto& r : runs) {
       const auto rec = ledger.find(spec.name, r.id);
-      if (rec && rec->value("param_hash", std::string()) != hashes.at(r.id))
+      if (rec && !record_is_current(spec, opts, runs, hashes, ledger, r, *rec))
         clash.push_back("the ledger's record " + ledger.record_path(spec.name, r.id).string() + " has parameter hash " +
                         rec->value("param_hash", std::string("?")) + ", this study's run " + r.id + " has " + hashes.at(r.id));
       const fs::path f = dir / (r.id + ".h5");
@@ -347,7 +374,10 @@ nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts) {
         } catch (const InputError&) {
           fh = "unreadable";
         }
-        if (fh != hashes.at(r.id))
+        const bool same = fh == hashes.at(r.id) ||
+                          (fh != "unreadable" && same_parameters(parameter_values(nlohmann::json::parse(H5Reader(f.string()).attr_string("/parameters", "json"))),
+                                                                 parameter_values(opts.resolve(spec.preset, r.overrides)), r.overrides));
+        if (!same)
           clash.push_back("the run file " + f.string() + " was made with other parameters (hash " + fh + ", this study's run has " + hashes.at(r.id) + ")");
       }
     }
@@ -363,10 +393,13 @@ nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts) {
       const fs::path f = dir / (r.id + ".h5");
       if (!ledger.find(spec.name, r.id) && fs::exists(f) && records_run(f.string(), r, "dem.run")) {
         const auto [bid, bh] = base_of(r);
-        if (ledger.append(make_record(spec, r, f.string(), hashes.at(r.id), bid, bh))) recorded.push_back(r.id);
+        if (ledger.append(make_record(spec, r, f.string(), file_hash(f.string(), bh), bid, bh))) recorded.push_back(r.id);
       }
     }
   }
+  if (opts.record_only)
+    return {{"study", spec.name}, {"dir", dir.string()}, {"runs", runs.size()}, {"recorded", recorded},
+            {"ledger", use_ledger ? ledger.dir().string() : std::string()}};
   // A base pile is needed as a file while a point of its realisation has still to run.
   std::set<std::string> bases_needed;
   for (const auto& r : runs)
@@ -447,10 +480,10 @@ nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts) {
         const RunPoint& r = runs[it->second];
         const std::string f = (dir / (r.id + ".h5")).string();
         const auto [bid, bh] = base_of(r);
-        const std::string got = file_hash(f, bh);
-        if (got != hashes.at(r.id))
-          failed.push_back(r.id + " (its file records parameter hash " + got + ", not the resolved " + hashes.at(r.id) + ": not recorded)");
-        else if (ledger.append(make_record(spec, r, f, got, bid, bh)))
+        const auto ran = parameter_values(nlohmann::json::parse(H5Reader(f).attr_string("/parameters", "json")));
+        if (ran != parameter_values(opts.resolve(spec.preset, r.overrides)))
+          failed.push_back(r.id + " (its file records other parameters than the study resolved: not recorded)");
+        else if (ledger.append(make_record(spec, r, f, file_hash(f, bh), bid, bh)))
           recorded.push_back(r.id);
       }
       running.erase(it);

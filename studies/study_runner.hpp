@@ -29,6 +29,7 @@ struct RunnerOptions {
   // The results ledger (studies/ledger.hpp). Empty: <repo>/results for a study file in a folder named
   // studies/ (full mode), else <out>/<study>[-fast]/ledger (fast mode never writes the repository's ledger).
   std::string ledger_dir;
+  bool record_only = false;  // run nothing: only give complete run files their ledger records (`results ingest`)
   // Resolves one run's parameters (preset, --set pairs) to Params::to_json: every run is resolved, and so
   // checked, before the first one starts; the ledger identifies runs by the hash of what it returns.
   std::function<nlohmann::json(const std::string& preset, const std::vector<std::pair<std::string, std::string>>& sets)> resolve;
@@ -39,6 +40,11 @@ nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts);
 
 // The ledger folder a run of this study writes to (RunnerOptions::ledger_dir's rule).
 std::string ledger_dir_for(const StudySpec& spec, const RunnerOptions& opts);
+
+// This study's ledger records that describe its current runs (the same parameter hash, or the same
+// parameters by same_parameters, for the run and the pile it continues), in run order; *stale counts the
+// records of other parameter sets, which are left out.
+std::vector<nlohmann::json> current_records(const StudySpec& spec, const RunnerOptions& opts, std::size_t* stale = nullptr);
 
 // Aggregation alone (also used after runs): reads the run files, writes the summary files.
 nlohmann::json aggregate_study(const StudySpec& spec, const RunnerOptions& opts);

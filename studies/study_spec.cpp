@@ -242,7 +242,7 @@ std::vector<RunPoint> expand_points(const StudySpec& s, bool fast) {
     }
   }
   auto product = [&](const std::vector<std::pair<std::string, std::vector<std::string>>>& sw) {
-    std::vector<RunPoint> runs{RunPoint{set, ""}};
+    std::vector<RunPoint> runs{RunPoint{set, "", "", -1, false, ""}};
     for (const auto& [key, values] : sw) {
       std::vector<RunPoint> next;
       for (const auto& r : runs)

@@ -1,0 +1,188 @@
+// `magpile results ...`: what is built from the results ledger (results/<study>/<run>.json, studies/ledger.hpp):
+//   table <study>                    the study's ensemble table (per point: mean over realisations, sd, sem,
+//                                    within-run error; slopes with chi^2/dof and verdicts)
+//   protocol <continued> <grown>     the continued-pile protocol against the thesis's (docs/results.md)
+//   check <study> --candidate DIR    regression check of a new campaign's ledger against the references
+//                                    (exit 0 pass, 1 fail)
+//   docs                             docs/results.md from docs/results.md.in (--check: exit 1 if it differs)
+//   ingest <study.toml> --out DIR    give complete run files their records without running anything
+//   plot <study> -o fig.png          the ensemble figure of a study
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "app/command.hpp"
+#include "core/errors.hpp"
+#include "studies/ensemble_table.hpp"
+#include "studies/results_report.hpp"
+#include "studies/study_runner.hpp"
+
+namespace fs = std::filesystem;
+
+namespace magpile::app {
+namespace {
+
+struct Opts {
+  std::string study, other, candidate, tmpl = "docs/results.md.in", output, out_dir = "out/studies";
+  std::string studies_dir = "studies", ledger = "results";
+  double z_max = 3.0, margin = 1.0;
+  std::vector<std::string> observables;
+  bool json = false, check = false;
+};
+
+studies::RunnerOptions runner_options(const Opts& o) {
+  studies::RunnerOptions r;
+  r.ledger_dir = o.ledger;
+  r.out_dir = o.out_dir;
+  r.resolve = [](const std::string& preset, const std::vector<std::pair<std::string, std::string>>& kv) {
+    std::vector<std::string> texts;
+    for (const auto& [k, v] : kv) texts.push_back(k + "=" + v);
+    return Params::resolve(full_schema(), preset, std::nullopt, texts).to_json();
+  };
+  return r;
+}
+
+studies::StudySpec named_study(const Opts& o, const std::string& name) {
+  const fs::path p = name.ends_with(".toml") ? fs::path(name) : fs::path(o.studies_dir) / (name + ".toml");
+  if (!fs::exists(p)) throw InputError("no study file '" + p.string() + "' (give a study name from --studies " + o.studies_dir + " or a .toml path)");
+  return studies::load_study(p.string());
+}
+
+void need_ledger(const std::string& dir) {
+  if (!fs::is_directory(dir)) throw InputError("results ledger folder '" + dir + "' does not exist");
+}
+
+void table(const Opts& o) {
+  need_ledger(o.ledger);
+  const auto spec = named_study(o, o.study);
+  std::size_t stale = 0;
+  auto t = studies::ensemble_table(spec, studies::current_records(spec, runner_options(o), &stale));
+  t["stale_records"] = stale;
+  if (o.json) return print_json(t);
+  std::cout << "# " << spec.name << ": " << spec.title << "\n\n" << studies::ensemble_markdown(t);
+  if (stale) std::cout << "\n(" << stale << " records of other parameter sets left out)\n";
+}
+
+void protocol(const Opts& o) {
+  need_ledger(o.ledger);
+  const auto c = named_study(o, o.study), g = named_study(o, o.other);
+  const auto r = runner_options(o);
+  const auto cmp = studies::protocol_comparison(c, studies::current_records(c, r), g, studies::current_records(g, r), o.margin);
+  if (o.json) return print_json(cmp);
+  std::cout << studies::protocol_markdown(cmp);
+}
+
+int check(const Opts& o) {
+  need_ledger(o.ledger);
+  need_ledger(o.candidate);
+  const auto spec = named_study(o, o.study);
+  auto r = runner_options(o);
+  const auto ref = studies::current_records(spec, r);
+  // The candidate may have been run in fast mode or with other seeds: its records are taken as they are.
+  const auto cand = studies::Ledger(o.candidate).records(spec.name);
+  if (cand.empty()) throw InputError("results check: the candidate ledger '" + o.candidate + "' has no records of study " + spec.name);
+  const auto chk = studies::regression_check(spec, cand, ref, o.z_max, o.observables);
+  if (o.json) print_json(chk);
+  else std::cout << studies::regression_markdown(chk);
+  return chk["pass"].get<bool>() ? 0 : 1;
+}
+
+int docs(const Opts& o) {
+  need_ledger(o.ledger);
+  std::ifstream in(o.tmpl);
+  if (!in) throw InputError("cannot read the results template '" + o.tmpl + "'");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = studies::results_document(ss.str(), o.ledger, o.studies_dir, runner_options(o));
+  const std::string target = o.output.empty() ? (fs::path(o.tmpl).replace_extension("").string()) : o.output;
+  if (o.check) {
+    std::ifstream cur(target);
+    std::stringstream cs;
+    cs << cur.rdbuf();
+    const bool same = cur && cs.str() == text;
+    if (o.json) print_json({{"file", target}, {"up_to_date", same}});
+    else std::cout << target << (same ? " is what the ledger generates\n" : " differs from what the ledger generates: run `magpile results docs`\n");
+    return same ? 0 : 1;
+  }
+  const std::string tmp = target + ".tmp";
+  std::ofstream(tmp) << text;
+  fs::rename(tmp, target);
+  if (o.json) print_json({{"file", target}, {"bytes", text.size()}});
+  else std::cout << "wrote " << target << "\n";
+  return 0;
+}
+
+void ingest(const Opts& o) {
+  const auto spec = studies::load_study(o.study);
+  auto r = runner_options(o);
+  r.record_only = true;
+  r.ledger_dir = o.ledger;
+  const auto out = studies::run_study(spec, r);
+  if (o.json) return print_json(out);
+  std::cout << "recorded " << out["recorded"].size() << " run(s) of " << spec.name << " in " << out["ledger"].get<std::string>() << "\n";
+}
+
+void plot(const Opts& o) {
+  need_ledger(o.ledger);
+  const auto spec = named_study(o, o.study);
+  const auto t = studies::ensemble_table(spec, studies::current_records(spec, runner_options(o)));
+  const std::string png = o.output.empty() ? spec.name + "_ensemble.png" : o.output;
+  const std::string js = png + ".json.tmp";
+  std::ofstream(js) << t.dump();
+  const fs::path script = fs::path(spec.path).parent_path() / "plot_ensemble.py";
+  const std::string cmd = std::string(MAGPILE_PYTHON) + " '" + script.string() + "' '" + js + "' '" + png + "'";
+  const int rc = std::system(cmd.c_str());
+  fs::remove(js);
+  if (rc != 0) throw RunError("plotting failed: " + cmd);
+  if (o.json) print_json({{"figure", png}});
+  else std::cout << "wrote " << png << "\n";
+}
+
+const RegisterCommand reg("results", [](CLI::App& root) {
+  auto o = std::make_shared<Opts>();
+  auto* cmd = root.add_subcommand("results", "tables, figures, checks and docs from the results ledger (results/)");
+  cmd->require_subcommand(1);
+  auto common = [o](CLI::App* c) {
+    c->add_option("--ledger", o->ledger, "results ledger folder")->capture_default_str();
+    c->add_option("--studies", o->studies_dir, "folder of the study files")->capture_default_str();
+    c->add_flag("--json", o->json, "one JSON object on stdout");
+  };
+  auto* t = cmd->add_subcommand("table", "a study's ensemble table");
+  t->add_option("study", o->study, "study name (studies/<name>.toml) or file")->required();
+  common(t);
+  t->callback([o] { table(*o); });
+  auto* p = cmd->add_subcommand("protocol", "the continued-pile protocol against the thesis's, R by R");
+  p->add_option("continued", o->study, "the study with [base] (e.g. fig4_5)")->required();
+  p->add_option("grown", o->other, "the study of piles grown from empty (e.g. protocol_check)")->required();
+  p->add_option("--margin", o->margin, "equivalence margin of the verdict [deg]")->capture_default_str()->check(CLI::PositiveNumber);
+  common(p);
+  p->callback([o] { protocol(*o); });
+  auto* c = cmd->add_subcommand("check", "regression check of a candidate ledger against the references (exit 1 on failure)");
+  c->add_option("study", o->study, "study name or file")->required();
+  c->add_option("--candidate", o->candidate, "ledger folder of the new runs (e.g. out/studies/<study>-fast/ledger)")->required();
+  c->add_option("--z-max", o->z_max, "largest |z| that passes")->capture_default_str()->check(CLI::PositiveNumber);
+  c->add_option("--observable", o->observables, "observables to compare (default alpha_r_deg, lambda_d, roughness_d)");
+  common(c);
+  c->callback([o] { if (const int rc = check(*o)) throw ExitCode(rc); });
+  auto* d = cmd->add_subcommand("docs", "write docs/results.md from its template and the ledger");
+  d->add_option("--template", o->tmpl, "template")->capture_default_str();
+  d->add_option("-o,--output", o->output, "output (default: the template's name without .in)");
+  d->add_flag("--check", o->check, "write nothing; exit 1 if the file differs from what the ledger generates");
+  common(d);
+  d->callback([o] { if (const int rc = docs(*o)) throw ExitCode(rc); });
+  auto* i = cmd->add_subcommand("ingest", "record complete run files of a study in the ledger, running nothing");
+  i->add_option("study", o->study, "study file")->required()->check(CLI::ExistingFile);
+  i->add_option("--out", o->out_dir, "the output folder the runs are in")->capture_default_str();
+  common(i);
+  i->callback([o] { ingest(*o); });
+  auto* pl = cmd->add_subcommand("plot", "the ensemble figure of a study");
+  pl->add_option("study", o->study, "study name or file")->required();
+  pl->add_option("-o,--output", o->output, "PNG file");
+  common(pl);
+  pl->callback([o] { plot(*o); });
+});
+
+}  // namespace
+}  // namespace magpile::app

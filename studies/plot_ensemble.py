@@ -1,0 +1,71 @@
+#!/usr/bin/env python3
+"""Draw a study's ensemble figure from its ensemble table (`magpile results table --json`, or
+ensemble.json written by `magpile study run`).
+
+Usage: plot_ensemble.py table.json figure.png
+
+Panels: alpha_r, roughness, lambda and F_net in the bulk against the study's x. Each realisation is a small
+grey point; the ensemble mean carries its realisation sem as the error bar. A fitted slope of [compare] is
+drawn over its x range with the thesis's slope beside it, and the verdict is written under the panel.
+"""
+import json
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+PANELS = [
+    ("alpha_r_deg", "angle of repose $\\alpha_r$ [deg]"),
+    ("roughness_d", "surface roughness [d]"),
+    ("lambda_d", "decay length $\\lambda$ of $v(z)$ at $L/4$ [d]"),
+    ("F_net_bulk_Fv", "$F_{net}/F_v$ in the bulk (0.2-0.8 H)"),
+]
+
+
+def main(table_path, png):
+    with open(table_path) as f:
+        t = json.load(f)
+    pts = [p for p in t["points"] if p["point"] != "base" and p.get("x") is not None]
+    pts.sort(key=lambda p: p["x"])
+    fig, axes = plt.subplots(2, 2, figsize=(10, 7.5), constrained_layout=True)
+    for ax, (key, label) in zip(axes.flat, PANELS):
+        xs, ms, es = [], [], []
+        for p in pts:
+            o = p["observables"][key]
+            if o["mean"] is None:
+                continue
+            xs.append(p["x"])
+            ms.append(o["mean"])
+            es.append(o["sem"] if o["sem"] is not None else 0.0)
+        if not xs:
+            ax.text(0.5, 0.5, "no data", transform=ax.transAxes, ha="center")
+        else:
+            ax.errorbar(xs, ms, yerr=es, fmt="o", color="C0", capsize=3, label="mean over realisations $\\pm$ sem")
+        for fit in t.get("fits", []):
+            if fit["observable"] != key or fit.get("value") is None:
+                continue
+            sel = [(x, m) for x, m in zip(xs, ms) if x >= fit["x_min"]]
+            if len(sel) < 2:
+                continue
+            x0 = sum(x for x, _ in sel) / len(sel)
+            y0 = sum(m for _, m in sel) / len(sel)
+            lo, hi = min(x for x, _ in sel), max(x for x, _ in sel)
+            ax.plot([lo, hi], [y0 + fit["value"] * (lo - x0), y0 + fit["value"] * (hi - x0)], "-", color="C1",
+                    label="fit: %.3f $\\pm$ %.3f per unit x" % (fit["value"], fit["error"] or 0))
+            ax.plot([lo, hi], [y0 + fit["thesis"] * (lo - x0), y0 + fit["thesis"] * (hi - x0)], "--", color="k",
+                    label="thesis slope %.2f (through the same centre)" % fit["thesis"])
+            ax.set_title("slope over x >= %g: %s" % (fit["x_min"], fit["verdict"]), fontsize=9)
+        ax.set_xlabel(t.get("x") or "x")
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+        if xs:
+            ax.legend(fontsize=7, loc="best")
+    n = max((p["realisations"] for p in pts), default=0)
+    fig.suptitle("%s: %s (%d realisations per point at most)" % (t["study"], t.get("title", ""), n), fontsize=10)
+    fig.savefig(png, dpi=120)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1], sys.argv[2])

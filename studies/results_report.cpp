@@ -1,0 +1,245 @@
+#include "studies/results_report.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+#include "core/errors.hpp"
+#include "slipmodel/ensemble.hpp"
+#include "studies/ensemble_table.hpp"
+
+namespace fs = std::filesystem;
+
+namespace magpile::studies {
+namespace {
+
+nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+double get(const nlohmann::json& obj, const std::string& key) {
+  if (!obj.contains(key) || !obj[key].is_number()) return NAN;
+  return obj[key].get<double>();
+}
+
+std::string fmt(const nlohmann::json& v, int prec) {
+  if (!v.is_number()) return "-";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.*f", prec, v.get<double>());
+  return b;
+}
+
+// The records at R (magnet.R) of a study, or its base piles when base is true.
+std::vector<const nlohmann::json*> at_R(const std::vector<nlohmann::json>& recs, double R, bool base) {
+  std::vector<const nlohmann::json*> out;
+  for (const auto& r : recs) {
+    const bool is_base = r.value("point", std::string()) == "base";
+    if (base != is_base) continue;
+    if (!base) {
+      const auto& sw = r["swept"];
+      if (!sw.contains("magnet.R") || !sw["magnet.R"].is_number() || sw["magnet.R"].get<double>() != R) continue;
+    }
+    out.push_back(&r);
+  }
+  return out;
+}
+
+std::vector<double> field(const std::vector<const nlohmann::json*>& recs, const char* group, const char* key) {
+  std::vector<double> v;
+  for (const auto* r : recs) v.push_back(get((*r)[group], key));
+  return v;
+}
+
+double mean_finite(const std::vector<double>& v) { return slip::ensemble(v).mean; }
+
+}  // namespace
+
+nlohmann::json protocol_comparison(const StudySpec& continued, const std::vector<nlohmann::json>& crec,
+                                   const StudySpec& grown, const std::vector<nlohmann::json>& grec, double margin) {
+  std::vector<double> Rs;
+  for (const auto& r : crec)
+    if (r["swept"].contains("magnet.R") && r["swept"]["magnet.R"].is_number()) {
+      const double R = r["swept"]["magnet.R"].get<double>();
+      if (std::find(Rs.begin(), Rs.end(), R) == Rs.end()) Rs.push_back(R);
+    }
+  std::sort(Rs.begin(), Rs.end());
+  // The base piles' CPU time is shared by every point of their realisation.
+  const auto bases = at_R(crec, 0, true);
+  const double base_cpu = mean_finite(field(bases, "cost", "cpu_s"));
+  std::size_t points_per_base = 0;
+  for (const auto& [k, v] : continued.sweep)
+    if (k == "magnet.R") points_per_base = v.size();
+  nlohmann::json rows = nlohmann::json::array();
+  for (double R : Rs) {
+    const auto c = at_R(crec, R, false);
+    // At R = 0 the thesis's protocol is the continued study's base piles (grown from empty at R = 0).
+    const auto g = R == 0 && at_R(grec, 0, false).empty() ? bases : at_R(grec, R, false);
+    if (g.empty()) continue;
+    const auto ca = field(c, "observables", "alpha_r_deg"), ga = field(g, "observables", "alpha_r_deg");
+    const auto ce = slip::ensemble(ca, field(c, "observables", "alpha_r_sem_deg"));
+    const auto ge = slip::ensemble(ga, field(g, "observables", "alpha_r_sem_deg"));
+    const auto w = slip::welch_test(ca, ga);
+    const double diff = ce.mean - ge.mean, comb = std::hypot(ce.sem, ge.sem);
+    const double c_cpu = mean_finite(field(c, "cost", "cpu_s")), g_cpu = mean_finite(field(g, "cost", "cpu_s"));
+    const double c_total = c_cpu + (points_per_base > 0 ? base_cpu / double(points_per_base) : NAN);
+    rows.push_back({{"R", R},
+                    {"grown", {{"study", R == 0 && g == bases ? continued.name + " (base piles)" : grown.name}, {"n", ge.n},
+                               {"mean", num(ge.mean)}, {"sd", num(ge.sd)}, {"sem", num(ge.sem)}, {"within_sem", num(ge.within_sem)}}},
+                    {"continued", {{"study", continued.name}, {"n", ce.n}, {"mean", num(ce.mean)}, {"sd", num(ce.sd)},
+                                   {"sem", num(ce.sem)}, {"within_sem", num(ce.within_sem)}}},
+                    {"difference", num(diff)},
+                    {"combined_sem", num(comb)},
+                    {"z", num(comb > 0 ? diff / comb : NAN)},
+                    {"within_2_combined_sem", std::isfinite(diff) && std::isfinite(comb) ? nlohmann::json(std::abs(diff) <= 2 * comb) : nlohmann::json(nullptr)},
+                    {"welch_p", num(w.p_value)},
+                    {"verdict", slip::verdict(diff, comb, 0.0, margin)},
+                    {"cpu_s", {{"grown", num(g_cpu)}, {"continued", num(c_cpu)}, {"continued_with_base_share", num(c_total)},
+                               {"ratio", num(c_total / g_cpu)}}}});
+  }
+  return {{"continued", continued.name}, {"grown", grown.name}, {"margin_deg", margin}, {"points_per_base", points_per_base},
+          {"base_cpu_s", num(base_cpu)}, {"rows", rows}};
+}
+
+std::string protocol_markdown(const nlohmann::json& cmp) {
+  std::ostringstream md;
+  md << "| R | thesis protocol: alpha_r [deg] (n) | sd | continued: alpha_r [deg] (n) | sd | difference [deg] | in combined sem | "
+        "Welch p | verdict (margin " << fmt(cmp["margin_deg"], 1) << " deg) | CPU per realisation, thesis / continued [s] | ratio |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : cmp["rows"]) {
+    const auto& g = r["grown"];
+    const auto& c = r["continued"];
+    md << "| " << fmt(r["R"], 0) << " | " << fmt(g["mean"], 2) << " ± " << fmt(g["sem"], 2) << " (" << g["n"] << ") | " << fmt(g["sd"], 2)
+       << " | " << fmt(c["mean"], 2) << " ± " << fmt(c["sem"], 2) << " (" << c["n"] << ") | " << fmt(c["sd"], 2) << " | "
+       << fmt(r["difference"], 2) << " | " << fmt(r["z"], 1) << " | " << fmt(r["welch_p"], 2) << " | " << r["verdict"].get<std::string>()
+       << " | " << fmt(r["cpu_s"]["grown"], 0) << " / " << fmt(r["cpu_s"]["continued_with_base_share"], 0) << " | "
+       << fmt(r["cpu_s"]["ratio"], 2) << " |\n";
+  }
+  return md.str();
+}
+
+nlohmann::json regression_check(const StudySpec& spec, const std::vector<nlohmann::json>& cand, const std::vector<nlohmann::json>& ref,
+                                double z_max, const std::vector<std::string>& observables) {
+  const std::vector<std::string> obs = observables.empty() ? std::vector<std::string>{"alpha_r_deg", "lambda_d", "roughness_d"} : observables;
+  for (const auto& o : obs) {
+    bool known = false;
+    for (const auto& c : ensemble_columns()) known = known || o == c.name;
+    if (!known) throw InputError("results check: unknown observable '" + o + "'");
+  }
+  const auto ct = ensemble_table(spec, cand), rt = ensemble_table(spec, ref);
+  std::map<std::string, const nlohmann::json*> rp;
+  for (const auto& p : rt["points"]) rp[p["point"].get<std::string>()] = &p;
+  nlohmann::json rows = nlohmann::json::array();
+  bool pass = true;
+  std::size_t compared = 0;
+  for (const auto& p : ct["points"]) {
+    const std::string point = p["point"];
+    if (!rp.count(point)) continue;
+    for (const auto& o : obs) {
+      const auto& c = p["observables"][o];
+      const auto& r = (*rp[point])["observables"][o];
+      const double mc = get(c, "mean"), mr = get(r, "mean"), sdr = get(r, "sd"), semr = get(r, "sem");
+      const double nc = get(c, "n");
+      const double scale = std::sqrt(sdr * sdr / std::max(nc, 1.0) + semr * semr);
+      const double z = (mc - mr) / scale;
+      nlohmann::json row{{"point", point}, {"observable", o}, {"candidate", num(mc)}, {"candidate_n", c["n"]}, {"reference", num(mr)},
+                         {"reference_sd", num(sdr)}, {"reference_n", r["n"]}, {"z", num(z)}};
+      if (!std::isfinite(z)) {
+        row["result"] = "not compared (a reference needs at least 2 realisations and both a finite value)";
+      } else {
+        ++compared;
+        const bool ok = std::abs(z) <= z_max;
+        pass = pass && ok;
+        row["result"] = ok ? "pass" : "FAIL";
+      }
+      rows.push_back(row);
+    }
+  }
+  if (compared == 0) pass = false;
+  return {{"study", spec.name}, {"z_max", z_max}, {"compared", compared}, {"pass", pass}, {"rows", rows}};
+}
+
+std::string regression_markdown(const nlohmann::json& chk) {
+  std::ostringstream md;
+  md << "| point | observable | candidate (n) | reference ± sd (n) | z | result |\n|---|---|---|---|---|---|\n";
+  for (const auto& r : chk["rows"])
+    md << "| " << r["point"].get<std::string>() << " | " << r["observable"].get<std::string>() << " | " << fmt(r["candidate"], 3) << " ("
+       << r["candidate_n"] << ") | " << fmt(r["reference"], 3) << " ± " << fmt(r["reference_sd"], 3) << " (" << r["reference_n"] << ") | "
+       << fmt(r["z"], 2) << " | " << r["result"].get<std::string>() << " |\n";
+  md << "\n" << (chk["pass"].get<bool>() ? "PASS" : "FAIL") << ": " << chk["compared"] << " comparisons, |z| <= " << fmt(chk["z_max"], 1) << "\n";
+  return md.str();
+}
+
+namespace {
+
+std::string inventory(const Ledger& ledger) {
+  std::ostringstream md;
+  md << "| study | records | realisations | commits | vector ISA | CPU time [h] |\n|---|---|---|---|---|---|\n";
+  for (const auto& s : ledger.studies()) {
+    const auto recs = ledger.records(s);
+    std::map<std::string, int> commits, isas;
+    std::map<int, int> reals;
+    double cpu = 0;
+    for (const auto& r : recs) {
+      ++commits[r["provenance"].value("git_commit", std::string("?")).substr(0, 7)];
+      ++isas[r["provenance"]["vector_isa"].is_string() ? r["provenance"]["vector_isa"].get<std::string>() : "?"];
+      ++reals[r.value("realisation", -1)];
+      const double c = get(r["cost"], "cpu_s");
+      if (std::isfinite(c)) cpu += c;
+    }
+    auto join = [](const auto& m) {
+      std::string o;
+      for (const auto& [k, n] : m) o += (o.empty() ? "" : ", ") + k;
+      return o;
+    };
+    md << "| " << s << " | " << recs.size() << " | " << reals.size() << " | " << join(commits) << " | " << join(isas) << " | "
+       << fmt(nlohmann::json(cpu / 3600.0), 1) << " |\n";
+  }
+  return md.str();
+}
+
+StudySpec study_named(const std::string& studies_dir, const std::string& name) {
+  const fs::path p = fs::path(studies_dir) / (name + ".toml");
+  if (!fs::exists(p)) throw InputError("results document: no study file " + p.string());
+  return load_study(p.string());
+}
+
+}  // namespace
+
+std::string results_document(const std::string& tmpl, const std::string& ledger_dir, const std::string& studies_dir,
+                             const RunnerOptions& base_opts) {
+  RunnerOptions opts = base_opts;
+  opts.ledger_dir = ledger_dir;
+  opts.fast = false;
+  const Ledger ledger(ledger_dir);
+  std::istringstream in(tmpl);
+  std::ostringstream out;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("@@", 0) != 0 || line.size() < 4 || line.compare(line.size() - 2, 2, "@@") != 0) {
+      out << line << "\n";
+      continue;
+    }
+    std::istringstream words(line.substr(2, line.size() - 4));
+    std::string what, a, b;
+    words >> what >> a >> b;
+    if (what == "study") {
+      const auto spec = study_named(studies_dir, a);
+      std::size_t stale = 0;
+      const auto recs = current_records(spec, opts, &stale);
+      if (recs.empty()) out << "*No records of `" << a << "` in the ledger yet.*\n";
+      else out << ensemble_markdown(ensemble_table(spec, recs));
+      if (stale) out << "\n(" << stale << " records of other parameter sets are not shown.)\n";
+    } else if (what == "protocol") {
+      const auto c = study_named(studies_dir, a), g = study_named(studies_dir, b);
+      const auto cmp = protocol_comparison(c, current_records(c, opts), g, current_records(g, opts), 1.0);
+      if (cmp["rows"].empty()) out << "*No R has records of both protocols yet.*\n";
+      else out << protocol_markdown(cmp);
+    } else if (what == "ledger") {
+      out << inventory(ledger);
+    } else {
+      throw InputError("results document template: unknown directive '" + line + "' (valid: @@study NAME@@, @@protocol CONTINUED GROWN@@, @@ledger@@)");
+    }
+  }
+  return out.str();
+}
+
+}  // namespace magpile::studies

@@ -1,0 +1,41 @@
+// What is built from the results ledger (docs/results.md): the validation of the continued-pile protocol
+// against the thesis's own, the regression check of a new campaign against stored references, and the
+// generated results document itself.
+#pragma once
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "studies/ledger.hpp"
+#include "studies/study_runner.hpp"
+#include "studies/study_spec.hpp"
+
+namespace magpile::studies {
+
+// The continued-pile protocol (`continued`: a study with [base]) against the thesis's protocol (`grown`:
+// each R grown from empty; at R = 0 the continued study's base piles are grown piles themselves), for
+// each R both have: the two ensembles of alpha_r, their difference in units of the combined sem, Welch's
+// p, the three-valued verdict of the difference against the equivalence margin, and the CPU time per
+// realisation of each protocol (the continued one with its share of the base pile).
+nlohmann::json protocol_comparison(const StudySpec& continued, const std::vector<nlohmann::json>& continued_records,
+                                   const StudySpec& grown, const std::vector<nlohmann::json>& grown_records, double margin_deg);
+std::string protocol_markdown(const nlohmann::json& cmp);
+
+// Regression check: for every point and observable both have, the candidate's ensemble mean against the
+// reference ensemble, z = (mean_c - mean_r) / sqrt(sd_r^2 / n_c + sem_r^2) (the reference's spread between
+// realisations sets the expected scatter of the candidate's mean, so one new run can be checked). Passes
+// when every |z| <= z_max. Observables: alpha_r_deg, lambda_d, roughness_d unless given.
+nlohmann::json regression_check(const StudySpec& spec, const std::vector<nlohmann::json>& candidate,
+                                const std::vector<nlohmann::json>& reference, double z_max,
+                                const std::vector<std::string>& observables = {});
+std::string regression_markdown(const nlohmann::json& check);
+
+// docs/results.md from its template: each line "@@study NAME@@" becomes that study's ensemble table and
+// fits, "@@protocol CONTINUED GROWN@@" the protocol comparison, "@@ledger@@" the ledger's inventory.
+// Studies are read from studies_dir/<NAME>.toml.
+// resolve: as RunnerOptions::resolve (the records are matched to each study's current parameter sets).
+std::string results_document(const std::string& template_text, const std::string& ledger_dir, const std::string& studies_dir,
+                             const RunnerOptions& opts);
+
+}  // namespace magpile::studies
