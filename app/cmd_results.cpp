@@ -27,15 +27,16 @@ namespace {
 struct Opts {
   std::string study, other, candidate, tmpl = "docs/results.md.in", output, out_dir = "out/studies";
   std::string studies_dir = "studies", ledger = "results";
-  double z_max = 3.0, margin = 1.0;
+  double family_alpha = 0.05, margin = 1.0;
   std::vector<std::string> observables;
-  bool json = false, check = false;
+  bool json = false, check = false, fast = false;
 };
 
 studies::RunnerOptions runner_options(const Opts& o) {
   studies::RunnerOptions r;
   r.ledger_dir = o.ledger;
   r.out_dir = o.out_dir;
+  r.fast = o.fast;
   r.resolve = [](const std::string& preset, const std::vector<std::pair<std::string, std::string>>& kv) {
     std::vector<std::string> texts;
     for (const auto& [k, v] : kv) texts.push_back(k + "=" + v);
@@ -83,7 +84,7 @@ int check(const Opts& o) {
   // The candidate may have been run in fast mode or with other seeds: its records are taken as they are.
   const auto cand = studies::Ledger(o.candidate).records(spec.name);
   if (cand.empty()) throw InputError("results check: the candidate ledger '" + o.candidate + "' has no records of study " + spec.name);
-  const auto chk = studies::regression_check(spec, cand, ref, o.z_max, o.observables);
+  const auto chk = studies::regression_check(spec, cand, ref, o.family_alpha, o.observables);
   if (o.json) print_json(chk);
   else std::cout << studies::regression_markdown(chk);
   return chk["pass"].get<bool>() ? 0 : 1;
@@ -148,6 +149,7 @@ const RegisterCommand reg("results", [](CLI::App& root) {
     c->add_option("--ledger", o->ledger, "results ledger folder")->capture_default_str();
     c->add_option("--studies", o->studies_dir, "folder of the study files")->capture_default_str();
     c->add_flag("--json", o->json, "one JSON object on stdout");
+    c->add_flag("--fast", o->fast, "the study's fast mode (its runs and parameter sets)");
   };
   auto* t = cmd->add_subcommand("table", "a study's ensemble table");
   t->add_option("study", o->study, "study name (studies/<name>.toml) or file")->required();
@@ -162,7 +164,8 @@ const RegisterCommand reg("results", [](CLI::App& root) {
   auto* c = cmd->add_subcommand("check", "regression check of a candidate ledger against the references (exit 1 on failure)");
   c->add_option("study", o->study, "study name or file")->required();
   c->add_option("--candidate", o->candidate, "ledger folder of the new runs (e.g. out/studies/<study>-fast/ledger)")->required();
-  c->add_option("--z-max", o->z_max, "largest |z| that passes")->capture_default_str()->check(CLI::PositiveNumber);
+  c->add_option("--alpha", o->family_alpha, "probability that an unchanged model fails the check (Bonferroni over the comparisons)")
+      ->capture_default_str()->check(CLI::Range(1e-9, 0.5));
   c->add_option("--observable", o->observables, "observables to compare (default alpha_r_deg, lambda_d, roughness_d)");
   common(c);
   c->callback([o] { if (const int rc = check(*o)) throw ExitCode(rc); });

@@ -11,6 +11,7 @@
 #include "continuum/flow_model.hpp"
 #include "core/errors.hpp"
 #include "core/h5.hpp"
+#include "slipmodel/ensemble.hpp"
 #include "slipmodel/fit_line.hpp"
 #include "slipmodel/fit_profile.hpp"
 #include "slipmodel/profile_failure.hpp"
@@ -173,7 +174,10 @@ PairedResult compare(const std::vector<DemRun>& runs_in, const Params& base, con
     s.push_back(std::max(pt.dem_alpha_err, 1e-6));
     ac.push_back(pt.cont_alpha);
   }
-  if (R.size() >= 3) {
+  std::vector<double> distinct = R;
+  std::sort(distinct.begin(), distinct.end());
+  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  if (distinct.size() >= 3) {
     const auto fd = slip::fit_line(R, a, s);
     res.dem_slope = fd.slope;
     res.dem_slope_err = slip::slope_err_with_scatter(fd);  // one pile per R: their scatter about the line counts
@@ -182,10 +186,10 @@ PairedResult compare(const std::vector<DemRun>& runs_in, const Params& base, con
     const auto fc = slip::fit_line(R, ac, {}, lo);
     res.cont_slope = fc.slope;
     res.cont_slope_err = fc.slope_err;
-    const double tol = opts.slope_tol + 2 * std::hypot(res.dem_slope_err, res.cont_slope_err);
-    res.slope_verdict = std::abs(res.dem_slope - res.cont_slope) <= tol ? "agrees" : "differs";
+    // Three outcomes (slipmodel/ensemble.hpp): a large error makes the comparison inconclusive, never agree.
+    res.slope_verdict = slip::verdict(res.dem_slope - res.cont_slope, std::hypot(res.dem_slope_err, res.cont_slope_err), 0.0, opts.slope_tol);
   } else {
-    res.slope_verdict = "needs >= 3 values of R";
+    res.slope_verdict = "needs >= 3 distinct values of R";
   }
   return res;
 }
@@ -223,7 +227,7 @@ std::string markdown_table(const PairedResult& res) {
   }
   md << "\nd alpha/dR (R >= " << res.opts.slope_R_min << "): DEM " << res.dem_slope << " +- " << res.dem_slope_err
      << ", continuum " << res.cont_slope << " +- " << res.cont_slope_err << " deg per unit R: " << res.slope_verdict
-     << " (tolerance " << res.opts.slope_tol << " + 2 sigma). Thesis (Fig 4.5): 0.50 deg per unit R; lambda(0) = 3.8 d (§4.2.7).\n";
+     << " (agrees: the 2 sigma interval of the difference within +-" << res.opts.slope_tol << "). Thesis (Fig 4.5): 0.50 deg per unit R; lambda(0) = 3.8 d (§4.2.7).\n";
   return md.str();
 }
 

@@ -21,7 +21,7 @@ namespace magpile::coupling {
 struct PairedOptions {
   double alpha_tol_deg = 3.0;    // |alpha_dem - alpha_cont|
   double lambda_tol_rel = 0.5;   // |lambda_dem - lambda_cont| / lambda_dem
-  double slope_tol = 0.3;        // deg per unit R, added to twice the combined standard error
+  double slope_tol = 0.3;        // deg per unit R: the band of the three-valued verdict (slipmodel/ensemble.hpp)
   double slope_R_min = 0.0;      // fit d alpha/dR over R >= this (the thesis: non-linear below R = 2)
   double excess_angle_deg = 0.5; // continuum flow tilt above alpha_max
   double depth_window = 0.8;     // fit profiles over depth <= this fraction of H

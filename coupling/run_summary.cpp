@@ -117,6 +117,16 @@ nlohmann::json summarize_dem_run(const std::string& path) {
   }
   if (run.dimension == 3) obs["wall_attraction_Fa_Fv"] = num(run.wall_attraction);
   obs["grains"] = r.doubles("/final/x").size();
+  // The thesis's Fig 4.13 plots the horizontal velocity against the normalised height at L/4: the
+  // horizontal component and its decay length are kept beside the speed's (a named variant).
+  if (r.exists("/profile/vx")) {
+    slip::Profile vx{run.profile.depth, r.doubles("/profile/vx"), r.exists("/profile/vx_sem") ? r.doubles("/profile/vx_sem") : std::vector<double>{}};
+    prof["vx_m_s"] = compact(vx.speed);
+    if (!vx.sem.empty()) prof["vx_sem_m_s"] = compact(vx.sem);
+    const auto lvx = slip::decay_length(vx, H);
+    obs["lambda_vx_d"] = lvx.found ? num(lvx.lambda) : nlohmann::json(nullptr);
+    obs["lambda_vx_err_d"] = lvx.found ? num(lvx.lambda_err) : nlohmann::json(nullptr);
+  }
   prof["depth_d"] = compact(run.profile.depth);
   prof["speed_m_s"] = compact(run.profile.speed);
   prof["speed_sem_m_s"] = compact(run.profile.sem);

@@ -58,9 +58,14 @@ TwoSample welch_test(const std::vector<double>& a, const std::vector<double>& b)
   r.z = r.difference / r.combined_sem;
   r.t = r.z;
   r.dof = (va + vb) * (va + vb) / (va * va / double(ea.n - 1) + vb * vb / double(eb.n - 1));
-  const boost::math::students_t dist(r.dof);
-  r.p_value = 2 * boost::math::cdf(boost::math::complement(dist, std::abs(r.t)));
+  r.p_value = student_t_two_sided_p(r.t, r.dof);
   return r;
+}
+
+double student_t_two_sided_p(double t, double dof) {
+  if (!std::isfinite(t) || !(dof > 0)) return kNaN;
+  const boost::math::students_t dist(dof);
+  return 2 * boost::math::cdf(boost::math::complement(dist, std::abs(t)));
 }
 
 Truncation mser_truncation(const std::vector<double>& y, std::size_t batch) {
@@ -91,7 +96,9 @@ Truncation mser_truncation(const std::vector<double>& y, std::size_t batch) {
   }
   double best = std::numeric_limits<double>::infinity();
   std::size_t best_d = 0;
-  for (std::size_t d = 0; d + 2 <= n; ++d) {
+  // Searched over the first half only: near the end of the series the statistic rests on a few batches and
+  // is small by chance. A minimum on the half's edge means the series is still settling there.
+  for (std::size_t d = 0; d <= n / 2; ++d) {
     const double m = double(n - d);
     const double ssd = suf2[d] - suf[d] * suf[d] / m;
     const double stat = ssd / (m * m);
@@ -100,8 +107,8 @@ Truncation mser_truncation(const std::vector<double>& y, std::size_t batch) {
       best_d = d;
     }
   }
-  tr.settled = best_d <= n / 2;
-  tr.first = start[std::min(best_d, n / 2)];
+  tr.settled = best_d < n / 2;
+  tr.first = start[best_d];
   return tr;
 }
 

@@ -43,14 +43,17 @@ struct TwoSample {
 };
 TwoSample welch_test(const std::vector<double>& a, const std::vector<double>& b);
 
+// Two-sided p value of Student's t with dof degrees of freedom (boost.math).
+double student_t_two_sided_p(double t, double dof);
+
 // MSER truncation (White 1997, "An effective truncation heuristic for bias reduction in simulation
 // output"; MSER-m of White, Cobb & Spratt 2000): the end of the initial transient of a time series is the
 // d that minimises sum_{i >= d} (y_i - mean_d)^2 / (n - d)^2, searched over batch means of m samples and
-// d <= n/2 (a minimum in the second half means the series has not settled). Returns the index of the
-// first kept sample, and whether the minimum lay in the first half.
+// d <= n/2 (a minimum on that edge means the series has not settled within its first half). Returns the
+// index of the first kept sample, and whether the minimum lay inside the first half.
 struct Truncation {
   std::size_t first = 0;  // index into the series
-  bool settled = false;   // the MSER minimum lay at d <= n/2
+  bool settled = false;   // the MSER minimum lay at d < n/2
 };
 Truncation mser_truncation(const std::vector<double>& y, std::size_t batch = 5);
 

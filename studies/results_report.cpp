@@ -118,54 +118,71 @@ std::string protocol_markdown(const nlohmann::json& cmp) {
 }
 
 nlohmann::json regression_check(const StudySpec& spec, const std::vector<nlohmann::json>& cand, const std::vector<nlohmann::json>& ref,
-                                double z_max, const std::vector<std::string>& observables) {
+                                double family_alpha, const std::vector<std::string>& observables) {
   const std::vector<std::string> obs = observables.empty() ? std::vector<std::string>{"alpha_r_deg", "lambda_d", "roughness_d"} : observables;
   for (const auto& o : obs) {
     bool known = false;
     for (const auto& c : ensemble_columns()) known = known || o == c.name;
     if (!known) throw InputError("results check: unknown observable '" + o + "'");
   }
-  const auto ct = ensemble_table(spec, cand), rt = ensemble_table(spec, ref);
-  std::map<std::string, const nlohmann::json*> rp;
-  for (const auto& p : rt["points"]) rp[p["point"].get<std::string>()] = &p;
+  // Per point and observable: the values of both ensembles.
+  auto values = [](const std::vector<nlohmann::json>& recs) {
+    std::map<std::string, std::map<std::string, std::vector<double>>> v;
+    for (const auto& r : recs)
+      for (const auto& c : ensemble_columns()) v[r.value("point", std::string("?"))][c.name].push_back(get(r["observables"], c.name));
+    return v;
+  };
+  const auto cv = values(cand), rv = values(ref);
   nlohmann::json rows = nlohmann::json::array();
-  bool pass = true;
-  std::size_t compared = 0;
-  for (const auto& p : ct["points"]) {
-    const std::string point = p["point"];
-    if (!rp.count(point)) continue;
+  std::vector<std::pair<std::size_t, double>> tested;  // row index, p
+  for (const auto& [point, cobs] : cv) {
+    if (!rv.count(point)) continue;
     for (const auto& o : obs) {
-      const auto& c = p["observables"][o];
-      const auto& r = (*rp[point])["observables"][o];
-      const double mc = get(c, "mean"), mr = get(r, "mean"), sdr = get(r, "sd"), semr = get(r, "sem");
-      const double nc = get(c, "n");
-      const double scale = std::sqrt(sdr * sdr / std::max(nc, 1.0) + semr * semr);
-      const double z = (mc - mr) / scale;
-      nlohmann::json row{{"point", point}, {"observable", o}, {"candidate", num(mc)}, {"candidate_n", c["n"]}, {"reference", num(mr)},
-                         {"reference_sd", num(sdr)}, {"reference_n", r["n"]}, {"z", num(z)}};
-      if (!std::isfinite(z)) {
-        row["result"] = "not compared (a reference needs at least 2 realisations and both a finite value)";
-      } else {
-        ++compared;
-        const bool ok = std::abs(z) <= z_max;
-        pass = pass && ok;
-        row["result"] = ok ? "pass" : "FAIL";
+      const auto c = slip::ensemble(cobs.at(o)), r = slip::ensemble(rv.at(point).at(o));
+      nlohmann::json row{{"point", point}, {"observable", o}, {"candidate", num(c.mean)}, {"candidate_n", c.n}, {"reference", num(r.mean)},
+                         {"reference_sd", num(r.sd)}, {"reference_n", r.n}};
+      // Two-sample t test with the pooled spread (the candidate's own where it has two or more realisations).
+      double t = NAN, dof = NAN, p = NAN;
+      if (c.n >= 1 && r.n >= 2 && std::isfinite(c.mean)) {
+        const double cs2 = c.n >= 2 ? c.sd * c.sd : 0.0;
+        dof = double(c.n + r.n - 2);
+        const double s2 = ((double(c.n) - 1) * cs2 + (double(r.n) - 1) * r.sd * r.sd) / dof;
+        const double se = std::sqrt(s2 * (1.0 / double(c.n) + 1.0 / double(r.n)));
+        if (se > 0) {
+          t = (c.mean - r.mean) / se;
+          p = slip::student_t_two_sided_p(t, dof);
+        }
       }
+      row["t"] = num(t);
+      row["dof"] = num(dof);
+      row["p_value"] = num(p);
+      if (!std::isfinite(p)) row["result"] = "not compared (needs 2 reference realisations and finite values)";
+      else tested.emplace_back(rows.size(), p);
       rows.push_back(row);
     }
   }
-  if (compared == 0) pass = false;
-  return {{"study", spec.name}, {"z_max", z_max}, {"compared", compared}, {"pass", pass}, {"rows", rows}};
+  // Bonferroni: each of the m comparisons at family_alpha / m, so that a rerun of an unchanged model fails
+  // the whole check with probability at most family_alpha.
+  const double per_row = tested.empty() ? 0.0 : family_alpha / double(tested.size());
+  bool pass = !tested.empty();
+  for (const auto& [i, p] : tested) {
+    const bool ok = p >= per_row;
+    pass = pass && ok;
+    rows[i]["result"] = ok ? "pass" : "FAIL";
+  }
+  return {{"study", spec.name}, {"family_alpha", family_alpha}, {"per_comparison_alpha", per_row}, {"compared", tested.size()},
+          {"pass", pass}, {"rows", rows}};
 }
 
 std::string regression_markdown(const nlohmann::json& chk) {
   std::ostringstream md;
-  md << "| point | observable | candidate (n) | reference ± sd (n) | z | result |\n|---|---|---|---|---|---|\n";
+  md << "| point | observable | candidate (n) | reference ± sd (n) | t | p | result |\n|---|---|---|---|---|---|---|\n";
   for (const auto& r : chk["rows"])
     md << "| " << r["point"].get<std::string>() << " | " << r["observable"].get<std::string>() << " | " << fmt(r["candidate"], 3) << " ("
        << r["candidate_n"] << ") | " << fmt(r["reference"], 3) << " ± " << fmt(r["reference_sd"], 3) << " (" << r["reference_n"] << ") | "
-       << fmt(r["z"], 2) << " | " << r["result"].get<std::string>() << " |\n";
-  md << "\n" << (chk["pass"].get<bool>() ? "PASS" : "FAIL") << ": " << chk["compared"] << " comparisons, |z| <= " << fmt(chk["z_max"], 1) << "\n";
+       << fmt(r["t"], 2) << " | " << fmt(r["p_value"], 4) << " | " << r["result"].get<std::string>() << " |\n";
+  md << "\n" << (chk["pass"].get<bool>() ? "PASS" : "FAIL") << ": " << chk["compared"] << " comparisons, each at p >= "
+     << fmt(chk["per_comparison_alpha"], 5) << " (family " << fmt(chk["family_alpha"], 3) << ", Bonferroni)\n";
   return md.str();
 }
 

@@ -22,12 +22,13 @@ nlohmann::json protocol_comparison(const StudySpec& continued, const std::vector
                                    const StudySpec& grown, const std::vector<nlohmann::json>& grown_records, double margin_deg);
 std::string protocol_markdown(const nlohmann::json& cmp);
 
-// Regression check: for every point and observable both have, the candidate's ensemble mean against the
-// reference ensemble, z = (mean_c - mean_r) / sqrt(sd_r^2 / n_c + sem_r^2) (the reference's spread between
-// realisations sets the expected scatter of the candidate's mean, so one new run can be checked). Passes
-// when every |z| <= z_max. Observables: alpha_r_deg, lambda_d, roughness_d unless given.
+// Regression check: for every point and observable both have, a two-sample t test of the candidate's
+// realisations against the reference's (pooled spread; one candidate run is tested against the
+// references' spread alone). Passes when every p value is at least family_alpha / m (Bonferroni over the
+// m comparisons: an unchanged model fails the whole check with probability <= family_alpha).
+// Observables: alpha_r_deg, lambda_d, roughness_d unless given.
 nlohmann::json regression_check(const StudySpec& spec, const std::vector<nlohmann::json>& candidate,
-                                const std::vector<nlohmann::json>& reference, double z_max,
+                                const std::vector<nlohmann::json>& reference, double family_alpha,
                                 const std::vector<std::string>& observables = {});
 std::string regression_markdown(const nlohmann::json& check);
 

@@ -20,3 +20,12 @@ set_tests_properties(study_quick_paired_fast PROPERTIES TIMEOUT 900 PROCESSORS 2
 # The 3D pile through the study runner, with the regression test of its angles.
 add_test(NAME study_3d_fast COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_3d_fast.sh $<TARGET_FILE:magpile> ${PROJECT_SOURCE_DIR})
 set_tests_properties(study_3d_fast PROPERTIES TIMEOUT 600 PROCESSORS 2)
+
+# Realisation ensembles end to end, and the regression check of angles and decay lengths against the stored
+# fast references (tests/reference/ledger-fast).
+add_test(NAME study_fig4_5_fast COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_fig4_5_fast.sh $<TARGET_FILE:magpile> ${PROJECT_SOURCE_DIR})
+set_tests_properties(study_fig4_5_fast PROPERTIES TIMEOUT 600 PROCESSORS 2)
+
+# docs/results.md is what the ledger generates (no result number typed by hand).
+add_test(NAME results_docs_generated COMMAND $<TARGET_FILE:magpile> results docs --check --template docs/results.md.in
+  --ledger results --studies studies WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
