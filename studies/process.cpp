@@ -1,12 +1,16 @@
 #include "studies/process.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 
 #include "core/errors.hpp"
 
@@ -21,9 +25,14 @@ pid_t spawn(const std::vector<std::string>& argv, const std::string& out_path, c
     if (v.rfind("OMPI_", 0) == 0 || v.rfind("PMIX_", 0) == 0 || v.rfind("PMI_", 0) == 0) continue;
     env.push_back(v);
   }
+  const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) throw RunError(std::string("fork failed: ") + std::strerror(errno));
   if (pid == 0) {
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) _exit(128 + SIGTERM);  // the runner died before prctl took effect
+    // The runner's handlers are not the run's: the run installs its own (checkpoint on a signal).
+    for (int sig : {SIGTERM, SIGINT, SIGHUP}) std::signal(sig, SIG_DFL);
     const int out = open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     const int err = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (out >= 0) dup2(out, 1);
@@ -39,9 +48,53 @@ pid_t spawn(const std::vector<std::string>& argv, const std::string& out_path, c
   return pid;
 }
 
+namespace {
+volatile std::sig_atomic_t g_stop_signal = 0;
+void record_signal(int sig) { g_stop_signal = sig; }
+}  // namespace
+
+int stop_signal() { return g_stop_signal; }
+
+StopSignals::StopSignals() {
+  g_stop_signal = 0;
+  struct sigaction sa {};
+  sa.sa_handler = record_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;  // no SA_RESTART: a signal interrupts waitpid
+  for (int sig : {SIGTERM, SIGINT, SIGHUP}) sigaction(sig, &sa, nullptr);
+}
+
+StopSignals::~StopSignals() {
+  for (int sig : {SIGTERM, SIGINT, SIGHUP}) std::signal(sig, SIG_DFL);
+}
+
+FolderLock::FolderLock(const std::string& dir) {
+  const std::string path = (std::filesystem::path(dir) / ".magpile.lock").string();
+  fd_ = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw InputError("cannot create the lock file '" + path + "': " + std::strerror(errno));
+  if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    std::ifstream in(path);
+    std::string holder;
+    std::getline(in, holder);
+    close(fd_);
+    fd_ = -1;
+    throw InputError("the study folder '" + dir + "' is in use by another study run (pid " + (holder.empty() ? "?" : holder) +
+                     "); wait for it to finish, or give this one another --out");
+  }
+  const std::string me = std::to_string(getpid()) + "\n";
+  if (ftruncate(fd_, 0) == 0 && write(fd_, me.data(), me.size()) < 0) {
+    // The pid is only a courtesy for the message above; the lock itself holds.
+  }
+}
+
+FolderLock::~FolderLock() {
+  if (fd_ >= 0) close(fd_);  // releases the lock
+}
+
 pid_t wait_any(int& exit_code) {
   int status = 0;
   const pid_t pid = waitpid(-1, &status, 0);
+  if (pid < 0 && errno == EINTR) return -1;
   if (pid < 0) throw RunError(std::string("waitpid failed: ") + std::strerror(errno));
   exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
   return pid;

@@ -7,10 +7,37 @@
 namespace magpile::studies {
 
 // Starts argv[0] with arguments argv, stdout to out_path, stderr to err_path. MPI launcher variables
-// are removed from the child's environment so that a rank's child does not think it is that rank.
+// are removed from the child's environment so that a rank's child does not think it is that rank. The
+// child gets SIGTERM when the runner dies, however it dies (it then writes a checkpoint and stops): no
+// run is left orphaned, writing on its own.
 pid_t spawn(const std::vector<std::string>& argv, const std::string& out_path, const std::string& err_path);
-// Waits for any child; returns its pid and sets exit_code (128 + signal if killed).
+// Waits for any child; returns its pid and sets exit_code (128 + signal if killed); -1 if a signal
+// interrupted the wait (the caller looks at stop_signal()).
 pid_t wait_any(int& exit_code);
+
+// While alive, SIGTERM, SIGINT and SIGHUP do not kill the runner: they are recorded (stop_signal()) and
+// interrupt wait_any, so the runner can pass them on to its runs and wait for their checkpoints.
+class StopSignals {
+ public:
+  StopSignals();
+  ~StopSignals();
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+};
+int stop_signal();  // 0: none received
+
+// An exclusive lock on a folder (flock on <dir>/.magpile.lock), held while alive: InputError naming the
+// folder if another process holds it. The kernel drops it when the holder dies, so it never goes stale.
+class FolderLock {
+ public:
+  explicit FolderLock(const std::string& dir);
+  ~FolderLock();
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
 // This executable's path (/proc/self/exe).
 std::string self_exe();
 

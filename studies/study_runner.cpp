@@ -3,6 +3,8 @@
 #include <mpi.h>
 
 #include <algorithm>
+#include <csignal>
+#include <cstdio>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -331,21 +333,43 @@ nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts) {
   if (opts.jobs < 1) throw InputError("--jobs must be >= 1, got " + std::to_string(opts.jobs));
   const MpiWorld mpi;
   const fs::path dir = study_dir(spec, opts);
-  fs::create_directories(dir);
+  {
+    std::error_code ec;
+    if (fs::exists(opts.out_dir, ec) && !fs::is_directory(opts.out_dir, ec))
+      throw InputError("--out '" + opts.out_dir + "' is a file, not a folder");
+  }
   const auto runs = expand(spec, opts.fast);
   const std::string exe = opts.exe.empty() ? self_exe() : opts.exe;
+  {  // The run command must be one the binary has, before anything runs.
+    std::string cmd = "'" + exe + "'";
+    for (const auto& w : spec.command) cmd += " '" + w + "'";
+    if (std::system((cmd + " --help >/dev/null 2>&1").c_str()) != 0) {
+      std::string words;
+      for (const auto& w : spec.command) words += (words.empty() ? "" : " ") + w;
+      throw InputError("study file '" + spec.path + "': [study] command = '" + words + "' is not a magpile command (see magpile --help)");
+    }
+  }
 
   // A named initial pile: checked before anything runs; a run of the study that grows it runs first
   // (on rank 0) and the others start from its /final configuration once it is complete.
   const auto initial = resolve_initial(spec, opts.fast, dir.string());
   std::string initial_hash;
   if (initial && initial->run_id.empty()) initial_hash = file_hash(initial->path);
+  // Every run's parameters resolved (so every sweep value checked) before the folder is made.
   auto hashes = run_hashes(spec, opts, runs, initial_hash);
   if (initial && !initial->run_id.empty() && !hashes.empty()) {  // runs continuing one of the study's own runs
     const auto grown = hashes.at(initial->run_id);
     hashes = run_hashes(spec, opts, runs, grown);
     hashes[initial->run_id] = grown;
   }
+  {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) throw InputError("cannot create the study folder '" + dir.string() + "': " + ec.message());
+  }
+  // One runner per study folder at a time; the runs die with the runner, a signal stops them cleanly.
+  const FolderLock lock(dir.string());
+  const StopSignals signals;
   const bool use_ledger = is_pile_study(spec) && !hashes.empty();
   const Ledger ledger(use_ledger ? ledger_dir_for(spec, opts) : std::string());
   auto base_of = [&](const RunPoint& r) {
@@ -359,10 +383,10 @@ nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts) {
   };
   // A record or a run file made with other parameters is never mixed in, nor silently replaced.
   std::vector<std::string> in_ledger, recorded;
-  if (use_ledger) {
+  if (!hashes.empty()) {
     std::vector<std::string> clash;
     for (const auto& r : runs) {
-      const auto rec = ledger.find(spec.name, r.id);
+      const auto rec = use_ledger ? ledger.find(spec.name, r.id) : std::nullopt;
       if (rec && !record_is_current(spec, opts, runs, hashes, ledger, r, *rec))
         clash.push_back("the ledger's record " + ledger.record_path(spec.name, r.id).string() + " has parameter hash " +
                         rec->value("param_hash", std::string("?")) + ", this study's run " + r.id + " has " + hashes.at(r.id));
@@ -374,7 +398,7 @@ nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts) {
         } catch (const InputError&) {
           fh = "unreadable";
         }
-        const bool same = fh == hashes.at(r.id) ||
+        const bool same = fh == hashes.at(r.id) || (fh == "unreadable" && !use_ledger) ||
                           (fh != "unreadable" && same_parameters(parameter_values(nlohmann::json::parse(H5Reader(f.string()).attr_string("/parameters", "json"))),
                                                                  parameter_values(opts.resolve(spec.preset, r.overrides)), r.overrides));
         if (!same)
@@ -391,7 +415,7 @@ nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts) {
     // the run and its record) get their records now.
     for (const auto& r : runs) {
       const fs::path f = dir / (r.id + ".h5");
-      if (!ledger.find(spec.name, r.id) && fs::exists(f) && records_run(f.string(), r, "dem.run")) {
+      if (use_ledger && !ledger.find(spec.name, r.id) && fs::exists(f) && records_run(f.string(), r, "dem.run")) {
         const auto [bid, bh] = base_of(r);
         if (ledger.append(make_record(spec, r, f.string(), file_hash(f.string(), bh), bid, bh))) recorded.push_back(r.id);
       }
@@ -466,13 +490,18 @@ nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts) {
   auto pool = [&](const std::vector<std::size_t>& list) {
     std::map<pid_t, std::size_t> running;
     std::size_t next = 0;
-    while (next < list.size() || !running.empty()) {
-      while (next < list.size() && static_cast<int>(running.size()) < opts.jobs) {
+    while ((next < list.size() && !stop_signal()) || !running.empty()) {
+      while (!stop_signal() && next < list.size() && static_cast<int>(running.size()) < opts.jobs) {
         const std::size_t i = list[next++];
         running[launch(i)] = i;
       }
       int code = 0;
       const pid_t pid = wait_any(code);
+      if (pid < 0) {  // a stop signal: pass it on; each run writes its checkpoint and exits
+        if (const int sig = stop_signal())
+          for (const auto& [child, i] : running) kill(child, sig);
+        continue;
+      }
       const auto it = running.find(pid);
       if (it == running.end()) continue;
       if (code != 0) failed.push_back(runs[it->second].id + " (exit " + std::to_string(code) + ", see " + (dir / (runs[it->second].id + ".log")).string() + ")");
@@ -490,7 +519,15 @@ nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts) {
       progress.update(static_cast<double>(++done));
     }
   };
+  auto stopped = [&] {
+    const int sig = stop_signal();
+    if (!sig) return;
+    std::fprintf(stderr, "magpile: study %s stopped by signal %d; the runs it stopped wrote checkpoints. Run the same command "
+                         "again to resume.\n", spec.name.c_str(), sig);
+    throw ExitCode{128 + sig};
+  };
   pool(first);
+  stopped();
   mpi.barrier();
   if (initial && !fs::exists(initial->path))
     throw RunError("the initial pile '" + initial->path + "' was not made" +
@@ -505,6 +542,7 @@ nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts) {
     ready.push_back(i);
   }
   pool(ready);
+  stopped();
   mpi.barrier();
   nlohmann::json out{{"study", spec.name}, {"fast", opts.fast}, {"dir", dir.string()}, {"runs", runs.size()},
                      {"ran", first.size() + todo.size() - std::min(failed.size(), first.size() + todo.size())}, {"skipped_complete", skipped}, {"not_selected", not_selected}, {"in_ledger", in_ledger}, {"recorded", recorded},

@@ -83,6 +83,24 @@ StudySpec load_study(const std::string& path) {
   s.path = path;
   const auto* st = t["study"].as_table();
   if (!st) throw InputError("study file '" + path + "' has no [study] section");
+  // A misspelt key would silently do nothing (a misspelt [fast] entry would launch the full study).
+  auto only_keys = [&](const toml::table* tab, const std::string& section, const std::vector<std::string>& valid) {
+    if (!tab) return;
+    for (const auto& [k, v] : *tab)
+      if (std::find(valid.begin(), valid.end(), std::string(k.str())) == valid.end()) {
+        std::string list;
+        for (const auto& x : valid) list += (list.empty() ? "" : ", ") + x;
+        throw InputError("study file '" + path + "': unknown key '" + std::string(k.str()) + "' in [" + section + "]; valid: " + list);
+      }
+  };
+  only_keys(st, "study", {"name", "title", "reproduces", "thesis", "expected_runtime", "command", "preset", "paired", "paired_R_min",
+                          "initial", "reuse", "realisations"});
+  only_keys(t["fast"].as_table(), "fast", {"set", "sweep", "initial", "realisations", "base_set"});
+  only_keys(t["base"].as_table(), "base", {"set"});
+  only_keys(t["aggregate"].as_table(), "aggregate", {"x", "columns"});
+  only_keys(t["plot"].as_table(), "plot", {"x_label", "y_label", "reference_x", "reference_y", "reference_column", "reference_label"});
+  if (const auto* c = t["compare"].as_table())
+    for (const auto& [k, v] : *c) only_keys(v.as_table(), "compare." + std::string(k.str()), {"slope", "mean", "tolerance", "x_min", "x_max"});
   s.name = (*st)["name"].value_or(std::string());
   if (s.name.empty()) throw InputError("study file '" + path + "': [study] name is required");
   s.title = (*st)["title"].value_or(std::string());
