@@ -190,6 +190,9 @@ ProfileFit fit_profile(const ProfileModel& m, const Profile& prof, const Profile
     const auto [lo, hi] = std::minmax_element(prof.depth.begin(), prof.depth.end());
     out.kink_resolved = r.converged && r.covariance_ok && out.kink_depth > *lo && out.kink_depth < *hi;
   }
+  const auto id = identify(m, r, prof.depth, opt.length_bound, opt.max_relative_error);
+  out.identified = id.identified;
+  out.reason = id.reason;
   for (std::size_t i = 0; i < prof.depth.size(); ++i) {
     out.fitted.push_back(m.value(r.p.data(), prof.depth[i]));
     out.residual.push_back(prof.speed[i] - out.fitted.back());
@@ -203,14 +206,14 @@ ModelSelection select_profile_model(const Profile& prof, const std::vector<std::
   for (const auto& name : models) s.fits.push_back(fit_profile(profile_model(name), prof, opt));
   double amin = std::numeric_limits<double>::infinity(), bmin = amin;
   for (std::size_t i = 0; i < s.fits.size(); ++i) {
+    if (!s.fits[i].identified) continue;
     const auto& r = s.fits[i].lsq;
-    if (!r.converged) continue;
     if (r.aic < amin) { amin = r.aic; s.best_aic = static_cast<int>(i); }
     if (r.bic < bmin) { bmin = r.bic; s.best_bic = static_cast<int>(i); }
   }
   double wsum = 0;
   for (const auto& fit : s.fits) {
-    const bool ok = fit.lsq.converged;
+    const bool ok = fit.identified;
     s.delta_aic.push_back(ok ? fit.lsq.aic - amin : kNaN);
     s.delta_bic.push_back(ok ? fit.lsq.bic - bmin : kNaN);
     s.akaike_weight.push_back(ok ? std::exp(-0.5 * s.delta_aic.back()) : 0.0);
