@@ -1,7 +1,5 @@
 #include "slipmodel/decay_length.hpp"
 
-#include <cmath>
-
 #include "core/errors.hpp"
 
 namespace magpile::slip {
@@ -22,19 +20,16 @@ DecayLength decay_length(const Profile& profile, double pile_height_d) {
   try {
     ProfileFitOptions o;
     o.absolute_sigma = !w.sem.empty();
+    o.length_bound = pile_height_d;  // a decay length longer than the pile is no decay within it
     const auto fit = fit_profile(profile_model(kDecayModel), w, o);
-    if (!fit.lsq.converged) {
-      d.reason = "the exponential fit did not converge";
-      return d;
-    }
-    if (!(fit.lambda > 0) || !std::isfinite(fit.lambda_err)) {
-      d.reason = "the exponential fit gave no finite positive lambda";
+    d.reduced_chi2 = fit.lsq.reduced_chi2;
+    if (!fit.identified) {
+      d.reason = "the exponential fit is not identified: " + fit.reason;
       return d;
     }
     d.found = true;
     d.lambda = fit.lambda;
     d.lambda_err = fit.lambda_err;
-    d.reduced_chi2 = fit.lsq.reduced_chi2;
     d.surface_speed = fit.surface_speed;
   } catch (const InputError& e) {
     d.reason = e.what();

@@ -6,9 +6,14 @@
 //   window   depths 0 <= z <= 0.8 H, H the pile height at x = L/4 (the lowest fifth is the sticky base's
 //            creep, which the exponential does not describe);
 //   model    exp (slipmodel/profile_exp.hpp), least squares weighted by the standard errors;
-//   error    the fit's covariance; an ensemble's lambda is the mean over realisations with their sem.
+//   error    the fit's covariance: the statistical error of one time-averaged profile (absolute when
+//            weighted; scaled by the reduced chi^2 for a profile without sem). It does not contain the
+//            scatter between realisations; an ensemble's lambda is the mean over realisations with
+//            their sem (the results ledger);
+//   found    only when the fit is identified (fit_identify.hpp), lambda bounded by the pile height H.
 // Other models and windows (`magpile fit`) are variants reported beside it under their own names.
 #pragma once
+#include <limits>
 #include <string>
 
 #include "slipmodel/fit_profile.hpp"
@@ -17,18 +22,22 @@ namespace magpile::slip {
 
 inline constexpr double kDecayWindowFraction = 0.8;  // of the pile height H
 inline constexpr const char* kDecayModel = "exp";
+// The definition in one line, for output files and the CLI.
+inline constexpr const char* kDecayDefinition =
+    "exp fit v0 exp(-z/lambda) to /profile/speed at x = L/4, least squares weighted by /profile/speed_sem, "
+    "depths 0 <= z <= 0.8 H (slipmodel/decay_length.hpp)";
 
 struct DecayLength {
   bool found = false;
-  std::string reason;  // why not found ("fewer than 4 points in the window", "fit did not converge", ...)
+  std::string reason;  // why not found ("fewer than 4 ... in the window", "... not identified: <rule>", ...)
   double lambda = 0, lambda_err = 0;  // [d]
-  double window_d = 0;                // the depth window's lower edge 0.8 H [d]
+  double window_d = 0;                // the window's deepest depth, 0.8 H [d]
   std::size_t points = 0;
-  double reduced_chi2 = 0;
+  double reduced_chi2 = std::numeric_limits<double>::quiet_NaN();  // also set when the fit ran but was not identified
   double surface_speed = 0;  // fitted v0 [m/s]
 };
 
-// profile in depth units of d; pile_height_d = H / d.
+// profile in depth units of d (sem empty: unweighted); pile_height_d = H / d.
 DecayLength decay_length(const Profile& profile, double pile_height_d);
 
 }  // namespace magpile::slip

@@ -1,4 +1,5 @@
-// Identification of profile fits (slipmodel/fit_identify.hpp): synthetic profiles of known shape with seeded noise are recovered
+// Identification of profile fits (slipmodel/fit_identify.hpp) and the decay length of a run
+// (slipmodel/decay_length.hpp): synthetic profiles of known shape with seeded noise are recovered
 // within 3 stated standard errors and identified; a Gaussian width an exponential profile cannot
 // show is not identified and not chosen by model selection; each identification rule on its own.
 #include <catch2/catch.hpp>
@@ -8,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "slipmodel/decay_length.hpp"
 #include "slipmodel/fit_identify.hpp"
 #include "slipmodel/fit_profile.hpp"
 
@@ -147,4 +149,32 @@ TEST_CASE("each identification rule on its own names its reason", "[fit]") {
   CHECK_THAT(identify(lm, k, z, 0).reason, Catch::Contains("outside the fitted depths"));
   k.p[1] = 4.0;
   CHECK(identify(lm, k, z, 0).identified);
+}
+
+TEST_CASE("decay length of a run: exp over 0-0.8 H, weighted, bounded by the pile height", "[fit]") {
+  std::mt19937_64 rng(11);
+  // H = 20 d: the definition's window holds the 32 bins above 16 d; below it a base creep that
+  // flattens the profile and would bias an exponential fit over the whole depth.
+  auto prof = synthetic("exp", kExp, rng);
+  for (std::size_t i = 0; i < prof.depth.size(); ++i)
+    if (prof.depth[i] > 16.0) prof.speed[i] += 2e-4;
+  const auto d = decay_length(prof, 20.0);
+  INFO(d.reason);
+  REQUIRE(d.found);
+  CHECK(d.points == 32);
+  CHECK(d.window_d == Approx(16.0));
+  CHECK(std::abs(d.lambda - kExp[1]) < 3 * d.lambda_err);
+  CHECK(d.reduced_chi2 == Approx(1.0).margin(0.6));
+
+  // A profile that barely decays over a shallow pile: lambda beyond H is no decay length of it.
+  Profile flat;
+  for (int i = 0; i < 16; ++i) {
+    flat.depth.push_back(0.25 + 0.5 * i);
+    flat.speed.push_back(1e-3 * std::exp(-flat.depth.back() / 40.0));
+    flat.sem.push_back(1e-6);
+  }
+  const auto f = decay_length(flat, 10.0);
+  CHECK_FALSE(f.found);
+  CHECK_THAT(f.reason, Catch::Contains("not identified") && Catch::Contains("pile depth"));
+  CHECK_FALSE(decay_length(flat, 0.0).found);
 }
