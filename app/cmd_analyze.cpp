@@ -1,12 +1,14 @@
-// `magpile analyze run.h5 [--json]`: the summary a physicist wants from one DEM pile run (issue 3):
-// alpha_r with its standard error (autocorrelation allowed for), roughness, the decay length of the
-// velocity profile at L/4 (exp fit, and the best model by BIC), the magnetic cancellation in the bulk,
-// and the event counts. Reads a dem.run file; writes nothing.
+// `magpile analyze run.h5 [--json]`: the summary a physicist wants from one DEM pile run: alpha_r with
+// its standard error (autocorrelation allowed for), roughness, the run's decay length by the one
+// definition (slipmodel/decay_length.hpp) with the exp and linexp4 variants beside it, the magnetic
+// cancellation in the bulk, and the event counts. Reads a dem.run file; writes nothing.
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <optional>
 
 #include "app/command.hpp"
+#include "app/decay_report.hpp"
 #include "core/errors.hpp"
 #include "core/h5.hpp"
 #include "coupling/dem_run.hpp"
@@ -17,7 +19,7 @@ namespace {
 
 struct Opts {
   std::string file;
-  double max_depth = 1e9;
+  std::optional<double> max_depth;
   bool json = false;
 };
 
@@ -28,6 +30,42 @@ double finite_mean(const std::vector<double>& v) {
   return n ? s / n : NAN;
 }
 
+// The run's decay length by the one definition (slipmodel/decay_length.hpp), then, as named variants
+// beside it, exp and linexp4 over 0-0.8 H (or 0 to --max-depth) with the one the identified fits prefer.
+void decay_lengths(const coupling::DemRun& dem, const Opts& o, nlohmann::json& j) {
+  const PileHeight h{true, dem.surface_height / dem.d, ""};
+  const auto lam = slip::decay_length(dem.profile, h.H_d);
+  j["decay_length"] = decay_length_json(lam, h);
+  // flat copies of the definition's lambda, the numbers a table or a regression test reads
+  j["lambda_exp_d"] = lam.found ? nlohmann::json(lam.lambda) : nlohmann::json(nullptr);
+  j["lambda_exp_err_d"] = lam.found ? nlohmann::json(lam.lambda_err) : nlohmann::json(nullptr);
+  j["exp_reduced_chi2"] = lam.reduced_chi2;
+
+  const double max_depth = o.max_depth ? *o.max_depth : slip::kDecayWindowFraction * h.H_d;
+  const auto w = slip::depth_window(dem.profile, 0.0, max_depth);
+  nlohmann::json v{{"depth_window_d", {0.0, max_depth}},
+                   {"depth_window_source", o.max_depth ? "--max-depth" : "the definition's 0-0.8 H"}};
+  if (w.depth.size() >= 5) {
+    slip::ProfileFitOptions fo;
+    fo.length_bound = h.H_d;
+    const auto sel = slip::select_profile_model(w, {"exp", "linexp4"}, fo);
+    nlohmann::json fits = nlohmann::json::object();
+    for (const auto& f : sel.fits) {
+      auto fj = identification_json(f);
+      fj["lambda_d"] = f.lambda;
+      fj["lambda_err_d"] = f.lambda_err;
+      fj["reduced_chi2"] = f.lsq.reduced_chi2;
+      fj["failure_depth_d"] = f.failure_depth;
+      fits[f.model->name] = fj;
+    }
+    v["fits"] = fits;
+    v["best_model_bic"] = sel.best_bic >= 0 ? sel.fits[static_cast<std::size_t>(sel.best_bic)].model->name : "none";
+  } else {
+    v["reason"] = "fewer than 5 sampled depth bins in the window";
+  }
+  j["decay_length_variants"] = v;
+}
+
 void run(const Opts& o) {
   const auto dem = coupling::read_dem_run(o.file);  // InputError for a missing, truncated or foreign file
   const H5Reader r(o.file);
@@ -36,22 +74,7 @@ void run(const Opts& o) {
                    {"pile_height_at_profile_d", dem.surface_height / dem.d}, {"solid_fraction", dem.solid_fraction}};
   if (dem.kappa > 0) j["F_net_bulk_over_F_v"] = -dem.kappa;
   if (r.exists("/magnetic/F_total")) j["F_total_mean_over_F_v"] = finite_mean(r.doubles("/magnetic/F_total"));
-  // Decay length: the exp fit, and the model the data prefer.
-  const auto w = slip::depth_window(dem.profile, 0.0, std::min(o.max_depth, 0.8 * dem.surface_height / dem.d));
-  if (w.depth.size() >= 5) {
-    const auto sel = slip::select_profile_model(w, {"exp", "linexp4"}, {});
-    const auto& e = sel.fits[0];
-    j["lambda_exp_d"] = e.lambda;
-    j["lambda_exp_err_d"] = e.lambda_err;
-    j["exp_reduced_chi2"] = e.lsq.reduced_chi2;
-    if (sel.best_bic >= 0) {
-      const auto& b = sel.fits[static_cast<std::size_t>(sel.best_bic)];
-      j["best_model_bic"] = b.model->name;
-      j["lambda_best_d"] = b.lambda;
-      j["lambda_best_err_d"] = b.lambda_err;
-      j["failure_depth_best_d"] = b.failure_depth;
-    }
-  }
+  decay_lengths(dem, o, j);
   // Events. The kinds are told apart by their numeric columns (docs/dem.md): a stop has a finite
   // /events/depth, a start has no fourth data column (NaN), an insertion has the grain diameter there.
   const H5Reader& rr = r;
@@ -108,7 +131,8 @@ const RegisterCommand reg("analyze", [](CLI::App& root) {
   auto o = std::make_shared<Opts>();
   auto* cmd = root.add_subcommand("analyze", "summary of a DEM pile run: alpha_r, roughness, decay length, cancellation, events");
   cmd->add_option("file", o->file, "DEM run file (kind dem.run)")->required();
-  cmd->add_option("--max-depth", o->max_depth, "fit the profile down to this depth [d] (default 0.8 H)");
+  cmd->add_option("--max-depth", o->max_depth,
+                  "fit the variant models down to this depth [d] (default 0.8 H; the run's lambda keeps the definition's window)");
   cmd->add_flag("--json", o->json, "one JSON object on stdout");
   cmd->callback([o] { run(*o); });
 });

@@ -1,10 +1,12 @@
-// `magpile fit`: slip-depth fits of a DEM velocity profile (issue 6; thesis §4.2.7, Fig 4.13).
+// `magpile fit`: slip-depth fits of a DEM velocity profile (thesis §4.2.7, Fig 4.13).
 //   magpile fit run.h5 --model exp|linexp|linexp4|expgauss|all [--min-depth d] [--max-depth d] [--json]
 //                      [--fraction f] [--quantity speed|vx] [--relative-weights] [--write fits.h5]
-// reads /profile/depth [d], /profile/speed [m/s] (or /profile/vx) and, if present, /profile/speed_sem
-// [m/s] (the weights; absent: unweighted), fits the models by weighted least squares, reports parameters with
-// standard errors, goodness of fit, AIC/BIC and failure depths; --write puts the results in a new
-// HDF5 file (docs/fits.md).
+// First, labelled as such, the run's decay length by the one definition (slipmodel/decay_length.hpp),
+// when the file is a DEM run with a pile height. Then the variants: the named models fitted to
+// /profile/depth [d], /profile/speed [m/s] (or /profile/vx) weighted by /profile/speed_sem [m/s] if
+// present, over the definition's window 0-0.8 H unless --min-depth/--max-depth set another, with
+// standard errors, identification (fit_identify.hpp), goodness of fit, AIC/BIC over the identified
+// fits and failure depths; --write puts the results in a new HDF5 file (docs/fits.md).
 // `magpile fit-line`: alpha_r(R) straight-line fit -> d alpha_r/dR [deg per unit R] with its error,
 // from --R/--alpha[/--alpha-err] lists or from datasets of an HDF5 file (--input).
 // The settings are the fit.* parameters (slipmodel/fit_params.hpp); the flags are shorthands.
@@ -14,6 +16,7 @@
 #include <iostream>
 
 #include "app/command.hpp"
+#include "app/decay_report.hpp"
 #include "core/errors.hpp"
 #include "core/h5.hpp"
 #include "slipmodel/fit_line.hpp"
@@ -69,7 +72,7 @@ nlohmann::json fit_json(const slip::ProfileFit& f, double dA, double dB, double 
   }
   nlohmann::json j{{"formula", m.formula}, {"params", params}, {"covariance", cov},
                    {"covariance_scaled_by_reduced_chi2", r.cov_scaled}, {"converged", r.converged},
-                   {"status", r.status_text}, {"starts", f.starts}, {"n", r.n}, {"chi2", r.chi2}, {"dof", r.dof},
+                   {"identified", f.identified}, {"reason", f.reason}, {"status", r.status_text}, {"starts", f.starts}, {"n", r.n}, {"chi2", r.chi2}, {"dof", r.dof},
                    {"reduced_chi2", r.reduced_chi2}, {"r2", r.r2}, {"p_value", r.p_value}, {"aic", r.aic},
                    {"aicc", r.aicc}, {"bic", r.bic}, {"delta_aic", dA}, {"delta_bic", dB}, {"akaike_weight", w},
                    {"surface_speed", value_error(f.surface_speed, f.surface_speed_err, "m s^-1")},
@@ -82,19 +85,41 @@ nlohmann::json fit_json(const slip::ProfileFit& f, double dA, double dB, double 
   return j;
 }
 
+// The variants' depth window: fit.min_depth / fit.max_depth where they are set (an explicit variant),
+// else the definition's 0-0.8 H when the file gives H, else the whole profile.
+struct Window {
+  double lo, hi;
+  std::string source;
+};
+
+Window variant_window(const slip::FitSettings& st, const Params& params, const PileHeight& h) {
+  const auto def = [&](const char* key) { return std::get<double>(params.schema().at(key).def); };
+  if (st.min_depth != def("fit.min_depth") || st.max_depth != def("fit.max_depth"))
+    return {st.min_depth, st.max_depth, "fit.min_depth, fit.max_depth"};
+  if (h.known) return {0.0, slip::kDecayWindowFraction * h.H_d, "the definition's 0-0.8 H"};
+  return {st.min_depth, st.max_depth, "no cut (no pile height in the file)"};
+}
+
 void write_fits(const std::string& path, const Params& params, const std::string& source, const slip::Profile& prof,
                 const std::string& quantity, std::size_t dropped, const slip::ModelSelection& sel, const slip::DataFailureDepth& fd,
-                const slip::FitSettings& st) {
+                const slip::FitSettings& st, const Window& win, const slip::DecayLength& lam, const PileHeight& h) {
   H5Writer w(path, "fit.profile", &params);
   w.dataset("/fit/input/depth", prof.depth, "d", "depths of the fitted profile points, below the free surface");
   w.dataset("/fit/input/speed", prof.speed, "m s^-1", "fitted speeds");
   if (!prof.sem.empty()) w.dataset("/fit/input/speed_sem", prof.sem, "m s^-1", "standard errors used as weights");
   w.attr("/fit", "source_file", source);
+  w.attr("/fit", "decay_length_definition", std::string(slip::kDecayDefinition));
+  w.attr("/fit", "decay_length_found", static_cast<std::int64_t>(lam.found));
+  w.attr("/fit", "decay_length_d", lam.found ? lam.lambda : NAN);
+  w.attr("/fit", "decay_length_err_d", lam.found ? lam.lambda_err : NAN);
+  w.attr("/fit", "decay_length_reason", lam.found ? std::string() : h.known ? lam.reason : h.why);
+  w.attr("/fit", "pile_height_d", h.known ? h.H_d : NAN);
   w.attr("/fit", "dropped_points", static_cast<std::int64_t>(dropped));
   w.attr("/fit", "quantity", quantity);
   w.attr("/fit", "failure_fraction", st.failure_fraction);
-  w.attr("/fit", "min_depth_d", st.min_depth);
-  w.attr("/fit", "max_depth_d", st.max_depth);
+  w.attr("/fit", "min_depth_d", win.lo);
+  w.attr("/fit", "max_depth_d", win.hi);
+  w.attr("/fit", "depth_window_source", win.source);
   w.attr("/fit", "best_aic", sel.best_aic >= 0 ? sel.fits[static_cast<std::size_t>(sel.best_aic)].model->name : "none");
   w.attr("/fit", "best_bic", sel.best_bic >= 0 ? sel.fits[static_cast<std::size_t>(sel.best_bic)].model->name : "none");
   w.attr("/fit", "failure_depth_data_d", fd.depth);
@@ -115,6 +140,8 @@ void write_fits(const std::string& path, const Params& params, const std::string
     w.dataset(g + "/residual", f.residual, "m s^-1", "data minus model");
     w.attr(g, "formula", m.formula);
     w.attr(g, "converged", static_cast<std::int64_t>(r.converged));
+    w.attr(g, "identified", static_cast<std::int64_t>(f.identified));
+    w.attr(g, "reason", f.reason);
     w.attr(g, "status", r.status_text);
     w.attr(g, "covariance_scaled_by_reduced_chi2", static_cast<std::int64_t>(r.cov_scaled));
     for (const auto& [name, v] : std::vector<std::pair<std::string, double>>{
@@ -134,6 +161,59 @@ void write_fits(const std::string& path, const Params& params, const std::string
   w.commit();
 }
 
+// The run's decay length by the definition, on /profile/speed with its sem whatever --quantity says.
+slip::DecayLength definition_of(const H5Reader& rd, const PileHeight& h) {
+  if (!h.known) return {};
+  slip::Profile p{read_1d(rd, "/profile/depth"), read_1d(rd, "/profile/speed"), {}};
+  if (rd.exists("/profile/speed_sem")) p.sem = read_1d(rd, "/profile/speed_sem");
+  return slip::decay_length(p, h.H_d);
+}
+
+void print_definition(const slip::DecayLength& lam, const PileHeight& h) {
+  std::cout << "decay length of the run (" << slip::kDecayDefinition << "):\n  ";
+  if (!h.known) {
+    std::cout << "not available: " << h.why << "\n";
+    return;
+  }
+  if (lam.found)
+    std::cout << "lambda = " << lam.lambda << " +- " << lam.lambda_err << " d";
+  else
+    std::cout << "not available: " << lam.reason;
+  std::cout << "   (H = " << h.H_d << " d, window 0-" << lam.window_d << " d, " << lam.points << " points, reduced chi2 "
+            << lam.reduced_chi2 << ")\n";
+}
+
+void print_variants(const slip::ModelSelection& sel, const slip::FitSettings& st, const slip::Profile& prof,
+                    std::size_t dropped, const Window& win) {
+  std::cout << "\nvariants (named models; not the run's lambda): " << prof.depth.size() << " points (" << dropped
+            << " NaN or unweighable dropped), depth window [" << win.lo << ", ";
+  if (win.hi >= 1e6) std::cout << "no cut";
+  else std::cout << win.hi;
+  std::cout << "] d (" << win.source << "), "
+            << (prof.sem.empty() ? "unweighted" : st.absolute_sigma ? "weighted by speed_sem (absolute)" : "weighted by speed_sem (relative)")
+            << "\n";
+  for (std::size_t i = 0; i < sel.fits.size(); ++i) {
+    const auto& f = sel.fits[i];
+    const auto& r = f.lsq;
+    std::cout << "\n" << f.model->name << ": " << f.model->formula
+              << (r.converged ? f.identified ? "" : "   [NOT IDENTIFIED: " + f.reason + "]" : "   [NOT CONVERGED: " + r.status_text + "]")
+              << "\n";
+    for (int j = 0; j < f.model->n_params(); ++j) {
+      const auto u = static_cast<std::size_t>(j);
+      std::cout << "  " << std::left << std::setw(8) << f.model->param_names[u] << " = " << std::setw(12) << r.p[u]
+                << " +- " << std::setw(12) << r.err[u] << " " << f.model->param_units[u] << "\n";
+    }
+    std::cout << "  chi2 = " << r.chi2 << ", dof = " << r.dof << ", reduced chi2 = " << r.reduced_chi2 << ", R2 = " << r.r2
+              << "\n  AIC = " << r.aic << " (dAIC " << sel.delta_aic[i] << ", weight " << sel.akaike_weight[i]
+              << "), BIC = " << r.bic << " (dBIC " << sel.delta_bic[i] << ")\n  failure depth (v = " << st.failure_fraction
+              << " v(0)) = " << f.failure_depth << " +- " << f.failure_depth_err << " d";
+    if (f.model->kink_index >= 0)
+      std::cout << "\n  kink depth = " << f.kink_depth << " +- " << f.kink_depth_err << " d"
+                << (f.kink_resolved ? "" : " (not resolved inside the data)");
+    std::cout << "\n";
+  }
+}
+
 void run_fit(const FitOpts& o) {
   Params params = resolve(o.p);
   if (o.model) params.set_value("fit.model", *o.model, "--model");
@@ -150,66 +230,50 @@ void run_fit(const FitOpts& o) {
   const std::string q = "/profile/" + o.quantity;
   slip::Profile all{read_1d(rd, "/profile/depth"), read_1d(rd, q), {}};
   if (rd.exists(q + "_sem")) all.sem = read_1d(rd, q + "_sem");
+  const PileHeight h = pile_height_of(o.input);
+  const slip::DecayLength lam = definition_of(rd, h);
+  const Window win = variant_window(st, params, h);
   std::size_t dropped = 0;
-  const slip::Profile prof = slip::depth_window(all, st.min_depth, st.max_depth, &dropped);
+  const slip::Profile prof = slip::depth_window(all, win.lo, win.hi, &dropped);
   std::vector<std::string> names;
   if (st.model == "all")
     for (const auto& m : slip::profile_models()) names.push_back(m.name);
   else
     names.push_back(st.model);
-  const slip::ProfileFitOptions fo{st.failure_fraction, st.absolute_sigma};
+  slip::ProfileFitOptions fo{st.failure_fraction, st.absolute_sigma};
+  if (h.known) fo.length_bound = h.H_d;
   for (const auto& n : names) {
     const auto k = static_cast<std::size_t>(slip::profile_model(n).n_params());
     if (prof.depth.size() <= k)
       throw InputError("file '" + o.input + "': " + std::to_string(prof.depth.size()) + " profile points in the depth window [" +
-                       std::to_string(st.min_depth) + ", " + std::to_string(st.max_depth) + "] d (" + std::to_string(dropped) +
+                       std::to_string(win.lo) + ", " + std::to_string(win.hi) + "] d (" + std::to_string(dropped) +
                        " dropped as NaN or with a non-positive speed_sem); model '" + n + "' needs at least " +
                        std::to_string(k + 1));
   }
   const auto sel = slip::select_profile_model(prof, names, fo);
   const auto fd = slip::failure_depth_from_data(prof.depth, prof.speed, st.failure_fraction,
                                                 slip::interpolation_from(st.interpolation));
-  if (o.write) write_fits(*o.write, params, o.input, prof, q, dropped, sel, fd, st);
+  if (o.write) write_fits(*o.write, params, o.input, prof, q, dropped, sel, fd, st, win, lam, h);
 
   const auto best = [&](int i) { return i >= 0 ? sel.fits[static_cast<std::size_t>(i)].model->name : std::string("none"); };
   if (o.json) {
     nlohmann::json fits = nlohmann::json::object();
     for (std::size_t i = 0; i < sel.fits.size(); ++i)
       fits[sel.fits[i].model->name] = fit_json(sel.fits[i], sel.delta_aic[i], sel.delta_bic[i], sel.akaike_weight[i]);
-    print_json({{"file", o.input}, {"quantity", q}, {"n_points", prof.depth.size()}, {"dropped_points", dropped}, {"depth_window_d", {st.min_depth, st.max_depth}},
-                {"weighted", !prof.sem.empty()}, {"absolute_sigma", st.absolute_sigma && !prof.sem.empty()},
-                {"failure_fraction", st.failure_fraction}, {"fits", fits}, {"best_aic", best(sel.best_aic)},
-                {"best_bic", best(sel.best_bic)},
+    print_json({{"file", o.input}, {"decay_length", decay_length_json(lam, h)}, {"quantity", q},
+                {"n_points", prof.depth.size()}, {"dropped_points", dropped}, {"depth_window_d", {win.lo, win.hi}},
+                {"depth_window_source", win.source}, {"weighted", !prof.sem.empty()},
+                {"absolute_sigma", st.absolute_sigma && !prof.sem.empty()}, {"failure_fraction", st.failure_fraction},
+                {"fits", fits}, {"best_aic", best(sel.best_aic)}, {"best_bic", best(sel.best_bic)},
                 {"failure_depth_data", {{"depth", fd.depth}, {"found", fd.found}, {"unit", "d"},
                                         {"surface_speed", fd.surface_speed}, {"interpolation", st.interpolation}}},
                 {"output", o.write ? nlohmann::json(*o.write) : nlohmann::json(nullptr)}});
     return;
   }
-  std::cout << "# " << o.input << ": " << prof.depth.size() << " points (" << dropped << " NaN or unweighable dropped), depth window ["
-            << st.min_depth << ", ";
-  if (st.max_depth >= 1e6) std::cout << "no cut";
-  else std::cout << st.max_depth;
-  std::cout << "] d, " << (prof.sem.empty() ? "unweighted" : st.absolute_sigma ? "weighted by speed_sem (absolute)" : "weighted by speed_sem (relative)")
-            << "\n";
-  for (std::size_t i = 0; i < sel.fits.size(); ++i) {
-    const auto& f = sel.fits[i];
-    const auto& r = f.lsq;
-    std::cout << "\n" << f.model->name << ": " << f.model->formula << (r.converged ? "" : "   [NOT CONVERGED: " + r.status_text + "]") << "\n";
-    for (int j = 0; j < f.model->n_params(); ++j) {
-      const auto u = static_cast<std::size_t>(j);
-      std::cout << "  " << std::left << std::setw(8) << f.model->param_names[u] << " = " << std::setw(12) << r.p[u]
-                << " +- " << std::setw(12) << r.err[u] << " " << f.model->param_units[u] << "\n";
-    }
-    std::cout << "  chi2 = " << r.chi2 << ", dof = " << r.dof << ", reduced chi2 = " << r.reduced_chi2 << ", R2 = " << r.r2
-              << "\n  AIC = " << r.aic << " (dAIC " << sel.delta_aic[i] << ", weight " << sel.akaike_weight[i]
-              << "), BIC = " << r.bic << " (dBIC " << sel.delta_bic[i] << ")\n  failure depth (v = " << st.failure_fraction
-              << " v(0)) = " << f.failure_depth << " +- " << f.failure_depth_err << " d";
-    if (f.model->kink_index >= 0)
-      std::cout << "\n  kink depth = " << f.kink_depth << " +- " << f.kink_depth_err << " d"
-                << (f.kink_resolved ? "" : " (not resolved inside the data)");
-    std::cout << "\n";
-  }
-  std::cout << "\nbest by AIC: " << best(sel.best_aic) << ", by BIC: " << best(sel.best_bic) << "\n"
+  std::cout << "# " << o.input << "\n";
+  print_definition(lam, h);
+  print_variants(sel, st, prof, dropped, win);
+  std::cout << "\nbest by AIC: " << best(sel.best_aic) << ", by BIC: " << best(sel.best_bic) << " (identified fits only)\n"
             << "failure depth from the data (" << st.interpolation << " interpolation): "
             << (fd.found ? std::to_string(fd.depth) + " d" : "not reached (v stays above the threshold)") << "\n";
   if (o.write) std::cout << "wrote " << *o.write << "\n";
@@ -281,8 +345,10 @@ const RegisterCommand reg("fit", [](CLI::App& root) {
   auto* cmd = root.add_subcommand("fit", "fit slip-depth models to a DEM velocity profile (/profile/* of an HDF5 file)");
   cmd->add_option("file", o->input, "HDF5 file with /profile/depth, /profile/speed [, /profile/speed_sem]")->required();
   cmd->add_option("--model", o->model, "exp, linexp, linexp4, expgauss or all (= fit.model)");
-  cmd->add_option("--min-depth", o->min_depth, "shallowest depth fitted [d] (= fit.min_depth)");
-  cmd->add_option("--max-depth", o->max_depth, "deepest depth fitted [d] (= fit.max_depth)");
+  cmd->add_option("--min-depth", o->min_depth,
+                  "shallowest depth of the variant fits [d] (= fit.min_depth; default: the definition's 0-0.8 H)");
+  cmd->add_option("--max-depth", o->max_depth,
+                  "deepest depth of the variant fits [d] (= fit.max_depth; default: the definition's 0-0.8 H)");
   cmd->add_option("--fraction", o->fraction, "failure depth where v = fraction v(0) (= fit.failure_fraction)");
   cmd->add_option("--quantity", o->quantity, "speed (/profile/speed, default) or vx (/profile/vx, the horizontal velocity)")
       ->capture_default_str();
