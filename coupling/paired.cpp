@@ -11,6 +11,7 @@
 #include "continuum/flow_model.hpp"
 #include "core/errors.hpp"
 #include "core/h5.hpp"
+#include "slipmodel/decay_length.hpp"
 #include "slipmodel/fit_line.hpp"
 #include "slipmodel/fit_profile.hpp"
 #include "slipmodel/profile_failure.hpp"
@@ -22,27 +23,14 @@ namespace {
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
 
-// The same exp fit on both sides: v0 exp(-z/lambda) over depths <= max_depth [d].
-bool fit_exp(const slip::Profile& prof, double max_depth, bool weighted, double& lambda, double& lambda_err,
-             double& failure, double& failure_err) {
-  slip::Profile p = prof;
-  if (!weighted) p.sem.clear();
-  std::size_t dropped = 0;
-  const auto w = slip::depth_window(p, 0.0, max_depth, &dropped);
-  if (w.depth.size() < 4) return false;
-  try {
-    slip::ProfileFitOptions o;
-    o.absolute_sigma = weighted;
-    const auto fit = slip::fit_profile(slip::profile_model("exp"), w, o);
-    if (!fit.lsq.converged) return false;
-    lambda = fit.lambda;
-    lambda_err = fit.lambda_err;
-    failure = fit.failure_depth;
-    failure_err = fit.failure_depth_err;
-    return std::isfinite(lambda) && lambda > 0;
-  } catch (const InputError&) {
-    return false;
-  }
+// The decay length by the one definition (slipmodel/decay_length.hpp) on both sides: the DEM's
+// profile weighted by its speed_sem, the continuum's (no sem) unweighted, each with its own column
+// height H_d (the continuum's is the DEM run's, continuum.height). NaN unless found; the reason then.
+std::string decay_length_of(const slip::Profile& prof, double H_d, double& lambda, double& lambda_err) {
+  const auto d = slip::decay_length(prof, H_d);
+  lambda = d.found ? d.lambda : NAN;
+  lambda_err = d.found ? d.lambda_err : NAN;
+  return d.reason;
 }
 
 // Depth where the profile first falls to 10% of its surface speed, read off the data (no model), within
@@ -130,8 +118,9 @@ PairedResult compare(const std::vector<DemRun>& runs_in, const Params& base, con
     pt.dem_alpha = run.alpha_deg;
     pt.dem_alpha_err = run.alpha_sem_deg;
     const double window = opts.depth_window * run.surface_height / run.d;
-    double unused = 0, unused_err = 0;
-    fit_exp(run.profile, window, true, pt.dem_lambda, pt.dem_lambda_err, unused, unused_err);
+    std::string no_lambda;
+    if (const auto why = decay_length_of(run.profile, pt.H_d, pt.dem_lambda, pt.dem_lambda_err); !why.empty())
+      no_lambda = "DEM: " + why;
     for (std::size_t i = 0; i < run.profile.depth.size(); ++i)
       if (std::isfinite(run.profile.speed[i])) {
         pt.dem_profile.depth.push_back(run.profile.depth[i]);
@@ -153,14 +142,18 @@ PairedResult compare(const std::vector<DemRun>& runs_in, const Params& base, con
         cp.speed.push_back(prof.v[i]);
       }
       pt.cont_profile = {cp.depth, cp.speed};
-      fit_exp(cp, window, false, pt.cont_lambda, pt.cont_lambda_err, unused, unused_err);
+      if (const auto why = decay_length_of(cp, p.real("continuum.height") / run.d, pt.cont_lambda, pt.cont_lambda_err);
+          !why.empty())
+        no_lambda += (no_lambda.empty() ? "continuum: " : "; continuum: ") + why;
       pt.cont_failure_flow = data_failure_depth(pt.cont_profile, window);
+    } else {
+      no_lambda += std::string(no_lambda.empty() ? "" : "; ") + "continuum: the column holds at every angle, no flow";
     }
     pt.alpha_verdict = std::abs(pt.dem_alpha - pt.cont_alpha) <= opts.alpha_tol_deg ? "agrees" : "differs";
     if (std::isfinite(pt.dem_lambda) && std::isfinite(pt.cont_lambda))
       pt.lambda_verdict = std::abs(pt.dem_lambda - pt.cont_lambda) <= opts.lambda_tol_rel * pt.dem_lambda ? "agrees" : "differs";
     else
-      pt.lambda_verdict = "no fit";
+      pt.lambda_verdict = "no lambda" + (no_lambda.empty() ? std::string() : " (" + no_lambda + ")");
     res.points.push_back(pt);
   }
 
@@ -239,9 +232,9 @@ void write_paired(const PairedResult& res, const Params& base, const std::string
   col("dem_alpha", [](const PairedPoint& p) { return p.dem_alpha; }, "deg", "DEM angle of repose alpha_r");
   col("dem_alpha_sem", [](const PairedPoint& p) { return p.dem_alpha_err; }, "deg", "its standard error");
   col("cont_alpha", [](const PairedPoint& p) { return p.cont_alpha; }, "deg", "continuum maximum stable angle");
-  col("dem_lambda", [](const PairedPoint& p) { return p.dem_lambda; }, "d", "DEM profile decay length (exp fit)");
+  col("dem_lambda", [](const PairedPoint& p) { return p.dem_lambda; }, "d", "DEM decay length (slipmodel/decay_length.hpp)");
   col("dem_lambda_err", [](const PairedPoint& p) { return p.dem_lambda_err; }, "d", "its standard error");
-  col("cont_lambda", [](const PairedPoint& p) { return p.cont_lambda; }, "d", "continuum steady-flow decay length (same fit)");
+  col("cont_lambda", [](const PairedPoint& p) { return p.cont_lambda; }, "d", "continuum steady-flow decay length (the same definition, unweighted)");
   col("dem_failure_depth", [](const PairedPoint& p) { return p.dem_failure; }, "d", "DEM depth where v first falls to 0.1 v(0) (read off the profile)");
   col("cont_failure_depth_static", [](const PairedPoint& p) { return p.cont_failure_static; }, "d", "continuum depth of first failure at alpha_max");
   col("cont_failure_depth_flow", [](const PairedPoint& p) { return p.cont_failure_flow; }, "d", "continuum flow depth where v = 0.1 v(0)");

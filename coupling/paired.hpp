@@ -2,10 +2,10 @@
 // parameters, calibrated from those runs (calibration.hpp), side by side.
 //
 // Per run (one R): DEM angle of repose alpha_r with its standard error; the DEM velocity profile's
-// exponential decay length lambda (slipmodel's exp fit) and failure depth (where v first falls to
+// decay length lambda (the one definition, slipmodel/decay_length.hpp) and failure depth (where v first falls to
 // 0.1 v(0), read off the profile); the continuum's maximum stable angle alpha_max and depth of first
 // failure (static Mohr-Coulomb), and the decay length and failure depth of its steady flow just above
-// alpha_max (the same fit and the same reading, on the same depth window). Across runs: d alpha/dR on both sides by line fits with uncertainties.
+// alpha_max (the same definition, unweighted, with the same H; the same reading on the same depth window). Across runs: d alpha/dR on both sides by line fits with uncertainties.
 // Each pair gets a verdict against the stated tolerances.
 #pragma once
 #include <string>
@@ -24,7 +24,7 @@ struct PairedOptions {
   double slope_tol = 0.3;        // deg per unit R, added to twice the combined standard error
   double slope_R_min = 0.0;      // fit d alpha/dR over R >= this (the thesis: non-linear below R = 2)
   double excess_angle_deg = 0.5; // continuum flow tilt above alpha_max
-  double depth_window = 0.8;     // fit profiles over depth <= this fraction of H
+  double depth_window = 0.8;     // read failure depths over depth <= this fraction of H (lambda: always the definition's 0.8 H)
   double kappa_default = 0.4;    // when no run measured F_net
 };
 
