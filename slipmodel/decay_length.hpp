@@ -1,8 +1,10 @@
-// The decay length of a run: the one definition magpile reports as lambda (analyze, the coupling, the
-// results ledger). Thesis §4.2.7 (Fig 4.13) fits v(z) = v0 exp(-z/lambda) to the time-averaged speed
-// against depth below the surface at x = L/4. magpile's definition, stated in full:
-//   profile  the DEM's /profile/speed (mean speed of the grains in 0.5 d depth bins, 3 d either side of
-//            x = L/4, time-averaged over the averaging window), with its standard errors /profile/speed_sem;
+// The decay length of a run: the one definition magpile reports as lambda (analyze, fit, the coupling,
+// the results ledger). Thesis §4.2.7 (Fig 4.13) reports a zero-field decay length of 3.8 d for the mean
+// velocity against depth at x = L/4, which "decayed exponentially with depth", without saying how it
+// was fitted (docs/fits.md sets the two side by side). magpile's definition, stated in full:
+//   profile  the DEM's /profile/speed (mean speed of the grains per depth bin of observables.depth_bin,
+//            1 d by default, in a column of half width observables.profile_halfwidth, 1 d, at x = L/4,
+//            time-averaged over the averaging window), with its standard errors /profile/speed_sem;
 //   window   depths 0 <= z <= 0.8 H, H the pile height at x = L/4 (the lowest fifth is the sticky base's
 //            creep, which the exponential does not describe);
 //   model    exp (slipmodel/profile_exp.hpp), least squares weighted by the standard errors;
