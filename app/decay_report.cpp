@@ -9,7 +9,8 @@ namespace magpile::app {
 PileHeight pile_height_of(const std::string& path) {
   PileHeight h;
   const H5Reader r(path);
-  if (r.attr_string("/", "kind") != "dem.run" || !r.exists("/final/x")) {
+  const bool dem_run = r.has_attr("/", "kind") && r.attr_is_string("/", "kind") && r.attr_string("/", "kind") == "dem.run";
+  if (!dem_run || !r.exists("/final/x")) {
     h.why = "not a DEM run file with a final configuration, so no pile height H";
     return h;
   }
