@@ -1,14 +1,21 @@
-// The decay length of a run: the one definition magpile reports as lambda (analyze, the coupling, the
-// results ledger). Thesis §4.2.7 (Fig 4.13) fits v(z) = v0 exp(-z/lambda) to the time-averaged speed
-// against depth below the surface at x = L/4. magpile's definition, stated in full:
-//   profile  the DEM's /profile/speed (mean speed of the grains in 0.5 d depth bins, 3 d either side of
-//            x = L/4, time-averaged over the averaging window), with its standard errors /profile/speed_sem;
+// The decay length of a run: the one definition magpile reports as lambda (analyze, fit, the coupling,
+// the results ledger). Thesis §4.2.7 (Fig 4.13) reports a zero-field decay length of 3.8 d for the mean
+// velocity against depth at x = L/4, which "decayed exponentially with depth", without saying how it
+// was fitted (docs/fits.md sets the two side by side). magpile's definition, stated in full:
+//   profile  the DEM's /profile/speed (mean speed of the grains per depth bin of observables.depth_bin,
+//            1 d by default, in a column of half width observables.profile_halfwidth, 1 d, at x = L/4,
+//            time-averaged over the averaging window), with its standard errors /profile/speed_sem;
 //   window   depths 0 <= z <= 0.8 H, H the pile height at x = L/4 (the lowest fifth is the sticky base's
 //            creep, which the exponential does not describe);
 //   model    exp (slipmodel/profile_exp.hpp), least squares weighted by the standard errors;
-//   error    the fit's covariance; an ensemble's lambda is the mean over realisations with their sem.
+//   error    the fit's covariance: the statistical error of one time-averaged profile (absolute when
+//            weighted; scaled by the reduced chi^2 for a profile without sem). It does not contain the
+//            scatter between realisations; an ensemble's lambda is the mean over realisations with
+//            their sem (the results ledger);
+//   found    only when the fit is identified (fit_identify.hpp), lambda bounded by the pile height H.
 // Other models and windows (`magpile fit`) are variants reported beside it under their own names.
 #pragma once
+#include <limits>
 #include <string>
 
 #include "slipmodel/fit_profile.hpp"
@@ -17,18 +24,22 @@ namespace magpile::slip {
 
 inline constexpr double kDecayWindowFraction = 0.8;  // of the pile height H
 inline constexpr const char* kDecayModel = "exp";
+// The definition in one line, for output files and the CLI.
+inline constexpr const char* kDecayDefinition =
+    "exp fit v0 exp(-z/lambda) to /profile/speed at x = L/4, least squares weighted by /profile/speed_sem, "
+    "depths 0 <= z <= 0.8 H (slipmodel/decay_length.hpp)";
 
 struct DecayLength {
   bool found = false;
-  std::string reason;  // why not found ("fewer than 4 points in the window", "fit did not converge", ...)
+  std::string reason;  // why not found ("fewer than 4 ... in the window", "... not identified: <rule>", ...)
   double lambda = 0, lambda_err = 0;  // [d]
-  double window_d = 0;                // the depth window's lower edge 0.8 H [d]
+  double window_d = 0;                // the window's deepest depth, 0.8 H [d]
   std::size_t points = 0;
-  double reduced_chi2 = 0;
+  double reduced_chi2 = std::numeric_limits<double>::quiet_NaN();  // also set when the fit ran but was not identified
   double surface_speed = 0;  // fitted v0 [m/s]
 };
 
-// profile in depth units of d; pile_height_d = H / d.
+// profile in depth units of d (sem empty: unweighted); pile_height_d = H / d.
 DecayLength decay_length(const Profile& profile, double pile_height_d);
 
 }  // namespace magpile::slip
