@@ -93,12 +93,24 @@ nlohmann::json ensemble_table(const StudySpec& spec, const std::vector<nlohmann:
 
   nlohmann::json fits = nlohmann::json::array();
   for (const auto& cmp : spec.compare) {
-    if (cmp.kind != "slope") continue;
-    const std::string obs = cmp.column;
+    // "name" or "name#tag" (several comparisons of one observable, e.g. lambda_d#R0).
+    const std::string obs = cmp.column.substr(0, cmp.column.find('#'));
     bool known = false;
     for (const auto& c : ensemble_columns()) known = known || obs == c.name;
     if (!known) continue;  // a per-file column of the older aggregate
-    nlohmann::json f{{"observable", obs}, {"x", xkey}, {"x_min", std::max(cmp.x_min, -1e300)}, {"thesis", cmp.expected},
+    if (cmp.kind == "mean") {
+      // Each point inside [x_min, x_max]: its ensemble mean against the thesis's value.
+      for (const auto& [id, p] : pts) {
+        if (!(p.x >= cmp.x_min && p.x <= cmp.x_max)) continue;
+        const auto& st = p.s.at(obs);
+        fits.push_back({{"observable", obs}, {"kind", "mean"}, {"point", id}, {"x", xkey}, {"x_min", p.x}, {"thesis", cmp.expected},
+                        {"tolerance", cmp.tolerance}, {"value", num(st.mean)}, {"error", num(st.sem)}, {"points", st.n},
+                        {"verdict", slip::verdict(st.mean, st.sem, cmp.expected, cmp.tolerance)}});
+      }
+      continue;
+    }
+    if (cmp.kind != "slope") continue;
+    nlohmann::json f{{"observable", obs}, {"kind", "slope"}, {"x", xkey}, {"x_min", std::max(cmp.x_min, -1e300)}, {"thesis", cmp.expected},
                      {"tolerance", cmp.tolerance}};
     std::vector<double> xs, ys, ss;
     for (const auto& [id, p] : pts) {
@@ -165,8 +177,14 @@ std::string ensemble_markdown(const nlohmann::json& t) {
        << fmt(o["F_net_bulk_Fv"]["mean"], 3) << " | " << fmt(p["cpu_s_mean"], 0) << " |\n";
   }
   if (!t["fits"].empty()) {
-    md << "\n| slope of | over | magpile | chi^2/dof | realisations' own slopes | thesis | tolerance | verdict |\n|---|---|---|---|---|---|---|---|\n";
+    md << "\n| comparison | over | magpile | chi^2/dof | realisations' own slopes | thesis | tolerance | verdict |\n|---|---|---|---|---|---|---|---|\n";
     for (const auto& f : t["fits"]) {
+      if (f.value("kind", std::string()) == "mean") {
+        md << "| " << f["observable"].get<std::string>() << " at " << f["point"].get<std::string>() << " | - | " << fmt(f["value"], 3) << " ± "
+           << fmt(f["error"], 3) << " | - | (n = " << f["points"] << ") | " << fmt(f["thesis"], 2) << " | " << fmt(f["tolerance"], 2) << " | "
+           << f["verdict"].get<std::string>() << " |\n";
+        continue;
+      }
       const auto& rs = f["realisation_slopes"];
       md << "| " << f["observable"].get<std::string>() << " | " << f["x"].get<std::string>() << " >= " << fmt(f["x_min"], 0) << " | "
          << fmt(f["value"], 3) << " ± " << fmt(f["error"], 3) << " | " << fmt(f["reduced_chi2"], 2) << " | " << fmt(rs["mean"], 3) << " ± "

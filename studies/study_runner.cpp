@@ -303,7 +303,7 @@ nlohmann::json aggregate_study(const StudySpec& spec, const RunnerOptions& opts)
     if (!verdicts.empty()) {
       md << "\n| comparison | group | magpile | ± | thesis | tolerance | verdict |\n|---|---|---|---|---|---|---|\n";
       for (const auto& v : verdicts)
-        if (v.contains("kind"))
+        if (v.contains("column"))
         md << "| " << v["kind"].get<std::string>() << " of " << v["column"].get<std::string>() << " | " << v["group"].get<std::string>()
            << " | " << v["value"] << " | " << v["uncertainty"] << " | " << v["thesis"] << " | " << v["tolerance"] << " | "
            << v["verdict"].get<std::string>() << " |\n";

@@ -29,3 +29,7 @@ set_tests_properties(study_fig4_5_fast PROPERTIES TIMEOUT 600 PROCESSORS 2)
 # docs/results.md is what the ledger generates (no result number typed by hand).
 add_test(NAME results_docs_generated COMMAND $<TARGET_FILE:magpile> results docs --check --template docs/results.md.in
   --ledger results --studies studies WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# The study runner under signals and a second runner on the same folder.
+add_test(NAME study_signals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_signals.sh $<TARGET_FILE:magpile>)
+set_tests_properties(study_signals PROPERTIES TIMEOUT 300 PROCESSORS 2)
