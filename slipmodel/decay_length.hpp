@@ -13,7 +13,10 @@
 //            scatter between realisations; an ensemble's lambda is the mean over realisations with
 //            their sem (the results ledger);
 //   found    only when the fit is identified (fit_identify.hpp), lambda bounded by the pile height H.
-// Other models and windows (`magpile fit`) are variants reported beside it under their own names.
+// Other models and windows (`magpile fit`) are variants reported beside it under their own names. The
+// thesis's text says it measured the horizontal velocity; the same fit to /profile/vx is the ledger's
+// lambda_vx_d (coupling/run_summary.cpp). The speed carries a fluctuation floor that v_x does not (their
+// ratio grows from ~1.2 at the surface to ~4 at 12 d in zero-field piles), so its lambda is the longer.
 #pragma once
 #include <limits>
 #include <string>

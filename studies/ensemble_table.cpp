@@ -16,6 +16,7 @@ const std::vector<ObservableColumn>& ensemble_columns() {
       {"alpha_r_deg", "alpha_r_sem_deg", "deg", "angle of repose (MSER-truncated mean of alpha(t))"},
       {"roughness_d", "roughness_sem_d", "d", "rms distance of the surface grains from the surface line"},
       {"lambda_d", "lambda_err_d", "d", "decay length of v(z) at L/4 (exp fit over 0-0.8 H)"},
+      {"lambda_vx_d", "lambda_vx_err_d", "d", "decay length of the horizontal velocity v_x(z) at L/4 (the quantity of Fig 4.13), same fit"},
       {"failure_depth_d", "", "d", "depth where v first falls to 0.1 v(0)"},
       {"F_total_bulk_Fv", "", "F_v", "dipole force per grain, bulk 0.2-0.8 H (Fig 4.12)"},
       {"F_net_bulk_Fv", "", "F_v", "dipole force per contact, bulk 0.2-0.8 H (Fig 4.12)"},
@@ -62,7 +63,7 @@ nlohmann::json ensemble_table(const StudySpec& spec, const std::vector<nlohmann:
   for (const auto& [point, recs] : by_point) {
     nlohmann::json pj{{"point", point}, {"realisations", recs.size()}};
     Pt pt{NAN, {}, {}};
-    if (point != "base" && !recs.empty() && recs.front()->contains("swept")) {
+    if (!is_base_point(point) && !recs.empty() && recs.front()->contains("swept")) {
       const auto& sw = (*recs.front())["swept"];
       pj["swept"] = sw;
       if (!xkey.empty() && sw.contains(xkey) && sw[xkey].is_number()) pt.x = sw[xkey].get<double>();
@@ -87,7 +88,7 @@ nlohmann::json ensemble_table(const StudySpec& spec, const std::vector<nlohmann:
     pj["cpu_s_mean"] = ncpu ? num(cpu / ncpu) : nlohmann::json(nullptr);
     pj["observables"] = obs;
     points.push_back(pj);
-    if (point != "base") pts.emplace_back(point, pt);
+    if (!is_base_point(point)) pts.emplace_back(point, pt);
   }
   std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.second.x < b.second.x; });
 
@@ -134,7 +135,7 @@ nlohmann::json ensemble_table(const StudySpec& spec, const std::vector<nlohmann:
     // spread of these slopes carries that correlation).
     std::map<int, std::pair<std::vector<double>, std::vector<double>>> per;
     for (const auto& r : records) {
-      if (r.value("point", std::string()) == "base") continue;
+      if (is_base_point(r.value("point", std::string()))) continue;
       const auto& sw = r["swept"];
       if (!sw.contains(xkey) || !sw[xkey].is_number()) continue;
       const double x = sw[xkey].get<double>();
@@ -165,15 +166,16 @@ std::string ensemble_markdown(const nlohmann::json& t) {
     return std::string(b);
   };
   std::ostringstream md;
-  md << "| point | n | alpha_r [deg] | sd | within-run | dominant | roughness [d] | lambda [d] | failure depth [d] | F_net bulk [F_v] | CPU per run [s] |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  md << "| point | n | alpha_r [deg] | sd | within-run | dominant | roughness [d] | lambda [d] | lambda of v_x [d] | failure depth [d] | F_net bulk [F_v] | CPU per run [s] |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& p : t["points"]) {
     const auto& o = p["observables"];
     const auto& a = o["alpha_r_deg"];
     md << "| " << p["point"].get<std::string>() << " | " << a["n"] << " | " << fmt(a["mean"], 2) << " ± " << fmt(a["sem"], 2) << " | "
        << fmt(a["sd"], 2) << " | " << fmt(a["within_sem"], 2) << " | " << a["dominant"].get<std::string>() << " | "
        << fmt(o["roughness_d"]["mean"], 2) << " ± " << fmt(o["roughness_d"]["sem"], 2) << " | " << fmt(o["lambda_d"]["mean"], 2) << " ± "
-       << fmt(o["lambda_d"]["sem"], 2) << " | " << fmt(o["failure_depth_d"]["mean"], 1) << " ± " << fmt(o["failure_depth_d"]["sem"], 1) << " | "
+       << fmt(o["lambda_d"]["sem"], 2) << " | " << fmt(o["lambda_vx_d"]["mean"], 2) << " ± " << fmt(o["lambda_vx_d"]["sem"], 2) << " | "
+       << fmt(o["failure_depth_d"]["mean"], 1) << " ± " << fmt(o["failure_depth_d"]["sem"], 1) << " | "
        << fmt(o["F_net_bulk_Fv"]["mean"], 3) << " | " << fmt(p["cpu_s_mean"], 0) << " |\n";
   }
   if (!t["fits"].empty()) {

@@ -96,7 +96,7 @@ StudySpec load_study(const std::string& path) {
   only_keys(st, "study", {"name", "title", "reproduces", "thesis", "expected_runtime", "command", "preset", "paired", "paired_R_min",
                           "initial", "reuse", "realisations"});
   only_keys(t["fast"].as_table(), "fast", {"set", "sweep", "initial", "realisations", "base_set"});
-  only_keys(t["base"].as_table(), "base", {"set"});
+  only_keys(t["base"].as_table(), "base", {"set", "per"});
   only_keys(t["aggregate"].as_table(), "aggregate", {"x", "columns"});
   only_keys(t["plot"].as_table(), "plot", {"x_label", "y_label", "reference_x", "reference_y", "reference_column", "reference_label"});
   if (const auto* c = t["compare"].as_table())
@@ -158,6 +158,12 @@ StudySpec load_study(const std::string& path) {
   if (const auto* b = t["base"].as_table()) {
     s.has_base = true;
     s.base_set = read_set((*b)["set"].as_table(), path + ": base.set");
+    if (const auto* per = (*b)["per"].as_array())
+      for (const auto& e : *per) {
+        const auto v = e.value<std::string>();
+        if (!v) throw InputError("study file '" + path + "': [base] per must be a list of swept keys (strings)");
+        s.base_per.push_back(*v);
+      }
     if (s.command != std::vector<std::string>{"dem", "run"})
       throw InputError("study file '" + path + "': [base] needs command = [\"dem\", \"run\"]");
     if (s.realisations < 1) throw InputError("study file '" + path + "': [base] needs [study] realisations (each realisation grows its own base pile)");
@@ -199,6 +205,8 @@ void merge_set(std::vector<std::pair<std::string, std::string>>& set, const std:
 std::vector<RunPoint> expand_points(const StudySpec& s, bool fast);
 }  // namespace
 
+bool is_base_point(const std::string& point) { return point == "base" || point.rfind("base_", 0) == 0; }
+
 int realisations_of(const StudySpec& s, bool fast) { return fast && s.fast_realisations > 0 ? s.fast_realisations : s.realisations; }
 
 std::vector<RunPoint> expand(const StudySpec& s, bool fast) {
@@ -223,13 +231,27 @@ std::vector<RunPoint> expand(const StudySpec& s, bool fast) {
     r.id = r.point + ".r" + std::to_string(k);
     return r;
   };
+  // The base pile of a point: "base", or with [base] per its values of those keys ("base_<key>_<value>").
+  auto base_overrides = [&](const RunPoint& p) {
+    std::vector<std::pair<std::string, std::string>> combo;
+    for (const auto& key : s.base_per)
+      for (const auto& [k, v] : p.overrides)
+        if (k == key) combo.emplace_back(k, v);
+    std::string name = "base";
+    for (const auto& [k, v] : combo) name += "_" + sanitize(k + "=" + v);
+    return std::make_pair(name, combo);
+  };
   if (s.has_base) {
-    auto bset = set;
-    merge_set(bset, s.base_set);
-    if (fast) merge_set(bset, s.fast_base_set);
-    for (int k = 0; k < n; ++k) {
-      RunPoint b{bset, "", "base", -1, true, ""};
-      out.push_back(with_seed(b, k));
+    std::vector<std::string> seen;
+    for (const auto& p : points) {
+      const auto [name, combo] = base_overrides(p);
+      if (std::find(seen.begin(), seen.end(), name) != seen.end()) continue;
+      seen.push_back(name);
+      auto bset = set;
+      merge_set(bset, combo);
+      merge_set(bset, s.base_set);
+      if (fast) merge_set(bset, s.fast_base_set);
+      for (int k = 0; k < n; ++k) out.push_back(with_seed(RunPoint{bset, "", name, -1, true, ""}, k));
     }
   }
   for (int k = 0; k < n; ++k)
@@ -237,7 +259,7 @@ std::vector<RunPoint> expand(const StudySpec& s, bool fast) {
       RunPoint r = p;
       r.point = p.id;
       r = with_seed(r, k);
-      if (s.has_base) r.base_id = "base.r" + std::to_string(k);
+      if (s.has_base) r.base_id = base_overrides(p).first + ".r" + std::to_string(k);
       out.push_back(r);
     }
   return out;

@@ -25,6 +25,8 @@
 //             empty with the study's [set] and these overrides (e.g. R = 0 for 180 s, the thesis's protocol),
 //             and every point of realisation k continues from base.r<k>'s /final pile (the cheaper protocol
 //             of docs/results.md). Needs command = ["dem", "run"] and realisations.
+//             per = ["key", ...]: one base pile per value of these swept keys (a pile grown with the point's
+//             own contact law or container length): base_<key>_<value>.r<k>.
 //   [fast]    set = {...}, sweep = {...} replacements in --fast mode; initial = "..." replaces (or, "",
 //             removes) [study] initial there; realisations = N replaces [study] realisations; base_set =
 //             {...} is merged over [base] set
@@ -66,6 +68,7 @@ struct StudySpec {
   int fast_realisations = 0;  // [fast] realisations (0: as in full mode)
   bool has_base = false;      // a [base] table: each realisation grows its own pile first
   std::vector<std::pair<std::string, std::string>> base_set, fast_base_set;
+  std::vector<std::string> base_per;  // [base] per: swept keys whose values each get their own base pile
   std::string x;                      // parameter key on the x axis of the summary
   std::vector<std::string> columns;   // values read from each run file
   std::vector<Comparison> compare;
@@ -84,6 +87,8 @@ struct RunPoint {
   std::string base_id;   // for a point of a study with [base]: the id of the pile it continues
 };
 int realisations_of(const StudySpec& s, bool fast);
+// "base" or "base_<key>_<value>...": the point of a base pile.
+bool is_base_point(const std::string& point);
 std::vector<RunPoint> expand(const StudySpec& s, bool fast);  // base piles (if any) first
 
 // The pile the runs start from, if the study names one: its file and, if one of the study's own runs
