@@ -57,14 +57,23 @@ bool Simulation::insert_grain() {
   const double y = top + 0.5 * d + cfg_.insert_gap * cfg_.d_mean;
   const double z = three_d() ? 0.5 * d + (cfg_.width - d) * u(rng_) : 0.0;
   // The release point may still hold the previous grain: then the insertion waits (retried
-  // next step, with a fresh draw), rather than creating an overlap.
-  for (std::size_t i = 0; i < g_.size(); ++i) {
-    const double dx = g_.x[i] - x, dy = g_.y[i] - y, dz = g_.z[i] - z, rr = g_.radius[i] + 0.5 * d;
-    if (dx * dx + dy * dy + dz * dz < rr * rr) return false;
+  // next step, with a fresh draw), rather than creating an overlap; with insert.catch_up the grain is
+  // released just above the one in the way instead, so that no interval passes without its grain.
+  double y_free = y;
+  for (int tries = 0; tries < 64; ++tries) {
+    double above = -1;
+    for (std::size_t i = 0; i < g_.size(); ++i) {
+      const double dx = g_.x[i] - x, dy = g_.y[i] - y_free, dz = g_.z[i] - z, rr = g_.radius[i] + 0.5 * d;
+      if (dx * dx + dy * dy + dz * dz < rr * rr) above = std::max(above, g_.y[i] + g_.radius[i] + 0.5 * d + cfg_.insert_gap * cfg_.d_mean);
+    }
+    if (above < 0) break;
+    if (!cfg_.insert_catch_up) return false;
+    y_free = above;
   }
-  const std::int64_t id = add_grain(x, y, z, d, false);
+  const double y_release = y_free;
+  const std::int64_t id = add_grain(x, y_release, z, d, false);
   ++inserted_;
-  inserts_.push_back({time(), id, x, y, d, z});
+  inserts_.push_back({time(), id, x, y_release, d, z});
   return true;
 }
 
@@ -151,9 +160,9 @@ std::string Simulation::rng_state() const {
 }
 
 void Simulation::restore(std::int64_t step, std::int64_t inserted, std::int64_t removed, std::int64_t next_id,
-                         bool insert_pending, const std::string& rng, const History& h) {
+                         std::int64_t insert_owed, const std::string& rng, const History& h) {
   step_ = step;
-  insert_pending_ = insert_pending;
+  insert_owed_ = insert_owed;
   inserted_ = inserted;
   removed_ = removed;
   next_id_ = next_id;
@@ -395,11 +404,16 @@ void Simulation::step() {
       changed = true;
     }
   }
-  if (box_.insertion && cfg_.insert_interval > 0 && step_ % cfg_.insert_interval == 0) insert_pending_ = true;
-  if (insert_pending_) {
+  // §2.5.4: one grain per insert.interval. A release point still holding the previous grain delays the
+  // insertion; by default an interval that passes meanwhile is not made up (the thesis's protocol loses a
+  // few in 12 000), with insert.catch_up it is owed, so that every pile is fed at the same rate whatever
+  // its R (slowly falling grains at R = 0 would otherwise halve the feed of a fast-fed pile).
+  if (box_.insertion && cfg_.insert_interval > 0 && step_ % cfg_.insert_interval == 0)
+    insert_owed_ = cfg_.insert_catch_up ? insert_owed_ + 1 : 1;
+  if (insert_owed_ > 0) {
     stash_history();
     if (insert_grain()) {
-      insert_pending_ = false;
+      --insert_owed_;
       changed = true;
     }
   }

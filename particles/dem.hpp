@@ -92,8 +92,10 @@ class Simulation {
   History history() const;
   std::string rng_state() const;
   void restore(std::int64_t step, std::int64_t inserted, std::int64_t removed, std::int64_t next_id,
-               bool insert_pending, const std::string& rng, const History& h);
-  bool insert_pending() const { return insert_pending_; }
+               std::int64_t insert_owed, const std::string& rng, const History& h);
+  // Insertions due but not yet made (their release point was taken): 0 or 1, or with insert.catch_up
+  // every interval that passed while waiting.
+  std::int64_t insert_owed() const { return insert_owed_; }
   std::int64_t next_id() const { return next_id_; }
   void set_next_id(std::int64_t n) { next_id_ = n; }
 
@@ -138,7 +140,7 @@ class Simulation {
   std::unordered_map<std::uint64_t, std::array<double, 3>> stash_;
   const std::vector<double>* zs() const { return three_d() ? &g_.z : nullptr; }  // z for the lists (3D)
   bool stashed_ = false;
-  bool insert_pending_ = false;
+  std::int64_t insert_owed_ = 0;
   std::mt19937_64 rng_;
   std::int64_t step_ = 0, inserted_ = 0, removed_ = 0, next_id_ = 0, rebuild_every_ = 0;
   double max_overlap_ = 0;

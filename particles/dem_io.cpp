@@ -114,7 +114,7 @@ void write_checkpoint(const std::string& path, const Params& p, const Simulation
   w.attr("/state", "inserted", sim.inserted());
   w.attr("/state", "removed", sim.removed());
   w.attr("/state", "next_id", sim.next_id());
-  w.attr("/state", "insert_pending", std::int64_t(sim.insert_pending()));
+  w.attr("/state", "insert_pending", sim.insert_owed());  // insertions owed (0/1 unless insert.catch_up)
   w.attr("/state", "rng", sim.rng_state());
   w.attr("/state", "wall_s", cost.wall_s);
   w.attr("/state", "cpu_s", cost.cpu_s);
@@ -138,7 +138,7 @@ RunCost read_checkpoint(const std::string& path, Simulation& sim, Observer& obs)
   for (auto& [name, v] : obs.fields()) *v = r.doubles("/observer/" + name);
   obs.after_restore();
   sim.restore(r.attr_int("/state", "step"), r.attr_int("/state", "inserted"), r.attr_int("/state", "removed"),
-              r.attr_int("/state", "next_id"), r.attr_int("/state", "insert_pending") != 0, r.attr_string("/state", "rng"), h);
+              r.attr_int("/state", "next_id"), r.attr_int("/state", "insert_pending"), r.attr_string("/state", "rng"), h);
   RunCost cost;
   if (r.has_attr("/state", "wall_s")) cost.wall_s = r.attr_double("/state", "wall_s");
   if (r.has_attr("/state", "cpu_s")) cost.cpu_s = r.attr_double("/state", "cpu_s");

@@ -30,6 +30,10 @@ void declare_dem_parameters(ParamSchema& s) {
       .real("insert.x_range", 0.5, "d", 0, 1e4,
             "inserted grains are released at a seeded random x in [r, r + x_range d] (one fixed x builds a vertical column)", "§2.5.4")
       .real("insert.gap", 0.1, "d", 0, 100, "release height above the highest grain's top", "§2.5.4")
+      .boolean("insert.catch_up", false,
+               "a grain whose release point still holds the previous one is released just above it (and an insertion "
+               "delayed anyway is made up), so the pile is fed at one grain per insert.interval whatever R (false: "
+               "the insertion waits for the point to clear, and an interval that passes meanwhile is lost)")
       .real("magnet.cutoff", 12.5, "d", 0, 1e3, "cut-off distance of the dipole interaction", "§2.5.1", true)
       .integer("magnet.mts_every", 1, 1, 1000,
                "multiple time stepping (impulse r-RESPA): the far dipole forces are evaluated every this many steps (1: off)",
@@ -176,6 +180,7 @@ DemConfig DemConfig::from(const Params& p) {
   c.insert_interval = p.integer("insert.interval");
   c.insert_x = p.real("insert.x_range");
   c.insert_gap = p.real("insert.gap");
+  c.insert_catch_up = p.boolean("insert.catch_up");
   c.contact_skin = p.real("neighbour.contact_skin");
   c.magnet_skin = p.real("neighbour.magnet_skin");
   c.near_skin = p.real("neighbour.near_skin");

@@ -45,6 +45,7 @@ struct DemConfig {
   // insertion
   std::int64_t insert_interval = 3000;
   double insert_x = 0.5, insert_gap = 0.1;  // release x range and gap, in d_mean
+  bool insert_catch_up = false;             // release above a grain in the way, and make up delayed insertions
   // neighbour lists
   double contact_skin = 0.1, magnet_skin = 1.0, near_skin = 0.5;  // in d_mean
   // observables
