@@ -1,13 +1,21 @@
 // The HDF5 layer every magpile output goes through (schema: docs/hdf5-schema.md).
 //
-//  * H5Writer writes to "<path>.tmp-<pid>" and renames onto <path> in commit(), so a crash never
-//    leaves a half-written file under the final name. A writer destroyed without commit() removes
-//    its temporary file.
+//  * H5Writer builds the file in memory (HDF5's core driver, no backing store) and commit() writes
+//    it to "<path>.tmp-<pid>", flushes it to the disk and renames it onto <path>
+//    (core/output_file.hpp): a crash never leaves a half-written file under the final name, and a
+//    full disk or a file-size limit is a RunError naming the path and the reason, with no temporary
+//    left. HDF5 itself never writes to the disk, so a failing disk cannot leave its library state
+//    half-flushed (with the sec2 driver, H5Fclose after ENOSPC crashed). A writer destroyed without
+//    commit() discards the file; its destructor never throws.
 //  * Every file carries root attributes schema_version, magpile_version, kind, created_utc, and
 //    the full resolved parameter set: one attribute per key on /parameters, its unit on
 //    /parameters/units, and the whole set as JSON text in /parameters@json.
 //  * Every dataset has a `units` attribute (and a `description`).
-//  * Every HDF5 C return code is checked by one helper, which throws naming the call.
+//  * Every HDF5 C return code is checked by one helper, which throws naming the call; HDF5's own
+//    error stack is silenced, since magpile's messages say what failed.
+//  * H5Reader: a missing file, a non-HDF5 file or one whose structure cannot be read (truncated, or
+//    corrupt in the middle) is an InputError saying so; "has no dataset" only when the file is sound
+//    and the dataset is absent.
 #pragma once
 #include <cstdint>
 #include <string>
@@ -47,7 +55,9 @@ class H5Writer {
   const std::string& path() const { return path_; }
 
  private:
-  std::string path_, tmp_;
+  void write_header(const std::string& kind, const Params* params);  // provenance and parameters
+
+  std::string path_;
   std::int64_t file_ = -1;
   bool committed_ = false;
 };

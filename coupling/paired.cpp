@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <numbers>
 #include <sstream>
 
@@ -11,6 +10,7 @@
 #include "continuum/flow_model.hpp"
 #include "core/errors.hpp"
 #include "core/h5.hpp"
+#include "core/output_file.hpp"
 #include "slipmodel/fit_line.hpp"
 #include "slipmodel/fit_profile.hpp"
 #include "slipmodel/profile_failure.hpp"
@@ -267,14 +267,15 @@ void write_paired(const PairedResult& res, const Params& base, const std::string
   w.attr("/paired", "summary_json", to_json(res).dump());
   w.commit();
   const auto stem = std::filesystem::path(h5_path).replace_extension("");
-  std::ofstream(stem.string() + ".md") << "# Paired DEM / continuum comparison\n\n" << markdown_table(res);
-  std::ofstream csv(stem.string() + ".csv");
+  write_file_atomically(stem.string() + ".md", "# Paired DEM / continuum comparison\n\n" + markdown_table(res));
+  std::ostringstream csv;
   csv << "R,H_m,dem_alpha_deg,dem_alpha_sem_deg,cont_alpha_deg,dem_lambda_d,dem_lambda_err_d,cont_lambda_d,"
          "dem_failure_d,cont_failure_static_d,cont_failure_flow_d\n";
   for (const auto& p : res.points)
     csv << table_number(p.R) << "," << table_number(p.H) << "," << table_number(p.dem_alpha) << "," << table_number(p.dem_alpha_err) << "," << table_number(p.cont_alpha)
         << "," << table_number(p.dem_lambda) << "," << table_number(p.dem_lambda_err) << "," << table_number(p.cont_lambda) << "," << table_number(p.dem_failure)
         << "," << table_number(p.cont_failure_static) << "," << table_number(p.cont_failure_flow) << "\n";
+  write_file_atomically(stem.string() + ".csv", csv.str());
 }
 
 std::string table_number(double v) {

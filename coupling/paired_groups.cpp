@@ -1,12 +1,12 @@
 #include "coupling/paired_groups.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <numbers>
 #include <sstream>
 
 #include "core/errors.hpp"
 #include "core/h5.hpp"
+#include "core/output_file.hpp"
 
 namespace magpile::coupling {
 
@@ -124,7 +124,7 @@ std::string groups_markdown(const std::string& key, const std::vector<PairedGrou
 }
 
 void write_groups_csv(const std::string& path, const std::string& key, const std::vector<PairedGroup>& gs) {
-  std::ofstream csv(path);
+  std::ostringstream csv;
   csv << key << ",runs,H_mean_d,H0_d,dem_dalpha_dR_deg,dem_dalpha_dR_err_deg,cont_dalpha_dR_deg,cont_dalpha_dR_err_deg,"
                 "cont_small_R_dalpha_dR_deg,mu,kappa\n";
   for (const auto& g : gs) {
@@ -133,6 +133,7 @@ void write_groups_csv(const std::string& path, const std::string& key, const std
         << table_number(r.dem_slope_err) << "," << table_number(r.cont_slope) << "," << table_number(r.cont_slope_err) << "," << table_number(g.small_R_slope)
         << "," << table_number(r.cal.mu) << "," << table_number(r.cal.kappa) << "\n";
   }
+  write_file_atomically(path, csv.str());
 }
 
 }  // namespace magpile::coupling

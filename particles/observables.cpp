@@ -7,9 +7,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include <fstream>
+#include <sstream>
 
 #include "core/h5.hpp"
+#include "core/output_file.hpp"
 #include "core/params.hpp"
 #include "particles/dipole_kernel.hpp"
 
@@ -304,7 +305,7 @@ void Observer::take_snapshot(const Simulation& sim) {
 std::size_t Observer::write_snapshots(const std::string& path, const std::string& xmf, const Params& p) const {
   if (sn_t_.empty()) return 0;
   H5Writer w(path, "dem.snapshots", &p);
-  std::ofstream x(xmf);
+  std::ostringstream x;
   const std::string h5name = path.substr(path.find_last_of('/') + 1);
   x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"2.0\">\n <Domain>\n"
     << "  <Grid Name=\"dem\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
@@ -339,6 +340,7 @@ std::size_t Observer::write_snapshots(const std::string& path, const std::string
   }
   x << "  </Grid>\n </Domain>\n</Xdmf>\n";
   w.commit();
+  write_file_atomically(xmf, x.str());
   return sn_t_.size();
 }
 
