@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -213,6 +214,10 @@ Params Params::resolve(const ParamSchema& schema, const std::optional<std::strin
   std::optional<std::string> file_preset;
   toml::table file_tbl;
   if (toml_path) {
+    // A folder opens as a stream and parses as an empty table: it must be refused by name.
+    std::error_code ec;
+    if (std::filesystem::is_directory(*toml_path, ec))
+      throw InputError("config file '" + *toml_path + "' is a folder, not a TOML file");
     std::ifstream probe(*toml_path);
     if (!probe) throw InputError("cannot read config file '" + *toml_path + "'");
     try {
