@@ -296,11 +296,54 @@ void Simulation::compute_forces() {
       g_.fx[i] -= f * g_.vx[i] / v;
       g_.fy[i] -= f * g_.vy[i] / v;
     }
-  if (max_overlap_ > cfg_.max_overlap)
-    throw RunError("blow-up at step " + std::to_string(step_) + ": grain id " + std::to_string(max_overlap_id_) +
-                   (max_overlap_other_ >= 0 ? " and grain id " + std::to_string(max_overlap_other_) : std::string(" and the left wall")) +
-                   " overlap by " + std::to_string(max_overlap_) + " d (limit time.max_overlap = " +
-                   std::to_string(cfg_.max_overlap) + " d); reduce time.dt or stiffen the contacts");
+  if (max_overlap_ > cfg_.max_overlap) overlap_blow_up();
+}
+
+namespace {
+std::string short_number(double v) {
+  std::ostringstream os;
+  os.precision(4);
+  os << v;
+  return os.str();
+}
+
+// What to change depends on which side of the time-step limit the run is: near it, the step; well
+// below it, the contacts are too soft for the load (or the overlap limit too strict).
+std::string blow_up_advice(const DemConfig& c) {
+  const TimeStepLimit lim = time_step_limit(c);
+  const std::string soft = "raise " + std::string(c.laws.normal == NormalLaw::Hertz ? "contact.E" : "contact.k") +
+                           " if the contacts are too soft for the load (magnet.R, pile height), or time.max_overlap";
+  if (c.dt > 0.5 * lim.limit_s)
+    return "reduce time.dt (" + short_number(c.dt) + " s; the stable limit for these contacts is " + short_number(lim.limit_s) +
+           " s), or " + soft;
+  return soft + " (time.dt = " + short_number(c.dt) + " s is well below its limit " + short_number(lim.limit_s) + " s)";
+}
+}  // namespace
+
+void Simulation::overlap_blow_up() const {
+  throw RunError("blow-up at step " + std::to_string(step_) + ": grain id " + std::to_string(max_overlap_id_) +
+                 (max_overlap_other_ >= 0 ? " and grain id " + std::to_string(max_overlap_other_) : std::string(" and a wall")) +
+                 " overlap by " + short_number(max_overlap_) + " d (limit time.max_overlap = " + short_number(cfg_.max_overlap) +
+                 " d); " + blow_up_advice(cfg_));
+}
+
+void Simulation::fix_to_base(std::size_t i) {
+  // A grain reaches the floor within one step by a few thousandths of d; one whose bottom is deeper
+  // than the overlap limit has gone through it, and must not be glued metres below the container.
+  // A fixed grain is no longer checked against the left wall, so a grain that crossed both in the
+  // same step is caught here too.
+  const double depth = (g_.radius[i] - g_.y[i]) / cfg_.d_mean;
+  const double behind_wall = box_.left_wall ? (g_.radius[i] - g_.x[i]) / cfg_.d_mean : 0.0;
+  const auto crossed = [&](const char* what, double d) {
+    throw RunError("blow-up at step " + std::to_string(step_) + ": grain id " + std::to_string(g_.id[i]) + " went through the " +
+                   what + " (by " + short_number(d) + " d, limit time.max_overlap = " + short_number(cfg_.max_overlap) + " d); " +
+                   blow_up_advice(cfg_));
+  };
+  if (!(depth <= cfg_.max_overlap)) crossed("base", depth);
+  if (!(behind_wall <= cfg_.max_overlap)) crossed("left wall", behind_wall);
+  g_.fixed[i] = 1;
+  g_.vx[i] = g_.vy[i] = g_.w[i] = 0.0;
+  g_.vz[i] = g_.wx[i] = g_.wy[i] = 0.0;
 }
 
 namespace {
@@ -376,9 +419,7 @@ void Simulation::step() {
   if (at_base)
     for (std::size_t i = 0; i < n; ++i)
       if (!g_.fixed[i] && g_.y[i] - g_.radius[i] <= 0.0) {
-        g_.fixed[i] = 1;
-        g_.vx[i] = g_.vy[i] = g_.w[i] = 0.0;
-        g_.vz[i] = g_.wx[i] = g_.wy[i] = 0.0;
+        fix_to_base(i);
         fixed_now = true;
       }
   if (box_.open_edge) {
@@ -403,7 +444,8 @@ void Simulation::step() {
       changed = true;
     }
   }
-  const bool scheduled = rebuild_every_ > 0 && step_ % rebuild_every_ == 0;
+  const bool scheduled = (rebuild_every_ > 0 && step_ % rebuild_every_ == 0) || std::exchange(rebuild_requested_, false);
+  rebuilt_all_ = changed || scheduled;
   // A grain stuck to the base changes its pairs' cached m* (index_pair_constants): refresh them.
   if (changed || scheduled || clist_.needs_rebuild(g_.x, g_.y, zs())) rebuild_contacts();
   else if (fixed_now) index_pair_constants();

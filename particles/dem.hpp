@@ -84,6 +84,11 @@ class Simulation {
   // A rebuild forced at this step regardless of the skin (checkpoint steps, so that a resumed
   // run sums forces in the same order as an uninterrupted one).
   void force_rebuild_at(std::int64_t every) { rebuild_every_ = every; }
+  // The same for the next step only (a checkpoint taken on a signal, when no natural rebuild comes soon).
+  void request_rebuild() { rebuild_requested_ = true; }
+  // Whether the last step rebuilt every list from scratch (a grain inserted or removed, or a forced
+  // rebuild): a checkpoint taken right after it resumes bit for bit, as restore() rebuilds them alike.
+  bool rebuilt_all_lists() const { return rebuilt_all_; }
 
   // Checkpoint state beyond the grains. xi holds history_stride() numbers per pair (the scalar
   // spring in 2D, the spring vector in 3D).
@@ -113,6 +118,8 @@ class Simulation {
   void rebuild_magnets();
   void rebuild_near();  // MTS: the near dipole list
   void stash_history();
+  void fix_to_base(std::size_t i);  // the adhesive floor takes grain i (RunError if it went through)
+  [[noreturn]] void overlap_blow_up() const;
 
   DemConfig cfg_;
   Container box_;
@@ -139,6 +146,7 @@ class Simulation {
   const std::vector<double>* zs() const { return three_d() ? &g_.z : nullptr; }  // z for the lists (3D)
   bool stashed_ = false;
   bool insert_pending_ = false;
+  bool rebuild_requested_ = false, rebuilt_all_ = false;
   std::mt19937_64 rng_;
   std::int64_t step_ = 0, inserted_ = 0, removed_ = 0, next_id_ = 0, rebuild_every_ = 0;
   double max_overlap_ = 0;

@@ -1,6 +1,7 @@
 #include "particles/dem_params.hpp"
 
 #include <cmath>
+#include <sstream>
 
 #include "core/errors.hpp"
 #include "core/magnetism.hpp"
@@ -96,6 +97,41 @@ void declare_dem_parameters(ParamSchema& s) {
 }
 
 double DemConfig::mass_of(double d) const { return density * magnetism::sphere_volume(d); }
+
+namespace {
+std::string seconds(double s) {
+  std::ostringstream os;
+  os.precision(3);
+  os << s << " s";
+  return os.str();
+}
+}  // namespace
+
+TimeStepLimit time_step_limit(const DemConfig& c) {
+  const double d = c.smallest_diameter();
+  std::ostringstream what;
+  what.precision(4);
+  double scale = 0;
+  if (c.laws.normal == NormalLaw::Hertz) {
+    scale = rayleigh_time(0.5 * d, c.laws.nu, c.density, c.laws.E);
+    what << "the Rayleigh time (eq. 2.13) of the smallest grains (d = " << d << " m, contact.E = " << c.laws.E << " Pa)";
+  } else {
+    scale = 3.14159265358979323846 * std::sqrt(0.5 * c.mass_of(d) / c.laws.k);
+    what << "the contact time pi sqrt(m*/k) of two of the smallest grains (d = " << d << " m, contact.k = " << c.laws.k << " N/m)";
+  }
+  return {kMaxStepFraction * scale, scale, what.str()};
+}
+
+void require_stable_time_step(const DemConfig& c) {
+  const TimeStepLimit lim = time_step_limit(c);
+  if (c.dt <= lim.limit_s) return;
+  std::ostringstream os;
+  os.precision(3);
+  os << "time.dt = " << c.dt << " s is above the stable limit " << seconds(lim.limit_s) << ": " << kMaxStepFraction
+     << " of " << lim.scale << ", " << seconds(lim.scale_s) << "; grains would pass through each other and the floor."
+     << " Use time.dt <= " << seconds(lim.limit_s) << " (Table 2.1: 5e-06 s)";
+  throw InputError(os.str());
+}
 
 DemConfig DemConfig::from(const Params& p) {
   DemConfig c;

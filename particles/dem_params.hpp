@@ -70,7 +70,25 @@ struct DemConfig {
   std::uint64_t seed = 12345;
 
   double mass_of(double d) const;
+  double smallest_diameter() const { return d_mean - d_cut * d_sigma; }
   static DemConfig from(const Params& p);  // InputError on inconsistent combinations
 };
+
+// The longest time step a run may take: kMaxStepFraction of the shortest time scale of a normal
+// contact between the smallest grains. For Hertz contacts that is the Rayleigh time T_R of eq. 2.13
+// (the thesis's stability bound, §2.5.2); for linear springs the contact time pi sqrt(m*/k) of two
+// of them (§2.3.1). §4.2.5 measured the edge of stability at 0.8-1.0 T_R (Hertz) and 0.4 of the
+// mean pair's pi sqrt(m*/k) (linear); Table 2.1's 5 us is 0.12 T_R and 0.19 pi sqrt(m*/k) of the
+// smallest grains, so 0.4 leaves the thesis's settings room and refuses steps near the edge.
+inline constexpr double kMaxStepFraction = 0.4;
+struct TimeStepLimit {
+  double limit_s;      // kMaxStepFraction * scale_s
+  double scale_s;      // the contact time scale
+  std::string scale;   // what scale_s is, for messages
+};
+TimeStepLimit time_step_limit(const DemConfig& c);
+// InputError naming time.dt, its value and the limit when dt exceeds it. The drivers call it before a
+// run starts; a Simulation built by hand (tests of the blow-up check) may take any step.
+void require_stable_time_step(const DemConfig& c);
 
 }  // namespace magpile::dem

@@ -107,6 +107,7 @@ std::size_t build_bed(Simulation& sim, const BedConfig& b) {
 
 nlohmann::json run_static_bed(const Params& p, const std::string& output, bool progress) {
   const DemConfig cfg = DemConfig::from(p);
+  require_stable_time_step(cfg);
   const BedConfig b = BedConfig::from(p);
   Container box;
   box.insertion = false;
