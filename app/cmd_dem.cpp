@@ -6,12 +6,16 @@
 //   dem forces  one force evaluation (and optionally N timed steps) on a frozen configuration
 //   pile        the name issue 3 gives the run command: `dem run` under another name (same options,
 //               same function)
+#include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 
 #include "app/command.hpp"
 #include "core/errors.hpp"
 #include "core/h5.hpp"
+#include "core/output_file.hpp"
+#include "core/stop_signals.hpp"
 #include "particles/dem_io.hpp"
 #include "particles/dem_params.hpp"
 #include "particles/driver.hpp"
@@ -26,33 +30,100 @@ struct RunOpts {
   ParamOptions p;
   std::string output = "dem-run.h5";
   std::optional<std::string> checkpoint, resume, initial;
-  bool json = false, quiet = false;
+  bool json = false, quiet = false, force = false;
+  std::string command;  // "dem run" or "pile", for the resume hint
 };
 
-void apply_sets(Params& p, const std::vector<std::string>& sets) {
-  for (const auto& s : sets) {
+// The keys a resumed run may change: they steer the run, not the physics, so the file that records the
+// whole run still says what ran.
+const std::vector<std::string> kResumableKeys = {"time.duration", "time.progress_every", "checkpoint.every"};
+
+// The checkpoint's parameters with the --set values on top, refusing any that would change the run.
+Params resumed_params(const RunOpts& o) {
+  if (o.p.config || o.p.preset) throw InputError("--resume takes its parameters from the checkpoint; use --set only");
+  if (o.initial) throw InputError("--resume and --initial exclude each other: a checkpoint holds the whole state");
+  const H5Reader checkpoint(*o.resume);
+  const Params recorded = dem::params_from_file(checkpoint, full_schema());
+  Params p = recorded;
+  std::string allowed;
+  for (const auto& k : kResumableKeys) allowed += (allowed.empty() ? "" : ", ") + k;
+  for (const auto& s : o.p.sets) {
     const auto eq = s.find('=');
-    if (eq == std::string::npos) throw InputError("--set '" + s + "': expected key=value");
-    p.set_text(s.substr(0, eq), s.substr(eq + 1));
+    if (eq == std::string::npos || eq == 0) throw InputError("--set expects key=value, got '" + s + "'");
+    const std::string key = s.substr(0, eq);
+    p.set_text(key, s.substr(eq + 1));
+    if (p.value_string(key) != recorded.value_string(key) &&
+        std::find(kResumableKeys.begin(), kResumableKeys.end(), key) == kResumableKeys.end())
+      throw InputError("--resume " + *o.resume + ": --set " + s + " would change the run (the checkpoint has " + key + " = " +
+                       recorded.value_string(key) + "); a resumed run may change only " + allowed);
+  }
+  // A run cut shorter than its checkpoint would record a duration it went past.
+  if (checkpoint.has_attr("/state", "step")) {
+    const double reached = double(checkpoint.attr_int("/state", "step")) * p.real("time.dt");
+    if (p.real("time.duration") < reached)
+      throw InputError("--resume " + *o.resume + ": time.duration = " + p.value_string("time.duration") +
+                       " s ends before the checkpoint's t = " + std::to_string(reached) + " s");
+  }
+  return p;
+}
+
+// Whether `path` is a checkpoint of a run with exactly these parameters (one the user may mean to resume).
+bool is_checkpoint_of(const std::string& path, const Params& p) {
+  try {
+    const H5Reader r(path);
+    if (r.attr_string("/", "kind") != "dem.checkpoint") return false;
+    const Params recorded = dem::params_from_file(r, full_schema());
+    for (const auto& s : full_schema().specs())
+      if (recorded.value_string(s.key) != p.value_string(s.key)) return false;
+    return true;
+  } catch (const InputError&) {
+    return false;  // unreadable: nothing worth keeping
   }
 }
 
+// The file checks made under the locks: the output is new (or --force) and not an input, and the
+// checkpoint is not the state of this very run, which a fresh start would throw away.
+void check_run_files(const RunOpts& o, const Params& p, const std::string& checkpoint) {
+  require_writable_output("--out", o.output, o.force);
+  for (const auto& in : {o.resume, o.initial})
+    if (in) require_not_input("--out", o.output, *in);
+  if (checkpoint == o.output) throw InputError("--checkpoint '" + checkpoint + "' is the output file; give another name");
+  std::error_code ec;
+  if (!o.resume && !o.force && std::filesystem::exists(checkpoint, ec) && is_checkpoint_of(checkpoint, p))
+    throw InputError("checkpoint '" + checkpoint + "' holds an unfinished run with these parameters; continue it with --resume " +
+                     checkpoint + ", or pass --force to start over");
+  remove_stale_temporaries(o.output);
+  remove_stale_temporaries(checkpoint);
+}
+
+std::string resume_hint(const RunOpts& o, const std::string& checkpoint) {
+  std::string hint = "magpile " + o.command + " --resume " + checkpoint;
+  if (checkpoint != o.output + ".ckpt.h5") hint += " --checkpoint " + checkpoint;
+  return hint + " --out " + o.output;
+}
+
 void run(const RunOpts& o) {
+  // From the start: a signal that comes while the run is being set up still ends in a checkpoint.
+  const StopSignals stop_politely;
+  const Params p = o.resume ? resumed_params(o) : resolve(o.p);
+  dem::require_stable_time_step(dem::DemConfig::from(p));
   dem::RunOptions ro;
   ro.output = o.output;
   ro.checkpoint = o.checkpoint ? *o.checkpoint : o.output + ".ckpt.h5";
   ro.resume = o.resume;
   ro.initial = o.initial;
   ro.progress = !o.quiet;
+  // Where the files go first (a lock file cannot be made where the output cannot), then the locks,
+  // then what is there: with another run holding the output, its checkpoint is not ours to judge.
+  require_writable_output("--out", ro.output, true);
+  require_writable_output("--checkpoint", ro.checkpoint, true);
+  const OutputLock output_lock(ro.output), checkpoint_lock(ro.checkpoint);
+  check_run_files(o, p, ro.checkpoint);
   nlohmann::json j;
-  if (o.resume) {
-    // The checkpoint's parameters, with --set on top (e.g. a longer time.duration).
-    if (o.p.config || o.p.preset) throw InputError("--resume takes its parameters from the checkpoint; use --set only");
-    Params p = dem::params_from_file(H5Reader(*o.resume), full_schema());
-    apply_sets(p, o.p.sets);
+  try {
     j = dem::run_pile(p, ro);
-  } else {
-    j = dem::run_pile(resolve(o.p), ro);
+  } catch (const Interrupted& e) {
+    throw Interrupted(e.signo(), std::string(e.what()) + "\nresume with: " + resume_hint(o, ro.checkpoint));
   }
   j["output"] = o.output;
   if (o.json) print_json(j);
@@ -65,7 +136,7 @@ void run(const RunOpts& o) {
 struct SettleOpts {
   ParamOptions p;
   std::string output = "dem-settle.h5";
-  bool json = false, quiet = false;
+  bool json = false, quiet = false, force = false;
 };
 
 struct ForceOpts {
@@ -73,12 +144,18 @@ struct ForceOpts {
   std::string input;
   std::optional<std::string> output;
   long long steps = 0;
-  bool json = false;
+  bool json = false, force = false;
 };
 
 void forces(const ForceOpts& o) {
   const Params p = resolve(o.p);
   const auto cfg = dem::DemConfig::from(p);
+  if (o.steps < 0) throw InputError("--steps must be >= 0, got " + std::to_string(o.steps));
+  if (o.steps > 0) dem::require_stable_time_step(cfg);
+  if (o.output) {
+    require_writable_output("--output", *o.output, o.force);
+    require_not_input("--output", *o.output, o.input);
+  }
   dem::Container box;
   box.insertion = false;
   dem::Simulation sim(cfg, box);
@@ -120,6 +197,8 @@ void add_run_command(CLI::App* parent, const std::string& name, const std::strin
   run_cmd->add_option("--initial", ro->initial, "start from the /final configuration of this HDF5 file");
   run_cmd->add_flag("--json", ro->json, "one JSON summary on stdout");
   run_cmd->add_flag("--quiet,-q", ro->quiet, "no progress on stderr");
+  run_cmd->add_flag("--force", ro->force, "replace an existing output file (and start over from scratch)");
+  ro->command = parent->get_parent() ? parent->get_name() + " " + name : name;
   run_cmd->callback([ro] { run(*ro); });
 }
 
@@ -136,8 +215,12 @@ const RegisterCommand reg("dem", [](CLI::App& root) {
   settle_cmd->add_option("--output,-o", so->output, "output HDF5 file (kind dem.settle)")->capture_default_str();
   settle_cmd->add_flag("--json", so->json, "one JSON summary on stdout");
   settle_cmd->add_flag("--quiet,-q", so->quiet, "no progress on stderr");
+  settle_cmd->add_flag("--force", so->force, "replace an existing output file");
   settle_cmd->callback([so] {
-    auto j = dem::settle_block(resolve(so->p), so->output, !so->quiet);
+    const Params p = resolve(so->p);
+    dem::require_stable_time_step(dem::DemConfig::from(p));
+    require_writable_output("--output", so->output, so->force);
+    auto j = dem::settle_block(p, so->output, !so->quiet);
     j["output"] = so->output;
     if (so->json) print_json(j);
     else std::cout << "settled heap: alpha = " << j["alpha_final_deg"] << " deg, " << j["grains"] << " grains, "
@@ -152,8 +235,12 @@ const RegisterCommand reg("dem", [](CLI::App& root) {
   bed_cmd->add_option("--output,-o", bo->output, "output HDF5 file (kind dem.bed)")->capture_default_str();
   bed_cmd->add_flag("--json", bo->json, "one JSON summary on stdout");
   bed_cmd->add_flag("--quiet,-q", bo->quiet, "no progress on stderr");
+  bed_cmd->add_flag("--force", bo->force, "replace an existing output file");
   bed_cmd->callback([bo] {
-    auto j = dem::run_static_bed(resolve(bo->p), bo->output, !bo->quiet);
+    const Params p = resolve(bo->p);
+    dem::require_stable_time_step(dem::DemConfig::from(p));
+    require_writable_output("--output", bo->output, bo->force);
+    auto j = dem::run_static_bed(p, bo->output, !bo->quiet);
     j["output"] = bo->output;
     if (bo->json) print_json(j);
     else {
@@ -171,6 +258,7 @@ const RegisterCommand reg("dem", [](CLI::App& root) {
   f_cmd->add_option("--output,-o", fo->output, "write positions and forces to this HDF5 file");
   f_cmd->add_option("--steps", fo->steps, "also time this many steps (no insertion)");
   f_cmd->add_flag("--json", fo->json, "one JSON object on stdout");
+  f_cmd->add_flag("--force", fo->force, "replace an existing output file");
   f_cmd->callback([fo] { forces(*fo); });
 });
 

@@ -1,6 +1,9 @@
 // magpile: command-line entry point. Subcommands live in app/cmd_*.cpp.
-// Exit codes: 0 success, 2 bad input (nothing written), 3 a run that failed.
+// Exit codes: 0 success, 2 bad input (nothing written), 3 a run that failed, 128 + N a run stopped
+// by signal N (after writing its checkpoint).
+#include <csignal>
 #include <iostream>
+#include <new>
 
 #include "app/command.hpp"
 #include "core/common_params.hpp"
@@ -53,10 +56,31 @@ void print_json(const nlohmann::json& j) { std::cout << j.dump() << std::endl; }
 }  // namespace magpile::app
 
 namespace {
-bool has_subcommand(CLI::App& root, const std::string& name) {
-  for (const auto* sc : root.get_subcommands([](const CLI::App*) { return true; }))
-    if (sc->get_name() == name) return true;
-  return false;
+std::vector<CLI::App*> subcommands_of(CLI::App* app) {
+  return app->get_subcommands([](const CLI::App*) { return true; });
+}
+
+// The words naming (sub)commands at the front of argv must name real ones; CLI11 would report an
+// unknown one as an unexpected argument without naming what it was looking for. Returns the message
+// for the first word that names none, or "" if all do.
+std::string unknown_subcommand(CLI::App& root, int argc, char** argv) {
+  CLI::App* at = &root;
+  std::string path = "magpile";
+  for (int k = 1; k < argc; ++k) {
+    const std::string word = argv[k];
+    const auto subs = subcommands_of(at);
+    if (word.empty() || word[0] == '-' || subs.empty()) return "";
+    CLI::App* next = nullptr;
+    std::string names;
+    for (auto* sc : subs) {
+      if (sc->get_name() == word) next = sc;
+      names += (names.empty() ? "" : ", ") + sc->get_name();
+    }
+    if (!next) return "unknown subcommand '" + word + "'" + (at == &root ? "" : " of '" + path + "'") + "; valid: " + names;
+    at = next;
+    path += " " + word;
+  }
+  return "";
 }
 }  // namespace
 
@@ -67,13 +91,13 @@ int main(int argc, char** argv) {
   root.require_subcommand(1);
   root.set_version_flag("--version", std::string("magpile ") + MAGPILE_VERSION);
   for (auto& c : app::command_registry()) c.setup(root);
-  if (argc > 1 && argv[1][0] != '-' && !has_subcommand(root, argv[1])) {
-    std::string names;
-    for (const auto* sc : root.get_subcommands([](const CLI::App*) { return true; }))
-      names += (names.empty() ? "" : ", ") + sc->get_name();
-    std::cerr << "magpile: error: unknown subcommand '" << argv[1] << "'; valid: " << names << "\n";
+  if (const std::string bad = unknown_subcommand(root, argc, argv); !bad.empty()) {
+    std::cerr << "magpile: error: " << bad << "\n";
     return kExitInputError;
   }
+  // Past a file-size limit (ulimit -f) a write fails with EFBIG, which the writer reports by name,
+  // instead of the process being killed with no message.
+  std::signal(SIGXFSZ, SIG_IGN);
   try {
     root.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -90,6 +114,12 @@ int main(int argc, char** argv) {
     return kExitInputError;
   } catch (const RunError& e) {
     std::cerr << "magpile: run failed: " << e.what() << "\n";
+    return kExitRunError;
+  } catch (const Interrupted& e) {
+    std::cerr << "magpile: " << e.what() << "\n";
+    return e.exit_code();
+  } catch (const std::bad_alloc&) {
+    std::cerr << "magpile: run failed: out of memory\n";
     return kExitRunError;
   } catch (const std::exception& e) {
     std::cerr << "magpile: internal error: " << e.what() << "\n";

@@ -7,6 +7,7 @@
 
 #include "core/errors.hpp"
 #include "core/provenance.hpp"
+#include "core/stop_signals.hpp"
 #include "particles/dem_io.hpp"
 
 namespace magpile::dem {
@@ -67,10 +68,20 @@ nlohmann::json summary_json(const Simulation& sim, const Observer& obs, double w
   return j;
 }
 
+// A run stopped by a signal keeps stepping, for at most this long, to a step after which its checkpoint
+// resumes bit for bit: one that rebuilt every list (an insertion or a removal, every few thousand
+// steps) at a multiple of magnet.mts_every. Past it, the next such step is made one by a forced rebuild.
+constexpr int kStopGraceSeconds = 5;
+
+bool resumes_exactly(const Simulation& sim, const DemConfig& cfg) {
+  return sim.rebuilt_all_lists() && sim.steps() % cfg.mts_every == 0;
+}
+
 }  // namespace
 
 nlohmann::json run_pile(const Params& p, const RunOptions& o) {
   const DemConfig cfg = DemConfig::from(p);
+  require_stable_time_step(cfg);
   Simulation sim(cfg);
   Observer obs(cfg);
   sim.force_rebuild_at(cfg.checkpoint_every);
@@ -91,6 +102,8 @@ nlohmann::json run_pile(const Params& p, const RunOptions& o) {
   const auto cost_so_far = [&] { return RunCost{before.wall_s + prog.elapsed(), before.cpu_s + process_cpu_seconds() - cpu0}; };
   std::int64_t here = 0;
   std::size_t events_seen = obs.ev_t.size();  // after a resume, only new events reach the hook
+  int stop = 0;  // the signal that asked the run to stop
+  std::chrono::steady_clock::time_point stop_deadline;
   while (sim.steps() < cfg.steps && (o.max_steps < 0 || here < o.max_steps)) {
     sim.step();
     ++here;
@@ -103,6 +116,22 @@ nlohmann::json run_pile(const Params& p, const RunOptions& o) {
     if (cfg.checkpoint_every > 0 && s % cfg.checkpoint_every == 0 && !o.checkpoint.empty())
       write_checkpoint(o.checkpoint, p, sim, obs, cost_so_far());
     if (o.progress && s % cfg.progress_every == 0) prog.print(sim, cfg.steps);
+    if (!stop && (stop = stop_signal()) != 0) {
+      std::fprintf(stderr, "dem: %s at step %lld: stopping at the next step a checkpoint resumes exactly (another %s stops at once)\n",
+                   signal_name(stop).c_str(), (long long)s, signal_name(stop).c_str());
+      stop_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(kStopGraceSeconds);
+    }
+    if (stop) {
+      if (resumes_exactly(sim, cfg)) break;
+      if ((s + 1) % cfg.mts_every == 0 && std::chrono::steady_clock::now() > stop_deadline) sim.request_rebuild();
+    }
+  }
+  if (stop && sim.steps() < cfg.steps) {
+    std::string what = signal_name(stop) + " stopped the run at step " + std::to_string(sim.steps()) + " of " +
+                       std::to_string(cfg.steps) + " (t = " + std::to_string(sim.time()) + " s)";
+    if (o.checkpoint.empty()) throw Interrupted(stop, what + "; it has no checkpoint file, nothing was saved");
+    write_checkpoint(o.checkpoint, p, sim, obs, cost_so_far());
+    throw Interrupted(stop, what + "; its state is in the checkpoint '" + o.checkpoint + "'");
   }
   const double wall = prog.elapsed();
   const RunCost total = cost_so_far();
@@ -120,6 +149,7 @@ nlohmann::json run_pile(const Params& p, const RunOptions& o) {
 
 nlohmann::json settle_block(const Params& p, const std::string& output, bool progress) {
   const DemConfig cfg = DemConfig::from(p);
+  require_stable_time_step(cfg);
   Container box;
   box.insertion = false;
   Simulation sim(cfg, box);
