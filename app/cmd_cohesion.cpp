@@ -36,6 +36,10 @@ void run(const Opts& o) {
   require_positive("diameter", o.diameter);
   require_positive("g", o.g);
   if (!std::isfinite(o.bdbdz)) throw InputError("--bdbdz must be finite");
+  // A value given on the command line is judged as given; only a missing table entry is "unknown".
+  if (o.chi && (!std::isfinite(*o.chi) || *o.chi == 0))
+    throw InputError("--chi must be a finite, non-zero susceptibility, got " + std::to_string(*o.chi));
+  if (o.density) require_positive("density", *o.density);
   const double chi = o.chi.value_or(grain.chi);
   const double rho = o.density.value_or(grain.density);
   if (!std::isfinite(chi) || chi == 0) throw InputError("susceptibility of '" + o.material + "' is zero or unknown; pass --chi");

@@ -12,6 +12,7 @@
 #include "app/command.hpp"
 #include "app/continuum_report.hpp"
 #include "continuum/continuum_params.hpp"
+#include "core/output_file.hpp"
 
 namespace magpile::app {
 namespace {
@@ -24,11 +25,17 @@ struct Opts {
   ParamOptions p;
   std::optional<std::string> output;
   std::string R_range = "0:10:1";
-  bool json = false, quiet = false, dynamic = false;
+  bool json = false, quiet = false, dynamic = false, force = false;
 };
+
+// The output, if any, checked before the column is solved.
+void check_output(const Opts& o) {
+  if (o.output) require_writable_output("--output", *o.output, o.force);
+}
 
 void run_failure(const Opts& o) {
   const Params params = resolve(o.p);
+  check_output(o);
   const auto c = continuum::column_from_params(params);
   const double alpha = params.real("continuum.alpha") / kDeg;
   const auto j = cont::static_summary(c, params, alpha);
@@ -49,6 +56,7 @@ void run_failure(const Opts& o) {
 void run_sweep(const Opts& o) {
   Params params = resolve(o.p);
   const auto Rs = cont::parse_range(o.R_range, "--R");
+  check_output(o);
   const auto s = cont::sweep_R(params, Rs, o.dynamic, "sweep-R --dynamic");
   if (o.output) {
     H5Writer w(*o.output, "continuum.sweep_R", &params);
@@ -67,6 +75,7 @@ void run_sweep(const Opts& o) {
 
 void run_flow_cmd(const Opts& o) {
   const Params params = resolve(o.p);
+  check_output(o);
   const auto fr = cont::run_flow(params, !o.quiet);
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
@@ -99,6 +108,7 @@ const RegisterCommand reg("continuum", [](CLI::App& root) {
     auto* sc = cmd->add_subcommand(name, help);
     add_param_options(sc, o->p);
     sc->add_option("--output,-o", o->output, "HDF5 output file");
+    sc->add_flag("--force", o->force, "replace an existing output file");
     if (sweep) {
       sc->add_option("--R", o->R_range, "cohesion strengths start:stop:step")->capture_default_str();
       sc->add_flag("--dynamic", o->dynamic, "also alpha_r(R): arrest angle of a flow lowered at continuum.tilt_rate");

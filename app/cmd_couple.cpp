@@ -4,21 +4,28 @@
 // the continuum's own keys (continuum.*) come from --config/--set, the shared ones from the runs.
 // `magpile couple alongside [--set ...] (--mu MU | --zero-field r0.h5) -o run.h5 [--json]`: a DEM pile run
 // with the continuum column following it event by event (coupling/alongside.hpp).
+#include <sys/stat.h>
+
+#include <algorithm>
 #include <cmath>
-#include <fstream>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
 #include "app/command.hpp"
 #include "core/errors.hpp"
 #include "core/h5.hpp"
+#include "core/output_file.hpp"
 #include "coupling/alongside.hpp"
 #include "coupling/paired.hpp"
 #include "coupling/paired_groups.hpp"
+#include "particles/dem_params.hpp"
 #include "particles/driver.hpp"
 
 namespace magpile::app {
 namespace {
+
+using coupling::table_number;
 
 struct Opts {
   ParamOptions p;
@@ -26,8 +33,52 @@ struct Opts {
   std::string output = "paired.h5";
   coupling::PairedOptions c;
   std::string group_by;
-  bool json = false;
+  bool json = false, force = false;
 };
+
+void require_finite_at_least(const std::string& option, double v, double least) {
+  if (!std::isfinite(v) || v < least)
+    throw InputError(option + " must be a finite number >= " + table_number(least) + ", got " + table_number(v));
+}
+
+// The comparison's settings, before any file is read. The continuum flows at alpha_max plus the
+// excess angle: it must be a real tilt above the limit, and well short of a vertical column.
+void validate(const coupling::PairedOptions& c) {
+  require_finite_at_least("--alpha-tol", c.alpha_tol_deg, 0);
+  require_finite_at_least("--lambda-tol", c.lambda_tol_rel, 0);
+  require_finite_at_least("--slope-tol", c.slope_tol, 0);
+  if (!std::isfinite(c.slope_R_min)) throw InputError("--R-min must be finite, got " + table_number(c.slope_R_min));
+  if (!(c.excess_angle_deg > 0 && c.excess_angle_deg <= 45))
+    throw InputError("--excess-angle must be in (0, 45] deg, got " + table_number(c.excess_angle_deg));
+}
+
+// Each run counts once in the fits: the same file named twice (or through another path) is refused.
+void require_distinct_runs(const std::vector<std::string>& files) {
+  std::vector<std::pair<std::string, std::pair<dev_t, ino_t>>> seen;
+  for (const auto& f : files) {
+    struct stat st {};
+    if (::stat(f.c_str(), &st) != 0) continue;  // the reader says what is wrong with it
+    for (const auto& [name, id] : seen)
+      if (id == std::make_pair(st.st_dev, st.st_ino))
+        throw InputError("run file '" + f + "' is '" + name + "' again; each DEM run counts once");
+    seen.push_back({f, {st.st_dev, st.st_ino}});
+  }
+}
+
+// The .h5 output and the tables beside it, all checked before the comparison runs.
+void check_outputs(const std::vector<std::string>& paths, const std::vector<std::string>& inputs, bool force) {
+  for (const auto& path : paths) {
+    for (const auto& in : inputs) require_not_input("--output", path, in);
+    require_writable_output("--output", path, force);
+  }
+}
+
+// A group's label as a file-name part.
+std::string safe_label(const std::string& label) {
+  std::string safe;
+  for (char c : label) safe += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-') ? c : '_';
+  return safe;
+}
 
 // --group-by KEY: one comparison per value of KEY among the runs (e.g. container.length, Fig 4.16), each
 // written to <stem>_<KEY>_<value>.h5, and the table of d alpha/dR per group to the output file.
@@ -50,15 +101,22 @@ void run_grouped(const Opts& o, const Params& base, const std::vector<coupling::
     }
     labels.push_back(l.str());
   }
-  const auto groups = coupling::compare_grouped(runs, labels, values, base, o.c);
   const std::string stem = o.output.ends_with(".h5") ? o.output.substr(0, o.output.size() - 3) : o.output;
+  std::vector<std::string> outputs{o.output, stem + ".md", stem + ".csv"};
+  for (const auto& l : labels) {
+    const std::string path = stem + "_" + safe_label(l) + ".h5";
+    if (std::find(outputs.begin(), outputs.end(), path) == outputs.end()) {
+      const auto table = std::filesystem::path(path).replace_extension("").string();
+      outputs.insert(outputs.end(), {path, table + ".md", table + ".csv"});
+    }
+  }
+  check_outputs(outputs, o.runs, o.force);
+  const auto groups = coupling::compare_grouped(runs, labels, values, base, o.c);
   nlohmann::json files = nlohmann::json::array();
   std::string tables;
   for (const auto& g : groups) {
     if (!g.note.empty()) continue;
-    std::string safe;
-    for (char c : g.label) safe += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-') ? c : '_';
-    const std::string path = stem + "_" + safe + ".h5";
+    const std::string path = stem + "_" + safe_label(g.label) + ".h5";
     coupling::write_paired(g.result, base, path);
     files.push_back(path);
     tables += "### " + g.label + "\n\n" + coupling::markdown_table(g.result) + "\n";
@@ -67,8 +125,8 @@ void run_grouped(const Opts& o, const Params& base, const std::vector<coupling::
   coupling::write_groups(w, "/paired_groups", o.group_by, groups);
   if (!runs.empty()) w.attr("/paired_groups", "grain_diameter_m", runs.front().d);
   w.commit();
-  std::ofstream(stem + ".md") << "# Paired DEM / continuum comparison per " << o.group_by << "\n\n" << tables
-                              << coupling::groups_markdown(o.group_by, groups);
+  write_file_atomically(stem + ".md", "# Paired DEM / continuum comparison per " + o.group_by + "\n\n" + tables +
+                                          coupling::groups_markdown(o.group_by, groups));
   coupling::write_groups_csv(stem + ".csv", o.group_by, groups);
   if (o.json) {
     auto j = coupling::groups_json(o.group_by, groups);
@@ -82,10 +140,14 @@ void run_grouped(const Opts& o, const Params& base, const std::vector<coupling::
 }
 
 void run(const Opts& o) {
+  validate(o.c);
   const Params base = resolve(o.p);
+  require_distinct_runs(o.runs);
   std::vector<coupling::DemRun> runs;
   for (const auto& f : o.runs) runs.push_back(coupling::read_dem_run(f));
   if (!o.group_by.empty()) return run_grouped(o, base, runs);
+  const std::string table = std::filesystem::path(o.output).replace_extension("").string();
+  check_outputs({o.output, table + ".md", table + ".csv"}, o.runs, o.force);
   const auto res = coupling::compare(runs, base, o.c);
   coupling::write_paired(res, base, o.output);
   if (o.json) {
@@ -102,13 +164,15 @@ struct AlongOpts {
   std::string output = "alongside-run.h5";
   std::optional<double> mu;
   std::optional<std::string> zero_field;
-  bool json = false, quiet = false;
+  bool json = false, quiet = false, force = false;
 };
 
 void run_alongside(const AlongOpts& o) {
   const Params p = resolve(o.p);
   if (o.mu.has_value() == o.zero_field.has_value())
     throw InputError("couple alongside: give exactly one of --mu (bulk friction) or --zero-field (a magnet.R = 0 run to take it from)");
+  if (o.mu && (!std::isfinite(*o.mu) || *o.mu <= 0)) throw InputError("--mu must be a positive bulk friction, got " + table_number(*o.mu));
+  dem::require_stable_time_step(dem::DemConfig::from(p));
   double mu = o.mu.value_or(0.0);
   if (o.zero_field) mu = coupling::calibrate({coupling::read_dem_run(*o.zero_field)}, 0.4).mu;
   coupling::Alongside along(p, mu);
@@ -117,10 +181,16 @@ void run_alongside(const AlongOpts& o) {
   ro.checkpoint = o.output + ".ckpt.h5";
   ro.progress = !o.quiet;
   ro.on_event = [&](const dem::Simulation& sim, const dem::Observer& obs, std::size_t k) { along.on_event(sim, obs, k); };
-  auto j = dem::run_pile(p, ro);
   const std::string along_path = o.output.size() > 3 && o.output.ends_with(".h5")
                                      ? o.output.substr(0, o.output.size() - 3) + ".alongside.h5"
                                      : o.output + ".alongside.h5";
+  const std::vector<std::string> inputs = o.zero_field ? std::vector<std::string>{*o.zero_field} : std::vector<std::string>{};
+  check_outputs({o.output, along_path}, inputs, o.force);
+  require_writable_output("--output", ro.checkpoint, true);
+  const OutputLock output_lock(o.output);
+  remove_stale_temporaries(o.output);
+  remove_stale_temporaries(ro.checkpoint);
+  auto j = dem::run_pile(p, ro);
   H5Writer w(along_path, "coupling.alongside", &p);
   along.write(w);
   w.attr("/alongside", "dem_run", o.output);
@@ -149,6 +219,7 @@ const RegisterCommand reg("couple", [](CLI::App& root) {
   pr->add_option("--group-by", o->group_by,
                  "compare per value of this parameter (e.g. container.length: d alpha/dR per L, Fig 4.16); each group needs a magnet.R = 0 run");
   pr->add_flag("--json", o->json, "one JSON object on stdout");
+  pr->add_flag("--force", o->force, "replace existing output files");
   pr->callback([o] { run(*o); });
   auto a = std::make_shared<AlongOpts>();
   auto* al = cmd->add_subcommand("alongside", "a DEM pile run with the continuum column following it, avalanche by avalanche");
@@ -158,6 +229,7 @@ const RegisterCommand reg("couple", [](CLI::App& root) {
   al->add_option("--zero-field", a->zero_field, "a zero-field DEM run to take the bulk friction from");
   al->add_flag("--json", a->json, "one JSON object on stdout");
   al->add_flag("-q,--quiet", a->quiet, "no progress on stderr");
+  al->add_flag("--force", a->force, "replace existing output files");
   al->callback([a] { run_alongside(*a); });
 });
 

@@ -9,13 +9,13 @@
 // from --R/--alpha[/--alpha-err] lists or from datasets of an HDF5 file (--input).
 // The settings are the fit.* parameters (slipmodel/fit_params.hpp); the flags are shorthands.
 #include <cmath>
-#include <filesystem>
 #include <iomanip>
 #include <iostream>
 
 #include "app/command.hpp"
 #include "core/errors.hpp"
 #include "core/h5.hpp"
+#include "core/output_file.hpp"
 #include "slipmodel/fit_line.hpp"
 #include "slipmodel/fit_params.hpp"
 #include "slipmodel/fit_profile.hpp"
@@ -37,7 +37,7 @@ struct FitOpts {
   std::optional<std::string> model, write;
   std::optional<double> min_depth, max_depth, fraction;
   std::string quantity = "speed";
-  bool relative = false, json = false;
+  bool relative = false, json = false, force = false;
 };
 
 std::vector<double> read_1d(const H5Reader& r, const std::string& path) {
@@ -49,11 +49,11 @@ std::vector<double> read_1d(const H5Reader& r, const std::string& path) {
   return v;
 }
 
-// --write must not replace the file being read (H5Writer renames onto its path).
-void require_distinct(const std::string& input, const std::optional<std::string>& output) {
-  namespace fs = std::filesystem;
-  if (output && fs::weakly_canonical(fs::path(input)) == fs::weakly_canonical(fs::path(*output)))
-    throw InputError("--write '" + *output + "' is the input file; give a new file name");
+// --write names a new file: never the file being read, and an existing one only with --force.
+void check_write_target(const std::string& input, const std::optional<std::string>& output, bool force) {
+  if (!output) return;
+  require_not_input("--write", *output, input);
+  require_writable_output("--write", *output, force);
 }
 
 nlohmann::json fit_json(const slip::ProfileFit& f, double dA, double dB, double w) {
@@ -142,9 +142,9 @@ void run_fit(const FitOpts& o) {
   if (o.fraction) params.set_value("fit.failure_fraction", *o.fraction, "--fraction");
   if (o.relative) params.set_value("fit.absolute_sigma", false, "--relative-weights");
   const slip::FitSettings st = slip::fit_settings(params);
-  require_distinct(o.input, o.write);
-
   const H5Reader rd(o.input);
+  check_write_target(o.input, o.write, o.force);
+
   if (o.quantity != "speed" && o.quantity != "vx")
     throw InputError("unknown --quantity '" + o.quantity + "'; valid: speed, vx");
   const std::string q = "/profile/" + o.quantity;
@@ -222,7 +222,7 @@ struct LineOpts {
   std::optional<std::string> input, write;
   std::string r_dataset, alpha_dataset, alpha_err_dataset;
   std::optional<double> r_min, r_max;
-  bool relative = false, json = false;
+  bool relative = false, json = false, force = false;
 };
 
 void run_line(const LineOpts& o) {
@@ -236,13 +236,14 @@ void run_line(const LineOpts& o) {
     if (!R.empty() || !a.empty()) throw InputError("give either --input or --R/--alpha lists, not both");
     if (o.r_dataset.empty() || o.alpha_dataset.empty())
       throw InputError("--input needs --r-dataset and --alpha-dataset (HDF5 paths of R and alpha_r [deg])");
-    require_distinct(*o.input, o.write);
     const H5Reader rd(*o.input);
+    check_write_target(*o.input, o.write, o.force);
     R = read_1d(rd, o.r_dataset);
     a = read_1d(rd, o.alpha_dataset);
     if (!o.alpha_err_dataset.empty()) e = read_1d(rd, o.alpha_err_dataset);
   }
   if (R.empty()) throw InputError("no data: give --R and --alpha (comma-separated), or --input with dataset names");
+  if (!o.input && o.write) require_writable_output("--write", *o.write, o.force);
   const auto f = slip::fit_line(R, a, e, {st.alpha_r_min, st.alpha_r_max, st.absolute_sigma});
   if (o.write) {
     H5Writer w(*o.write, "fit.alpha_r", &params);
@@ -287,7 +288,8 @@ const RegisterCommand reg("fit", [](CLI::App& root) {
   cmd->add_option("--quantity", o->quantity, "speed (/profile/speed, default) or vx (/profile/vx, the horizontal velocity)")
       ->capture_default_str();
   cmd->add_flag("--relative-weights", o->relative, "speed_sem are relative weights: scale errors by the reduced chi2");
-  cmd->add_option("--write,-o", o->write, "write the fit results to this (new) HDF5 file");
+  cmd->add_option("--write,-o", o->write, "write the fit results to this new HDF5 file (an existing one only with --force)");
+  cmd->add_flag("--force", o->force, "let --write replace an existing file (never the input)");
   cmd->add_flag("--json", o->json, "one JSON object on stdout");
   add_param_options(cmd, o->p);
   cmd->callback([o] { run_fit(*o); });
@@ -304,7 +306,8 @@ const RegisterCommand reg("fit", [](CLI::App& root) {
   lc->add_option("--r-min", l->r_min, "smallest R fitted (= fit.alpha_r_min, default 2)");
   lc->add_option("--r-max", l->r_max, "largest R fitted (= fit.alpha_r_max)");
   lc->add_flag("--relative-weights", l->relative, "--alpha-err are relative weights: scale errors by the reduced chi2");
-  lc->add_option("--write,-o", l->write, "write the fit to this (new) HDF5 file");
+  lc->add_option("--write,-o", l->write, "write the fit to this new HDF5 file (an existing one only with --force)");
+  lc->add_flag("--force", l->force, "let --write replace an existing file (never the input)");
   lc->add_flag("--json", l->json, "one JSON object on stdout");
   add_param_options(lc, l->p);
   lc->callback([l] { run_line(*l); });

@@ -5,6 +5,7 @@
 //                                   hexagon in the plane of the field (1: F_6, 2: F_18)
 //   --geometry sheet|rod|halfspace: the continuum integrals, with quadrature error estimates
 // --heights and --rings-sweep give a sweep (Figs 3.16-3.18); --output writes it to HDF5.
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <numbers>
@@ -12,6 +13,7 @@
 #include "app/command.hpp"
 #include "core/errors.hpp"
 #include "core/h5.hpp"
+#include "core/output_file.hpp"
 #include "particles/lattice_sums.hpp"
 
 namespace magpile::app {
@@ -25,7 +27,7 @@ struct Opts {
   std::vector<int> rings_sweep;
   double field_angle_deg = 0.0;
   std::optional<std::string> output;
-  bool json = false;
+  bool json = false, force = false;
 };
 
 const std::vector<std::string> kGeometries = {"hexagon", "square", "row", "radial", "sheet", "rod", "halfspace"};
@@ -36,7 +38,38 @@ lattice::Layer layer_of(const std::string& g) {
   return lattice::Layer::Row;
 }
 
-void run(const Opts& o) {
+// A layer's sites are held in memory (24 bytes each) while they are summed; rings are refused past
+// this, 1 GiB (a hexagon of 3861 rings; the sums have converged long before, Fig 3.17).
+constexpr double kMaxLayerBytes = 1024.0 * 1024.0 * 1024.0;
+
+double layer_grains(lattice::Layer layer, double rings) {
+  switch (layer) {
+    case lattice::Layer::Hexagon: return 3.0 * rings * (rings + 1.0) + 1.0;
+    case lattice::Layer::Square: return (2.0 * rings + 1.0) * (2.0 * rings + 1.0);
+    case lattice::Layer::Row: return 2.0 * rings + 1.0;
+  }
+  return 0;
+}
+
+void require_affordable(lattice::Layer layer, const std::string& geometry, int rings) {
+  const double bytes = layer_grains(layer, rings) * double(sizeof(Vec3));
+  if (bytes <= kMaxLayerBytes) return;
+  const auto fits = [&](int r) { return layer_grains(layer, r) * double(sizeof(Vec3)) <= kMaxLayerBytes; };
+  int most = 0, too_many = 1;
+  while (fits(too_many)) {
+    most = too_many;
+    too_many *= 2;
+  }
+  while (too_many - most > 1) {
+    const int mid = most + (too_many - most) / 2;
+    (fits(mid) ? most : too_many) = mid;
+  }
+  throw InputError("--rings " + std::to_string(rings) + ": a " + geometry + " layer of that many rings needs " +
+                   std::to_string(static_cast<long long>(bytes / 1048576.0)) + " MiB; at most " + std::to_string(most) +
+                   " rings (1 GiB) are allowed");
+}
+
+void validate(const Opts& o) {
   if (std::find(kGeometries.begin(), kGeometries.end(), o.geometry) == kGeometries.end()) {
     std::string v;
     for (const auto& g : kGeometries) v += (v.empty() ? "" : ", ") + g;
@@ -45,7 +78,21 @@ void run(const Opts& o) {
   if (o.rings < 0) throw InputError("--rings must be >= 0, got " + std::to_string(o.rings));
   for (int r : o.rings_sweep)
     if (r < 0) throw InputError("--rings-sweep values must be >= 0, got " + std::to_string(r));
-  if (!std::isfinite(o.field_angle_deg)) throw InputError("--field-angle must be finite");
+  if (!std::isfinite(o.field_angle_deg)) throw InputError("--field-angle must be finite, got " + std::to_string(o.field_angle_deg));
+  // Checked for every geometry, even those whose result does not depend on it: a NaN is a mistake.
+  for (double h : o.heights.empty() ? std::vector<double>{o.height} : o.heights)
+    if (!(h > 0) || !std::isfinite(h)) throw InputError("--height must be a positive number of diameters, got " + std::to_string(h));
+  if (o.geometry == "radial") {
+    require_affordable(lattice::Layer::Hexagon, "hexagon", o.rings);
+  } else if (o.geometry == "hexagon" || o.geometry == "square" || o.geometry == "row") {
+    require_affordable(layer_of(o.geometry), o.geometry, o.rings);
+    for (int r : o.rings_sweep) require_affordable(layer_of(o.geometry), o.geometry, r);
+  }
+  if (o.output) require_writable_output("--output", *o.output, o.force);
+}
+
+void run(const Opts& o) {
+  validate(o);
   const double ang = o.field_angle_deg * std::numbers::pi / 180.0;
   // Field tilted from the vertical (y) towards x.
   const Vec3 b{std::sin(ang), std::cos(ang), 0.0};
@@ -93,8 +140,6 @@ void run(const Opts& o) {
   const auto layer = layer_of(o.geometry);
   std::vector<double> hs = o.heights.empty() ? std::vector<double>{o.height} : o.heights;
   std::vector<int> rs = o.rings_sweep.empty() ? std::vector<int>{o.rings} : o.rings_sweep;
-  for (double h : hs)
-    if (!(h > 0) || !std::isfinite(h)) throw InputError("--height must be a positive number of diameters, got " + std::to_string(h));
   std::vector<double> fx, fy, fz;
   nlohmann::json rows = nlohmann::json::array();
   for (int r : rs)
@@ -143,6 +188,7 @@ const RegisterCommand reg("lattice", [](CLI::App& root) {
   cmd->add_option("--rings-sweep", o->rings_sweep, "several ring counts (sweep)")->delimiter(',');
   cmd->add_option("--field-angle", o->field_angle_deg, "field angle from the vertical [deg]; for radial, the hexagon's rotation")->capture_default_str();
   cmd->add_option("--output,-o", o->output, "write the result to this HDF5 file");
+  cmd->add_flag("--force", o->force, "replace an existing output file");
   cmd->add_flag("--json", o->json, "one JSON object on stdout");
   cmd->callback([o] { run(*o); });
 });

@@ -11,6 +11,7 @@
 #include "app/command.hpp"
 #include "app/continuum_report.hpp"
 #include "core/errors.hpp"
+#include "core/output_file.hpp"
 
 namespace magpile::app {
 namespace {
@@ -20,7 +21,7 @@ using cont::kDeg;
 struct SlipOpts {
   ParamOptions p;
   std::optional<std::string> out, sweep, times;
-  bool json = false, quiet = false;
+  bool json = false, quiet = false, force = false;
 };
 
 void run_slip(const SlipOpts& o) {
@@ -31,6 +32,8 @@ void run_slip(const SlipOpts& o) {
     Rs = cont::parse_range(o.sweep->substr(2), "--sweep");
   }
   if (o.times) times = cont::parse_times(*o.times, "--times");
+  (void)continuum::flow_from_params(params);  // the flow's settings are checked before any solving
+  if (o.out) require_writable_output("--out", *o.out, o.force);
   const auto c = continuum::column_from_params(params);
   const double alpha = params.real("continuum.alpha") / kDeg;
   const auto st = cont::static_summary(c, params, alpha);
@@ -82,6 +85,7 @@ const RegisterCommand reg("slip", [](CLI::App& root) {
   auto* cmd = root.add_subcommand("slip", "continuum slip solver: alpha_max, failure depth, alpha_r, v(z), lambda, events (issue 5)");
   add_param_options(cmd, o->p);
   cmd->add_option("--out,-o", o->out, "HDF5 output file (kind continuum.slip)");
+  cmd->add_flag("--force", o->force, "replace an existing output file");
   cmd->add_option("--sweep", o->sweep, "R=start:stop:step: alpha_max(R), alpha_r(R) and their slopes");
   cmd->add_option("--times", o->times, "comma-separated times (s) at which to store v(z) (default: continuum.outputs even steps)");
   cmd->add_flag("--quiet,-q", o->quiet, "no progress on stderr");
