@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <sstream>
 
 #include <Eigen/Sparse>
 #include <Eigen/SparseLU>
@@ -30,6 +31,31 @@ FlowSpec FlowSpec::at_height(double H) const {
 double FlowSpec::velocity_scale() const { return std::sqrt(col.g * col.d); }
 double FlowSpec::fluidity_scale() const { return std::sqrt(col.g / col.d); }
 
+namespace {
+// The elastic stress is a regularisation: steady flow does not depend on G. Stiffened far enough,
+// its slowest mode rings faster than anything the grains do, and the integrator follows that ringing,
+// with a cascade of spurious yield events, for the whole run: at t_end = 0.05 s on the default column
+// G = 1e8 Pa ran as fast as 1e6 Pa (3.5 s), 1e9 Pa took 10 times, 1e10 Pa 40 times as long and 1e12 Pa
+// did not finish in tens of minutes. Refused where 1/omega_1 falls below this fraction of sqrt(d/g)
+// (at the default column, above 2e8 Pa).
+constexpr double kMinElasticTime = 5e-3;
+
+void require_resolvable_modulus(const FlowSpec& s) {
+  const double omega1 = std::numbers::pi * std::sqrt(s.modulus / s.col.unit_stress() * s.col.g) / (2.0 * s.col.H);
+  const double grain_time = std::sqrt(s.col.d / s.col.g), elastic_time = 1.0 / omega1;
+  if (elastic_time >= kMinElasticTime * grain_time) return;
+  const double ratio = elastic_time / (kMinElasticTime * grain_time);
+  const double largest = s.modulus * ratio * ratio;  // 1/omega_1 goes as G^-1/2
+  std::ostringstream os;
+  os.precision(3);
+  os << "continuum.modulus = " << s.modulus << " Pa: the slowest elastic mode of the column (1/omega_1 = " << elastic_time
+     << " s) is faster than " << kMinElasticTime << " of the grains' time sqrt(d/g) = " << grain_time
+     << " s, and the integrator would spend the run resolving its ringing (steady flow does not depend on G); "
+     << "use at most " << largest << " Pa for this column (default 1e6)";
+  throw InputError(os.str());
+}
+}  // namespace
+
 void validate(const FlowSpec& s) {
   validate(s.col);
   auto bad = [](const std::string& key, double v, const std::string& why) {
@@ -38,6 +64,7 @@ void validate(const FlowSpec& s) {
   if (s.cells < 2) bad("continuum.cells", s.cells, "the grid needs at least 2 cells");
   if (!(std::fabs(s.alpha0) < std::numbers::pi / 2)) bad("continuum.alpha", s.alpha0 * 180 / std::numbers::pi, "the tilt must be below 90 degrees");
   if (!(s.modulus > 0)) bad("continuum.modulus", s.modulus, "must be > 0");
+  require_resolvable_modulus(s);
   if (!(s.t_g > 0)) bad("continuum.relax_time", s.t_g, "must be > 0");
   if (!(s.v_reg > 0)) bad("continuum.wall_v_reg", s.v_reg, "must be > 0");
   if (s.rheology == Rheology::MuI && !(s.mi.mu_2 > s.mi.mu_s)) bad("continuum.mui.mu_2", s.mi.mu_2, "must exceed continuum.mui.mu_s");
