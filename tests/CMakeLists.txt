@@ -20,3 +20,10 @@ set_tests_properties(study_quick_paired_fast PROPERTIES TIMEOUT 900 PROCESSORS 2
 # The 3D pile through the study runner, with the regression test of its angles.
 add_test(NAME study_3d_fast COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_3d_fast.sh $<TARGET_FILE:magpile> ${PROJECT_SOURCE_DIR})
 set_tests_properties(study_3d_fast PROPERTIES TIMEOUT 600 PROCESSORS 2)
+
+# Bad input across the commands (exit 2, the field named, the folder left as it was), and what runs
+# leave behind when a write fails, a signal comes or two runs share an output.
+add_test(NAME bad_input_matrix COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_matrix.sh $<TARGET_FILE:magpile>)
+set_tests_properties(bad_input_matrix PROPERTIES TIMEOUT 300)
+add_test(NAME run_contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_contract.sh $<TARGET_FILE:magpile>)
+set_tests_properties(run_contract PROPERTIES TIMEOUT 300)
