@@ -33,3 +33,10 @@ add_test(NAME results_docs_generated COMMAND $<TARGET_FILE:magpile> results docs
 # The study runner under signals and a second runner on the same folder.
 add_test(NAME study_signals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_signals.sh $<TARGET_FILE:magpile>)
 set_tests_properties(study_signals PROPERTIES TIMEOUT 300 PROCESSORS 2)
+
+# Bad input across the commands (exit 2, the field named, the folder left as it was), and what runs
+# leave behind when a write fails, a signal comes or two runs share an output.
+add_test(NAME bad_input_matrix COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_matrix.sh $<TARGET_FILE:magpile>)
+set_tests_properties(bad_input_matrix PROPERTIES TIMEOUT 300)
+add_test(NAME run_contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_contract.sh $<TARGET_FILE:magpile>)
+set_tests_properties(run_contract PROPERTIES TIMEOUT 300)
