@@ -67,7 +67,8 @@ void decay_lengths(const coupling::DemRun& dem, const Opts& o, nlohmann::json& j
 }
 
 void run(const Opts& o) {
-  if (!(o.max_depth > 0)) throw InputError("--max-depth must be a positive number of diameters, got " + std::to_string(o.max_depth));
+  if (o.max_depth && !(*o.max_depth > 0))
+    throw InputError("--max-depth must be a positive number of diameters, got " + std::to_string(*o.max_depth));
   const auto dem = coupling::read_dem_run(o.file);  // InputError for a missing, truncated or foreign file
   const H5Reader r(o.file);
   nlohmann::json j{{"file", o.file}, {"R", dem.R}, {"alpha_r_deg", dem.alpha_deg}, {"alpha_r_sem_deg", dem.alpha_sem_deg},
