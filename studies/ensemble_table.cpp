@@ -82,6 +82,9 @@ nlohmann::json ensemble_table(const StudySpec& spec, const std::vector<nlohmann:
       const auto st = slip::ensemble(v, col.within_err[0] ? e : std::vector<double>{});
       pt.s[col.name] = st;
       obs[col.name] = stat_json(st);
+      nlohmann::json each = nlohmann::json::array();
+      for (double x : v) each.push_back(num(x));
+      obs[col.name]["values"] = each;  // one per realisation (the figures draw them)
     }
     for (const auto* r : recs)
       if (const double c = get((*r)["cost"], "cpu_s"); std::isfinite(c)) { cpu += c; ++ncpu; }

@@ -39,6 +39,14 @@ def main(table_path, png):
             xs.append(p["x"])
             ms.append(o["mean"])
             es.append(o["sem"] if o["sem"] is not None else 0.0)
+        gx, gy = [], []
+        for p in pts:
+            for v in p["observables"][key].get("values", []):
+                if v is not None:
+                    gx.append(p["x"])
+                    gy.append(v)
+        if gx:
+            ax.plot(gx, gy, ".", color="0.6", ms=4, label="one realisation", zorder=1)
         if not xs:
             ax.text(0.5, 0.5, "no data", transform=ax.transAxes, ha="center")
         else:
