@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The study runner under signals and concurrency: a second runner on the same folder is refused while the
+# The study runner's contract: a bad study is refused before anything runs; a second runner on the same folder is refused while the
 # first runs; SIGTERM to the runner stops its runs (they write checkpoints), leaves no run behind, exits
 # 128 + 15 saying how to resume; the same command then resumes and completes the study.
 set -u
@@ -19,6 +19,19 @@ command = ["dem", "run"]
 [sweep]
 "magnet.R" = [0, 2]
 TOML
+# A bad study is refused before anything runs or is written: a sweep value out of range, an unknown key in
+# [fast], a run command magpile does not have.
+bad() {  # name, sed expression on the study, expected message
+  sed "$2" "$work/slow.toml" > "$work/$1.toml"
+  "$bin" study run "$work/$1.toml" --no-plot --out "$work/bad_$1" > /dev/null 2> "$work/$1.err"
+  local rc=$?
+  ok "[ $rc -eq 2 ]" "$1: exit 2 (got $rc)"
+  ok "grep -q \"$3\" \"$work/$1.err\"" "$1: the message names it: $(cat "$work/$1.err")"
+  ok "[ ! -e \"$work/bad_$1\" ]" "$1: nothing written"
+}
+bad negative_R 's/"magnet.R" = \[0, 2\]/"magnet.R" = [0, -1]/' "magnet.R"
+bad fast_typo 's/^\[sweep\]$/[fast]\nsweeps = {}\n[sweep]/' "unknown key 'sweeps' in \[fast\]"
+bad frob 's/command = \["dem", "run"\]/command = ["frob"]/' "is not a magpile command"
 run() { exec "$bin" study run "$work/slow.toml" --jobs 2 --no-plot --json --out "$work/out" --ledger "$work/ledger"; }
 run > "$work/first.json" 2> "$work/first.err" &
 runner=$!
