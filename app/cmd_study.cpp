@@ -51,8 +51,17 @@ void run(const Opts& o) {
     print_json(out);
     return;
   }
-  if (out.contains("paired_table")) std::cout << out["paired_table"].get<std::string>() << "\n";
-  std::cout << out.dump(2) << "\n";
+  // A readable summary; --json gives everything.
+  const auto& agg = out.contains("aggregate") ? out["aggregate"] : out;
+  std::cout << "study " << spec.name << ": " << spec.title << "\n";
+  if (out.contains("ran"))
+    std::cout << "runs: " << out["runs"] << " in all, " << out["ran"] << " ran, " << out["skipped_complete"] << " already complete, "
+              << out["in_ledger"].size() << " already in the ledger, " << out["failed"].size() << " failed\n";
+  if (agg.contains("ensemble_table")) std::cout << "\n" << agg["ensemble_table"].get<std::string>() << "\n";
+  if (out.contains("paired_table")) std::cout << "\n" << out["paired_table"].get<std::string>() << "\n";
+  for (const char* k : {"dir", "ledger", "figure", "paired_figure"})
+    if (out.contains(k) && out[k].is_string() && !out[k].get<std::string>().empty()) std::cout << k << ": " << out[k].get<std::string>() << "\n";
+  if (agg.contains("summary_md")) std::cout << "summary: " << agg["summary_md"].get<std::string>() << "\n";
 }
 
 void list(const Opts& o) {

@@ -150,9 +150,12 @@ PairedResult compare(const std::vector<DemRun>& runs_in, const Params& base, con
     } else {
       no_lambda += std::string(no_lambda.empty() ? "" : "; ") + "continuum: the column holds at every angle, no flow";
     }
-    pt.alpha_verdict = std::abs(pt.dem_alpha - pt.cont_alpha) <= opts.alpha_tol_deg ? "agrees" : "differs";
+    // Three outcomes (slipmodel/ensemble.hpp): the difference's 2 sigma interval against the tolerance band,
+    // so a pile whose own error is large is inconclusive, never in agreement.
+    pt.alpha_verdict = slip::verdict(pt.dem_alpha - pt.cont_alpha, pt.dem_alpha_err, 0.0, opts.alpha_tol_deg);
     if (std::isfinite(pt.dem_lambda) && std::isfinite(pt.cont_lambda))
-      pt.lambda_verdict = std::abs(pt.dem_lambda - pt.cont_lambda) <= opts.lambda_tol_rel * pt.dem_lambda ? "agrees" : "differs";
+      pt.lambda_verdict = slip::verdict(pt.dem_lambda - pt.cont_lambda, std::hypot(pt.dem_lambda_err, std::isfinite(pt.cont_lambda_err) ? pt.cont_lambda_err : 0.0), 0.0,
+                                        opts.lambda_tol_rel * pt.dem_lambda);
     else
       pt.lambda_verdict = "no lambda" + (no_lambda.empty() ? std::string() : " (" + no_lambda + ")");
     res.points.push_back(pt);

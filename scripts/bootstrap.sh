@@ -6,4 +6,5 @@ bash scripts/install-deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)"
 mkdir -p out
-./build/magpile study run studies/quick_paired.toml --jobs "$(nproc)" --out out/studies
+# Its records go to a ledger of its own (out/ledger): the repository's results/ holds the campaigns.
+./build/magpile study run studies/quick_paired.toml --jobs "$(nproc)" --out out/studies --ledger out/ledger
