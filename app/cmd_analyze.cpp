@@ -4,6 +4,7 @@
 // cancellation in the bulk, and the event counts. Reads a dem.run file; writes nothing.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <optional>
 
@@ -66,6 +67,39 @@ void decay_lengths(const coupling::DemRun& dem, const Opts& o, nlohmann::json& j
   j["decay_length_variants"] = v;
 }
 
+// The human summary of `analyze` without --json: one line per observable, and why a value is missing.
+void print_summary(const std::string& file, const nlohmann::json& j) {
+  auto num = [](const nlohmann::json& v, int prec) {
+    if (!v.is_number() || !std::isfinite(v.get<double>())) return std::string("-");
+    char b[48];
+    std::snprintf(b, sizeof b, "%.*f", prec, v.get<double>());
+    return std::string(b);
+  };
+  auto at = [&](const char* k) { return j.contains(k) ? j[k] : nlohmann::json(nullptr); };
+  std::cout << file << ": R = " << num(at("R"), 2) << ", " << num(at("time_s"), 2) << " s simulated, " << at("inserted") << " grains in, "
+            << at("removed") << " out\n";
+  if (at("alpha_r_deg").is_number() && std::isfinite(at("alpha_r_deg").get<double>()))
+    std::cout << "  angle of repose   alpha_r = " << num(at("alpha_r_deg"), 2) << " +- " << num(at("alpha_r_sem_deg"), 2)
+              << " deg (within-run error of one pile; separately grown piles scatter more: see docs/results.md)\n";
+  else
+    std::cout << "  angle of repose   none: no stationary window yet (the pile never spanned the container, so no time "
+                 "average started); run it longer or set observables.wait_for_outflow = false\n";
+  std::cout << "  roughness         " << num(at("roughness_d"), 2) << " d\n";
+  const auto& dl = at("decay_length");
+  if (dl.is_object() && dl.value("found", false))
+    std::cout << "  decay length      lambda = " << num(dl["lambda"]["value"], 2) << " +- " << num(dl["lambda"]["error"], 2)
+              << " d (exp fit of v(z) at L/4 over 0-0.8 H = " << num(dl["window_d"][1], 1) << " d; reduced chi^2 "
+              << num(dl["reduced_chi2"], 2) << ")\n";
+  else
+    std::cout << "  decay length      none: " << (dl.is_object() ? dl.value("reason", std::string("no profile")) : std::string("no profile")) << "\n";
+  if (at("F_net_bulk_over_F_v").is_number())
+    std::cout << "  F_net in the bulk " << num(at("F_net_bulk_over_F_v"), 3) << " F_v per contact (Fig 4.12)\n";
+  if (at("avalanches").is_number())
+    std::cout << "  avalanches        " << at("avalanches") << " (" << num(at("avalanches_per_s"), 2) << " per s), mean depth "
+              << num(at("avalanche_depth_mean_d"), 1) << " d\n";
+  std::cout << "  (--json for every field)\n";
+}
+
 void run(const Opts& o) {
   if (o.max_depth && !(*o.max_depth > 0))
     throw InputError("--max-depth must be a positive number of diameters, got " + std::to_string(*o.max_depth));
@@ -126,7 +160,7 @@ void run(const Opts& o) {
     print_json(j);
     return;
   }
-  std::cout << j.dump(2) << "\n";
+  print_summary(o.file, j);
 }
 
 const RegisterCommand reg("analyze", [](CLI::App& root) {

@@ -1,5 +1,6 @@
 // `magpile study run studies/X.toml [--fast] [--jobs N] [--out DIR] [--json]`: run a paired study
 // (see studies/study_spec.hpp for the file format); `magpile study list` lists the studies in a folder.
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 
@@ -65,10 +66,17 @@ void run(const Opts& o) {
 }
 
 void list(const Opts& o) {
-  if (!std::filesystem::is_directory(o.dir)) throw InputError("study folder '" + o.dir + "' does not exist");
+  // From any folder: ./studies if there is one, else the study files of the source tree this binary was built from.
+  std::string dir = o.dir;
+  if (dir == "studies" && !std::filesystem::is_directory(dir) && std::filesystem::is_directory(MAGPILE_STUDIES_DIR)) dir = MAGPILE_STUDIES_DIR;
+  if (!std::filesystem::is_directory(dir)) throw InputError("study folder '" + dir + "' does not exist (--dir)");
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().extension() == ".toml") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
   nlohmann::json j = nlohmann::json::array();
-  for (const auto& e : std::filesystem::directory_iterator(o.dir)) {
-    if (e.path().extension() != ".toml") continue;
+  for (const auto& path : files) {
+    const std::filesystem::directory_entry e(path);
     const auto s = studies::load_study(e.path().string());
     j.push_back({{"file", e.path().string()}, {"name", s.name}, {"title", s.title}, {"expected_runtime", s.expected_runtime},
                  {"runs", studies::expand(s, false).size()}, {"fast_runs", studies::expand(s, true).size()}});
