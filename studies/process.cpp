@@ -6,11 +6,15 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "core/errors.hpp"
 
@@ -89,6 +93,40 @@ FolderLock::FolderLock(const std::string& dir) {
 
 FolderLock::~FolderLock() {
   if (fd_ >= 0) close(fd_);  // releases the lock
+}
+
+pid_t wait_any_for(int& exit_code, double seconds) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  for (;;) {
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, WNOHANG);
+    if (pid > 0) {
+      exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+      return pid;
+    }
+    if (pid < 0 && errno != EINTR) throw RunError(std::string("waitpid failed: ") + std::strerror(errno));
+    if (stop_signal()) return -1;
+    if (std::chrono::steady_clock::now() >= until) return 0;
+    usleep(100000);  // a signal cuts it short
+  }
+}
+
+bool run_progress(const std::string& log_path, double& fraction, std::string& eta) {
+  std::ifstream in(log_path, std::ios::ate);
+  if (!in) return false;
+  const std::streamoff size = in.tellg();
+  in.seekg(std::max<std::streamoff>(0, size - 600));
+  std::string tail((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto at = tail.rfind("dem: step ");
+  if (at == std::string::npos) return false;
+  long long a = 0, b = 0;
+  char e[32] = {0};
+  const char* line = tail.c_str() + at;
+  if (std::sscanf(line, "dem: step %lld/%lld", &a, &b) != 2 || b <= 0) return false;
+  fraction = double(a) / double(b);
+  const char* p = std::strstr(line, "ETA ");
+  eta = p && std::sscanf(p, "ETA %31s", e) == 1 ? e : "?";
+  return true;
 }
 
 pid_t wait_any(int& exit_code) {

@@ -15,6 +15,13 @@ pid_t spawn(const std::vector<std::string>& argv, const std::string& out_path, c
 // interrupted the wait (the caller looks at stop_signal()).
 pid_t wait_any(int& exit_code);
 
+// As wait_any, waiting at most `seconds`: 0 if no child ended by then.
+pid_t wait_any_for(int& exit_code, double seconds);
+
+// The last progress line of a run's log ("dem: step a/b  t = ... ETA ..."): its completed fraction and its
+// own estimate of the time left, for the runner's status line; false if the log has none yet.
+bool run_progress(const std::string& log_path, double& fraction, std::string& eta);
+
 // While alive, SIGTERM, SIGINT and SIGHUP do not kill the runner: they are recorded (stop_signal()) and
 // interrupt wait_any, so the runner can pass them on to its runs and wait for their checkpoints.
 class StopSignals {

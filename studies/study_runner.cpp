@@ -496,7 +496,20 @@ nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts) {
         running[launch(i)] = i;
       }
       int code = 0;
-      const pid_t pid = wait_any(code);
+      const pid_t pid = wait_any_for(code, 30.0);
+      if (pid == 0) {  // every 30 s: where each active run stands, by its own log
+        std::string line;
+        for (const auto& [child, i] : running) {
+          double f = 0;
+          std::string eta;
+          if (run_progress((dir / (runs[i].id + ".log")).string(), f, eta))
+            line += " " + runs[i].id + " " + std::to_string(int(100 * f)) + "% (ETA " + eta + ");";
+          else
+            line += " " + runs[i].id + " starting;";
+        }
+        std::fprintf(stderr, "\nstudy %s: %zu of %zu runs done; running:%s\n", spec.name.c_str(), done, first.size() + todo.size(), line.c_str());
+        continue;
+      }
       if (pid < 0) {  // a stop signal: pass it on; each run writes its checkpoint and exits
         if (const int sig = stop_signal())
           for (const auto& [child, i] : running) kill(child, sig);
@@ -548,7 +561,13 @@ nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts) {
                      {"ran", first.size() + todo.size() - std::min(failed.size(), first.size() + todo.size())}, {"skipped_complete", skipped}, {"not_selected", not_selected}, {"in_ledger", in_ledger}, {"recorded", recorded},
                      {"ledger", use_ledger ? ledger.dir().string() : std::string()}, {"reused", reused}, {"resumed", resumed}, {"failed", failed}};
   if (mpi.rank == 0) {
-    out["aggregate"] = aggregate_study(spec, opts);
+    try {
+      out["aggregate"] = aggregate_study(spec, opts);
+    } catch (const InputError& e) {
+      if (opts.only.empty()) throw;
+      // A subset (--only) may lack what the whole study's aggregation needs (a zero-field run to calibrate from).
+      out["aggregate"] = nlohmann::json{{"error", std::string("aggregation of the --only subset: ") + e.what()}};
+    }
     // The paired comparison is part of the aggregation; its keys are lifted to the top level.
     for (const char* k : {"paired", "paired_h5", "paired_table", "paired_figure", "paired_groups", "paired_groups_csv", "figure",
                           "figure_error"})
