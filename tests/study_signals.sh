@@ -13,7 +13,7 @@ name = "slow"
 command = ["dem", "run"]
 [set]
 "container.length" = 10e-3
-"time.duration" = 1.5
+"time.duration" = 3.0
 "insert.interval" = 1000
 "checkpoint.every" = 20000
 [sweep]
