@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# The results campaign, resumable across sessions and machines (docs/results.md).
+#   bash scripts/campaign.sh start [build-dir]   start it in the background (a frozen copy of the binary and
+#                                                 the study files, so rebuilding does not disturb it)
+#   bash scripts/campaign.sh status               what runs now, how far each run is, records so far
+#   bash scripts/campaign.sh commit               regenerate docs/results.md and its figure, commit the records
+#   bash scripts/campaign.sh stop                 stop it (its runs write checkpoints; start resumes them)
+# Runs and checkpoints live in $CAMPAIGN (default /work/campaign, outside the work tree); every completed run's
+# record goes straight into the repository's results/, which is what survives: commit it as it grows.
+# The order: fig4_5's validation points (R = 0, 5, 10), the thesis's protocol (protocol_check), the rest of
+# fig4_5, then the other §4.2 figures (STUDIES overrides the list after the first two).
+set -euo pipefail
+repo=$(cd "$(dirname "$0")/.." && pwd)
+camp=${CAMPAIGN:-/work/campaign}
+jobs=${JOBS:-2}
+cmd=${1:-status}
+
+start() {
+  local build=${1:-$repo/build}
+  [ -x "$build/magpile" ] || { echo "no magpile in $build: build it first" >&2; exit 2; }
+  if pgrep -f "$camp/bin/" > /dev/null; then echo "the campaign is already running (bash $0 status)" >&2; exit 2; fi
+  local c
+  c=$(git -C "$repo" rev-parse --short HEAD)
+  mkdir -p "$camp/bin" "$camp/out"
+  cp "$build/magpile" "$camp/bin/magpile-$c"
+  rm -rf "$camp/studies-$c" && cp -r "$repo/studies" "$camp/studies-$c"
+  local rest=${STUDIES:-"fig4_5 fig4_6_9 fig4_15_16 fig4_18_21"}
+  cat > "$camp/run.sh" <<RUN
+#!/usr/bin/env bash
+cd "$camp"
+B=$camp/bin/magpile-$c
+S=$camp/studies-$c
+L=$repo/results
+\$B study run \$S/fig4_5.toml --jobs $jobs --out out --ledger \$L --only magnet.R=0,5,10 --no-plot --json > log-fig4_5-first.json 2> log-fig4_5-first.err
+\$B study run \$S/protocol_check.toml --jobs $jobs --out out --ledger \$L --no-plot --json > log-protocol_check.json 2> log-protocol_check.err
+for s in $rest; do
+  \$B study run \$S/\$s.toml --jobs $jobs --out out --ledger \$L --no-plot --json > log-\$s.json 2> log-\$s.err
+done
+RUN
+  chmod +x "$camp/run.sh"
+  (cd "$camp" && setsid nohup ./run.sh > /dev/null 2>&1 &)
+  echo "campaign started with magpile-$c ($jobs jobs); logs in $camp"
+}
+
+status() {
+  pgrep -af "$camp/bin/.* dem run" | grep -o "output [^ ]*" | sed 's/output //' | while read -r f; do
+    printf '%s: %s\n' "$f" "$(tail -c 200 "$camp/${f%.h5}.log" 2>/dev/null | tr '\r' '\n' | grep 'dem: step' | tail -1)"
+  done
+  for d in "$repo"/results/*/; do [ -d "$d" ] && echo "$(basename "$d"): $(ls "$d" | wc -l) records"; done
+}
+
+commit() {
+  local bin=$repo/build/magpile
+  "$bin" results docs --template "$repo/docs/results.md.in" --ledger "$repo/results" --studies "$repo/studies" > /dev/null
+  mkdir -p "$repo/docs/figures/results"
+  "$bin" results plot fig4_5 --ledger "$repo/results" --studies "$repo/studies" -o "$repo/docs/figures/results/fig4_5.png" > /dev/null
+  git -C "$repo" add results docs/results.md docs/figures/results
+  git -C "$repo" commit -q -m "results: campaign records so far; docs/results.md and its figure regenerated" && echo committed || echo "nothing new"
+}
+
+stop() {
+  pkill -f "$camp/run.sh" || true
+  pkill -TERM -f "$camp/bin/.* study run" || true
+  echo "stopped; its runs wrote checkpoints (bash $0 start resumes them)"
+}
+
+case $cmd in
+  start) start "${2:-}" ;;
+  status) status ;;
+  commit) commit ;;
+  stop) stop ;;
+  *) echo "usage: bash $0 start [build-dir] | status | commit | stop" >&2; exit 2 ;;
+esac
