@@ -55,7 +55,8 @@ commit() {
   mkdir -p "$repo/docs/figures/results"
   "$bin" results plot fig4_5 --ledger "$repo/results" --studies "$repo/studies" -o "$repo/docs/figures/results/fig4_5.png" > /dev/null
   git -C "$repo" add results docs/results.md docs/figures/results
-  git -C "$repo" commit -q -m "results: campaign records so far; docs/results.md and its figure regenerated" && echo committed || echo "nothing new"
+  if git -C "$repo" diff --cached --quiet; then echo "nothing new"; return; fi
+  git -C "$repo" commit -q -m "results: campaign records so far; docs/results.md and its figure regenerated" && echo committed
 }
 
 stop() {
