@@ -41,6 +41,16 @@ void decay_lengths(const coupling::DemRun& dem, const Opts& o, nlohmann::json& j
   j["lambda_exp_d"] = lam.found ? nlohmann::json(lam.lambda) : nlohmann::json(nullptr);
   j["lambda_exp_err_d"] = lam.found ? nlohmann::json(lam.lambda_err) : nlohmann::json(nullptr);
   j["exp_reduced_chi2"] = lam.reduced_chi2;
+  // The time-resampling error beside the fit's (slipmodel/decay_bootstrap.hpp); files without time blocks have none.
+  const auto blocks = coupling::read_profile_blocks(dem.path, "speed");
+  if (!blocks.mean.empty()) {
+    const auto b = slip::bootstrap_decay_length(blocks, h.H_d);
+    j["decay_length"]["bootstrap"] = {{"found", b.found}, {"blocks", b.blocks}, {"resamples", b.resamples}, {"failed", b.failed},
+                                      {"error_d", b.found ? nlohmann::json(b.sd) : nlohmann::json(nullptr)},
+                                      {"method", "block bootstrap over time of the averaging window (non-overlapping blocks)"}};
+    if (!b.found) j["decay_length"]["bootstrap"]["reason"] = b.reason;
+    j["lambda_exp_boot_err_d"] = b.found && lam.found ? nlohmann::json(b.sd) : nlohmann::json(nullptr);
+  }
 
   const double max_depth = o.max_depth ? *o.max_depth : slip::kDecayWindowFraction * h.H_d;
   const auto w = slip::depth_window(dem.profile, 0.0, max_depth);
@@ -90,6 +100,14 @@ void print_summary(const std::string& file, const nlohmann::json& j) {
     std::cout << "  decay length      lambda = " << num(dl["lambda"]["value"], 2) << " +- " << num(dl["lambda"]["error"], 2)
               << " d (exp fit of v(z) at L/4 over 0-0.8 H = " << num(dl["window_d"][1], 1) << " d; reduced chi^2 "
               << num(dl["reduced_chi2"], 2) << ")\n";
+  if (dl.is_object() && dl.value("found", false) && dl.contains("bootstrap")) {
+    const auto& b = dl["bootstrap"];
+    if (b.value("found", false))
+      std::cout << "                    +- " << num(b["error_d"], 2) << " d over time (block bootstrap, " << b["blocks"]
+                << " blocks; the fit's error above treats the depth bins as independent)\n";
+    else
+      std::cout << "                    no time-resampling error: " << b.value("reason", std::string()) << "\n";
+  }
   else
     std::cout << "  decay length      none: " << (dl.is_object() ? dl.value("reason", std::string("no profile")) : std::string("no profile")) << "\n";
   if (at("F_net_bulk_over_F_v").is_number())

@@ -56,4 +56,22 @@ DemRun read_dem_run(const std::string& path) {
   return run;
 }
 
+slip::ProfileBlocks read_profile_blocks(const std::string& path, const std::string& quantity) {
+  const H5Reader r(path);
+  slip::ProfileBlocks b;
+  if (!r.exists("/profile/blocks/" + quantity)) return b;
+  b.depth = r.doubles("/profile/depth");
+  std::vector<std::size_t> dims;
+  const auto m = r.doubles("/profile/blocks/" + quantity, &dims);
+  const auto n = r.doubles("/profile/blocks/samples");
+  if (dims.size() != 2 || dims[1] != b.depth.size() || n.size() != m.size())
+    throw InputError("'" + path + "': /profile/blocks/" + quantity + " is not blocks x " + std::to_string(b.depth.size()) + " depth bins");
+  for (std::size_t i = 0; i < dims[0]; ++i) {
+    const auto row = std::ptrdiff_t(i * dims[1]), end = row + std::ptrdiff_t(dims[1]);
+    b.mean.emplace_back(m.begin() + row, m.begin() + end);
+    b.samples.emplace_back(n.begin() + row, n.begin() + end);
+  }
+  return b;
+}
+
 }  // namespace magpile::coupling

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "slipmodel/decay_bootstrap.hpp"
 #include "slipmodel/fit_profile.hpp"
 
 namespace magpile::coupling {
@@ -29,5 +30,9 @@ struct DemRun {
 
 // InputError if the file is missing, truncated or not a dem.run file.
 DemRun read_dem_run(const std::string& path);
+
+// The run's averaging window in time blocks of the depth profile (/profile/blocks; `quantity` "speed" or
+// "vx"), for slip::bootstrap_decay_length; empty (no blocks) for files written without them.
+slip::ProfileBlocks read_profile_blocks(const std::string& path, const std::string& quantity);
 
 }  // namespace magpile::coupling

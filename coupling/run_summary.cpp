@@ -93,6 +93,16 @@ nlohmann::json summarize_dem_run(const std::string& path) {
   obs["lambda_err_d"] = lam.found ? num(lam.lambda_err) : nlohmann::json(nullptr);
   obs["lambda_reduced_chi2"] = lam.found ? num(lam.reduced_chi2) : nlohmann::json(nullptr);
   if (!lam.found) obs["lambda_reason"] = lam.reason;
+  // The time-resampling error of lambda (block bootstrap, slipmodel/decay_bootstrap.hpp), beside the fit's.
+  auto bootstrap = [&](const std::string& quantity, const std::string& key) {
+    const auto blocks = read_profile_blocks(path, quantity);
+    if (blocks.mean.empty()) return;  // a file written without /profile/blocks
+    const auto b = slip::bootstrap_decay_length(blocks, H);
+    obs[key + "_boot_err_d"] = b.found ? num(b.sd) : nlohmann::json(nullptr);
+    obs[key + "_boot_blocks"] = b.blocks;
+    if (!b.found) obs[key + "_boot_reason"] = b.reason;
+  };
+  bootstrap("speed", "lambda");
   {
     std::vector<double> d, v;
     for (std::size_t i = 0; i < run.profile.depth.size(); ++i)
@@ -126,6 +136,7 @@ nlohmann::json summarize_dem_run(const std::string& path) {
     const auto lvx = slip::decay_length(vx, H);
     obs["lambda_vx_d"] = lvx.found ? num(lvx.lambda) : nlohmann::json(nullptr);
     obs["lambda_vx_err_d"] = lvx.found ? num(lvx.lambda_err) : nlohmann::json(nullptr);
+    bootstrap("vx", "lambda_vx");
   }
   prof["depth_d"] = compact(run.profile.depth);
   prof["speed_m_s"] = compact(run.profile.speed);

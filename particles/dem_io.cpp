@@ -135,7 +135,10 @@ RunCost read_checkpoint(const std::string& path, Simulation& sim, Observer& obs)
   h.a = r.ints("/state/history/a");
   h.b = r.ints("/state/history/b");
   h.xi = r.doubles("/state/history/xi");
-  for (auto& [name, v] : obs.fields()) *v = r.doubles("/observer/" + name);
+  for (auto& [name, v] : obs.fields()) {
+    if (name == "pd_n" && !r.exists("/observer/pd_n")) continue;  // older checkpoints: after_restore rebuilds it
+    *v = r.doubles("/observer/" + name);
+  }
   obs.after_restore();
   sim.restore(r.attr_int("/state", "step"), r.attr_int("/state", "inserted"), r.attr_int("/state", "removed"),
               r.attr_int("/state", "next_id"), r.attr_int("/state", "insert_pending"), r.attr_string("/state", "rng"), h);

@@ -60,6 +60,9 @@ void declare_dem_parameters(ParamSchema& s) {
       .real("observables.depth_bin", 1.0, "d", 0, 100, "depth bin of the velocity profile", "Fig 4.13", true)
       .real("observables.max_depth", 40, "d", 0, 1e4, "deepest depth bin", "Fig 4.13", true)
       .integer("observables.height_bins", 20, 1, 10000, "bins of normalised height (0 base, 1 surface)", "Figs 4.10, 4.12, 4.13")
+      .integer("observables.profile_blocks", 20, 4, 1000,
+               "contiguous blocks of the averaging window in which the depth profile is also written (/profile/blocks), "
+               "for the block bootstrap of a run's decay length (slipmodel/decay_bootstrap.hpp)")
       .real("observables.average_from", 0.0, "s", 0, 1e7, "time averages start after this time", "§4.2.4")
       .boolean("observables.wait_for_outflow", true, "time averages start only once grains leave at the open edge (pile spans L)")
       .real("observables.avalanche_on", 3.0, "m g d", 0, 1e6,
@@ -238,6 +241,7 @@ DemConfig DemConfig::from(const Params& p) {
   c.depth_bin = p.real("observables.depth_bin");
   c.max_depth = p.real("observables.max_depth");
   c.height_bins = p.integer("observables.height_bins");
+  c.profile_blocks = p.integer("observables.profile_blocks");
   c.wall_layer = p.real("observables.wall_layer");
   c.width_bin = p.real("observables.width_bin");
   c.layer_thickness = p.real("observables.layer_thickness");

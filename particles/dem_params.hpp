@@ -54,6 +54,7 @@ struct DemConfig {
   double profile_x = 0.25, profile_halfwidth = 1.0;  // fraction of L; d_mean
   double depth_bin = 1.0, max_depth = 40.0;          // d_mean
   std::int64_t height_bins = 20;
+  std::int64_t profile_blocks = 20;  // blocks of the averaging window for /profile/blocks
   // 3D observables (particles/observables_3d.hpp), in d_mean
   double wall_layer = 1.0, width_bin = 0.5, layer_thickness = 2.0, center_halfwidth = 0.5;
   double average_from = 0;  // s

@@ -60,7 +60,7 @@ std::vector<std::pair<std::string, std::vector<double>*>> Observer::fields() {
   std::vector<std::pair<std::string, std::vector<double>*>> f{
           {"t", &t}, {"alpha", &alpha}, {"rough", &rough}, {"ke", &ke}, {"n_grains", &n_grains}, {"n_ins", &n_ins},
           {"n_rem", &n_rem}, {"z_mean", &z_mean}, {"speed", &speed}, {"aval_signal", &aval_signal}, {"aval_count", &aval_count}, {"ev_t", &ev_t}, {"ev_kind", &ev_kind},
-          {"ev_data", &ev_data}, {"pd_bin", &pd_bin_}, {"pd_speed", &pd_speed_}, {"pd_vx", &pd_vx_},
+          {"ev_data", &ev_data}, {"pd_bin", &pd_bin_}, {"pd_speed", &pd_speed_}, {"pd_vx", &pd_vx_}, {"pd_n", &pd_n_},
           {"ph_bin", &ph_bin_}, {"ph_speed", &ph_speed_}, {"ph_vx", &ph_vx_}, {"pm_bin", &pm_bin_},
           {"pm_total", &pm_total_}, {"pm_net", &pm_net_}, {"aval", &aval_}, {"fresh_ids", &fresh_ids_},
           {"start_id", &start_id_}, {"start_x", &start_x_}, {"start_y", &start_y_}, {"start_m", &start_m_},
@@ -75,6 +75,17 @@ std::vector<std::pair<std::string, std::vector<double>*>> Observer::fields() {
 void Observer::after_restore() {
   avg_start_ = scalars_.empty() ? kNaN : scalars_[0];
   aval_.resize(8, 0.0);
+  if (pd_n_.empty() && !pd_bin_.empty()) {
+    // A checkpoint without the sample boundaries: within a sample the bins rise, so a bin not above
+    // its predecessor starts the next sample (exact unless a sample's first bin lies below the
+    // previous sample's last one, which the surface bin 0, occupied in practice, prevents).
+    double pairs = 1;
+    for (std::size_t k = 1; k < pd_bin_.size(); ++k) {
+      if (pd_bin_[k] <= pd_bin_[k - 1]) { pd_n_.push_back(pairs); pairs = 0; }
+      ++pairs;
+    }
+    pd_n_.push_back(pairs);
+  }
 }
 
 void Observer::sample(Simulation& sim) {
@@ -222,6 +233,36 @@ void Observer::close_avalanche(const Grains& g, double t_stop, double alpha_afte
   start_id_.clear(); start_x_.clear(); start_y_.clear(); start_m_.clear();
 }
 
+// The averaging window as contiguous blocks of equal numbers of depth-profile samples: per block and
+// depth bin the mean speed and v_x and the samples behind them (slipmodel/decay_bootstrap.hpp).
+void Observer::write_profile_blocks(H5Writer& w) const {
+  const std::size_t ns = pd_n_.size();
+  if (ns == 0) return;
+  const std::size_t nb = std::min<std::size_t>(ns, std::size_t(c_.profile_blocks));
+  std::vector<double> sp(nb * nd_, 0), vx(nb * nd_, 0), n(nb * nd_, 0);
+  std::size_t k = 0;
+  for (std::size_t s = 0; s < ns; ++s) {
+    const std::size_t b = s * nb / ns;
+    for (std::size_t e = k + std::size_t(pd_n_[s]); k < e && k < pd_bin_.size(); ++k) {
+      const std::size_t i = b * nd_ + std::size_t(pd_bin_[k]);
+      sp[i] += pd_speed_[k];
+      vx[i] += pd_vx_[k];
+      n[i] += 1;
+    }
+  }
+  for (std::size_t i = 0; i < sp.size(); ++i) {
+    sp[i] = n[i] > 0 ? sp[i] / n[i] : kNaN;
+    vx[i] = n[i] > 0 ? vx[i] / n[i] : kNaN;
+  }
+  w.group("/profile/blocks");
+  w.dataset("/profile/blocks/speed", sp, {nb, nd_}, "m s^-1", "mean speed per time block (rows) and depth bin (columns of /profile/depth)");
+  w.dataset("/profile/blocks/vx", vx, {nb, nd_}, "m s^-1", "mean horizontal velocity per time block and depth bin");
+  w.dataset("/profile/blocks/samples", n, {nb, nd_}, "1", "profile samples behind each block's bin mean");
+  w.attr("/profile/blocks", "blocks", std::int64_t(nb));
+  w.attr("/profile/blocks", "samples", std::int64_t(ns));
+  w.attr("/profile/blocks", "method", "the averaging window's profile samples in order, split into contiguous blocks of equal sample counts");
+}
+
 void Observer::sample_profile(const Simulation& sim, const SurfaceFit& s) {
   const Grains& g = sim.grains();
   const double xc = c_.profile_x * c_.length, hw = c_.profile_halfwidth * c_.d_mean;
@@ -237,8 +278,10 @@ void Observer::sample_profile(const Simulation& sim, const SurfaceFit& s) {
     const auto bh = std::min(nh_ - 1, std::size_t(std::max(0.0, g.y[i] / ys) * double(nh_)));
     hs[bh] += sp; hv[bh] += g.vx[i]; hn[bh] += 1;
   }
+  double pairs = 0;
   for (std::size_t b = 0; b < nd_; ++b)
-    if (dn[b] > 0) { pd_bin_.push_back(double(b)); pd_speed_.push_back(ds[b] / dn[b]); pd_vx_.push_back(dv[b] / dn[b]); }
+    if (dn[b] > 0) { pd_bin_.push_back(double(b)); pd_speed_.push_back(ds[b] / dn[b]); pd_vx_.push_back(dv[b] / dn[b]); ++pairs; }
+  pd_n_.push_back(pairs);
   for (std::size_t b = 0; b < nh_; ++b)
     if (hn[b] > 0) { ph_bin_.push_back(double(b)); ph_speed_.push_back(hs[b] / hn[b]); ph_vx_.push_back(hv[b] / hn[b]); }
 }
@@ -402,6 +445,7 @@ void Observer::write(H5Writer& w) const {
   write_binned(w, "/profile/speed_vs_height", ph_bin_, ph_speed_, nh_, "m s^-1", "time-averaged mean speed against normalised height");
   write_binned(w, "/profile/vx_vs_height", ph_bin_, ph_vx_, nh_, "m s^-1", "time-averaged mean horizontal velocity against normalised height");
   w.attr("/profile", "x_m", c_.profile_x * c_.length);
+  write_profile_blocks(w);
   w.attr("/profile", "halfwidth_m", c_.profile_halfwidth * c_.d_mean);
 
   if (c_.R > 0) {

@@ -77,6 +77,7 @@ class Observer {
 
  private:
   void sample_profile(const Simulation& sim, const SurfaceFit& s);
+  void write_profile_blocks(H5Writer& w) const;
   void sample_magnetic(const Simulation& sim, const SurfaceFit& s);
   void take_snapshot(const Simulation& sim);
   void detect_avalanche(const Simulation& sim, const SurfaceFit& s);
@@ -86,8 +87,9 @@ class Observer {
   Observer3d o3_;  // sampled and written only in 3D
   std::size_t nd_, nh_;
   double avg_start_ = std::numeric_limits<double>::quiet_NaN();
-  // per-sample bin means, as (bin, value) pairs, so they serialise as flat vectors
-  std::vector<double> pd_bin_, pd_speed_, pd_vx_, ph_bin_, ph_speed_, ph_vx_, pm_bin_, pm_total_, pm_net_;
+  // per-sample bin means, as (bin, value) pairs, so they serialise as flat vectors; pd_n_: the pairs
+  // each depth-profile sample added (the sample boundaries the time blocks need)
+  std::vector<double> pd_bin_, pd_speed_, pd_vx_, pd_n_, ph_bin_, ph_speed_, ph_vx_, pm_bin_, pm_total_, pm_net_;
   // avalanche state: phase (AvalPhase), t_start, alpha_before, surface line a and b at the start,
   // time of the pending crossing, peak signal, spare
   enum AvalPhase { kQuiet = 0, kStarting = 1, kMoving = 2, kStopping = 3 };

@@ -43,10 +43,14 @@ RUN
 }
 
 status() {
-  pgrep -af "$camp/bin/.* dem run" | grep -o "output [^ ]*" | sed 's/output //' | while read -r f; do
+  local active
+  active=$(pgrep -af "$camp/bin/.* dem run" | grep -o "output [^ ]*" | sed 's/output //' || true)
+  [ -n "$active" ] || echo "no run active"
+  for f in $active; do
     printf '%s: %s\n' "$f" "$(tail -c 200 "$camp/${f%.h5}.log" 2>/dev/null | tr '\r' '\n' | grep 'dem: step' | tail -1)"
   done
   for d in "$repo"/results/*/; do [ -d "$d" ] && echo "$(basename "$d"): $(ls "$d" | wc -l) records"; done
+  return 0
 }
 
 commit() {

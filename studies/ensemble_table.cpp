@@ -15,8 +15,9 @@ const std::vector<ObservableColumn>& ensemble_columns() {
   static const std::vector<ObservableColumn> c = {
       {"alpha_r_deg", "alpha_r_sem_deg", "deg", "angle of repose (MSER-truncated mean of alpha(t))"},
       {"roughness_d", "roughness_sem_d", "d", "rms distance of the surface grains from the surface line"},
-      {"lambda_d", "lambda_err_d", "d", "decay length of v(z) at L/4 (exp fit over 0-0.8 H)"},
-      {"lambda_vx_d", "lambda_vx_err_d", "d", "decay length of the horizontal velocity v_x(z) at L/4 (the quantity of Fig 4.13), same fit"},
+      // lambda's within-run error: the block bootstrap over time where the run wrote time blocks, else the fit's
+      {"lambda_d", "lambda_boot_err_d|lambda_err_d", "d", "decay length of v(z) at L/4 (exp fit over 0-0.8 H)"},
+      {"lambda_vx_d", "lambda_vx_boot_err_d|lambda_vx_err_d", "d", "decay length of the horizontal velocity v_x(z) at L/4 (the quantity of Fig 4.13), same fit"},
       {"failure_depth_d", "", "d", "depth where v first falls to 0.1 v(0)"},
       {"F_total_bulk_Fv", "", "F_v", "dipole force per grain, bulk 0.2-0.8 H (Fig 4.12)"},
       {"F_net_bulk_Fv", "", "F_v", "dipole force per contact, bulk 0.2-0.8 H (Fig 4.12)"},
@@ -30,6 +31,10 @@ const std::vector<ObservableColumn>& ensemble_columns() {
 namespace {
 
 double get(const nlohmann::json& obj, const std::string& key) {
+  if (const auto bar = key.find('|'); bar != std::string::npos) {
+    const double first = get(obj, key.substr(0, bar));
+    return std::isfinite(first) || obj.contains(key.substr(0, bar)) ? first : get(obj, key.substr(bar + 1));
+  }
   if (!obj.contains(key) || !obj[key].is_number()) return NAN;
   return obj[key].get<double>();
 }

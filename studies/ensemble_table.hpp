@@ -16,7 +16,7 @@ namespace magpile::studies {
 // The observables an ensemble table carries, each with the record field of its within-run error ("" if none).
 struct ObservableColumn {
   const char* name;
-  const char* within_err;
+  const char* within_err;  // the record's within-run error of `name`; "a|b": a where the record has it, else b
   const char* unit;
   const char* doc;
 };

@@ -14,7 +14,9 @@
 #include <nlohmann/json.hpp>
 
 #include "core/params.hpp"
+#include "core/h5.hpp"
 #include "coupling/dem_run.hpp"
+#include "coupling/run_summary.hpp"
 #include "coupling/paired.hpp"
 #include "slipmodel/decay_length.hpp"
 #include "test_continuum_util.hpp"
@@ -53,8 +55,32 @@ TEST_CASE("analyze, fit and the coupling give the same decay length on the same 
   INFO("H = " << H_d << " d: " << lam.reason);
   REQUIRE(lam.found);
 
+  // The averaging window's time blocks: their sample-weighted mean is the whole window's profile.
+  const H5Reader r(h5);
+  const auto blocks = coupling::read_profile_blocks(h5, "speed");
+  REQUIRE(blocks.mean.size() == std::size_t(r.attr_int("/profile/blocks", "blocks")));
+  REQUIRE(blocks.mean.size() >= 4);
+  std::size_t bins = 0;
+  for (std::size_t k = 0; k < dem.profile.speed.size(); ++k) {
+    double sum = 0, count = 0;
+    for (std::size_t i = 0; i < blocks.mean.size(); ++i)
+      if (blocks.samples[i][k] > 0) { sum += blocks.mean[i][k] * blocks.samples[i][k]; count += blocks.samples[i][k]; }
+    if (count == 0) continue;
+    CHECK(sum / count == Approx(dem.profile.speed[k]).epsilon(1e-12));
+    ++bins;
+  }
+  CHECK(bins >= 4);
+
   REQUIRE(run("analyze --json " + h5, out) == 0);
   const auto an = nlohmann::json::parse(out);
+  // analyze and the ledger's summary report the same block-bootstrap error
+  const auto boot = slip::bootstrap_decay_length(blocks, H_d);
+  INFO(boot.reason);
+  CHECK(an["decay_length"]["bootstrap"]["blocks"].get<std::size_t>() == blocks.mean.size());
+  if (boot.found) {
+    CHECK(an["decay_length"]["bootstrap"]["error_d"].get<double>() == boot.sd);
+    CHECK(coupling::summarize_dem_run(h5)["observables"]["lambda_boot_err_d"].get<double>() == boot.sd);
+  }
   CHECK(an["decay_length"]["lambda"]["value"].get<double>() == Approx(lam.lambda).epsilon(1e-12));
   CHECK(an["decay_length"]["lambda"]["error"].get<double>() == Approx(lam.lambda_err).epsilon(1e-12));
   CHECK(an["lambda_exp_d"].get<double>() == Approx(lam.lambda).epsilon(1e-12));
