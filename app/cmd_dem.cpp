@@ -8,6 +8,7 @@
 //               same function)
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 
@@ -147,6 +148,38 @@ struct ForceOpts {
   bool json = false, force = false;
 };
 
+struct KeepOpts {
+  std::string input, output;
+  bool force = false, json = false;
+};
+
+// `dem keep RUN -o PILE`: the grown pile of a run as a small file (kind dem.pile): its final configuration
+// and its full parameter set, no observables. Studies continue such piles ([base] files) instead of
+// growing their own, which is how the main job starts from piles shipped in the repository.
+void keep(const KeepOpts& o) {
+  require_writable_output("--output", o.output, o.force);
+  require_not_input("--output", o.output, o.input);
+  const H5Reader r(o.input);  // InputError if missing or unreadable
+  const std::string kind = r.has_attr("/", "kind") ? r.attr_string("/", "kind") : "";
+  if ((kind != "dem.run" && kind != "dem.pile") || !r.exists("/final/x"))
+    throw InputError("'" + o.input + "' is not a DEM pile run (kind dem.run with /final): kind '" + kind + "'");
+  const Params p = dem::params_from_file(r, full_schema());
+  dem::Container box;
+  box.insertion = false;
+  dem::Simulation sim(dem::DemConfig::from(p), box);
+  dem::read_configuration(r, "/final", sim);
+  H5Writer w(o.output, "dem.pile", &p);
+  dem::write_configuration(w, "/final", sim.grains());
+  const double t = r.has_attr("/summary", "time_s") ? r.attr_double("/summary", "time_s") : NAN;
+  w.attr("/final", "time_s", t);
+  w.attr("/", "grown_in", o.input.substr(o.input.find_last_of('/') + 1));
+  w.attr("/", "grown_commit", r.has_attr("/", "git_commit") ? r.attr_string("/", "git_commit") : std::string("unknown"));
+  w.commit();
+  const nlohmann::json j{{"output", o.output}, {"grains", sim.grains().size()}, {"time_s", t}, {"kind", "dem.pile"}};
+  if (o.json) print_json(j);
+  else std::cout << "kept the pile of " << o.input << " (" << sim.grains().size() << " grains at t = " << t << " s) in " << o.output << "\n";
+}
+
 void forces(const ForceOpts& o) {
   const Params p = resolve(o.p);
   const auto cfg = dem::DemConfig::from(p);
@@ -250,6 +283,14 @@ const RegisterCommand reg("dem", [](CLI::App& root) {
                 << " m g; settled " << j["settled"] << " at " << num("settle_time_s") << " s; wrote " << bo->output << "\n";
     }
   });
+
+  auto ko = std::make_shared<KeepOpts>();
+  auto* k_cmd = dem_cmd->add_subcommand("keep", "keep the grown pile of a run (final configuration and parameters, kind dem.pile) to continue it later");
+  k_cmd->add_option("input", ko->input, "DEM run file (kind dem.run)")->required();
+  k_cmd->add_option("--output,-o", ko->output, "the pile file to write (kind dem.pile)")->required();
+  k_cmd->add_flag("--json", ko->json, "one JSON object on stdout");
+  k_cmd->add_flag("--force", ko->force, "replace an existing output file");
+  k_cmd->callback([ko] { keep(*ko); });
 
   auto fo = std::make_shared<ForceOpts>();
   auto* f_cmd = dem_cmd->add_subcommand("forces", "forces on a frozen configuration (and timed steps)");

@@ -59,6 +59,7 @@ void run(const Opts& o) {
     std::cout << "runs: " << out["runs"] << " in all, " << out["ran"] << " ran, " << out["skipped_complete"] << " already complete, "
               << out["in_ledger"].size() << " already in the ledger, " << out["failed"].size() << " failed\n";
   if (agg.contains("ensemble_table")) std::cout << "\n" << agg["ensemble_table"].get<std::string>() << "\n";
+  if (agg.contains("campaign_table")) std::cout << "\n" << agg["campaign_table"].get<std::string>() << "\n";
   if (out.contains("paired_table")) std::cout << "\n" << out["paired_table"].get<std::string>() << "\n";
   for (const char* k : {"dir", "ledger", "figure", "paired_figure"})
     if (out.contains(k) && out[k].is_string() && !out[k].get<std::string>().empty()) std::cout << k << ": " << out[k].get<std::string>() << "\n";

@@ -152,7 +152,9 @@ PairedResult compare(const std::vector<DemRun>& runs_in, const Params& base, con
     }
     // Three outcomes (slipmodel/ensemble.hpp): the difference's 2 sigma interval against the tolerance band,
     // so a pile whose own error is large is inconclusive, never in agreement.
-    pt.alpha_verdict = slip::verdict(pt.dem_alpha - pt.cont_alpha, pt.dem_alpha_err, 0.0, opts.alpha_tol_deg);
+    // At R = 0 the continuum's mu is tan alpha_r(0) of these very piles: equal by construction, not a test.
+    pt.alpha_verdict = pt.R == 0 ? std::string("calibrated (mu = tan alpha_r(0))")
+                                 : slip::verdict(pt.dem_alpha - pt.cont_alpha, pt.dem_alpha_err, 0.0, opts.alpha_tol_deg);
     if (std::isfinite(pt.dem_lambda) && std::isfinite(pt.cont_lambda))
       pt.lambda_verdict = slip::verdict(pt.dem_lambda - pt.cont_lambda, std::hypot(pt.dem_lambda_err, std::isfinite(pt.cont_lambda_err) ? pt.cont_lambda_err : 0.0), 0.0,
                                         opts.lambda_tol_rel * pt.dem_lambda);

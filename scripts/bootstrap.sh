@@ -7,4 +7,4 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)"
 mkdir -p out
 # Its records go to a ledger of its own (out/ledger): the repository's results/ holds the campaigns.
-./build/magpile study run studies/quick_paired.toml --jobs "$(nproc)" --out out/studies --ledger out/ledger
+./build/magpile study run studies/fig4_5_quick.toml --jobs "$(nproc)" --out out/studies --ledger out/ledger

@@ -9,9 +9,10 @@
 //            creep, which the exponential does not describe);
 //   model    exp (slipmodel/profile_exp.hpp), least squares weighted by the standard errors;
 //   error    the fit's covariance: the statistical error of one time-averaged profile (absolute when
-//            weighted; scaled by the reduced chi^2 for a profile without sem). It does not contain the
-//            scatter between realisations; an ensemble's lambda is the mean over realisations with
-//            their sem (the results ledger);
+//            weighted; scaled by the reduced chi^2 for a profile without sem), bins taken as independent.
+//            Beside it, the time-resampling error of slipmodel/decay_bootstrap.hpp (a block bootstrap
+//            over the averaging window). Neither contains the scatter between realisations; an
+//            ensemble's lambda is the mean over realisations with their sem (the results ledger);
 //   found    only when the fit is identified (fit_identify.hpp), lambda bounded by the pile height H.
 // Other models and windows (`magpile fit`) are variants reported beside it under their own names. The
 // thesis's text says it measured the horizontal velocity; the same fit to /profile/vx is the ledger's

@@ -31,8 +31,10 @@ EnsembleStat ensemble(const std::vector<double>& values, const std::vector<doubl
   for (double v : values)
     if (std::isfinite(v)) ss += (v - e.mean) * (v - e.mean);
   e.sd = std::sqrt(ss / double(e.n - 1));
-  e.sem = e.sd / std::sqrt(double(e.n));
-  e.dominant = std::isfinite(e.within_sem) && e.within_sem > e.sem ? "within-run" : "realisations";
+  e.sem_between = e.sd / std::sqrt(double(e.n));
+  const bool within_dominates = std::isfinite(e.within_sem) && e.within_sem > e.sem_between;
+  e.sem = within_dominates ? e.within_sem : e.sem_between;
+  e.dominant = within_dominates ? "within-run" : "realisations";
   return e;
 }
 

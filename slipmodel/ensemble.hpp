@@ -4,7 +4,9 @@
 // A time average from one pile carries a within-run error (its autocorrelation-corrected sem); separately
 // grown piles of the same parameters scatter about each other by more than that (thesis-length 2D piles:
 // ~1 deg against ~0.2 deg). The error of an ensemble mean is the realisations' own sem, sd/sqrt(n), which
-// contains both; the within-run part is reported beside it to say which dominates.
+// contains both; the within-run part is reported beside it to say which dominates. With few realisations
+// their sd can come out small by chance (two 10 s piles 0.06 deg apart, each with a within-run error of
+// 0.3 deg), so the error of the mean is never taken below what the within-run errors alone give.
 #pragma once
 #include <cstddef>
 #include <limits>
@@ -19,7 +21,8 @@ struct EnsembleStat {
   std::size_t n = 0;         // realisations with a finite value
   double mean = kNaN;
   double sd = kNaN;          // sample standard deviation between realisations (n - 1 in the denominator)
-  double sem = kNaN;         // error of the mean: sd / sqrt(n); for n = 1 the run's own within-run error
+  double sem = kNaN;         // error of the mean: max(sd / sqrt(n), within_sem); for n = 1 the run's within-run error
+  double sem_between = kNaN; // sd / sqrt(n) alone
   double within_sem = kNaN;  // what the within-run errors alone give: sqrt(sum sem_i^2) / n
   std::string dominant;      // "realisations", "within-run", or "within-run (one realisation)"
 };

@@ -42,7 +42,7 @@ double get(const nlohmann::json& obj, const std::string& key) {
 nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 nlohmann::json stat_json(const slip::EnsembleStat& e) {
-  return {{"n", e.n}, {"mean", num(e.mean)}, {"sd", num(e.sd)}, {"sem", num(e.sem)}, {"within_sem", num(e.within_sem)},
+  return {{"n", e.n}, {"mean", num(e.mean)}, {"sd", num(e.sd)}, {"sem", num(e.sem)}, {"sem_between", num(e.sem_between)}, {"within_sem", num(e.within_sem)},
           {"dominant", e.dominant}};
 }
 

@@ -16,7 +16,9 @@
 #include "core/errors.hpp"
 #include "core/h5.hpp"
 #include "core/progress.hpp"
+#include "slipmodel/ensemble.hpp"
 #include "slipmodel/fit_line.hpp"
+#include "studies/campaign_beside.hpp"
 #include "studies/ensemble_table.hpp"
 #include "studies/ledger.hpp"
 #include "studies/process.hpp"
@@ -108,8 +110,11 @@ std::map<std::string, std::string> run_hashes(const StudySpec& spec, const Runne
       throw InputError("study file '" + spec.path + "': run " + r.id + ": " + e.what());
     }
   };
+  std::map<std::string, std::string> pile_hash;  // [base] files: each pile file's own parameter hash
   for (const auto& r : runs)
-    if (r.base_id.empty()) h[r.id] = parameter_hash(values(r), initial_hash);
+    if (!r.initial_file.empty() && !pile_hash.count(r.initial_file)) pile_hash[r.initial_file] = file_hash(r.initial_file);
+  for (const auto& r : runs)
+    if (r.base_id.empty()) h[r.id] = parameter_hash(values(r), r.initial_file.empty() ? initial_hash : pile_hash.at(r.initial_file));
   for (const auto& r : runs)
     if (!r.base_id.empty()) h[r.id] = parameter_hash(values(r), h.at(r.base_id));
   return h;
@@ -220,14 +225,16 @@ nlohmann::json aggregate_study(const StudySpec& spec, const RunnerOptions& opts)
         value = fit.slope;
         err = slip::slope_err_with_scatter(fit);  // the runs' scatter about the line, where it exceeds their errors
       } else if (cmp.kind == "mean" && !ys.empty()) {
-        double s = 0;
-        for (double y : ys) s += y;
-        value = s / static_cast<double>(ys.size());
+        const auto st = slip::ensemble(ys);  // the runs' mean and, with two or more, its standard error
+        value = st.mean;
+        err = st.sem;
       }
       v["value"] = value;
       v["uncertainty"] = err;
       v["points"] = xs.size();
-      v["verdict"] = std::isfinite(value) ? (std::abs(value - cmp.expected) <= cmp.tolerance ? "agrees" : "differs") : "too few runs";
+      // Three outcomes (slipmodel/ensemble.hpp): without an error a comparison cannot agree.
+      v["verdict"] = !std::isfinite(value) ? "too few runs" : std::isfinite(err) ? slip::verdict(value, err, cmp.expected, cmp.tolerance)
+                                                                                 : "inconclusive (no error)";
       verdicts.push_back(v);
     }
   }
@@ -239,8 +246,16 @@ nlohmann::json aggregate_study(const StudySpec& spec, const RunnerOptions& opts)
     out["ensemble_table"] = ensemble_markdown(et);
     for (const auto& f : et["fits"]) verdicts.push_back(f);
     out["comparisons"] = verdicts;
+    if (!spec.campaign.empty()) {
+      StudySpec campaign;
+      const auto campaign_et = campaign_ensemble(spec, opts, campaign);
+      const auto beside = campaign_beside(spec, et, campaign, campaign_et);
+      out["campaign_beside"] = beside;
+      out["campaign_table"] = campaign_beside_markdown(beside);
+    }
     std::ofstream(dir / "ensemble.json") << et.dump(1) << "\n";
-    std::ofstream(dir / "ensemble.md") << "# " << spec.name << ": " << spec.title << "\n\n" << out["ensemble_table"].get<std::string>();
+    std::ofstream(dir / "ensemble.md") << "# " << spec.name << ": " << spec.title << "\n\n" << out["ensemble_table"].get<std::string>()
+                                       << (out.contains("campaign_table") ? "\n" + out["campaign_table"].get<std::string>() : std::string());
     out["ensemble_json"] = (dir / "ensemble.json").string();
   }
   PairedPart paired;
@@ -378,6 +393,7 @@ nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts) {
       const auto rec = use_ledger ? ledger.find(spec.name, r.base_id) : std::nullopt;
       return std::make_pair(r.base_id, rec ? rec->value("param_hash", hashes.at(r.base_id)) : hashes.at(r.base_id));
     }
+    if (!r.initial_file.empty()) return std::make_pair(r.initial_given, file_hash(r.initial_file));
     if (initial && r.id != initial->run_id) return std::make_pair(initial->run_id.empty() ? initial->path : initial->run_id, initial_hash.empty() && !initial->run_id.empty() ? hashes.at(initial->run_id) : initial_hash);
     return std::make_pair(std::string(), std::string());
   };
@@ -482,6 +498,7 @@ nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts) {
       argv.insert(argv.end(), {"--preset", spec.preset});
       for (const auto& [k, v] : r.overrides) argv.insert(argv.end(), {"--set", k + "=" + v});
       if (!r.base_id.empty()) argv.insert(argv.end(), {"--initial", (dir / (r.base_id + ".h5")).string()});
+      else if (!r.initial_file.empty()) argv.insert(argv.end(), {"--initial", r.initial_file});
       else if (initial && r.id != initial->run_id) argv.insert(argv.end(), {"--initial", initial->path});
     }
     argv.insert(argv.end(), {"--output", (dir / (r.id + ".h5")).string(), "--json"});

@@ -61,6 +61,34 @@ std::string sanitize(const std::string& s) {
   return o;
 }
 
+// [base] files: grown piles shipped with the study, one per realisation, each checked now.
+void read_base_files(const toml::table& b, StudySpec& s) {
+  const std::string field = "study file '" + s.path + "': [base] files";
+  const auto* files = b["files"].as_array();
+  if (!files) throw InputError(field + " must be a list of pile files (strings)");
+  if (b.contains("set") || b.contains("per")) throw InputError(field + " and [base] set/per cannot both be given (the piles are given, not grown)");
+  if (s.command != std::vector<std::string>{"dem", "run"}) throw InputError(field + " needs command = [\"dem\", \"run\"]");
+  if (!s.initial.empty()) throw InputError(field + " and [study] initial cannot both be given");
+  const auto dir = std::filesystem::path(s.path).parent_path();
+  for (const auto& e : *files) {
+    const auto v = e.value<std::string>();
+    if (!v) throw InputError(field + " must be a list of pile files (strings)");
+    const auto f = std::filesystem::absolute(dir / *v);
+    if (!std::filesystem::is_regular_file(f)) throw InputError(field + ": '" + *v + "' does not exist (looked for " + f.string() + ")");
+    const H5Reader r(f.string());  // InputError if unreadable or truncated
+    const std::string kind = r.has_attr("/", "kind") ? r.attr_string("/", "kind") : "";
+    if ((kind != "dem.pile" && kind != "dem.run") || !r.exists("/final/x"))
+      throw InputError(field + ": '" + *v + "' is not a grown pile (kind dem.pile or dem.run with /final): kind '" + kind + "'");
+    s.base_files.push_back(f.lexically_normal().string());
+    s.base_files_given.push_back(*v);
+  }
+  const int need = std::max(s.realisations, s.fast_realisations);
+  if (s.realisations < 1) throw InputError(field + " needs [study] realisations (realisation k continues the k-th file)");
+  if (int(s.base_files.size()) < need)
+    throw InputError(field + " holds " + std::to_string(s.base_files.size()) + " piles but the study asks for " + std::to_string(need) +
+                     " realisations");
+}
+
 }  // namespace
 
 StudySpec load_study(const std::string& path) {
@@ -94,9 +122,9 @@ StudySpec load_study(const std::string& path) {
       }
   };
   only_keys(st, "study", {"name", "title", "reproduces", "thesis", "expected_runtime", "command", "preset", "paired", "paired_R_min",
-                          "initial", "reuse", "realisations"});
+                          "initial", "reuse", "realisations", "campaign"});
   only_keys(t["fast"].as_table(), "fast", {"set", "sweep", "initial", "realisations", "base_set"});
-  only_keys(t["base"].as_table(), "base", {"set", "per"});
+  only_keys(t["base"].as_table(), "base", {"set", "per", "files"});
   only_keys(t["aggregate"].as_table(), "aggregate", {"x", "columns"});
   only_keys(t["plot"].as_table(), "plot", {"x_label", "y_label", "reference_x", "reference_y", "reference_column", "reference_label"});
   if (const auto* c = t["compare"].as_table())
@@ -124,6 +152,12 @@ StudySpec load_study(const std::string& path) {
       if (*v == s.name) throw InputError("study file '" + path + "': [study] reuse names the study itself ('" + *v + "')");
       s.reuse.push_back(*v);
     }
+  }
+  if (const auto* n = st->get("campaign")) {
+    const auto v = n->value<std::string>();
+    if (!v || v->empty() || *v == s.name)
+      throw InputError("study file '" + path + "': [study] campaign must name another study (the full one this study shortens)");
+    s.campaign = *v;
   }
   auto read_count = [&](const toml::node* n, const std::string& field) {
     if (!n) return 0;
@@ -155,7 +189,9 @@ StudySpec load_study(const std::string& path) {
       s.fast_initial = *v;
     }
   }
-  if (const auto* b = t["base"].as_table()) {
+  if (const auto* b = t["base"].as_table(); b && b->contains("files")) {
+    read_base_files(*b, s);
+  } else if (b) {
     s.has_base = true;
     s.base_set = read_set((*b)["set"].as_table(), path + ": base.set");
     if (const auto* per = (*b)["per"].as_array())
@@ -251,7 +287,7 @@ std::vector<RunPoint> expand(const StudySpec& s, bool fast) {
       merge_set(bset, combo);
       merge_set(bset, s.base_set);
       if (fast) merge_set(bset, s.fast_base_set);
-      for (int k = 0; k < n; ++k) out.push_back(with_seed(RunPoint{bset, "", name, -1, true, ""}, k));
+      for (int k = 0; k < n; ++k) out.push_back(with_seed(RunPoint{bset, "", name, -1, true, "", "", ""}, k));
     }
   }
   for (int k = 0; k < n; ++k)
@@ -260,6 +296,10 @@ std::vector<RunPoint> expand(const StudySpec& s, bool fast) {
       r.point = p.id;
       r = with_seed(r, k);
       if (s.has_base) r.base_id = base_overrides(p).first + ".r" + std::to_string(k);
+      if (!s.base_files.empty()) {
+        r.initial_file = s.base_files[std::size_t(k)];
+        r.initial_given = s.base_files_given[std::size_t(k)];
+      }
       out.push_back(r);
     }
   return out;
@@ -282,7 +322,7 @@ std::vector<RunPoint> expand_points(const StudySpec& s, bool fast) {
     }
   }
   auto product = [&](const std::vector<std::pair<std::string, std::vector<std::string>>>& sw) {
-    std::vector<RunPoint> runs{RunPoint{set, "", "", -1, false, ""}};
+    std::vector<RunPoint> runs{RunPoint{set, "", "", -1, false, "", "", ""}};
     for (const auto& [key, values] : sw) {
       std::vector<RunPoint> next;
       for (const auto& r : runs)
@@ -325,8 +365,8 @@ std::optional<InitialPile> resolve_initial(const StudySpec& s, bool fast, const 
     if (!std::filesystem::is_regular_file(f)) continue;
     const H5Reader r(f.string());  // InputError if unreadable or truncated
     const std::string kind = r.has_attr("/", "kind") ? r.attr_string("/", "kind") : "";
-    if (kind != "dem.run" || !r.exists("/final/x"))
-      throw InputError("study file '" + s.path + "': " + field + ": '" + f.string() + "' is not a DEM pile run (kind dem.run with /final)");
+    if ((kind != "dem.run" && kind != "dem.pile") || !r.exists("/final/x"))
+      throw InputError("study file '" + s.path + "': " + field + ": '" + f.string() + "' is not a DEM pile run (kind dem.run, or dem.pile from `magpile dem keep`, with /final)");
     return InitialPile{std::filesystem::absolute(f).string(), ""};
   }
   throw InputError("study file '" + s.path + "': " + field + " is neither a run of this study (" +

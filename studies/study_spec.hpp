@@ -27,6 +27,9 @@
 //             of docs/results.md). Needs command = ["dem", "run"] and realisations.
 //             per = ["key", ...]: one base pile per value of these swept keys (a pile grown with the point's
 //             own contact law or container length): base_<key>_<value>.r<k>.
+//             files = ["pile.r0.h5", ...] instead of set: realisation k continues the k-th of these grown
+//             piles (kind dem.pile from `magpile dem keep`, or dem.run; paths relative to the study file),
+//             none is grown. Needs at least as many files as realisations.
 //   [fast]    set = {...}, sweep = {...} replacements in --fast mode; initial = "..." replaces (or, "",
 //             removes) [study] initial there; realisations = N replaces [study] realisations; base_set =
 //             {...} is merged over [base] set
@@ -56,6 +59,7 @@ struct StudySpec {
   bool paired = false;
   double paired_R_min = 0;  // [study] paired_R_min: fit d alpha/dR over R >= this
   std::vector<std::string> reuse;  // [study] reuse: names of studies whose runs this one may share
+  std::string campaign;  // [study] campaign: the full study this one shortens (its ledger values shown beside)
   std::string initial;      // [study] initial (empty: every run grows its pile from empty)
   bool fast_initial_given = false;
   std::string fast_initial; // [fast] initial
@@ -69,6 +73,7 @@ struct StudySpec {
   bool has_base = false;      // a [base] table: each realisation grows its own pile first
   std::vector<std::pair<std::string, std::string>> base_set, fast_base_set;
   std::vector<std::string> base_per;  // [base] per: swept keys whose values each get their own base pile
+  std::vector<std::string> base_files, base_files_given;  // [base] files: resolved paths, and as written
   std::string x;                      // parameter key on the x axis of the summary
   std::vector<std::string> columns;   // values read from each run file
   std::vector<Comparison> compare;
@@ -85,6 +90,7 @@ struct RunPoint {
   int realisation = -1;  // k of <point>.r<k>; -1 in a study without realisations
   bool is_base = false;  // the pile of [base] that realisation k's points continue
   std::string base_id;   // for a point of a study with [base]: the id of the pile it continues
+  std::string initial_file, initial_given;  // [base] files: the pile file this run continues (resolved, as written)
 };
 int realisations_of(const StudySpec& s, bool fast);
 // "base" or "base_<key>_<value>...": the point of a base pile.

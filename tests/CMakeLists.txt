@@ -26,6 +26,10 @@ set_tests_properties(study_3d_fast PROPERTIES TIMEOUT 600 PROCESSORS 2)
 add_test(NAME study_fig4_5_fast COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_fig4_5_fast.sh $<TARGET_FILE:magpile> ${PROJECT_SOURCE_DIR})
 set_tests_properties(study_fig4_5_fast PROPERTIES TIMEOUT 600 PROCESSORS 2)
 
+# The main job's study (fig4_5_quick) in fast mode: points continue the shipped piles, the campaign beside.
+add_test(NAME study_fig4_5_quick_fast COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_fig4_5_quick_fast.sh $<TARGET_FILE:magpile> ${PROJECT_SOURCE_DIR})
+set_tests_properties(study_fig4_5_quick_fast PROPERTIES TIMEOUT 600 PROCESSORS 2 ENVIRONMENT MAGPILE_PYTHON=${MAGPILE_PYTHON})
+
 # docs/results.md is what the ledger generates (no result number typed by hand).
 add_test(NAME results_docs_generated COMMAND $<TARGET_FILE:magpile> results docs --check --template docs/results.md.in
   --ledger results --studies studies WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -22,6 +22,9 @@ TEST_CASE("ensemble: mean, sd, sem and the dominant error of constructed realisa
   // Realisations that agree better than their own within-run errors: the within-run error dominates.
   const auto w = ensemble({23.0, 23.01, 22.99}, {0.5, 0.5, 0.5});
   CHECK(w.dominant == "within-run");
+  // ... and then the error of the mean is what the within-run errors give, not the chance-small sd / sqrt(n).
+  CHECK(w.sem_between == Approx(0.01 / std::sqrt(3.0)));
+  CHECK(w.sem == Approx(std::sqrt(3 * 0.25) / 3));
   // One realisation: its own error, and said so.
   const auto one = ensemble({21.0}, {0.3});
   CHECK(one.sem == Approx(0.3));
