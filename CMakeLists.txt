@@ -92,8 +92,7 @@ if(TARGET magpile_particles)
                               ${CMAKE_CURRENT_SOURCE_DIR}/particles/contact_pair_2d.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
   # GCC does not schedule instructions before register allocation on x86 by default; the dipole
   # blocks' long dependency chains (square root, division, then a dozen multiplies per chunk) run
-  # faster when it interleaves independent work (near sum 8 %, whole sum 5 % faster, same bits;
-  # docs/benchmarks.md, "Session 8").
+  # faster when it interleaves independent work (same bits; docs/benchmarks.md, "Compiler flags").
   set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/particles/dipole_sum.cpp APPEND PROPERTY COMPILE_OPTIONS
                -fschedule-insns -fsched-pressure)
 endif()

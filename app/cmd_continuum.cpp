@@ -1,4 +1,4 @@
-// `magpile continuum`: the depth-resolved continuum column of issue 5 (continuum/, docs/continuum.md).
+// `magpile continuum`: the depth-resolved continuum column (continuum/, docs/continuum.md).
 //   failure  static Mohr-Coulomb column: z*(alpha), alpha_max and where it fails, the margin profile
 //   flow     dynamic column (nonlocal fluidity or mu(I)) on SUNDIALS + PETSc: v(z, t), lambda, events,
 //            stick-slip cycles of a fed column (continuum.feed_rate, continuum.static_hold)

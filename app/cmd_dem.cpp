@@ -4,8 +4,8 @@
 //   dem settle  fast mode: a block of grains collapses into a heap (tests, benchmark configurations)
 //   dem bed     3D static bed (§4.3.3): grains fall from a grid and settle; F_a and F_w (kind dem.bed)
 //   dem forces  one force evaluation (and optionally N timed steps) on a frozen configuration
-//   pile        the name issue 3 gives the run command: `dem run` under another name (same options,
-//               same function)
+//   pile        the run command under its protocol's name: `dem run` under another name (same
+//               options, same function)
 #include <algorithm>
 #include <chrono>
 #include <filesystem>

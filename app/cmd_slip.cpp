@@ -1,4 +1,4 @@
-// `magpile slip` (issue 5's CLI): everything the continuum slip solver says about one parameter set, in one
+// `magpile slip`: everything the continuum slip solver says about one parameter set, in one
 // file — the static failure (alpha_max, failure depth), a flow run (v(z) at chosen times, the creep decay
 // length lambda, the root-found events, the stick-slip cycles of a fed column), alpha_r, and with
 // --sweep R=a:b:step alpha_max(R), alpha_r(R) and their slopes. The same functions as `magpile continuum`
@@ -82,7 +82,7 @@ void run_slip(const SlipOpts& o) {
 
 const RegisterCommand reg("slip", [](CLI::App& root) {
   auto o = std::make_shared<SlipOpts>();
-  auto* cmd = root.add_subcommand("slip", "continuum slip solver: alpha_max, failure depth, alpha_r, v(z), lambda, events (issue 5)");
+  auto* cmd = root.add_subcommand("slip", "continuum slip solver: alpha_max, failure depth, alpha_r, v(z), lambda, events");
   add_param_options(cmd, o->p);
   cmd->add_option("--out,-o", o->out, "HDF5 output file (kind continuum.slip)");
   cmd->add_flag("--force", o->force, "replace an existing output file");

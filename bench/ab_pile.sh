@@ -1,5 +1,5 @@
 #!/bin/bash
-# Two magpile binaries on the thesis's own pile, in one run of this script (issue 4): each continues
+# Two magpile binaries on the thesis's own pile, in one run of this script: each continues
 # the same grown 2D pile (default: the full-length R = 5 run of studies/fig4_5.toml) for DUR seconds
 # at R = 5 with multiple time stepping (k = 20, split 2.5 d, switch 1 d), the two alternating REPS
 # times so that a drift of the shared machine's speed hits both alike. Prints each binary's minimum

@@ -1,4 +1,4 @@
-// bench/dem_phases: where a DEM step's time goes, on a frozen configuration (issue 4).
+// bench/dem_phases: where a DEM step's time goes, on a frozen configuration.
 //
 //   dem_phases <config.h5> [--reps K] [--steps N] [--steps-contact M] [--set key=value ...]
 //

@@ -1,4 +1,4 @@
-// bench/dipole_sum_bench: the 2D dipole sum alone (DipoleSum), on a frozen configuration (issue 4).
+// bench/dipole_sum_bench: the 2D dipole sum alone (DipoleSum), on a frozen configuration.
 //
 //   dipole_sum_bench <config.h5> [--part all|near|far] [--reps N] [--set key=value ...]
 //
@@ -6,9 +6,9 @@
 // part of the sum the way Simulation does (all, far: the magnetic list, magnet.cutoff +
 // neighbour.magnet_skin; near: magnet.mts_split + neighbour.near_skin) and times add_forces at fixed
 // positions: the best of 5 rounds of N calls, wall clock (one thread unless OMP_NUM_THREADS says
-// otherwise). It times what dem_phases's dipole_part_ms leaves mixed with the contacts, and it is the
-// driver of bench/kernel_probe.sh, which rebuilds it against altered copies of the AVX-512 block to
-// see what a chunk's time is made of. One JSON object on stdout: us per call, pairs computed, chunks,
+// otherwise). It times what dem_phases's dipole_part_ms leaves mixed with the contacts; rebuilt
+// against an altered copy of the AVX-512 block, it shows what a chunk's time is made of
+// (docs/benchmarks.md, "What bounds the dipole kernel"). One JSON object on stdout: us per call, pairs computed, chunks,
 // ns per chunk, and the sum of |F| over the grains (a check that the variants computed something).
 #include <algorithm>
 #include <chrono>

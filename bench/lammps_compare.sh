@@ -1,5 +1,5 @@
 #!/bin/bash
-# magpile against LAMMPS on the same frozen 2D pile (issue 4), in one run:
+# magpile against LAMMPS on the same frozen 2D pile, in one run:
 #   1. a settled heap of ~1000 grains from `magpile dem settle` (fixed seed; settled without
 #      magnetism), its velocities zeroed -> frozen.h5, and the same grains as a LAMMPS data file;
 #   2. per-particle forces of one evaluation on that frozen configuration (LAMMPS `run 0`,

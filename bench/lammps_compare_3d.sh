@@ -1,6 +1,6 @@
 #!/bin/bash
-# magpile against LAMMPS on the same frozen 3D heap (issue 7 "Performance", after issue 4's 2D
-# bench/lammps_compare.sh), in one run:
+# magpile against LAMMPS on the same frozen 3D heap (the 3D counterpart of bench/lammps_compare.sh),
+# in one run:
 #   1. a settled 3D heap of ~2500 grains between front and back walls W = 10 d apart, from
 #      `magpile dem settle --preset 3d` (Table 2.2 laws: linear spring, linear damping, viscous
 #      friction; fixed seed; settled without magnetism), its velocities zeroed -> frozen3d.h5, and

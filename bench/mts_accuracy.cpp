@@ -1,4 +1,4 @@
-// bench/mts_accuracy: the force error of multiple time stepping against k (issue 4).
+// bench/mts_accuracy: the force error of multiple time stepping against k.
 //
 //   mts_accuracy <run.h5> [--steps N] [--k 1,2,5,10,20,50] [--set key=value ...]
 //

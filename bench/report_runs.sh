@@ -1,5 +1,5 @@
 #!/bin/bash
-# Report runs (issues 3, 4, 6; docs/dem.md "L = 50 d report runs"): L = 50 d piles continued from
+# Continued L = 50 d piles (docs/dem.md "L = 50 d continued piles"): L = 50 d piles continued from
 # one grown R = 0 pile (INIT, e.g. `magpile pile --set time.duration=40 --out pile_R0.h5`), 30 s
 # each, time averages from 10 s; R = 5 with and without multiple time stepping (k = 20).
 # Usage: M=build/magpile INIT=pile_R0.h5 bench/report_runs.sh A & bench/report_runs.sh B   (two cores)

@@ -1,5 +1,5 @@
 #!/bin/bash
-# How magpile's step cost grows with the number of grains (issue 4): settled heaps of N = 500 ...
+# How magpile's step cost grows with the number of grains: settled heaps of N = 500 ...
 # 8000 grains (`magpile dem settle`, fixed seed, block width ~ sqrt(N) so the heaps keep their
 # shape), then bench/dem_phases on each: force evaluation, list rebuild, output and full steps,
 # contacts only and with dipoles at R, as CPU time per particle-step and per dipole pair.

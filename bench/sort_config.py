@@ -2,7 +2,7 @@
 """Reorders the grains of a magpile configuration (/final) spatially: by cells of `cell` metres
 (default 2 mm), row by row in a serpentine, then by x. Same grains, same ids, other memory order:
 bench/scaling.sh uses it to measure how much the force loops lose to the insertion-order layout
-(issue 4's "spatial sorting of grains for cache locality").
+(spatial sorting of grains for cache locality).
 Usage: sort_config.py in.h5 out.h5 [cell_m]"""
 import sys
 

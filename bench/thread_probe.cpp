@@ -1,5 +1,4 @@
-// bench/thread_probe: what a second thread can give on this machine, independent of magpile's code
-// (issue 4's two-thread target).
+// bench/thread_probe: what a second thread can give on this machine, independent of magpile's code.
 //
 //   thread_probe [--seconds S]   (default 2 s per measurement; one JSON object on stdout)
 //
@@ -28,7 +27,7 @@
 // instruction, of what the dipole and contact kernels are made of (multiply-add, square root,
 // division, the 14-bit reciprocal square root, and a gather of 8 doubles from an L1-resident
 // array at random indices), each from 8 independent streams. It says how far a kernel is from
-// being bound by one of them (docs/benchmarks.md, "Session 7").
+// being bound by one of them (docs/benchmarks.md, "What bounds the dipole kernel").
 #include <omp.h>
 
 #include <atomic>

@@ -1,5 +1,5 @@
 #!/bin/bash
-# Two threads against one (issue 4), in one run of this script:
+# Two threads against one, in one run of this script:
 #   1. bench/thread_probe: what a second thread gives this machine for register-only arithmetic
 #      (FMA throughput and latency chains): ~2x on two real cores, ~1x (throughput) on the two
 #      hardware threads of one core; and what handing data between the cores costs (the

@@ -1,5 +1,5 @@
 #!/bin/bash
-# The benchmark programs in a tiny mode (issue 4: CI checks that they build and run, not how fast):
+# The benchmark programs in a tiny mode (CI checks that they build and run, not how fast):
 # a 150-grain heap, a few steps of each phase, a few near dipole sums, the thread probe for 0.05 s, MTS
 # accuracy at k = 1, 5.
 # Usage: bench/tiny.sh <build dir>   (ctest: bench_tiny)

@@ -1,4 +1,4 @@
-// The static, depth-resolved column of a slope (issue 5, thesis §4.2.7-4.2.10; Restagno, Bocquet & Charlaix,
+// The static, depth-resolved column of a slope (thesis §4.2.7-4.2.10; Restagno, Bocquet & Charlaix,
 // EPJE 14, 177 (2004)). Depth z is measured from the free surface down to the base at z = H.
 //
 // Equations (per unit area of the slip plane, solid volume fraction phi, effective gravity g):
@@ -14,7 +14,7 @@
 // at a > atan mu it yields below z* = c / (phi rho g cos a (tan a - mu)); c = k sigma_n gives tan a_max = mu + k
 // at every depth, so it fails at the surface.
 //
-// 3D walls with magnetic wall attraction (issue 7; thesis §4.3.3-4.3.5, Figs. 4.22, 4.27-4.29). A grain of the
+// 3D walls with magnetic wall attraction (thesis §4.3.3-4.3.5, Figs. 4.22, 4.27-4.29). A grain of the
 // wall layer is pulled off the wall by the transverse magnetic force F_a = a_w R m g (a_w = F_a/F_v,
 // continuum.wall_attraction), and the DEM's static bed shows F_a + F_w ~ constant (Fig. 4.22): the attraction
 // takes F_a off each wall contact. Per unit wall area that is n_w F_a, with n_w the wall contacts per unit

@@ -8,11 +8,11 @@ void declare_continuum_parameters(ParamSchema& s) {
          "column height H; default: the depth of the thesis's 2D pile (L = 40 mm, alpha ~ 28 deg) a quarter "
          "length from the left wall, 0.75 L tan alpha ~ 20 d", "§4.2.7, Fig. 4.13", true)
       .real("continuum.phi", 0.55, "1", 0, 1,
-            "solid volume fraction phi (2D: monolayer of spheres, 2/3 of the disc area fraction ~0.82)", "issue 5", true)
+            "solid volume fraction phi (2D: monolayer of spheres, 2/3 of the disc area fraction ~0.82)", "docs/coupling.md", true)
       .real("continuum.alpha", 25.0, "deg", 0, 89.999999, "slope angle alpha (initial angle for flow runs)", "§4.2.8")
       .choice("continuum.initial", "rest", {"rest", "steady"},
-              "initial state of a flow run: at rest under the static stress, or the steady flow at alpha", "issue 5")
-      .real("continuum.tilt_rate", 0.0, "deg s^-1", -1e3, 1e3, "rate d alpha/dt of a slow tilt (flow runs)", "issue 5")
+              "initial state of a flow run: at rest under the static stress, or the steady flow at alpha", "flow_model.hpp")
+      .real("continuum.tilt_rate", 0.0, "deg s^-1", -1e3, 1e3, "rate d alpha/dt of a slow tilt (flow runs)", "flow_model.hpp")
       .real("continuum.feed_rate", 0.0, "m s^-1", 0, 1,
             "feeding (flow runs): rate at which grains added on top raise the column height H while nothing flows; "
             "the heap stays a plane through its foot at container.length (alpha = atan(H / lever)) and the flux "
@@ -31,7 +31,7 @@ void declare_continuum_parameters(ParamSchema& s) {
       .real("continuum.cohesion_k", 0.0, "1", 0, 100, "load-proportional cohesion k (liquid_bridge, affine)", "Restagno et al. 2004")
       .real("continuum.cohesion_c0", 0.0, "Pa", 0, 1e9, "load-independent cohesion c0 (affine)", "Restagno et al. 2004")
       // Walls beyond the shared walls.* keys.
-      .boolean("continuum.janssen", false, "Janssen redirection: wall friction saturates the overburden with depth", "issue 5")
+      .boolean("continuum.janssen", false, "Janssen redirection: wall friction saturates the overburden with depth", "Janssen")
       .real("continuum.janssen_K", 1.0, "1", 0, 10, "3D: lateral stress ratio K on the front/back walls", "Janssen")
       .real("continuum.wall_attraction", 0.0, "F_v", -1, 1,
             "3D: transverse magnetic force a_w = F_a/F_v on a wall-layer grain, positive towards the bulk; it takes "
@@ -73,7 +73,7 @@ void declare_continuum_parameters(ParamSchema& s) {
       .real("continuum.t_end", 1.0, "s", 0, 1e7, "end time of a flow run", "", true)
       .integer("continuum.outputs", 20, 1, 1e6, "profiles stored at t_end k / outputs", "")
       .integer("continuum.max_steps", 100000, 1, 1e12, "maximum steps between outputs", "")
-      .real("continuum.v_arrest", 1e-4, "m s^-1", 0, 10, "arrest threshold on the largest velocity", "issue 5", true);
+      .real("continuum.v_arrest", 1e-4, "m s^-1", 0, 10, "arrest threshold on the largest velocity", "flow_model.hpp", true);
   s.preset("3d", "", {{"continuum.phi", "0.6"}});
 }
 

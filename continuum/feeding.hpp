@@ -1,4 +1,4 @@
-// Feeding a pile column (issue 5; thesis §4.2.7-4.2.8; Restagno, Bocquet & Charlaix, EPJE 14, 177 (2004)):
+// Feeding a pile column (thesis §4.2.7-4.2.8; Restagno, Bocquet & Charlaix, EPJE 14, 177 (2004)):
 // the alternative to the slow tilt. Grains are added at the top of the heap (§4.2.7: at the left wall) and
 // leave it at its open foot (the right wall, x = container.length).
 //

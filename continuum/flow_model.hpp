@@ -1,4 +1,4 @@
-// The dynamic column (issue 5): a depth-resolved shear flow down a slope at tilt a(t) = a0 + w t.
+// The dynamic column: a depth-resolved shear flow down a slope at tilt a(t) = a0 + w t.
 //
 // Equations (z = depth from the free surface, v = downslope velocity, gamma_dot = -dv/dz):
 //   momentum      phi rho dv/dt = -d(tau + t_d dtau/dt)/dz + phi rho g sin a - w(z) v / sqrt(v^2 + v_reg^2)

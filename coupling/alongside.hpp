@@ -1,4 +1,4 @@
-// Alongside mode (issue 6): the continuum column at x = L/4 advances with the DEM in the same
+// Alongside mode: the continuum column at x = L/4 advances with the DEM in the same
 // process. At every DEM avalanche start the column is rebuilt from the pile as it is then — its
 // slope (the DEM's surface angle), its height H at the profile column and its packing — and it
 // predicts where the pile should fail (the static depth of first failure at that slope, or, if the

@@ -1,4 +1,4 @@
-// Calibrating the continuum from DEM runs, where the physics says how (issue 6):
+// Calibrating the continuum from DEM runs, where the physics says how:
 //  * bulk friction mu = tan alpha_r(R = 0): a cohesionless pile rests at its angle of repose, which the
 //    continuum's Mohr-Coulomb column reproduces without walls only if mu is the bulk, not the contact,
 //    friction (friction.mu of the DEM is the grain-grain coefficient 0.5; the bulk value is lower);

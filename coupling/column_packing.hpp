@@ -1,5 +1,5 @@
 // The pile's height and solid volume fraction at the profile column x_p, from grain positions: what the
-// continuum column is calibrated with (H and phi, issue 6), in both dimensions.
+// continuum column is calibrated with (H and phi), in both dimensions.
 //   H   = the highest grain top within 2 d of x_p;
 //   phi = grain volume / window volume over the bulk window |x - x_p| < 3 d, 1.5 d < y < H - 2 d
 //         (grains counted by centre). In 3D the window spans the box width W. In 2D the grains are

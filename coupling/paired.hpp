@@ -1,4 +1,4 @@
-// Paired comparison (issue 6): the DEM runs of a sweep in R and the continuum column on the same
+// Paired comparison: the DEM runs of a sweep in R and the continuum column on the same
 // parameters, calibrated from those runs (calibration.hpp), side by side.
 //
 // Per run (one R): DEM angle of repose alpha_r with its standard error; the DEM velocity profile's

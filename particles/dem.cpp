@@ -282,8 +282,7 @@ void Simulation::compute_forces() {
   // Up to kParallelGrains the contact loop is one serial pass (dem_contacts.cpp): it then runs, with
   // gravity, on one thread while the other threads start on the dipole sum, which adds its forces
   // after it (the same order of additions as on one thread: bit-identical at any thread count,
-  // tested). 1038-grain pile at R = 5, k = 1: two threads 1.46x faster than one (docs/benchmarks.md,
-  // "Session 5"; 1.15x before this overlap; the figure drifts with the host).
+  // tested). What two threads gain: docs/benchmarks.md, "Two threads".
   if (cfg_.R > 0 && n <= kParallelGrains) {
     magnet_loop(gravity_and_contacts);
   } else {
@@ -358,7 +357,7 @@ void Simulation::fix_to_base(std::size_t i) {
 namespace {
 // The grain arrays of a step's kick and drift loops as plain pointers, and one grain's update in
 // each (Simulation::step). As functions of a local copy, so that GCC sees the pointers fixed over
-// the loop: as lambdas capturing them, it reloaded them per grain and kept both loops scalar.
+// the loop: as lambdas capturing them, it reloads them per grain and keeps both loops scalar.
 struct StepArrays {
   double *vx, *vy, *w, *x, *y, *phi;
   const double *fx, *fy, *tq, *im, *ii;
@@ -391,11 +390,11 @@ void Simulation::step() {
   if (mts && step_ % cfg_.mts_every == 0) far_kick();  // opening half kick of the outer step
   const std::size_t n = g_.size();
   const bool d3 = three_d();
-  // Plain pointers: through the vectors, every store made GCC reload the arrays' addresses (a
-  // grain's `fixed` flag is a char, which may alias anything), and the loops ran scalar. Taken
+  // Plain pointers: through the vectors, every store makes GCC reload the arrays' addresses (a
+  // grain's `fixed` flag is a char, which may alias anything), and the loops run scalar. Taken
   // again after the container events, which may change the grain set. A fixed grain keeps its
-  // old values by a select on a 64-bit flag: with `continue` GCC used masked stores, with a
-  // select on the char flag it kept the loop scalar (both measured slower).
+  // old values by a select on a 64-bit flag: with `continue` GCC uses masked stores, with a
+  // select on the char flag it keeps the loop scalar (both slower).
   auto arrays = [this] {
     return StepArrays{g_.vx.data(), g_.vy.data(), g_.w.data(), g_.x.data(), g_.y.data(), g_.phi.data(), g_.fx.data(),
                   g_.fy.data(), g_.torque.data(), g_.inv_mass.data(), g_.inv_inertia.data(), g_.fixed.data()};
@@ -403,7 +402,7 @@ void Simulation::step() {
   {
     const StepArrays a = arrays();
     // Not an `if` clause on the parallel loop: even when false it enters the OpenMP runtime at
-    // each call (with the closing kick's loop: a one-thread MTS step 0.0610 -> 0.0577 ms).
+    // each call (with the closing kick's loop, ~5 % of a one-thread MTS step).
     if (n > kParallelGrains && threads() > 1) {
 #pragma omp parallel for simd num_threads(threads()) schedule(static)
       for (std::size_t i = 0; i < n; ++i) kick_drift(a, i, h, dt);

@@ -10,7 +10,7 @@
 // neighbour-list rebuilds if needed, forces at the new positions, half kick. Velocity-dependent
 // forces (damping, friction, wall drag) use the half-step velocities, as LAMMPS does.
 //
-// Multiple time stepping (magnet.mts_every = k > 1, issue 4): impulse r-RESPA (Tuckerman, Berne
+// Multiple time stepping (magnet.mts_every = k > 1): impulse r-RESPA (Tuckerman, Berne
 // & Martyna 1992). The dipole force is split smoothly at magnet.mts_split into a near part,
 // summed every step with the contacts over its own short list, and a far part (the long tail
 // out to the cutoff, most of the pairs), evaluated every k steps and applied as two half kicks

@@ -11,8 +11,8 @@
 // Up to kParallelGrains grains (particles/threads.hpp) the pair loop is serial and applies Newton's
 // third law at once, in three passes: the touching entries, picked without a branch; in 2D their
 // terms, as one vectorised loop (contact_pair_2d.hpp); the sums onto the grains in list order
-// (frozen 1038-grain pile, a contact-only force call: 0.0258 ms as one pass, 0.0240 ms with the
-// first, 0.0195 ms with the second; docs/benchmarks.md "Session 6"). Above, it runs in two passes
+// (about half the listed pairs touch, in no order a branch predictor can learn; docs/benchmarks.md,
+// "Contact loop"). Above, it runs in two passes
 // so that it spreads over threads with no data race and gives bit-identical forces at any thread
 // count:
 //  1. per listed pair (parallel over grains i): the contact force, its two torques and |F_n|
@@ -47,8 +47,8 @@ void Simulation::index_contacts() {
 
 void Simulation::index_pair_constants() {
   // The same expressions the pair kernels would evaluate per call (bit-identical), once per list
-  // build: the divisions they save bound the 2D loop (1038-grain pile: a contact-only force call
-  // 0.0305 -> 0.0259 ms, docs/benchmarks.md "Session 5"). A fixed grain counts as infinitely heavy,
+  // build: the divisions they save bound the 2D loop (docs/benchmarks.md, "Contact loop"). A fixed
+  // grain counts as infinitely heavy,
   // so a grain sticking to the base calls this again.
   const ContactLaws& L = cfg_.laws;
   const std::size_t m = clist_.pairs();
@@ -157,7 +157,7 @@ void Simulation::contact_loop() {
   };
   // Whether listed entry c touches (two fixed grains never do), and the end of its static-friction
   // spring when it does not: the one test every pass below uses.
-  // (Captured by value: with the pointers captured by reference the first pass ran ~3 % slower.)
+  // (Captured by value: captured by reference, the pointers are reloaded and the first pass is slower.)
   auto touching = [x, y, z, rad, fixed, jl = clist_.j.data()](std::size_t i, std::uint32_t c)
                       __attribute__((always_inline)) {
     const std::uint32_t j = jl[c];

@@ -38,13 +38,13 @@ void declare_dem_parameters(ParamSchema& s) {
       .real("magnet.cutoff", 12.5, "d", 0, 1e3, "cut-off distance of the dipole interaction", "§2.5.1", true)
       .integer("magnet.mts_every", 1, 1, 1000,
                "multiple time stepping (impulse r-RESPA): the far dipole forces are evaluated every this many steps (1: off)",
-               "issue 4; Tuckerman, Berne & Martyna, J. Chem. Phys. 97, 1990 (1992)")
-      .real("magnet.mts_split", 3.0, "d", 1, 1e3, "r-RESPA split: pairs closer than this are near (every step)", "issue 4", true)
+               "Tuckerman, Berne & Martyna, J. Chem. Phys. 97, 1990 (1992)")
+      .real("magnet.mts_split", 3.0, "d", 1, 1e3, "r-RESPA split: pairs closer than this are near (every step)", "docs/dem.md", true)
       .real("magnet.mts_switch", 1.0, "d", 0, 1e3,
-            "width of the smooth near-to-far switch ending at magnet.mts_split", "issue 4", true)
+            "width of the smooth near-to-far switch ending at magnet.mts_split", "docs/dem.md", true)
       .real("neighbour.contact_skin", 0.1, "d", 0, 10, "Verlet skin of the contact list", "§2.5.1", true)
       .real("neighbour.magnet_skin", 1.0, "d", 0, 100, "Verlet skin of the magnetic list", "§2.5.1", true)
-      .real("neighbour.near_skin", 0.25, "d", 0, 100, "Verlet skin of the near dipole list (multiple time stepping)", "issue 4", true)
+      .real("neighbour.near_skin", 0.25, "d", 0, 100, "Verlet skin of the near dipole list (multiple time stepping)", "docs/benchmarks.md", true)
       .integer("observables.every", 200, 1, 1e12, "steps between samples of alpha, energy, counts and the avalanche signal")
       .integer("observables.profile_every", 2000, 1, 1e12,
                "steps between samples of the velocity profile and magnetic forces (a multiple of observables.every)")

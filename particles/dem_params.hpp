@@ -28,7 +28,7 @@ struct DemConfig {
   double magnetisation = 0;      // M = m/V (A/m) giving R at d_mean
   double cutoff = 12.5 * 0.8e-3; // m
   double Fv = 0;                 // R m g at d_mean (N)
-  // multiple time stepping (impulse r-RESPA, issue 4): far dipole part every mts_every steps
+  // multiple time stepping (impulse r-RESPA): far dipole part every mts_every steps
   std::int64_t mts_every = 1;
   double mts_split = 3 * 0.8e-3, mts_switch = 0.8e-3;  // m
   // container

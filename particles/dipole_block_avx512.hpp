@@ -1,17 +1,16 @@
 // One block of the 2D dipole sum (DipoleSum::sum_blocks) written with AVX-512 intrinsics: the
-// whole force (k = 1), or the near or far part of multiple time stepping (issue 4). It computes
+// whole force (k = 1), or the near or far part of multiple time stepping. It computes
 // what the portable `omp simd` loops of dipole_sum.cpp compute, with the same pair arithmetic
 // (dipole::pair_force_2d, pair_force_2d_inv_r, near_weight), over the same windows, but
 //  * each grain's partner ranges are cut into one flat list of 8-lane chunks (DipoleSum::prepare;
 //    lanes past a range's end get K = 0), so the chunk loop ends once per grain. Ranges hold 1-2
-//    chunks in the near sum, and ending a loop per range cost a branch misprediction each. In the
-//    near sum a chunk may span two ranges (Two: two parts; session 7: 27 % fewer chunks);
+//    chunks in the near sum, and ending a loop per range costs a branch misprediction each. In the
+//    near sum a chunk may span two ranges (Two: two parts), which cuts the near chunks by a quarter;
 //  * the i-side accumulators stay in registers and are reduced once per grain by a shuffle tree.
-//    GCC 12 kept the portable near loop's per-lane sums in a stack array and reloaded them as
-//    eight scalars per grain, loads the store buffer cannot forward (~16 % of the near sum's
-//    samples, perf annotate on the full-length R = 5 pile).
-// Measured on the 1038-grain pile at R = 5, MTS k = 20, one thread (docs/benchmarks.md, "Session
-// 5"): a force call (contacts + near part) 0.0759 -> 0.0630 ms.
+//    GCC keeps the portable near loop's per-lane sums in a stack array and reloads them as eight
+//    scalars per grain, loads the store buffer cannot forward.
+// What each of these buys, and what bounds the kernel: docs/benchmarks.md, "What bounds the dipole
+// kernel" and "AVX-512 block kernel".
 //
 // The order of the i-side additions and the folded constants below differ from the portable loops,
 // so the forces agree to rounding (tests/test_dem_perf_dipole.cpp and test_dem_mts.cpp: against the reference pair
@@ -52,7 +51,7 @@ inline void block_2d(const double* X, const double* Y, const double* M, const st
   // A two-part load is two plain loads and a blend: both stay inside the padded arrays (ja, jb >= 0
   // and below n), and lanes past n keep what the second load found there (real grains farther up
   // the sorted order, or padding: never grain k, so r^2 > 0, and K = 0 there). Two dependent masked
-  // loads cost 2-3 % more of the near sum (same bits).
+  // loads would lengthen each chunk's dependency chain (same bits, slower).
   auto load = [](const double* v, __mmask8 ma, std::size_t ja, std::size_t jb) {
     if constexpr (Two) return _mm512_mask_blend_pd(ma, _mm512_loadu_pd(v + jb), _mm512_loadu_pd(v + ja));
     else return (void)jb, _mm512_loadu_pd(v + ja);  // past n: real grains or padding
@@ -70,13 +69,13 @@ inline void block_2d(const double* X, const double* Y, const double* M, const st
       const __m512d r2 = _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dx, dx));
       const __mmask8 in = live & _mm512_cmp_pd_mask(r2, vrc2, _CMP_LT_OQ);
       // A chunk with no partner inside the cutoff adds exact zeros: skipped (the windows' ends, where
-      // the reach's skin lies; k = 1 call 8 % faster, far 5 %; same bits).
+      // the reach's skin lies; same bits).
       if (!in) continue;
       const __m512d kij = _mm512_mul_pd(ki, load(M, ma, ja, jb));
       __m512d K, inv_r, inv_r2;
       // The far part of a chunk with no live partner inside the switch's outer end has weight
-      // 1 - S = 1 in every lane, so it takes the whole sum's arithmetic (~90 % of the far list's
-      // chunks; the far call ~1.3x faster, docs/benchmarks.md "Session 8").
+      // 1 - S = 1 in every lane, so it takes the whole sum's arithmetic, without the switch polynomial
+      // and the square root before the division (~90 % of the far list's chunks).
       if (P == DipolePart::All ||
           (P == DipolePart::Far && !(live & _mm512_cmp_pd_mask(r2, vrout2, _CMP_LT_OQ)))) {
         K = _mm512_maskz_mov_pd(in, kij);

@@ -63,9 +63,8 @@ inline Force2 pair_force_2d(double dx, double dy, double bx, double by, double K
 
 // The same two forces from 1/r instead of r^2. The split parts of multiple time stepping need
 // r = sqrt(r^2) for their switch weight anyway, so 1/r costs one divide and the square root of
-// 1/r^2 is saved: two divider operations per pair instead of three (MTS force call 0.101 ->
-// 0.086 ms on the 1038-grain pile, docs/benchmarks.md "Session 5"). Agrees with pair_force to
-// rounding (tested).
+// 1/r^2 is saved: two divider operations per pair instead of three, where the divider bounds the
+// kernel (docs/benchmarks.md, "AVX-512 block kernel"). Agrees with pair_force to rounding (tested).
 inline Force pair_force_inv_r(double dx, double dy, double dz, double inv_r, double bx, double by, double bz, double K) {
   return pair_force_from(dx, dy, dz, inv_r, inv_r * inv_r, bx, by, bz, K);
 }
@@ -73,7 +72,7 @@ inline Force2 pair_force_2d_inv_r(double dx, double dy, double inv_r, double bx,
   return pair_force_2d_from(dx, dy, inv_r, inv_r * inv_r, bx, by, K);
 }
 
-// Weight of the near part of a pair in the r-RESPA split of the dipole force (issue 4): 1 up to
+// Weight of the near part of a pair in the r-RESPA split of the dipole force: 1 up to
 // r_in, 0 from r_in + width on, the C1 Hermite step 1 - x^2 (3 - 2 x) between. The near force is
 // S(r) F and the far force (1 - S(r)) F: they add up to F exactly, and a pair crossing the split
 // sees its slow part switched on smoothly, which is what keeps impulse MTS free of the energy

@@ -22,8 +22,8 @@ constexpr bool kBlockKernel = true;  // the 2D sums run dipole_block_avx512.hpp
 constexpr bool kBlockKernel = false;
 #endif
 // Columns half the list's reach wide: a pair closer than the reach is at most 2 columns apart
-// (measured on the 1098-grain pile: 1, 2, 3, 4 columns gave 0.251, 0.249, 0.257, 0.269 ms/step).
-// A loop index of 32 bits would make GCC gather and scatter even over unit stride (wrap-around).
+// (the fastest of 1-4 columns per reach, docs/benchmarks.md). A loop index of 32 bits would make
+// GCC gather and scatter even over unit stride (wrap-around).
 constexpr std::size_t kSpan = 2;
 }  // namespace
 
@@ -60,8 +60,7 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
   }
   const double h = std::max(reach / double(kSpan), (*xhi - *xlo + zspan) / double(4 * n + 64));  // caps the column count
   // Cut z only where that leaves some columns out of a grain's windows (more than 2 kSpan + 1 of
-  // them); otherwise the cut only shortens the ranges (k = 1 in a 10 d box: 0.62 against 0.54 ms
-  // per step, 600 grains; the near list there gains 0.44 -> 0.40).
+  // them); otherwise the cut only shortens the ranges, which costs more than it saves.
   const std::size_t ncz_cut = d3 ? std::size_t(zspan / h) + 1 : 1;
   const std::size_t ncz = ncz_cut > 2 * kSpan + 1 ? ncz_cut : 1;
   std::vector<std::size_t> col(n);
@@ -87,8 +86,8 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
   // within |dy| < e at build time (sorted by y within a column, so each is one index range). In its
   // own column e = reach; in another, e = sqrt(reach^2 - p^2) with p the distance across, in x and
   // z, from grain k to the column's nearest edge: every grain of the column is at least p away
-  // across, so one closer than the reach has dy^2 < reach^2 - p^2. On the 1033-grain pile this
-  // leaves out 17 % of the near windows' pairs and 9 % of the whole list's (measured).
+  // across, so one closer than the reach has dy^2 < reach^2 - p^2. This leaves out 17 % of the
+  // near windows' pairs and 9 % of the whole list's (docs/benchmarks.md).
   auto across = [&](double from, double lo_edge, double hi_edge) {  // distance to [lo_edge, hi_edge), 0 inside
     const double margin = 1e-9 * h;  // the column index came from a floor of a rounded quotient
     return std::max(0.0, std::max(lo_edge - from, from - hi_edge) - margin);
@@ -131,10 +130,9 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
   // a chunk may take the end of one range and the start of the next (lanes t < a: j = ja + t;
   // a <= t < n: j = jb + t), so that only a grain's last chunk runs partly empty, at the cost of two
   // loads per array and two updates per force component. The near windows' ranges hold ~5 grains
-  // each, and one chunk per range left ~40 % of their lanes empty; the whole list's ranges are long.
-  // So two-part chunks are used where they save at least a fifth of the chunks (1038-grain pile: the
-  // near list's MTS force call 0.0479 -> 0.0464 ms; on the whole list, 5 % fewer chunks, they made
-  // the k = 1 call 14 % slower).
+  // each, and one chunk per range leaves ~40 % of their lanes empty; the whole list's ranges are
+  // long, and there the two-part updates cost more than the few chunks they save. So two-part
+  // chunks are used where they save at least a fifth of the chunks.
   auto cut_two_part = [&](bool keep) {  // keep = false: only count them
     cstart_.assign(n + 1, 0);
     chunks_.clear();
@@ -169,7 +167,7 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
   };
   // One-part chunks: one per started kLanes of each range. Two-part chunks need at least one per
   // started kLanes of a grain's partners; only where that bound leaves them a chance are they
-  // counted (a rebuild of the whole list took ~0.5 ms, most of it cutting its ~26 000 chunks).
+  // counted (cutting the whole list's ~26 000 chunks only to count them dominates its rebuild).
   std::size_t one_part = 0, bound = 0;
   for (std::size_t k = 0; k < n; ++k) {
     std::size_t partners = 0;
@@ -338,9 +336,8 @@ void DipoleSum::sum_blocks(bool team, Claims& claims, double kc, double bx, doub
   // Claimed from both ends: the master (which ran the caller's `alongside` work first) from the
   // last block down, the other threads from the first up, until they meet. Each thread then
   // computes nearly the same blocks at every call, so a block's buffer stays in one core's cache;
-  // with the dynamic schedule it replaced, a buffer written by the other core the call before
-  // had to be fetched back before each write (1038-grain pile, two threads: a k = 1 step 0.136 ->
-  // 0.128 ms, MTS 0.070 -> 0.067 ms; docs/benchmarks.md, "Session 6").
+  // under a dynamic schedule a buffer written by the other core the call before must be fetched
+  // back before each write (docs/benchmarks.md, "Threads and determinism").
   if (omp_get_thread_num() == 0) {
     for (std::size_t b = kBlocks; b-- > 0;) {
       if (claims.taken[b].exchange(1, std::memory_order_acq_rel)) break;  // the rest went to the others
@@ -377,10 +374,10 @@ void DipoleSum::run_alongside(const std::function<void()>& alongside, std::excep
 void DipoleSum::gather(bool team, Claims& claims, double* const f[3], int dims) {
   // Per sorted grain, the blocks' slots in the fixed block order, then onto f in the grains' own
   // order. The first pass runs block by block over contiguous slots (vectorised, no branch per
-  // grain: the per-grain loop over blocks it replaced mispredicted its exit for each grain); each
-  // grain's sum still adds its blocks in order, from 0, as before: the same bits. The second pass
+  // grain: a per-grain loop over blocks mispredicts its exit for each grain); each grain's sum
+  // still adds its blocks in order, from 0: the same bits at any thread count. The second pass
   // writes f in the grains' order, so each thread writes its own stretch of f (in the sorted order
-  // the threads' writes shared cache lines: the gather took 2x longer on two threads than on one).
+  // the threads' writes would share cache lines).
   const std::size_t n = n_, stride = n + kLanes;
   const double* buf[3] = {bx_.data(), by_.data(), bz_.data()};
   // One stretch of sorted grains per thread, where its own blocks wrote: the master's from the
@@ -445,8 +442,8 @@ void DipoleSum::run(const double* const pos[3], const double* m, double kc, cons
     gather(team, claims, f, D3 ? 3 : 2);
   };
   if (threads() == 1) {
-    // One thread: no parallel region and no work-sharing calls into the OpenMP runtime (~3 % of a
-    // one-thread MTS step went to libgomp). The same operations in the same order.
+    // One thread: no parallel region and no work-sharing calls into the OpenMP runtime, whose
+    // overhead is a visible share of a small MTS step. The same operations in the same order.
     if (alongside) alongside();
     load_sorted(pos[0], pos[1], D3 ? pos[2] : nullptr, m);
     sum(false);
@@ -458,7 +455,7 @@ void DipoleSum::run(const double* const pos[3], const double* m, double kc, cons
   {
     // The positions in sorted order: loaded by a thread other than the master when the master has
     // `alongside` work (the contacts), so that the copy overlaps it; everyone waits for it before
-    // the blocks. 1038 grains, MTS, two threads: the force call 0.0505 -> 0.0433 ms.
+    // the blocks.
     if (omp_get_thread_num() == loader(bool(alongside))) {
       load_sorted(pos[0], pos[1], D3 ? pos[2] : nullptr, m);
       claims.barrier.set_size(omp_get_num_threads());  // everyone waits for `loaded` before it

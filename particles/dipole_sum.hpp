@@ -1,4 +1,4 @@
-// The dipole force sum of the DEM over a half Verlet list (thesis §2.5.3; issue 4's engine), 2D
+// The dipole force sum of the DEM over a half Verlet list (thesis §2.5.3), 2D
 // or 3D: in 3D the windows below are the same x columns and y ranges, holding every z (the
 // thesis's containers are at most 10 d wide, less than the 12.5 d cutoff, so cutting z too would
 // save nothing), and the kernel adds dz.
@@ -19,8 +19,8 @@
 //  * where the compiler targets AVX-512 (the default -march=native build on this project's
 //    machines), the 2D sums run the hand-vectorised block of dipole_block_avx512.hpp instead:
 //    each grain's ranges as one flat list of 8-lane chunks (cstart_, chunks_), the
-//    i-side sums in registers (k = 1 force call 0.233 -> 0.183 ms, MTS near call 0.076 -> 0.063
-//    ms with the contacts, 1038 grains); elsewhere, and in 3D, the portable loops;
+//    i-side sums in registers (docs/benchmarks.md, "AVX-512 block kernel"); elsewhere, and in
+//    3D, the portable loops;
 //  * the sorted grains are cut into a FIXED number of contiguous blocks of equal work
 //    (kBlocks, independent of the thread count); each block adds into its own force buffer, and
 //    the buffers are summed per grain in block order. Which thread runs a block never changes a
@@ -40,7 +40,7 @@
 
 namespace magpile::dem {
 
-// Which part of the force a call adds (multiple time stepping, issue 4): everything, the near
+// Which part of the force a call adds (multiple time stepping): everything, the near
 // part S(r) F or the far part (1 - S(r)) F, with S = dipole::near_weight.
 enum class DipolePart { All, Near, Far };
 struct DipoleSplit { DipolePart part = DipolePart::All; double r_in = 0, inv_width = 0; };

@@ -32,7 +32,7 @@ struct HalfList {
   // Records the build-time positions and reach, and no pairs (pairs() = 0, start all 0): for a
   // sum that finds its partners itself but keeps the skin rule (DipoleSum's windows, which use
   // only x0, y0, z0, cutoff and skin). Listing the ~160 pairs per grain of a 12.5 d dipole
-  // cutoff cost 4.7 ms per rebuild at 1038 grains, for pairs nobody read.
+  // cutoff would cost most of a rebuild, for pairs nobody reads.
   void anchor(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>* z, double cut,
               double skin_len);
   bool needs_rebuild(const std::vector<double>& x, const std::vector<double>& y,

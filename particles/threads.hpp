@@ -1,6 +1,6 @@
 // Threads of the DEM force loops. OpenMP's default (one thread per core) oversubscribes the
-// machine when several runs share it (a study with --jobs 2: two 2-thread runs on 2 cores ran
-// 2.2x slower per step than two 1-thread runs, measured), so the DEM uses one thread unless
+// machine when several runs share it (a study with --jobs 2: two 2-thread runs on 2 cores run
+// 2.2x slower per step than two 1-thread runs, docs/benchmarks.md), so the DEM uses one thread unless
 // OMP_NUM_THREADS is set explicitly or set_threads() says otherwise.
 #pragma once
 #include <atomic>
@@ -9,11 +9,11 @@
 
 namespace magpile::dem {
 
-// The per-grain loops (contacts, kicks) go parallel only above this many grains. On the 2-vCPU
-// development VM, 1038 grains: the threaded contact loop took as long on two threads as on one
-// (0.030 ms; measured again on a quiet machine), the kicks gained nothing. Below it, with R > 0,
-// the serial contact loop runs on one thread alongside the dipole sum on the others (dem.cpp).
-// Measure again on a many-core node.
+// The per-grain loops (contacts, kicks) go parallel only above this many grains: at ~1000 grains
+// waking a second thread costs more than the loop (on the 2-vCPU development machine the threaded
+// contact loop takes as long on two threads as on one, and the kicks gain nothing; docs/benchmarks.md,
+// "Two threads"). Below it, with R > 0, the serial contact loop runs on one thread alongside the
+// dipole sum on the others (dem.cpp). The threshold is this machine's; a many-core node may want another.
 inline constexpr std::size_t kParallelGrains = 20000;
 
 // Spins until done() holds; after a long spin it yields its core each time, so that an
@@ -25,9 +25,8 @@ inline void spin_until(Done done) {
 }
 
 // A barrier for the threads of one parallel region that spin on a shared word: its release costs
-// one cache-line transfer between the cores. In place of the dipole sum's two `omp barrier`s
-// (1038-grain pile, k = 1, two threads): force call 0.1065 -> 0.1047 ms, median of 5 alternations
-// (docs/benchmarks.md, "Session 6").
+// one cache-line transfer between the cores, less than an `omp barrier` (the dipole sum waits at
+// two per call).
 class SpinBarrier {
  public:
   // The number of threads that wait: set before any of them can reach wait().

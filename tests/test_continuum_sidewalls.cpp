@@ -1,4 +1,4 @@
-// 3D sidewall friction of the continuum column (issue 7, continuum counterpart): front and back walls a
+// 3D sidewall friction of the continuum column (the continuum counterpart of the 3D DEM walls): front and back walls a
 // width W apart, friction mu_w, lateral stress ratio K (Jop, Forterre & Pouliquen, J. Fluid Mech. 541, 167
 // (2005) take K = 1). A slab of the column down to depth z between the walls carries the wall friction
 // 2 int_0^z mu_w K sigma_n dz' per unit length, so per unit area of the slip plane

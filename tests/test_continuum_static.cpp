@@ -1,5 +1,5 @@
 // Static continuum column (continuum/column_static.hpp, slipmodel/cohesion_laws.hpp): the closed forms of
-// issue 5 to 1e-6, the sliding block of eqs. 4.5-4.6, wall closed forms, and bad input.
+// the failure criterion to 1e-6, the sliding block of eqs. 4.5-4.6, wall closed forms, and bad input.
 #include <catch2/catch.hpp>
 
 #include <cmath>

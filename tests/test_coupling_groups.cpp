@@ -121,9 +121,9 @@ TEST_CASE("grouped paired study end to end: d alpha/dR per container length in t
   const fs::path f = dir / "size.toml";
   // fig4_15_16 in miniature: two container lengths x R = 0, 4, 8, short piles. One 1.2 s pile's
   // alpha scatters by ~4-6 deg between seeds (scripts/regenerate-references.sh), so the R range is
-  // wide enough for the slope to stand out of that: with R = 0, 2, 4 its sign flipped with the last
-  // bits of the forces (-0.67 +- 1.82 and -3.03 +- 1.11 deg at L = 10 mm, while 0, 4, 8 gave
-  // 0.52 +- 0.81 and 0.53 +- 1.62 with the same two builds).
+  // wide enough for the slope to stand out of that: with R = 0, 2, 4 its sign depends on the last
+  // bits of the forces (-0.67 +- 1.82 and -3.03 +- 1.11 deg at L = 10 mm on two builds that differ
+  // only in rounding, where 0, 4, 8 gives 0.52 +- 0.81 and 0.53 +- 1.62).
   std::ofstream(f) << "[study]\nname = \"size\"\ncommand = [\"dem\", \"run\"]\npaired = true\n"
                    << "[set]\n\"time.duration\" = 1.2\n\"insert.interval\" = 1000\n"
                    << "[sweep]\n\"container.length\" = [10e-3, 12e-3]\n\"magnet.R\" = [0, 4, 8]\n"

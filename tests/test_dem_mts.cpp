@@ -1,4 +1,4 @@
-// [dem][mts] multiple time stepping (impulse r-RESPA, issue 4; particles/dem.hpp): the near and
+// [dem][mts] multiple time stepping (impulse r-RESPA; particles/dem.hpp): the near and
 // far parts of the dipole sum add up to the whole, the switch is smooth, the far kicks conserve
 // momentum exactly (Newton's third law holds in each part), and the trajectory converges to the
 // single-step one at second order in the outer step k dt, as r-RESPA must.
