@@ -61,8 +61,10 @@ void run(const Opts& o) {
   if (agg.contains("ensemble_table")) std::cout << "\n" << agg["ensemble_table"].get<std::string>() << "\n";
   if (agg.contains("campaign_table")) std::cout << "\n" << agg["campaign_table"].get<std::string>() << "\n";
   if (out.contains("paired_table")) std::cout << "\n" << out["paired_table"].get<std::string>() << "\n";
-  for (const char* k : {"dir", "ledger", "figure", "paired_figure"})
-    if (out.contains(k) && out[k].is_string() && !out[k].get<std::string>().empty()) std::cout << k << ": " << out[k].get<std::string>() << "\n";
+  for (const char* k : {"dir", "ledger", "figure", "ensemble_figure", "paired_figure"}) {
+    const auto& from = out.contains(k) ? out : agg;  // the runs' part or the aggregate's
+    if (from.contains(k) && from[k].is_string() && !from[k].get<std::string>().empty()) std::cout << k << ": " << from[k].get<std::string>() << "\n";
+  }
   if (agg.contains("summary_md")) std::cout << "summary: " << agg["summary_md"].get<std::string>() << "\n";
 }
 

@@ -6,10 +6,13 @@ Usage: plot_ensemble.py table.json figure.png
 
 Panels: alpha_r, roughness, lambda and F_net in the bulk against the study's x. Each realisation is a small
 grey point; the ensemble mean carries its realisation sem as the error bar. A fitted slope of [compare] is
-drawn over its x range with the thesis's slope beside it, and the verdict is written under the panel.
+drawn over its x range with the thesis's slope beside it, and the verdict is written under the panel. A
+table with a "campaign" entry (a quick study's full campaign, from the results ledger) draws the campaign's
+means as open squares beside the study's.
 """
 import json
 import sys
+import textwrap
 
 import matplotlib
 
@@ -51,8 +54,26 @@ def main(table_path, png):
             ax.text(0.5, 0.5, "no data", transform=ax.transAxes, ha="center")
         else:
             ax.errorbar(xs, ms, yerr=es, fmt="o", color="C0", capsize=3, label="mean over realisations $\\pm$ sem")
+        camp = t.get("campaign")
+        if camp:
+            cx, cm, ce = [], [], []
+            for p in camp["points"]:
+                o = p["observables"].get(key, {})
+                if p.get("x") is None or p["point"] == "base" or o.get("mean") is None:
+                    continue
+                cx.append(p["x"] + 0.15)  # beside the study's point, not on it
+                cm.append(o["mean"])
+                ce.append(o["sem"] if o.get("sem") is not None else 0.0)
+            if cx:
+                ax.errorbar(cx, cm, yerr=ce, fmt="s", mfc="none", color="C2", capsize=3,
+                            label="campaign %s (results ledger)" % camp["study"])
         for fit in t.get("fits", []):
             if fit["observable"] != key or fit.get("value") is None:
+                continue
+            if fit.get("kind") == "mean":  # a thesis value at one point: drawn there, with its band
+                ax.errorbar([fit["x_min"] - 0.15], [fit["thesis"]], yerr=[fit["tolerance"]], fmt="*", color="k", ms=9,
+                            capsize=3, label="thesis %.2f $\\pm$ %.2f at %g: %s" % (fit["thesis"], fit["tolerance"], fit["x_min"],
+                                                                             fit["verdict"]))
                 continue
             sel = [(x, m) for x, m in zip(xs, ms) if x >= fit["x_min"]]
             if len(sel) < 2:
@@ -71,7 +92,8 @@ def main(table_path, png):
         if xs:
             ax.legend(fontsize=7, loc="best")
     n = max((p["realisations"] for p in pts), default=0)
-    fig.suptitle("%s: %s (%d realisations per point at most)" % (t["study"], t.get("title", ""), n), fontsize=10)
+    title = "%s: %s (%d realisations per point at most)" % (t["study"], t.get("title", ""), n)
+    fig.suptitle("\n".join(textwrap.wrap(title, 120)), fontsize=10)
     fig.savefig(png, dpi=120)
 
 
