@@ -12,6 +12,7 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+include(GNUInstallDirs)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -47,12 +48,14 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Catch2 2 REQUIRED CONFIG)
 
 # Each source folder is one library; sources are globbed so that adding a file
-# to a folder needs no edit here.
+# to a folder needs no edit here. Headers are included as "<folder>/<name>.hpp", from the source
+# tree when building and from <prefix>/include/magpile once installed (cmake/install.cmake).
 function(magpile_library name dir)
   file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
   add_library(${name} STATIC ${_src})
-  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE magpile_warnings)
+  target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/magpile>)
+  target_link_libraries(${name} PRIVATE $<BUILD_INTERFACE:magpile_warnings>)
 endfunction()
 
 magpile_library(magpile_core core)
@@ -150,10 +153,15 @@ endif()
 file(GLOB MAGPILE_APP_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 add_executable(magpile ${MAGPILE_APP_SRC})
 target_link_libraries(magpile PRIVATE magpile_core ${MAGPILE_LIBS} magpile_warnings)
-target_compile_definitions(magpile PRIVATE MAGPILE_STUDIES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/studies")
+# The study files: <prefix>/share/magpile/studies seen from <prefix>/bin once installed, else the source tree's.
+file(RELATIVE_PATH _studies_from_bin ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/magpile/studies)
+target_compile_definitions(magpile PRIVATE MAGPILE_STUDIES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/studies"
+                                           MAGPILE_STUDIES_FROM_BIN="${_studies_from_bin}")
 if(TARGET CLI11::CLI11)
   target_link_libraries(magpile PRIVATE CLI11::CLI11)
 endif()
+
+include(cmake/install.cmake)
 
 enable_testing()
 add_subdirectory(tests)

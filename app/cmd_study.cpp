@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "app/command.hpp"
+#include "app/install_paths.hpp"
 #include "core/errors.hpp"
 #include "studies/study_runner.hpp"
 
@@ -21,7 +22,7 @@ struct Opts {
 };
 
 void run(const Opts& o) {
-  const auto spec = studies::load_study(o.file);
+  const auto spec = studies::load_study(resolve_study_file(o.file));
   // The continuum side of a paired study uses the study's own preset and settings.
   std::vector<std::string> sets;
   for (const auto& [k, v] : spec.set) sets.push_back(k + "=" + v);
@@ -66,9 +67,10 @@ void run(const Opts& o) {
 }
 
 void list(const Opts& o) {
-  // From any folder: ./studies if there is one, else the study files of the source tree this binary was built from.
+  // From any folder: ./studies if there is one, else the installed study files or those of the source tree this
+  // binary was built from (app/install_paths.hpp).
   std::string dir = o.dir;
-  if (dir == "studies" && !std::filesystem::is_directory(dir) && std::filesystem::is_directory(MAGPILE_STUDIES_DIR)) dir = MAGPILE_STUDIES_DIR;
+  if (dir == "studies" && !std::filesystem::is_directory(dir) && std::filesystem::is_directory(studies_dir())) dir = studies_dir().string();
   if (!std::filesystem::is_directory(dir)) throw InputError("study folder '" + dir + "' does not exist (--dir)");
   std::vector<std::filesystem::path> files;
   for (const auto& e : std::filesystem::directory_iterator(dir))
@@ -90,7 +92,7 @@ const RegisterCommand reg("study", [](CLI::App& root) {
   auto* cmd = root.add_subcommand("study", "run the paired studies that reproduce the thesis's figures");
   cmd->require_subcommand(1);
   auto* r = cmd->add_subcommand("run", "run (or resume) a study and aggregate it");
-  r->add_option("file", o->file, "study TOML file (studies/*.toml)")->required();
+  r->add_option("file", o->file, "study TOML file (studies/*.toml; from another folder, the installed ones)")->required();
   r->add_flag("--fast", o->r.fast, "the study's fast mode (small, for tests)");
   r->add_option("--jobs,-j", o->r.jobs, "runs at once (per MPI rank under mpirun)")->capture_default_str();
   r->add_option("--out", o->r.out_dir, "output folder")->capture_default_str();

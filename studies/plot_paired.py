@@ -8,14 +8,18 @@ Four panels: alpha_r(R) for the DEM with the continuum's alpha_max(R) and the th
 (§4.2.7); the failure depth against R; the velocity profiles of both sides (Fig 4.13).
 """
 import json
+import os
 import sys
 
-import h5py
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+# magpile's HDF5 reader: python/ beside studies/, in the source tree and in an installed tree alike.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+import magpile_reader as mr  # noqa: E402
 
 
 def fmt(v, spec=".3g"):
@@ -23,26 +27,26 @@ def fmt(v, spec=".3g"):
 
 
 def main(path, png):
-    f = h5py.File(path, "r")
-    p = f["/paired"]
-    R = p["R"][()]
-    summ = json.loads(p.attrs["summary_json"])
+    f = mr.open(path)
+    p = f.group("/paired")
+    R = p["R"]
+    summ = json.loads(f.attributes("/paired")["summary_json"])
     # The container and grain size of the DEM runs (the first run file), for the title and depths in d.
     where, d_m = "", 0.8e-3
     try:
-        files = [v.decode() if isinstance(v, bytes) else str(v) for v in p["files"][()]]
-        with h5py.File(files[0], "r") as r0:
-            d_m = float(r0["/parameters"].attrs["grain.diameter"])
-            where = f", L = {float(r0['/parameters'].attrs['container.length']) / d_m:.4g} d"
+        files = list(p["files"])
+        with mr.open(files[0]) as r0:
+            d_m = float(r0.parameters["grain.diameter"])
+            where = f", L = {float(r0.parameters['container.length']) / d_m:.4g} d"
     except (OSError, KeyError, IndexError):
         pass
     fig, ax = plt.subplots(2, 2, figsize=(10, 8))
     a = ax[0, 0]
-    a.errorbar(R, p["dem_alpha"][()], yerr=np.nan_to_num(p["dem_alpha_sem"][()]), fmt="o", capsize=3,
+    a.errorbar(R, p["dem_alpha"], yerr=np.nan_to_num(p["dem_alpha_sem"]), fmt="o", capsize=3,
                label="DEM $\\alpha_r$ ($\\pm$ standard error)")
-    a.plot(R, p["cont_alpha"][()], "s-", label="continuum $\\alpha_{max}$ (calibrated)")
+    a.plot(R, p["cont_alpha"], "s-", label="continuum $\\alpha_{max}$ (calibrated)")
     if len(R) > 0:
-        r0 = p["dem_alpha"][()][0]
+        r0 = p["dem_alpha"][0]
         rr = np.linspace(R.min(), R.max(), 20)
         a.plot(rr, r0 + 0.5 * (rr - R.min()), "k--", lw=1, label="thesis slope 0.50 deg per unit R (Fig 4.5)")
     s = summ["dalpha_dR"]
@@ -52,30 +56,30 @@ def main(path, png):
     a.set_ylabel("angle [deg]")
     a.legend(fontsize=7, loc="upper left")
     b = ax[0, 1]
-    b.errorbar(R, p["dem_lambda"][()], yerr=np.nan_to_num(p["dem_lambda_err"][()]), fmt="o", capsize=3,
+    b.errorbar(R, p["dem_lambda"], yerr=np.nan_to_num(p["dem_lambda_err"]), fmt="o", capsize=3,
                label="DEM (exp fit over 0.8 H)")
-    b.plot(R, p["cont_lambda"][()], "s-", label="continuum (same fit)")
+    b.plot(R, p["cont_lambda"], "s-", label="continuum (same fit)")
     b.axhline(3.8, color="k", ls="--", lw=1, label="thesis lambda(0) = 3.8 d")
     b.set_xlabel("cohesion strength R")
     b.set_ylabel("decay length $\\lambda$ [d]")
     b.legend(fontsize=7, loc="upper left")
     c = ax[1, 0]
-    c.plot(R, p["dem_failure_depth"][()], "o", label="DEM: v falls to 0.1 v(0)")
-    c.plot(R, p["cont_failure_depth_static"][()], "s-", label="continuum: first failure (static)")
-    flow = p["cont_failure_depth_flow"][()]
+    c.plot(R, p["dem_failure_depth"], "o", label="DEM: v falls to 0.1 v(0)")
+    c.plot(R, p["cont_failure_depth_static"], "s-", label="continuum: first failure (static)")
+    flow = p["cont_failure_depth_flow"]
     c.plot(R, flow, "^-", label="continuum flow: v falls to 0.1 v(0)"
            + ("" if np.isfinite(flow).any() else " (not within 0.8 H: plug flow)"))
-    c.plot(R, p["H"][()] / d_m, "k:", lw=1, label="pile height H at L/4")
+    c.plot(R, p["H"] / d_m, "k:", lw=1, label="pile height H at L/4")
     c.set_xlabel("cohesion strength R")
     c.set_ylabel("failure depth [d]")
     c.legend(fontsize=7, loc="upper left")
     d = ax[1, 1]
-    for k in sorted(f["/profiles"].keys(), key=lambda s: int(s[3:])):
-        g = f["/profiles"][k]
-        r = g.attrs["R"]
-        dd, ds = g["dem_depth"][()], g["dem_speed"][()]
+    for k in sorted(f.members("/profiles"), key=lambda s: int(s[3:])):
+        g = f.group("/profiles/" + k)
+        r = f.attributes("/profiles/" + k)["R"]
+        dd, ds = g["dem_depth"], g["dem_speed"]
         line, = d.semilogx(ds / max(np.nanmax(ds), 1e-30), dd, "o", ms=3, label=f"DEM R={r:g}")
-        cd, cs = g["cont_depth"][()], g["cont_speed"][()]
+        cd, cs = g["cont_depth"], g["cont_speed"]
         if len(cs):
             d.semilogx(cs / max(np.nanmax(cs), 1e-30), cd, "-", color=line.get_color(), label=f"continuum R={r:g}")
     d.invert_yaxis()

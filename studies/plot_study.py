@@ -12,15 +12,19 @@ files (F_total and F_net against height, Figs 4.10-4.12; speed against depth, Fi
 paired study gets Fig 4.16 (d alpha/dR against the container length). Verdicts are written under the axes.
 """
 import json
+import os
 import sys
 import textwrap
 
-import h5py
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+# magpile's HDF5 reader: python/ beside studies/, in the source tree and in an installed tree alike.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+import magpile_reader as mr  # noqa: E402
 
 
 LABELS = {
@@ -47,22 +51,19 @@ XLABELS = {"magnet.R": "cohesion strength R", "walls.p": "wall fraction p", "wal
            "walls.mu": "wall friction $\\mu_w$"}
 
 
-def text(v):
-    return v.decode() if isinstance(v, bytes) else str(v)
-
-
-def plot_groups(ax, g):
+def plot_groups(ax, f, path):
     """Fig 4.16: d alpha/dR against the group variable (the container length, in d), DEM and continuum."""
-    key = text(g.attrs["key"])
-    v = g["value"][()]
+    g, attrs = f.group(path), f.attributes(path)
+    key = attrs["key"]
+    v = g["value"]
     x, xlabel = v, key
     if key == "container.length":
-        x, xlabel = v / float(g.attrs["grain_diameter_m"]), "container length L [d]"
+        x, xlabel = v / float(attrs["grain_diameter_m"]), "container length L [d]"
     order = np.argsort(x)
     x = x[order]
-    col = {k: g[k][()][order] for k in ("dem_dalpha_dR", "dem_dalpha_dR_err", "cont_dalpha_dR", "cont_dalpha_dR_err",
+    col = {k: g[k][order] for k in ("dem_dalpha_dR", "dem_dalpha_dR_err", "cont_dalpha_dR", "cont_dalpha_dR_err",
                                          "cont_small_R_dalpha_dR", "H0")}
-    rmin = float(g.attrs.get("R_min", 0))
+    rmin = float(attrs.get("R_min", 0))
     ax.errorbar(x, col["dem_dalpha_dR"], yerr=col["dem_dalpha_dR_err"], fmt="o-", capsize=3,
                 label=f"DEM $d\\alpha_r/dR$ (fit over R $\\geq$ {rmin:g})")
     ax.errorbar(x, col["cont_dalpha_dR"], yerr=col["cont_dalpha_dR_err"], fmt="s-", capsize=3,
@@ -123,18 +124,18 @@ def run_profiles(axes, files, fig_kind):
     """Per-run profiles from the run files: magnetic forces against height, or speed against depth."""
     for path in files:
         try:
-            r = h5py.File(path, "r")
+            r = mr.open(path)
         except OSError:
             continue
-        R = float(r["/parameters"].attrs["magnet.R"])
+        R = float(r.parameters["magnet.R"])
         if fig_kind == "magnetic" and "/magnetic/F_net" in r:
-            h = r["/magnetic/height_norm"][()]
+            h = r["/magnetic/height_norm"]
             for ax, name in zip(axes, ("F_total", "F_net")):
-                ax.errorbar(r["/magnetic/" + name][()], h, xerr=np.nan_to_num(r["/magnetic/" + name + "_sem"][()]),
+                ax.errorbar(r["/magnetic/" + name], h, xerr=np.nan_to_num(r["/magnetic/" + name + "_sem"]),
                             fmt="o-", ms=3, capsize=2, label=f"R = {R:g}")
         elif fig_kind == "profile" and "/profile/speed" in r:
-            z, v = r["/profile/depth"][()], r["/profile/speed"][()]
-            e = np.nan_to_num(r["/profile/speed_sem"][()])
+            z, v = r["/profile/depth"], r["/profile/speed"]
+            e = np.nan_to_num(r["/profile/speed_sem"])
             ok = np.isfinite(v) & (v > 0)
             axes[0].errorbar(v[ok], z[ok], xerr=e[ok], fmt="o-", ms=3, capsize=2, label=f"R = {R:g}")
             if R == 0 and ok.any():
@@ -172,17 +173,17 @@ def profiles_3d(axes, files):
               ("speed_vs_z_bulk", "z_norm", "mean speed [m/s]", "bulk speed across the width (Fig 4.36)")]
     for path in files:
         try:
-            r = h5py.File(path, "r")
+            r = mr.open(path)
         except OSError:
             continue
         if "/profile3d" not in r:
             continue
-        R = float(r["/parameters"].attrs["magnet.R"])
-        W = float(r["/parameters"].attrs["container.width"])
-        dd = float(r["/parameters"].attrs["grain.diameter"])
+        R = float(r.parameters["magnet.R"])
+        W = float(r.parameters["container.width"])
+        dd = float(r.parameters["grain.diameter"])
         for ax, (name, xname, ylab, title) in zip(axes, panels):
-            y, e = r["/profile3d/" + name][()], np.nan_to_num(r["/profile3d/" + name + "_sem"][()])
-            xv = r["/profile3d/" + xname][()]
+            y, e = r["/profile3d/" + name], np.nan_to_num(r["/profile3d/" + name + "_sem"])
+            xv = r["/profile3d/" + xname]
             if xname == "z":
                 xv = xv / dd
             ok = np.isfinite(y)
@@ -203,17 +204,17 @@ def profiles_3d(axes, files):
 
 
 def main(summary, png):
-    f = h5py.File(summary, "r")
+    f = mr.open(summary)
     names, cols = [], []
-    for k in sorted(f["/table"].keys(), key=lambda s: int(s[3:])):
-        names.append(text(f["/table"][k].attrs["name"]))
-        cols.append(np.asarray(f["/table"][k][()], dtype=float))
-    x = text(f.attrs["x"])
-    plot = json.loads(text(f.attrs["plot_json"]))
-    comparisons = json.loads(text(f.attrs["comparisons_json"]))
-    codes = json.loads(text(f.attrs["codes_json"])) if "codes_json" in f.attrs else {}
+    for k in sorted(f.members("/table"), key=lambda s: int(s[3:])):
+        names.append(f.attributes("/table/" + k)["name"])
+        cols.append(np.asarray(f["/table/" + k], dtype=float))
+    x = f.attrs["x"]
+    plot = json.loads(f.attrs["plot_json"])
+    comparisons = json.loads(f.attrs["comparisons_json"])
+    codes = json.loads(f.attrs["codes_json"]) if "codes_json" in f.attrs else {}
     d = float(f.attrs["grain_diameter_m"]) if "grain_diameter_m" in f.attrs else None
-    files = [text(v) for v in f["/files"][()]] if "/files" in f else []
+    files = list(f["/files"]) if "/files" in f else []
     table = dict(zip(names, cols))
     # A column "..._sem..." whose "..._mean..." partner is also aggregated becomes that column's error bars.
     errs = {n.replace("_sem", "_mean"): n for n in names if "_sem" in n and n.replace("_sem", "_mean") in names}
@@ -234,7 +235,7 @@ def main(summary, png):
         extra.append(("profile", 1))
     if any(c.startswith("/profile3d/") for c in ycols):
         extra.append(("profile3d", 5))
-    grouped = "paired_groups" in f
+    grouped = "/paired_groups" in f
     npan = len(ycols) + sum(n for _, n in extra) + (1 if grouped else 0)
     fig, axes = plt.subplots(npan, 1, figsize=(6.4, 3.6 * npan), squeeze=False)
     axes = list(axes[:, 0])
@@ -269,12 +270,12 @@ def main(summary, png):
         run_profiles(axes[k:k + n], files, kind)
         k += n
     if grouped:
-        plot_groups(axes[-1], f["paired_groups"])
+        plot_groups(axes[-1], f, "/paired_groups")
     verdicts = [f"{c['kind']} of {LABELS.get(c['column'], c['column'])} {c['group']}: {c['value']:.3g}"
                 + (f" +- {c['uncertainty']:.2g}" if c.get("uncertainty") is not None else "")
                 + f" vs thesis {c['thesis']:g} (tol {c['tolerance']:g}): {c['verdict']}"
                 for c in comparisons if c.get("value") is not None]
-    title = text(f.attrs["title"]) + (" [fast mode]" if int(f.attrs["fast"]) else "")
+    title = f.attrs["title"] + (" [fast mode]" if int(f.attrs["fast"]) else "")
     fig.suptitle("\n".join(textwrap.wrap(title, 70)), fontsize=10)
     foot = 0.012 * min(len(verdicts), 6) * 4.0 / npan
     if verdicts:

@@ -40,3 +40,13 @@ add_test(NAME bad_input_matrix COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_inpu
 set_tests_properties(bad_input_matrix PROPERTIES TIMEOUT 300)
 add_test(NAME run_contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_contract.sh $<TARGET_FILE:magpile>)
 set_tests_properties(run_contract PROPERTIES TIMEOUT 300)
+
+# The installed tree: a project outside magpile built with find_package(magpile), the installed CLI's study files.
+add_test(NAME install_consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.sh ${PROJECT_BINARY_DIR}
+  ${PROJECT_SOURCE_DIR} ${CMAKE_COMMAND} ${MAGPILE_PYTHON})
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 300 PROCESSORS 2)
+
+# The Python HDF5 reader (python/magpile_reader) on small files of each kind, and a plot script drawing through it.
+add_test(NAME python_reader COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_reader.sh $<TARGET_FILE:magpile>
+  ${MAGPILE_PYTHON} ${PROJECT_SOURCE_DIR})
+set_tests_properties(python_reader PROPERTIES TIMEOUT 300)

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# The Python reader (python/magpile_reader) on small files of each kind written by the built binary: a DEM pile
+# at R = 0 and R = 5, their paired comparison, a continuum slip file, a lattice sweep and integral, an alpha_r(R)
+# line fit; tests/test_python_reader.py asserts what it reads. Then plot_paired.py draws the paired file with it.
+# Usage: python_reader.sh MAGPILE PYTHON SOURCE_DIR
+set -u
+bin=$(realpath "$1")
+py=$2
+src=$(realpath "$3")
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work" || exit 1
+fail() { echo "FAIL: $*"; exit 1; }
+produce() {  # produce FILE COMMAND...: write FILE with magpile COMMAND
+  local out=$1; shift
+  "$bin" "$@" > /dev/null 2> "$out.err" || { tail -5 "$out.err"; fail "magpile $* exited non-zero"; }
+  [ -f "$out" ] || fail "magpile $* wrote no $out"
+}
+pile=(pile -q --set container.length=8e-3 --set insert.interval=600 --set time.duration=0.3
+      --set observables.skip_left=1 --set observables.skip_right=1 --set observables.wait_for_outflow=false)
+produce run0.h5 "${pile[@]}" --out run0.h5
+produce run5.h5 "${pile[@]}" --set magnet.R=5 --out run5.h5
+produce paired.h5 couple paired run0.h5 run5.h5 -o paired.h5
+produce slip.h5 slip -q --set continuum.t_end=0.01 --out slip.h5
+produce sweep.h5 lattice --geometry hexagon --rings-sweep 0,1,2,3 --heights 1,1.5,2 -o sweep.h5
+produce rod.h5 lattice --geometry rod -o rod.h5
+produce line.h5 fit-line --R 0,1,2 --alpha 20,21,22.5 --r-min 0 --write line.h5
+
+"$py" "$src/tests/test_python_reader.py" "$src/python" "$work" || fail "test_python_reader.py"
+"$py" "$src/studies/plot_paired.py" paired.h5 paired.png 2> plot.err || { tail -5 plot.err; fail "plot_paired.py exited non-zero"; }
+[ -s paired.png ] || fail "plot_paired.py drew no figure"
+PYTHONPATH="$src/python" "$py" -m magpile_reader slip.h5 > list.txt || fail "python3 -m magpile_reader exited non-zero"
+grep -q "^slip.h5: kind continuum.slip" list.txt && grep -q "/flow/v .*\[m s^-1\]" list.txt \
+  || { head -5 list.txt; fail "python3 -m magpile_reader did not list the slip file"; }
+echo "python_reader: all pass"
