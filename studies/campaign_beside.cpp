@@ -41,7 +41,9 @@ nlohmann::json row(const std::string& what, double q, double qe, std::size_t qn,
   nlohmann::json r{{"quantity", what}, {"quick", num(q)}, {"quick_error", num(qe)}, {"quick_n", qn}, {"campaign", num(c)},
                    {"campaign_error", num(ce)}, {"campaign_n", cn}, {"thesis", num(thesis.first)}, {"thesis_tolerance", num(thesis.second)},
                    {"difference", num(diff)}, {"difference_error", num(err)}, {"margin", margin}};
-  r["verdict"] = std::isfinite(c) ? slip::verdict(diff, err, 0.0, margin) : std::string("no campaign value yet");
+  r["verdict"] = !std::isfinite(c) ? std::string("no campaign value yet")
+                 : qn < 2 || cn < 2 ? std::string("inconclusive (one realisation)")
+                                    : slip::verdict(diff, err, 0.0, margin);
   return r;
 }
 

@@ -114,7 +114,8 @@ nlohmann::json ensemble_table(const StudySpec& spec, const std::vector<nlohmann:
         const auto& st = p.s.at(obs);
         fits.push_back({{"observable", obs}, {"kind", "mean"}, {"point", id}, {"x", xkey}, {"x_min", p.x}, {"thesis", cmp.expected},
                         {"tolerance", cmp.tolerance}, {"value", num(st.mean)}, {"error", num(st.sem)}, {"points", st.n},
-                        {"verdict", slip::verdict(st.mean, st.sem, cmp.expected, cmp.tolerance)}});
+                        {"verdict", st.n < 2 ? std::string("inconclusive (one realisation: no pile-to-pile scatter)")
+                                             : slip::verdict(st.mean, st.sem, cmp.expected, cmp.tolerance)}});
       }
       continue;
     }

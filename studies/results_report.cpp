@@ -92,7 +92,10 @@ nlohmann::json protocol_comparison(const StudySpec& continued, const std::vector
                     {"z", num(comb > 0 ? diff / comb : NAN)},
                     {"within_2_combined_sem", std::isfinite(diff) && std::isfinite(comb) ? nlohmann::json(std::abs(diff) <= 2 * comb) : nlohmann::json(nullptr)},
                     {"welch_p", num(w.p_value)},
-                    {"verdict", slip::verdict(diff, comb, 0.0, margin)},
+                    // One pile's error is its within-run error alone, several times smaller than the scatter
+                    // between piles: no verdict rests on a single realisation of either protocol.
+                    {"verdict", ce.n < 2 || ge.n < 2 ? std::string("inconclusive (one realisation: no pile-to-pile scatter yet)")
+                                                     : slip::verdict(diff, comb, 0.0, margin)},
                     {"cpu_s", {{"grown", num(g_cpu)}, {"continued", num(c_cpu)}, {"continued_with_base_share", num(c_total)},
                                {"ratio", num(c_total / g_cpu)}}}});
   }

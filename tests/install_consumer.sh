@@ -16,6 +16,7 @@ fail() { echo "FAIL: $*"; exit 1; }
 "$cmake" --install "$build" --prefix "$prefix" > "$work/install.log" 2>&1 \
   || { tail -20 "$work/install.log"; fail "cmake --install exited non-zero"; }
 for f in bin/magpile share/magpile/studies/quick_paired.toml share/magpile/studies/plot_study.py \
+         share/magpile/studies/fig4_5_quick.toml share/magpile/studies/piles/fig4_5_base.r0.h5 \
          share/magpile/studies/plot_paired.py share/magpile/python/magpile_reader/__init__.py \
          include/magpile/core/params.hpp include/magpile/particles/lattice_sums.hpp; do
   [ -f "$prefix/$f" ] || fail "not installed: $f"

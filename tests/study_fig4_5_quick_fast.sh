@@ -28,7 +28,8 @@ rows = a['campaign_beside']['rows']
 assert a['campaign_beside']['campaign'] == 'fig4_5'
 r0 = [r for r in rows if r['quantity'] == 'alpha_r_deg at magnet.R = 0'][0]
 assert r0['campaign'] is not None and r0['campaign_n'] >= 2, r0
-assert r0['verdict'] in ('agrees', 'differs', 'inconclusive'), r0
+assert r0['verdict'].split(' ')[0] in ('agrees', 'differs', 'inconclusive'), r0
+assert r0['quick_n'] >= 2 or r0['verdict'].startswith('inconclusive'), r0  # no verdict from one realisation
 \"" "the summary sets the campaign's ensemble (results/fig4_5) beside the quick values, with three-valued verdicts"
 ok 'grep -q "this study - campaign" "$work/q/fig4_5_quick-fast/ensemble.md"' "ensemble.md holds the campaign table"
 
