@@ -101,12 +101,13 @@ std::string campaign_beside_markdown(const nlohmann::json& b) {
     std::string quick = pm(r["quick"], r["quick_error"], r["quick_n"]);
     if (r.contains("quick_against_thesis")) {
       char chi[64];
-      std::snprintf(chi, sizeof chi, ", chi^2/dof %.2f; %s the thesis", r["quick_reduced_chi2"].is_number() ? r["quick_reduced_chi2"].get<double>() : NAN,
+      std::snprintf(chi, sizeof chi, ", chi^2/dof %.2f; against the thesis: %s", r["quick_reduced_chi2"].is_number() ? r["quick_reduced_chi2"].get<double>() : NAN,
                     r["quick_against_thesis"].get<std::string>().c_str());
       quick += chi;
     }
     std::string camp = r["campaign"].is_number() ? pm(r["campaign"], r["campaign_error"], r["campaign_n"]) : std::string("not yet run");
-    if (r.contains("campaign_against_thesis")) camp += "; " + r["campaign_against_thesis"].get<std::string>() + " the thesis";
+    if (r.contains("campaign_against_thesis") && r["campaign"].is_number())
+      camp += "; against the thesis: " + r["campaign_against_thesis"].get<std::string>();
     char diff[96] = "-";
     if (r["difference"].is_number())
       std::snprintf(diff, sizeof diff, "%+.2f ± %.2f: %s (margin %.2f)", number(r["difference"]), number(r["difference_error"]),
