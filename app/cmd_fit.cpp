@@ -354,7 +354,7 @@ const RegisterCommand reg("fit", [](CLI::App& root) {
   cmd->add_option("--quantity", o->quantity, "speed (/profile/speed, default) or vx (/profile/vx, the horizontal velocity)")
       ->capture_default_str();
   cmd->add_flag("--relative-weights", o->relative, "speed_sem are relative weights: scale errors by the reduced chi2");
-  cmd->add_option("--write,-o", o->write, "write the fit results to this new HDF5 file (an existing one only with --force)");
+  cmd->add_option("--write,--output,-o", o->write, "write the fit results to this new HDF5 file (an existing one only with --force)");
   cmd->add_flag("--force", o->force, "let --write replace an existing file (never the input)");
   cmd->add_flag("--json", o->json, "one JSON object on stdout");
   add_param_options(cmd, o->p);
@@ -372,7 +372,7 @@ const RegisterCommand reg("fit", [](CLI::App& root) {
   lc->add_option("--r-min", l->r_min, "smallest R fitted (= fit.alpha_r_min, default 2)");
   lc->add_option("--r-max", l->r_max, "largest R fitted (= fit.alpha_r_max)");
   lc->add_flag("--relative-weights", l->relative, "--alpha-err are relative weights: scale errors by the reduced chi2");
-  lc->add_option("--write,-o", l->write, "write the fit to this new HDF5 file (an existing one only with --force)");
+  lc->add_option("--write,--output,-o", l->write, "write the fit to this new HDF5 file (an existing one only with --force)");
   lc->add_flag("--force", l->force, "let --write replace an existing file (never the input)");
   lc->add_flag("--json", l->json, "one JSON object on stdout");
   add_param_options(lc, l->p);

@@ -177,7 +177,7 @@ const RegisterCommand reg("results", [](CLI::App& root) {
   d->callback([o] { if (const int rc = docs(*o)) throw ExitCode(rc); });
   auto* i = cmd->add_subcommand("ingest", "record complete run files of a study in the ledger, running nothing");
   i->add_option("study", o->study, "study file")->required()->check(CLI::ExistingFile);
-  i->add_option("--out", o->out_dir, "the output folder the runs are in")->capture_default_str();
+  i->add_option("--out,--output,-o", o->out_dir, "the output folder the runs are in")->capture_default_str();
   common(i);
   i->callback([o] { ingest(*o); });
   auto* pl = cmd->add_subcommand("plot", "the ensemble figure of a study");

@@ -84,7 +84,7 @@ const RegisterCommand reg("slip", [](CLI::App& root) {
   auto o = std::make_shared<SlipOpts>();
   auto* cmd = root.add_subcommand("slip", "continuum slip solver: alpha_max, failure depth, alpha_r, v(z), lambda, events");
   add_param_options(cmd, o->p);
-  cmd->add_option("--out,-o", o->out, "HDF5 output file (kind continuum.slip)");
+  cmd->add_option("--output,--out,-o", o->out, "HDF5 output file (kind continuum.slip)");
   cmd->add_flag("--force", o->force, "replace an existing output file");
   cmd->add_option("--sweep", o->sweep, "R=start:stop:step: alpha_max(R), alpha_r(R) and their slopes");
   cmd->add_option("--times", o->times, "comma-separated times (s) at which to store v(z) (default: continuum.outputs even steps)");

@@ -98,7 +98,7 @@ const RegisterCommand reg("study", [](CLI::App& root) {
   r->add_option("file", o->file, "study TOML file (studies/*.toml; from another folder, the installed ones)")->required();
   r->add_flag("--fast", o->r.fast, "the study's fast mode (small, for tests)");
   r->add_option("--jobs,-j", o->r.jobs, "runs at once (per MPI rank under mpirun)")->capture_default_str();
-  r->add_option("--out", o->r.out_dir, "output folder")->capture_default_str();
+  r->add_option("--out,--output,-o", o->r.out_dir, "output folder (one sub-folder per study)")->capture_default_str();
   r->add_option("--ledger", o->r.ledger_dir, "results ledger folder (default: results/ beside studies/; fast mode: inside the output folder)");
   r->add_option("--only", o->only, "run only the points with these sweep values: --only magnet.R=0,5,10 (repeatable)");
   r->add_flag("--aggregate-only", o->aggregate_only, "do not run; aggregate the runs already there");
