@@ -54,7 +54,7 @@ def main(path, png):
                 f"{fmt(s['dem_err'], '.2g')}, continuum {fmt(s['continuum'])} ({s['verdict']})", fontsize=8)
     a.set_xlabel("cohesion strength R")
     a.set_ylabel("angle [deg]")
-    a.legend(fontsize=7, loc="upper left")
+    a.legend(fontsize=7, loc="best")
     b = ax[0, 1]
     b.errorbar(R, p["dem_lambda"], yerr=np.nan_to_num(p["dem_lambda_err"]), fmt="o", capsize=3,
                label="DEM (exp fit over 0.8 H)")
@@ -62,7 +62,7 @@ def main(path, png):
     b.axhline(3.8, color="k", ls="--", lw=1, label="thesis lambda(0) = 3.8 d")
     b.set_xlabel("cohesion strength R")
     b.set_ylabel("decay length $\\lambda$ [d]")
-    b.legend(fontsize=7, loc="upper left")
+    b.legend(fontsize=7, loc="best")
     c = ax[1, 0]
     c.plot(R, p["dem_failure_depth"], "o", label="DEM: v falls to 0.1 v(0)")
     c.plot(R, p["cont_failure_depth_static"], "s-", label="continuum: first failure (static)")
@@ -72,16 +72,20 @@ def main(path, png):
     c.plot(R, p["H"] / d_m, "k:", lw=1, label="pile height H at L/4")
     c.set_xlabel("cohesion strength R")
     c.set_ylabel("failure depth [d]")
-    c.legend(fontsize=7, loc="upper left")
+    c.legend(fontsize=7, loc="best")
     d = ax[1, 1]
+    colour = {}  # one colour and one legend entry per R, however many realisations share it
     for k in sorted(f.members("/profiles"), key=lambda s: int(s[3:])):
         g = f.group("/profiles/" + k)
         r = f.attributes("/profiles/" + k)["R"]
+        first = r not in colour
+        colour.setdefault(r, "C%d" % (len(colour) % 10))
         dd, ds = g["dem_depth"], g["dem_speed"]
-        line, = d.semilogx(ds / max(np.nanmax(ds), 1e-30), dd, "o", ms=3, label=f"DEM R={r:g}")
+        d.semilogx(ds / max(np.nanmax(ds), 1e-30), dd, "o", ms=3, color=colour[r],
+                   label=f"R = {r:g}: DEM (points), continuum (line)" if first else None)
         cd, cs = g["cont_depth"], g["cont_speed"]
         if len(cs):
-            d.semilogx(cs / max(np.nanmax(cs), 1e-30), cd, "-", color=line.get_color(), label=f"continuum R={r:g}")
+            d.semilogx(cs / max(np.nanmax(cs), 1e-30), cd, "-", color=colour[r])
     d.invert_yaxis()
     d.set_xlabel("speed / its maximum")
     d.set_ylabel("depth below the surface [d]")
