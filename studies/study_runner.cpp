@@ -18,8 +18,8 @@
 #include "core/progress.hpp"
 #include "slipmodel/ensemble.hpp"
 #include "slipmodel/fit_line.hpp"
-#include "studies/campaign_beside.hpp"
 #include "studies/ensemble_table.hpp"
+#include "studies/study_ensemble.hpp"
 #include "studies/ledger.hpp"
 #include "studies/process.hpp"
 #include "studies/study_paired.hpp"
@@ -240,33 +240,7 @@ nlohmann::json aggregate_study(const StudySpec& spec, const RunnerOptions& opts)
   }
   out["comparisons"] = verdicts;
   if (ensemble_study && is_pile_study(spec)) {
-    // The ensemble over realisations, from this study's ledger records of the current parameter sets.
-    const auto et = ensemble_table(spec, current_records(spec, opts));
-    nlohmann::json et_figure = et;  // what the ensemble figure draws (the campaign's points beside, if any)
-    out["ensemble"] = et;
-    out["ensemble_table"] = ensemble_markdown(et);
-    for (const auto& f : et["fits"]) verdicts.push_back(f);
-    out["comparisons"] = verdicts;
-    if (!spec.campaign.empty()) {
-      StudySpec campaign;
-      const auto campaign_et = campaign_ensemble(spec, opts, campaign);
-      const auto beside = campaign_beside(spec, et, campaign, campaign_et);
-      out["campaign_beside"] = beside;
-      out["campaign_table"] = campaign_beside_markdown(beside);
-      et_figure["campaign"] = {{"study", campaign.name}, {"points", campaign_et["points"]}};
-    }
-    std::ofstream(dir / "ensemble.json") << et.dump(1) << "\n";
-    std::ofstream(dir / "ensemble.md") << "# " << spec.name << ": " << spec.title << "\n\n" << out["ensemble_table"].get<std::string>()
-                                       << (out.contains("campaign_table") ? "\n" + out["campaign_table"].get<std::string>() : std::string());
-    out["ensemble_json"] = (dir / "ensemble.json").string();
-    const fs::path escript = fs::path(spec.path).parent_path() / "plot_ensemble.py";
-    if (opts.plot && fs::exists(escript)) {
-      const fs::path js = dir / "ensemble_figure.json", png = dir / (spec.name + "_ensemble.png");
-      std::ofstream(js) << et_figure.dump() << "\n";
-      const std::string cmd = std::string(MAGPILE_PYTHON) + " '" + escript.string() + "' '" + js.string() + "' '" + png.string() + "'";
-      if (std::system(cmd.c_str()) == 0) out["ensemble_figure"] = png.string();
-      else out["ensemble_figure_error"] = "plotting failed: " + cmd;
-    }
+    ensemble_part(spec, opts, dir, out, verdicts);
   }
   PairedPart paired;
   if (spec.paired && opts.base) {
@@ -341,13 +315,7 @@ nlohmann::json aggregate_study(const StudySpec& spec, const RunnerOptions& opts)
   }
   out["files"] = files;
   out["codes"] = codes;
-  const fs::path script = fs::path(spec.path).parent_path() / "plot_study.py";
-  if (opts.plot && fs::exists(script)) {
-    const std::string png = (dir / (spec.name + ".png")).string();
-    const std::string cmd = std::string(MAGPILE_PYTHON) + " '" + script.string() + "' '" + (dir / "summary.h5").string() + "' '" + png + "'";
-    if (std::system(cmd.c_str()) == 0) out["figure"] = png;
-    else out["figure_error"] = "plotting failed: " + cmd;
-  }
+  if (opts.plot) draw_figure(spec, "plot_study.py", (dir / "summary.h5").string(), (dir / (spec.name + ".png")).string(), "figure", out);
   out["summary_h5"] = (dir / "summary.h5").string();
   out["summary_csv"] = (dir / "summary.csv").string();
   out["summary_md"] = (dir / "summary.md").string();
