@@ -104,7 +104,7 @@ def thesis_lines(ax, yc, comparisons, xs_ys, x):
     """The thesis's slope (through the first series' point at the smallest x >= x_min) or mean (with tolerance)."""
     done = set()
     for c in comparisons:
-        if c["column"] != yc or c["kind"] in done:
+        if c.get("column") != yc or c.get("kind") in done:  # ensemble fits name an "observable" instead
             continue
         done.add(c["kind"])
         if c["kind"] == "mean":
@@ -274,7 +274,7 @@ def main(summary, png):
     verdicts = [f"{c['kind']} of {LABELS.get(c['column'], c['column'])} {c['group']}: {c['value']:.3g}"
                 + (f" +- {c['uncertainty']:.2g}" if c.get("uncertainty") is not None else "")
                 + f" vs thesis {c['thesis']:g} (tol {c['tolerance']:g}): {c['verdict']}"
-                for c in comparisons if c.get("value") is not None]
+                for c in comparisons if c.get("value") is not None and "column" in c]  # ensemble fits: their own figure
     title = f.attrs["title"] + (" [fast mode]" if int(f.attrs["fast"]) else "")
     fig.suptitle("\n".join(textwrap.wrap(title, 70)), fontsize=10)
     foot = 0.012 * min(len(verdicts), 6) * 4.0 / npan
