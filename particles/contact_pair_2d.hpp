@@ -12,19 +12,21 @@
 namespace magpile::dem {
 
 // What the kernel reads: the grains' state, the list's second grains and per-entry constants
-// (index_pair_constants), the static-friction springs (written: Static law) and the laws' numbers.
+// (index_pair_constants), the static-friction springs (written by a law with a spring) and the
+// laws' numbers.
 struct ContactArrays2D {
   const double *x, *y, *vx, *vy, *w, *rad;
   const std::uint32_t* j;
   const double *rstar, *damp, *lambda;
   double* xi;
-  double k, Es, coef, mu, kt, dt;
+  ContactParams p;
 };
 
 // Per touching entry: force on j, torques on i and j, |F_n| and the overlap delta.
 struct ContactTerms2D { double *fx, *fy, *ti, *tj, *fn, *delta; };
 
-template <NormalLaw N, DampingLaw D, TangentialLaw T>
+// N, D, T: the normal, damping and tangential evaluators (contact_models.hpp).
+template <class N, class D, class T>
 inline void contact_terms_2d(const ContactArrays2D& a, std::size_t i, std::uint32_t c, double& fx_out, double& fy_out,
                              double& ti_out, double& tj_out, double& fn_out, double& delta_out) {
   const std::uint32_t j = a.j[c];
@@ -41,11 +43,10 @@ inline void contact_terms_2d(const ContactArrays2D& a, std::size_t i, std::uint3
   const double dvx = a.vx[j] - a.vx[i], dvy = a.vy[j] - a.vy[i];
   const double vn = dvx * nx + dvy * ny;
   const double vt = dvx * tx + dvy * ty - (a.w[i] * li + a.w[j] * lj);
-  const double fn = normal_elastic(N, delta, a.k, a.Es, rstar) - damping_eta_at(D, a.coef, a.damp[c], rstar, delta) * vn;
+  const double fn = N::force(a.p, delta, rstar) - D::eta(a.p.coef, a.damp[c], rstar, delta) * vn;
   const double fna = std::fabs(fn);
-  double ft;
-  if constexpr (T == TangentialLaw::Viscous) ft = viscous_friction(vt, fna, a.mu, a.lambda[c]);
-  else ft = static_friction(a.xi[c], vt, a.dt, fna, a.mu, a.kt);
+  double spare = 0;  // a law without a spring gets a slot it ignores
+  const double ft = T::force(T::has_spring ? a.xi[c] : spare, vt, a.p, fna, a.p.mu, a.lambda[c]);
   fx_out = fn * nx + ft * tx;
   fy_out = fn * ny + ft * ty;
   ti_out = -ft * li;
@@ -54,12 +55,12 @@ inline void contact_terms_2d(const ContactArrays2D& a, std::size_t i, std::uint3
   delta_out = delta;
 }
 
-// The kernel over `count` touching entries (entry[q] of row[q]), into out[q]. Defined in
-// contact_pair_2d.cpp, which is compiled without errno for sqrt so that the loop vectorises. The
+// The kernel over `count` touching entries (entry[q] of row[q]), into out[q], with the laws `laws`
+// selects. Defined in contact_pair_2d.cpp, which is compiled without errno for sqrt so that the
+// loop vectorises; it compiles the loop for every combination of the registry's lists. The
 // results agree with the per-pair calls to rounding (tested to 1e-13): GCC fuses some multiplies
 // and adds differently in the vector loop, which moves the last bit of some terms.
-template <NormalLaw N, DampingLaw D, TangentialLaw T>
-void contact_terms_2d_many(const ContactArrays2D& a, const std::uint32_t* row, const std::uint32_t* entry,
-                           std::size_t count, const ContactTerms2D& out);
+void contact_terms_2d_many(const ContactLaws& laws, const ContactArrays2D& a, const std::uint32_t* row,
+                           const std::uint32_t* entry, std::size_t count, const ContactTerms2D& out);
 
 }  // namespace magpile::dem

@@ -81,7 +81,7 @@ void Simulation::stash_history() {
   if (stashed_) return;
   stash_.clear();
   const std::size_t s = history_stride();
-  if (cfg_.laws.tangential == TangentialLaw::Static && clist_.start.size() == g_.size() + 1) {
+  if (cfg_.laws.uses<StaticFriction>() && clist_.start.size() == g_.size() + 1) {
     for (std::size_t i = 0; i < g_.size(); ++i)
       for (std::uint32_t c = clist_.start[i]; c < clist_.start[i + 1]; ++c) {
         std::array<double, 3> v{0, 0, 0};
@@ -319,7 +319,9 @@ std::string short_number(double v) {
 // below it, the contacts are too soft for the load (or the overlap limit too strict).
 std::string blow_up_advice(const DemConfig& c) {
   const TimeStepLimit lim = time_step_limit(c);
-  const std::string soft = "raise " + std::string(c.laws.normal == NormalLaw::Hertz ? "contact.E" : "contact.k") +
+  const char* stiffness = nullptr;
+  visit_laws(c.laws, [&]<class N, class, class>() { stiffness = N::stiffness_key; });
+  const std::string soft = "raise " + std::string(stiffness) +
                            " if the contacts are too soft for the load (magnet.R, pile height), or time.max_overlap";
   if (c.dt > 0.5 * lim.limit_s)
     return "reduce time.dt (" + short_number(c.dt) + " s; the stable limit for these contacts is " + short_number(lim.limit_s) +

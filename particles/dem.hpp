@@ -105,9 +105,9 @@ class Simulation {
   void set_next_id(std::int64_t n) { next_id_ = n; }
 
  private:
-  template <NormalLaw N, DampingLaw D, TangentialLaw T, bool D3>
+  template <class N, class D, class T, bool D3>  // N, D, T: the evaluators (contact_models.hpp)
   void contact_loop();   // particles/dem_contacts.cpp
-  template <NormalLaw N, DampingLaw D, TangentialLaw T>
+  template <class N, class D, class T>
   void walls_3d(double& worst, std::int64_t& worst_id, std::int64_t& worst_other);
   void contact_forces();  // dispatch to the loop of the configured laws
   void index_contacts();  // per-entry force slots and the reverse index, after each contact-list build

@@ -1,12 +1,9 @@
 // Contact forces of the DEM (thesis §2.3, §2.5.4, §2.6): pairs on the half contact list, the
-// left wall and, in 3D, the front and back walls, with the laws chosen by keyword (one loop
-// compiled per law combination and dimension). The walls are contacts with a body of infinite
+// left wall and, in 3D, the front and back walls, with the evaluators the laws select
+// (contact_models.hpp; one loop compiled per combination of the registry's lists and per
+// dimension, through visit_laws). The pair physics is the stateless kernels of
+// contact_pair_2d.hpp and contact_pair_3d.hpp. The walls are contacts with a body of infinite
 // mass and radius (§4.3.1): r* = r, m* = m, friction walls.mu.
-//
-// In 3D the relative velocity at the contact point is dv - (l_i w_i + l_j w_j) x n and its
-// tangential part a vector (contact_laws.hpp: viscous_friction_vec, static_friction_vec); with
-// z = 0, w = w_z e_z it reduces to the 2D scalar expressions below, which the 2D loop keeps
-// as they are (bit-identical results and its speed).
 //
 // Up to kParallelGrains grains (particles/threads.hpp) the pair loop is serial and applies Newton's
 // third law at once, in three passes: the touching entries, picked without a branch; in 2D their
@@ -26,6 +23,7 @@
 #include <cmath>
 
 #include "particles/contact_pair_2d.hpp"
+#include "particles/contact_pair_3d.hpp"
 #include "particles/dem.hpp"
 #include "particles/threads.hpp"
 
@@ -53,14 +51,16 @@ void Simulation::index_pair_constants() {
   const ContactLaws& L = cfg_.laws;
   const std::size_t m = clist_.pairs();
   for (auto* v : {&pc_.rstar, &pc_.damp, &pc_.lambda}) v->resize(m);
-  const double Es = L.Estar();
+  const ContactParams p = L.params(cfg_.dt, cfg_.density);
+  double (*pair_factor)(const ContactParams&, double, double) = nullptr;
+  visit_laws(L, [&]<class N, class D, class T>() { pair_factor = &D::pair_factor; });
   for (std::size_t i = 0; i < g_.size(); ++i)
     for (std::uint32_t c = clist_.start[i]; c < clist_.start[i + 1]; ++c) {
       const std::uint32_t j = clist_.j[c];
       const double inv_m = (g_.fixed[i] ? 0.0 : g_.inv_mass[i]) + (g_.fixed[j] ? 0.0 : g_.inv_mass[j]);
       const double meff = 1.0 / inv_m;
       pc_.rstar[c] = g_.radius[i] * g_.radius[j] / (g_.radius[i] + g_.radius[j]);
-      pc_.damp[c] = damping_pair_factor(L.damping, L.damping_coef, meff, L.k, Es);
+      pc_.damp[c] = pair_factor(p, L.damping_coef, meff);
       pc_.lambda[c] = viscous_lambda_eff(L, inv_m, cfg_.dt);
     }
 }
@@ -71,10 +71,11 @@ void Simulation::index_pair_constants() {
 // the contact point moves at v - l (w x n); its normal part is v.n (the wall as the first body:
 // approaching gives v_n < 0, as for pairs), the rest is the slip velocity. The front/back normal
 // force is also kept per grain (Grains::f_wall: the thesis's F_w, §4.3.3).
-template <NormalLaw N, DampingLaw D, TangentialLaw T>
+template <class N, class D, class T>
 void Simulation::walls_3d(double& worst, std::int64_t& worst_id, std::int64_t& worst_other) {
   const ContactLaws& L = cfg_.laws;
-  const double Es = L.Estar(), dt = cfg_.dt, coef = L.damping_coef, W = cfg_.width;
+  const ContactParams lp = L.params(cfg_.dt, cfg_.density);
+  const double dt = cfg_.dt, coef = L.damping_coef, W = cfg_.width;
   struct Wall { int axis; double sign; bool on; std::vector<double>* xi[2]; int t[2]; };
   const Wall walls[3] = {{0, 1.0, box_.left_wall, {&g_.wall_xi, &g_.wall_xi_lz}, {1, 2}},
                          {2, 1.0, box_.side_walls, {&g_.wall_xi_fx, &g_.wall_xi_fy}, {0, 1}},
@@ -98,16 +99,14 @@ void Simulation::walls_3d(double& worst, std::int64_t& worst_id, std::int64_t& w
       const double vn = v[wl.axis] * wl.sign;
       double vt[3];
       for (int a = 0; a < 3; ++a) vt[a] = v[a] - l * wxn[a] - vn * n[a];
-      const double fn = normal_elastic(N, delta, L.k, Es, r) - damping_eta(D, coef, meff, L.k, Es, r, delta) * vn;
+      const double fn = N::force(lp, delta, r) - D::eta(coef, D::pair_factor(lp, coef, meff), r, delta) * vn;
       const double fna = std::fabs(fn);
       double ft[3];
-      if constexpr (T == TangentialLaw::Viscous) {
-        viscous_friction_vec(vt, fna, L.mu_wall, viscous_lambda_eff(L, g_.inv_mass[i], dt), ft);
-      } else {
-        double xi[3] = {0, 0, 0};
-        xi[wl.t[0]] = (*wl.xi[0])[i];
-        xi[wl.t[1]] = (*wl.xi[1])[i];
-        static_friction_vec(xi, vt, nullptr, dt, fna, L.mu_wall, L.kt, ft);
+      double xi[3] = {0, 0, 0};  // the wall's spring in its fixed plane: two stored components
+      xi[wl.t[0]] = (*wl.xi[0])[i];
+      xi[wl.t[1]] = (*wl.xi[1])[i];
+      T::force_vec(xi, vt, nullptr, lp, fna, L.mu_wall, viscous_lambda_eff(L, g_.inv_mass[i], dt), ft);
+      if constexpr (T::has_spring) {
         (*wl.xi[0])[i] = xi[wl.t[0]];
         (*wl.xi[1])[i] = xi[wl.t[1]];
       }
@@ -126,10 +125,11 @@ void Simulation::walls_3d(double& worst, std::int64_t& worst_id, std::int64_t& w
   }
 }
 
-template <NormalLaw N, DampingLaw D, TangentialLaw T, bool D3>
+template <class N, class D, class T, bool D3>
 void Simulation::contact_loop() {
   const ContactLaws& L = cfg_.laws;
-  const double Es = L.Estar(), dt = cfg_.dt, coef = L.damping_coef;
+  const ContactParams p = L.params(cfg_.dt, cfg_.density);
+  const double dt = cfg_.dt, coef = L.damping_coef;
   const std::size_t n = g_.size();
   const double* x = g_.x.data(); const double* y = g_.y.data();
   const double* vx = g_.vx.data(); const double* vy = g_.vy.data(); const double* w = g_.w.data();
@@ -143,14 +143,13 @@ void Simulation::contact_loop() {
   double* fns = g_.fn_sum.data();
   std::int32_t* nc = g_.contacts.data();
   auto lambda_eff = [&](double inv_m_sum) { return viscous_lambda_eff(L, inv_m_sum, dt); };
-  // A contact's force on j, the two torques, |F_n| and the overlap. Shared by both accumulation
-  // schemes below, so there is one copy of the contact physics.
-  struct Terms {
-    double fx, fy, ti, tj, fn, delta;
-    double fz, tix, tiy, tjx, tjy;  // 3D: the third force component and the x, y torques (ti, tj: about z)
-  };
+  // A contact's force on j, the two torques, |F_n| and the overlap: the stateless kernels, shared
+  // by both accumulation schemes below, so there is one copy of the contact physics.
+  using Terms = PairTerms;
   const ContactArrays2D arr{x, y, vx, vy, w, rad, clist_.j.data(), pc_.rstar.data(), pc_.damp.data(),
-                            pc_.lambda.data(), xi_.data(), L.k, Es, coef, L.mu, L.kt, dt};
+                            pc_.lambda.data(), xi_.data(), p};
+  [[maybe_unused]] const ContactArrays3D arr3{x, y, z, vx, vy, vz, wxa, wya, w, rad, clist_.j.data(),
+                                              pc_.rstar.data(), pc_.damp.data(), pc_.lambda.data(), xi_.data(), p};
   auto terms = [&](std::size_t i, std::uint32_t c, Terms& o) {
     o = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
     contact_terms_2d<N, D, T>(arr, i, c, o.fx, o.fy, o.ti, o.tj, o.fn, o.delta);
@@ -172,40 +171,12 @@ void Simulation::contact_loop() {
     return r2 < rs * rs && !(fixed[i] & fixed[j]);
   };
   auto keep_spring = [&](std::uint32_t c, bool t) __attribute__((always_inline)) {  // a select, not a branch
-    if constexpr (T == TangentialLaw::Static) {
+    if constexpr (T::has_spring) {
       if constexpr (D3)
         for (int a = 0; a < 3; ++a) xi_[3 * c + a] = t ? xi_[3 * c + a] : 0.0;
       else
         xi_[c] = t ? xi_[c] : 0.0;
     }
-  };
-  // The terms of a touching pair in 3D.
-  [[maybe_unused]] auto terms3 = [&](std::size_t i, std::uint32_t c, Terms& o) __attribute__((always_inline)) {
-    const std::uint32_t j = clist_.j[c];
-    const double d[3] = {x[j] - x[i], y[j] - y[i], z[j] - z[i]};
-    const double rs = rad[i] + rad[j];
-    const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-    const double r = std::sqrt(r2), inv_r = 1.0 / r;
-    const double nv[3] = {d[0] * inv_r, d[1] * inv_r, d[2] * inv_r};
-    const double delta = rs - r;
-    const double li = rad[i] - 0.5 * delta, lj = rad[j] - 0.5 * delta;
-    const double rstar = pc_.rstar[c];
-    const double dv[3] = {vx[j] - vx[i], vy[j] - vy[i], vz[j] - vz[i]};
-    const double vn = dv[0] * nv[0] + dv[1] * nv[1] + dv[2] * nv[2];
-    const double Wv[3] = {li * wxa[i] + lj * wxa[j], li * wya[i] + lj * wya[j], li * w[i] + lj * w[j]};
-    const double Wxn[3] = {Wv[1] * nv[2] - Wv[2] * nv[1], Wv[2] * nv[0] - Wv[0] * nv[2], Wv[0] * nv[1] - Wv[1] * nv[0]};
-    double vt[3];
-    for (int a = 0; a < 3; ++a) vt[a] = dv[a] - vn * nv[a] - Wxn[a];  // (W x n) . n = 0
-    const double eta = damping_eta_at(D, coef, pc_.damp[c], rstar, delta);
-    const double fn = normal_elastic(N, delta, L.k, Es, rstar) - eta * vn;
-    const double fna = std::fabs(fn);
-    double ft[3];
-    if constexpr (T == TangentialLaw::Viscous) viscous_friction_vec(vt, fna, L.mu, pc_.lambda[c], ft);
-    else static_friction_vec(&xi_[3 * c], vt, nv, dt, fna, L.mu, L.kt, ft);
-    // Torques: F_t acts on j at -l_j n and -F_t on i at +l_i n, so tau = -l (n x F_t) on both.
-    const double nxf[3] = {nv[1] * ft[2] - nv[2] * ft[1], nv[2] * ft[0] - nv[0] * ft[2], nv[0] * ft[1] - nv[1] * ft[0]};
-    o = {fn * nv[0] + ft[0], fn * nv[1] + ft[1], -li * nxf[2], -lj * nxf[2], fna, delta,
-         fn * nv[2] + ft[2], -li * nxf[0], -li * nxf[1], -lj * nxf[0], -lj * nxf[1]};
   };
   // One listed pair (the threaded pass): false if not touching, else its terms.
   auto pair = [&](std::size_t i, std::uint32_t c, Terms& o) {
@@ -235,15 +206,15 @@ void Simulation::contact_loop() {
     if constexpr (!D3) {
       // 2D: the terms of all touching entries at once (vectorised; agree with `terms` to rounding).
       for (auto* v : {&te.fx, &te.fy, &te.ti, &te.tj, &te.fn, &te.delta}) v->resize(nt);
-      contact_terms_2d_many<N, D, T>(arr, te.row.data(), te.entry.data(), nt,
-                                     {te.fx.data(), te.fy.data(), te.ti.data(), te.tj.data(), te.fn.data(), te.delta.data()});
+      contact_terms_2d_many(L, arr, te.row.data(), te.entry.data(), nt,
+                            {te.fx.data(), te.fy.data(), te.ti.data(), te.tj.data(), te.fn.data(), te.delta.data()});
     }
     Terms o;
     for (std::size_t q = 0; q < nt; ++q) {
       const std::size_t i = te.row[q];
       const std::uint32_t c = te.entry[q];
       if constexpr (D3) {
-        terms3(i, c, o);
+        contact_terms_3d<N, D, T>(arr3, i, c, o);
       } else {
         o.fx = te.fx[q]; o.fy = te.fy[q]; o.ti = te.ti[q]; o.tj = te.tj[q]; o.fn = te.fn[q]; o.delta = te.delta[q];
       }
@@ -314,12 +285,10 @@ void Simulation::contact_loop() {
       const double meff = 1.0 / im[i];
       const double li = rad[i] - 0.5 * delta;
       const double vn = vx[i];  // wall as the first body, n = +x: approaching gives v_n < 0, as for pairs
-      const double fn = normal_elastic(N, delta, L.k, Es, rad[i]) - damping_eta(D, coef, meff, L.k, Es, rad[i], delta) * vn;
+      const double fn = N::force(p, delta, rad[i]) - D::eta(coef, D::pair_factor(p, coef, meff), rad[i], delta) * vn;
       const double fna = std::fabs(fn);
       const double vt = vy[i] - w[i] * li;  // contact point at (-li, 0)
-      double ft;
-      if constexpr (T == TangentialLaw::Viscous) ft = viscous_friction(vt, fna, L.mu_wall, lambda_eff(im[i]));
-      else ft = static_friction(g_.wall_xi[i], vt, dt, fna, L.mu_wall, L.kt);
+      const double ft = T::force(g_.wall_xi[i], vt, p, fna, L.mu_wall, lambda_eff(im[i]));
       fx[i] += fn;
       fy[i] += ft;
       tq[i] -= ft * li;
@@ -333,22 +302,12 @@ void Simulation::contact_loop() {
 }
 
 void Simulation::contact_forces() {
-  const auto& L = cfg_.laws;
-  // Dispatch once per call to the loop compiled for this law combination.
-  const int key = int(L.normal) * 4 + int(L.damping) * 2 + int(L.tangential);
+  // Dispatch once per call to the loop compiled for the selected evaluators.
   const bool d3 = cfg_.dim == 3;
-  switch (key) {
-#define MAGPILE_CASE(Nn, Dd, Tt)                                                         \
-  case int(NormalLaw::Nn) * 4 + int(DampingLaw::Dd) * 2 + int(TangentialLaw::Tt):        \
-    if (d3) contact_loop<NormalLaw::Nn, DampingLaw::Dd, TangentialLaw::Tt, true>();      \
-    else contact_loop<NormalLaw::Nn, DampingLaw::Dd, TangentialLaw::Tt, false>();        \
-    break;
-    MAGPILE_CASE(Linear, Linear, Viscous) MAGPILE_CASE(Linear, Linear, Static)
-    MAGPILE_CASE(Linear, Nonlinear, Viscous) MAGPILE_CASE(Linear, Nonlinear, Static)
-    MAGPILE_CASE(Hertz, Linear, Viscous) MAGPILE_CASE(Hertz, Linear, Static)
-    MAGPILE_CASE(Hertz, Nonlinear, Viscous) MAGPILE_CASE(Hertz, Nonlinear, Static)
-#undef MAGPILE_CASE
-  }
+  visit_laws(cfg_.laws, [&]<class N, class D, class T>() {
+    if (d3) contact_loop<N, D, T, true>();
+    else contact_loop<N, D, T, false>();
+  });
 }
 
 }  // namespace magpile::dem

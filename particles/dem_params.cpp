@@ -118,15 +118,14 @@ TimeStepLimit time_step_limit(const DemConfig& c) {
   const double d = c.smallest_diameter();
   std::ostringstream what;
   what.precision(4);
-  double scale = 0;
-  if (c.laws.normal == NormalLaw::Hertz) {
-    scale = rayleigh_time(0.5 * d, c.laws.nu, c.density, c.laws.E);
-    what << "the Rayleigh time (eq. 2.13) of the smallest grains (d = " << d << " m, contact.E = " << c.laws.E << " Pa)";
-  } else {
-    scale = 3.14159265358979323846 * std::sqrt(0.5 * c.mass_of(d) / c.laws.k);
-    what << "the contact time pi sqrt(m*/k) of two of the smallest grains (d = " << d << " m, contact.k = " << c.laws.k << " N/m)";
-  }
-  return {kMaxStepFraction * scale, scale, what.str()};
+  TimeScale scale{};
+  const ContactParams p = c.laws.params(c.dt, c.density);
+  visit_laws(c.laws, [&]<class N, class, class>() {
+    scale = N::time_scale(p, d, c.mass_of(d));
+    what << scale.what << " of the smallest grains (d = " << d << " m, " << N::stiffness_key << " = " << N::stiffness(p)
+         << " " << N::stiffness_unit << ")";
+  });
+  return {kMaxStepFraction * scale.seconds, scale.seconds, what.str()};
 }
 
 void require_stable_time_step(const DemConfig& c) {
@@ -152,9 +151,9 @@ DemConfig DemConfig::from(const Params& p) {
     throw InputError("grain.diameter_sigma = " + p.value_string("grain.diameter_sigma") +
                      ": the truncated distribution reaches non-positive diameters");
   auto& L = c.laws;
-  L.normal = NormalLaw(law_value("normal", p.choice("contact.normal")));
-  L.damping = DampingLaw(law_value("damping", p.choice("contact.damping")));
-  L.tangential = TangentialLaw(law_value("tangential", p.choice("contact.tangential")));
+  L.normal = law_value("normal", p.choice("contact.normal"));
+  L.damping = law_value("damping", p.choice("contact.damping"));
+  L.tangential = law_value("tangential", p.choice("contact.tangential"));
   L.k = p.real("contact.k");
   L.kt = p.real("contact.kt");
   L.E = p.real("contact.E");

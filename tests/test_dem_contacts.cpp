@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <type_traits>
 
 #include "core/errors.hpp"
 #include "core/magnetism.hpp"
@@ -112,18 +113,22 @@ TEST_CASE("elastic collision conserves energy, with error falling as dt^2", "[de
 
 TEST_CASE("friction kernels are capped at the Coulomb limit", "[dem]") {
   // viscous: lambda |v_t| below the cap, mu F_n above it, always opposing v_t
-  CHECK(viscous_friction(1e-7, 1e-3, 0.5, 10) == Approx(-1e-6));
-  CHECK(viscous_friction(-1.0, 1e-3, 0.5, 10) == Approx(5e-4));
-  CHECK(viscous_friction(1.0, 1e-3, 0.5, 10) == Approx(-5e-4));
+  ContactParams p{};
+  p.kt = 9425;
+  p.dt = 1e-5;
+  double none = 0;
+  CHECK(ViscousFriction::force(none, 1e-7, p, 1e-3, 0.5, 10) == Approx(-1e-6));
+  CHECK(ViscousFriction::force(none, -1.0, p, 1e-3, 0.5, 10) == Approx(5e-4));
+  CHECK(ViscousFriction::force(none, 1.0, p, 1e-3, 0.5, 10) == Approx(-5e-4));
   // static: elastic until k xi exceeds mu F_n, then slips and stays on the cone
   double xi = 0;
-  CHECK(static_friction(xi, 1e-3, 1e-5, 1e-3, 0.5, 9425) == Approx(-9425 * 1e-8));
+  CHECK(StaticFriction::force(xi, 1e-3, p, 1e-3, 0.5, 0) == Approx(-9425 * 1e-8));
   double f = 0;
-  for (int s = 0; s < 1000; ++s) f = static_friction(xi, 1e-3, 1e-5, 1e-3, 0.5, 9425);
+  for (int s = 0; s < 1000; ++s) f = StaticFriction::force(xi, 1e-3, p, 1e-3, 0.5, 0);
   CHECK(f == Approx(-5e-4));
   CHECK(xi == Approx(5e-4 / 9425));
   // reversing the motion unloads the spring elastically
-  CHECK(static_friction(xi, -1e-3, 1e-5, 1e-3, 0.5, 9425) == Approx(-5e-4 + 9425 * 1e-8));
+  CHECK(StaticFriction::force(xi, -1e-3, p, 1e-3, 0.5, 0) == Approx(-5e-4 + 9425 * 1e-8));
 }
 
 TEST_CASE("internal forces obey Newton's third law on a random packing", "[dem]") {
@@ -272,7 +277,7 @@ namespace {
 // The contact kernel over many touching pairs (vectorised) against one call per pair, for one law
 // combination: the same numbers to rounding. They differ in the last bit where GCC fused a
 // multiply and an add differently in the two loops, nowhere more.
-template <NormalLaw N, DampingLaw D, TangentialLaw T>
+template <class N, class D, class T>
 void many_matches_single(std::size_t count) {
   std::mt19937_64 rng(17);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -292,19 +297,24 @@ void many_matches_single(std::size_t count) {
     j[c] = std::uint32_t(c + 1);
     row[c] = entry[c] = std::uint32_t(c);
     rstar[c] = rad[c] * rad[c + 1] / (rad[c] + rad[c + 1]);
-    damp[c] = D == DampingLaw::Linear ? 2.0 * 0.2 * std::sqrt(2e-7 * 9425) : 6.0 * 2e-7 * 8e6;
+    damp[c] = std::is_same_v<D, LinearDamping> ? 2.0 * 0.2 * std::sqrt(2e-7 * 9425) : 6.0 * 2e-7 * 8e6;
     lambda[c] = 5.0;
     xi[c] = 2e-6 * u(rng);
   }
   std::vector<double> xi_many = xi;
   const ContactArrays2D one{x.data(), y.data(), vx.data(), vy.data(), w.data(), rad.data(), j.data(),
-                            rstar.data(), damp.data(), lambda.data(), xi.data(), 9425, 8e6, 0.02, 0.5, 9425, 5e-6};
+                            rstar.data(), damp.data(), lambda.data(), xi.data(),
+                            ContactParams{9425, 8e6, 0.02, 0.5, 9425, 5e-6, 0.25, 1.5e7, 2500}};
   ContactArrays2D many = one;
   many.xi = xi_many.data();
   std::vector<double> f[6];
   for (auto& v : f) v.assign(count, 0.0);
-  contact_terms_2d_many<N, D, T>(many, row.data(), entry.data(), count,
-                                 {f[0].data(), f[1].data(), f[2].data(), f[3].data(), f[4].data(), f[5].data()});
+  ContactLaws laws;
+  laws.normal = index_in<N, NormalModels>;
+  laws.damping = index_in<D, DampingModels>;
+  laws.tangential = index_in<T, TangentialModels>;
+  contact_terms_2d_many(laws, many, row.data(), entry.data(), count,
+                        {f[0].data(), f[1].data(), f[2].data(), f[3].data(), f[4].data(), f[5].data()});
   for (std::size_t q = 0; q < count; ++q) {
     double g[6];
     contact_terms_2d<N, D, T>(one, row[q], entry[q], g[0], g[1], g[2], g[3], g[4], g[5]);
@@ -317,13 +327,11 @@ void many_matches_single(std::size_t count) {
 
 TEST_CASE("the vectorised contact kernel gives the per-pair kernel's numbers for every law", "[dem]") {
   for (std::size_t count : {1u, 7u, 8u, 9u, 61u}) {
-    many_matches_single<NormalLaw::Hertz, DampingLaw::Nonlinear, TangentialLaw::Viscous>(count);
-    many_matches_single<NormalLaw::Hertz, DampingLaw::Nonlinear, TangentialLaw::Static>(count);
-    many_matches_single<NormalLaw::Hertz, DampingLaw::Linear, TangentialLaw::Viscous>(count);
-    many_matches_single<NormalLaw::Hertz, DampingLaw::Linear, TangentialLaw::Static>(count);
-    many_matches_single<NormalLaw::Linear, DampingLaw::Nonlinear, TangentialLaw::Viscous>(count);
-    many_matches_single<NormalLaw::Linear, DampingLaw::Nonlinear, TangentialLaw::Static>(count);
-    many_matches_single<NormalLaw::Linear, DampingLaw::Linear, TangentialLaw::Viscous>(count);
-    many_matches_single<NormalLaw::Linear, DampingLaw::Linear, TangentialLaw::Static>(count);
+    int combinations = 0;
+    for_each_law_combination([&]<class N, class D, class T>() {
+      many_matches_single<N, D, T>(count);
+      ++combinations;
+    });
+    CHECK(combinations == 8);
   }
 }
