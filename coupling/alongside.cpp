@@ -30,17 +30,16 @@ Alongside::Alongside(const Params& p, double mu) : p_(p), mu_(mu) {
 }
 
 void Alongside::on_event(const dem::Simulation& sim, const dem::Observer& obs, std::size_t k) {
-  const int kind = static_cast<int>(obs.ev_kind[k]);
-  const double* data = &obs.ev_data[4 * k];
+  const dem::Event& e = obs.events()[k];
   // Several events of one sampling step see the same pile: one measurement.
   if (sim.steps() != last_probe_step_) {
     last_probe_step_ = sim.steps();
     if (probe_.sample(sim)) kap_.push_back({sim.time(), probe_.kappa_last(), probe_.kappa_running()});
   }
-  if (kind == dem::kAvalancheStart) {
+  if (const auto* start = std::get_if<dem::AvalancheStart>(&e)) {
     AlongsideRecord r;
-    r.t_start = obs.ev_t[k];
-    r.alpha_start_deg = data[0];
+    r.t_start = start->time;
+    r.alpha_start_deg = start->alpha_before_deg;
     const auto& g = sim.grains();
     const ColumnPacking cp = column_packing(g.x.data(), g.y.data(), g.radius.data(), g.size(), profile_x_, d_,
                                             sim.three_d() ? sim.config().width : 0.0);
@@ -77,12 +76,12 @@ void Alongside::on_event(const dem::Simulation& sim, const dem::Observer& obs, s
     }
     rec_.push_back(r);
     open_ = true;
-  } else if (kind == dem::kAvalancheStop && open_ && !rec_.empty()) {
+  } else if (const auto* stop = std::get_if<dem::AvalancheStop>(&e); stop && open_ && !rec_.empty()) {
     auto& r = rec_.back();
-    r.t_stop = obs.ev_t[k];
-    r.dem_alpha_after_deg = data[1];
-    r.dem_depth_d = data[2];
-    r.dem_mass_kg = data[3];
+    r.t_stop = stop->time;
+    r.dem_alpha_after_deg = stop->alpha_after_deg;
+    r.dem_depth_d = stop->depth_d;
+    r.dem_mass_kg = stop->mass_kg;
     open_ = false;
   }
 }

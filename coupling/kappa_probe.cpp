@@ -17,11 +17,11 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 bool KappaProbe::sample(const dem::Simulation& sim) {
   const auto& c = sim.config();
   const auto& g = sim.grains();
-  const auto nh = static_cast<std::size_t>(std::max<std::int64_t>(1, c.height_bins));
+  const auto nh = static_cast<std::size_t>(std::max<std::int64_t>(1, c.observe.height_bins));
   if (sum_.size() != nh) { sum_.assign(nh, 0.0); count_.assign(nh, 0.0); }
   if (!(c.R > 0) || !(c.Fv > 0)) return false;
   const dem::SurfaceFit s = dem::fit_surface(g.x, g.y, c);
-  const double xc = c.profile_x * c.length, hw = c.profile_halfwidth * c.d_mean;
+  const double xc = c.observe.profile_x * c.length, hw = c.observe.profile_halfwidth * c.d_mean;
   const double ys = s.line.a + s.line.b * xc;
   if (!std::isfinite(s.alpha_deg) || !(ys > 0)) return false;
   const double kc = dipole::prefactor(1.0, 1.0), rc2 = c.cutoff * c.cutoff;

@@ -53,8 +53,8 @@ bool Simulation::insert_grain() {
   // In 3D the release point is also drawn across the width, between touching the front and the
   // back wall (§2.6 says only "on the left side of the container").
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  const double x = 0.5 * d + cfg_.insert_x * cfg_.d_mean * u(rng_);
-  const double y = top + 0.5 * d + cfg_.insert_gap * cfg_.d_mean;
+  const double x = 0.5 * d + cfg_.insert.x_range * cfg_.d_mean * u(rng_);
+  const double y = top + 0.5 * d + cfg_.insert.gap * cfg_.d_mean;
   const double z = three_d() ? 0.5 * d + (cfg_.width - d) * u(rng_) : 0.0;
   // The release point may still hold the previous grain: then the insertion waits (retried
   // next step, with a fresh draw), rather than creating an overlap; with insert.catch_up the grain is
@@ -64,10 +64,10 @@ bool Simulation::insert_grain() {
     double above = -1;
     for (std::size_t i = 0; i < g_.size(); ++i) {
       const double dx = g_.x[i] - x, dy = g_.y[i] - y_free, dz = g_.z[i] - z, rr = g_.radius[i] + 0.5 * d;
-      if (dx * dx + dy * dy + dz * dz < rr * rr) above = std::max(above, g_.y[i] + g_.radius[i] + 0.5 * d + cfg_.insert_gap * cfg_.d_mean);
+      if (dx * dx + dy * dy + dz * dz < rr * rr) above = std::max(above, g_.y[i] + g_.radius[i] + 0.5 * d + cfg_.insert.gap * cfg_.d_mean);
     }
     if (above < 0) break;
-    if (!cfg_.insert_catch_up) return false;
+    if (!cfg_.insert.catch_up) return false;
     y_free = above;
   }
   const double y_release = y_free;
@@ -450,8 +450,8 @@ void Simulation::step() {
   // insertion; by default an interval that passes meanwhile is not made up (the thesis's protocol loses a
   // few in 12 000), with insert.catch_up it is owed, so that every pile is fed at the same rate whatever
   // its R (slowly falling grains at R = 0 would otherwise halve the feed of a fast-fed pile).
-  if (box_.insertion && cfg_.insert_interval > 0 && step_ % cfg_.insert_interval == 0)
-    insert_owed_ = cfg_.insert_catch_up ? insert_owed_ + 1 : 1;
+  if (box_.insertion && cfg_.insert.interval > 0 && step_ % cfg_.insert.interval == 0)
+    insert_owed_ = cfg_.insert.catch_up ? insert_owed_ + 1 : 1;
   if (insert_owed_ > 0) {
     stash_history();
     if (insert_grain()) {

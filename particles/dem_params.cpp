@@ -103,7 +103,7 @@ void declare_dem_parameters(ParamSchema& s) {
   s.preset("3d", "", {{"contact.normal", "linear"}, {"contact.damping", "linear"}, {"contact.tangential", "viscous"}});
 }
 
-double DemConfig::mass_of(double d) const { return density * magnetism::sphere_volume(d); }
+double EngineConfig::mass_of(double d) const { return density * magnetism::sphere_volume(d); }
 
 namespace {
 std::string seconds(double s) {
@@ -212,62 +212,62 @@ DemConfig DemConfig::from(const Params& p) {
   c.walls_beta = p.real("walls.beta");
 
   c.dt = p.real("time.dt");
-  c.steps = std::llround(p.real("time.duration") / c.dt);
+  c.run.steps = std::llround(p.real("time.duration") / c.dt);
   c.max_overlap = p.real("time.max_overlap");
-  c.progress_every = p.integer("time.progress_every");
-  c.insert_interval = p.integer("insert.interval");
-  c.insert_x = p.real("insert.x_range");
-  c.insert_gap = p.real("insert.gap");
-  c.insert_catch_up = p.boolean("insert.catch_up");
+  c.run.progress_every = p.integer("time.progress_every");
+  c.insert.interval = p.integer("insert.interval");
+  c.insert.x_range = p.real("insert.x_range");
+  c.insert.gap = p.real("insert.gap");
+  c.insert.catch_up = p.boolean("insert.catch_up");
   c.contact_skin = p.real("neighbour.contact_skin");
   c.magnet_skin = p.real("neighbour.magnet_skin");
   c.near_skin = p.real("neighbour.near_skin");
-  c.obs_every = p.integer("observables.every");
-  c.profile_every = p.integer("observables.profile_every");
-  c.snapshot_every = p.integer("observables.snapshot_every");
-  if (c.snapshot_every % c.obs_every != 0)
+  c.observe.every = p.integer("observables.every");
+  c.observe.profile_every = p.integer("observables.profile_every");
+  c.observe.snapshot_every = p.integer("observables.snapshot_every");
+  if (c.observe.snapshot_every % c.observe.every != 0)
     throw InputError("observables.snapshot_every = " + p.value_string("observables.snapshot_every") +
                      " is not a multiple of observables.every = " + p.value_string("observables.every"));
-  if (c.profile_every % c.obs_every != 0)
+  if (c.observe.profile_every % c.observe.every != 0)
     throw InputError("observables.profile_every = " + p.value_string("observables.profile_every") +
                      " is not a multiple of observables.every = " + p.value_string("observables.every"));
-  c.bin_width = p.real("observables.bin_width");
-  c.skip_left = p.real("observables.skip_left");
-  c.skip_right = p.real("observables.skip_right");
-  c.min_height = p.real("observables.min_height");
-  c.profile_x = p.real("observables.profile_x");
-  c.profile_halfwidth = p.real("observables.profile_halfwidth");
-  c.depth_bin = p.real("observables.depth_bin");
-  c.max_depth = p.real("observables.max_depth");
-  c.height_bins = p.integer("observables.height_bins");
-  c.profile_blocks = p.integer("observables.profile_blocks");
-  c.wall_layer = p.real("observables.wall_layer");
-  c.width_bin = p.real("observables.width_bin");
-  c.layer_thickness = p.real("observables.layer_thickness");
-  c.center_halfwidth = p.real("observables.center_halfwidth");
-  c.average_from = p.real("observables.average_from");
-  c.wait_for_outflow = p.boolean("observables.wait_for_outflow");
-  c.aval_on = p.real("observables.avalanche_on");
-  c.aval_off = p.real("observables.avalanche_off");
-  c.aval_moving = p.real("observables.avalanche_moving");
-  c.aval_min_duration = p.real("observables.avalanche_min_duration");
-  c.aval_displacement = p.real("observables.avalanche_displacement");
-  if (c.aval_off > c.aval_on)
+  c.observe.bin_width = p.real("observables.bin_width");
+  c.observe.skip_left = p.real("observables.skip_left");
+  c.observe.skip_right = p.real("observables.skip_right");
+  c.observe.min_height = p.real("observables.min_height");
+  c.observe.profile_x = p.real("observables.profile_x");
+  c.observe.profile_halfwidth = p.real("observables.profile_halfwidth");
+  c.observe.depth_bin = p.real("observables.depth_bin");
+  c.observe.max_depth = p.real("observables.max_depth");
+  c.observe.height_bins = p.integer("observables.height_bins");
+  c.observe.profile_blocks = p.integer("observables.profile_blocks");
+  c.observe.wall_layer = p.real("observables.wall_layer");
+  c.observe.width_bin = p.real("observables.width_bin");
+  c.observe.layer_thickness = p.real("observables.layer_thickness");
+  c.observe.center_halfwidth = p.real("observables.center_halfwidth");
+  c.observe.average_from = p.real("observables.average_from");
+  c.observe.wait_for_outflow = p.boolean("observables.wait_for_outflow");
+  c.observe.avalanche.on = p.real("observables.avalanche_on");
+  c.observe.avalanche.off = p.real("observables.avalanche_off");
+  c.observe.avalanche.moving = p.real("observables.avalanche_moving");
+  c.observe.avalanche.min_duration = p.real("observables.avalanche_min_duration");
+  c.observe.avalanche.displacement = p.real("observables.avalanche_displacement");
+  if (c.observe.avalanche.off > c.observe.avalanche.on)
     throw InputError("observables.avalanche_off = " + p.value_string("observables.avalanche_off") +
                      " exceeds observables.avalanche_on = " + p.value_string("observables.avalanche_on") +
                      " (the hysteresis needs off <= on)");
-  if ((c.skip_left + c.skip_right) * c.d_mean >= c.length)
+  if ((c.observe.skip_left + c.observe.skip_right) * c.d_mean >= c.length)
     throw InputError("observables.skip_left + observables.skip_right leave no surface bins in container.length = " +
                      p.value_string("container.length"));
-  c.checkpoint_every = p.integer("checkpoint.every");
+  c.run.checkpoint_every = p.integer("checkpoint.every");
   // A resumed r-RESPA run restarts with the stored far forces, which are those of a far evaluation
   // only at multiples of magnet.mts_every.
-  if (c.mts_every > 1 && c.checkpoint_every % c.mts_every != 0)
+  if (c.mts_every > 1 && c.run.checkpoint_every % c.mts_every != 0)
     throw InputError("checkpoint.every = " + p.value_string("checkpoint.every") + " is not a multiple of magnet.mts_every = " +
                      p.value_string("magnet.mts_every"));
-  c.settle_n = p.integer("settle.n");
-  c.settle_width = p.real("settle.width");
-  c.settle_time = p.real("settle.time");
+  c.settle.n = p.integer("settle.n");
+  c.settle.width = p.real("settle.width");
+  c.settle.time = p.real("settle.time");
   c.seed = std::uint64_t(p.integer("sim.seed"));
   return c;
 }

@@ -14,8 +14,12 @@ namespace magpile::dem {
 
 void declare_dem_parameters(ParamSchema& s);
 
-// Everything the time loop needs, resolved once from Params (SI units, derived constants).
-struct DemConfig {
+// The configuration a run is built from, resolved once from Params (SI units, derived constants),
+// in four blocks: the engine (grains, laws, fields, container, integration: what a Simulation
+// needs to step), the pile procedure (insertion, settling), the observers (sampling, averaging
+// windows, avalanche thresholds) and run control (length, checkpoints, progress). Each block
+// mirrors its parameter keys.
+struct EngineConfig {
   // grains
   double d_mean = 0.8e-3, d_sigma = 0.03e-3, d_cut = 3.35, density = 7500;
   double g = 9.81;
@@ -38,18 +42,41 @@ struct DemConfig {
   // front/back walls (§2.5.5)
   enum class Walls { None, Fraction, Drag } walls = Walls::None;
   double walls_mu = 0.5, walls_p = 0, walls_beta = 0;
-  // time
+  // time step
   double dt = 5e-6;
-  std::int64_t steps = 0;
   double max_overlap = 0.1;  // blow-up threshold, fraction of d_mean
-  // insertion
-  std::int64_t insert_interval = 3000;
-  double insert_x = 0.5, insert_gap = 0.1;  // release x range and gap, in d_mean
-  bool insert_catch_up = false;             // release above a grain in the way, and make up delayed insertions
   // neighbour lists
   double contact_skin = 0.1, magnet_skin = 1.0, near_skin = 0.5;  // in d_mean
-  // observables
-  std::int64_t obs_every = 200, profile_every = 2000, snapshot_every = 0;
+  std::uint64_t seed = 12345;
+
+  double mass_of(double d) const;
+  double smallest_diameter() const { return d_mean - d_cut * d_sigma; }
+};
+
+// insert.*: one grain every `interval` steps above the pile (§2.5.4).
+struct InsertionConfig {
+  std::int64_t interval = 3000;
+  double x_range = 0.5, gap = 0.1;  // release x range and gap, in d_mean
+  bool catch_up = false;            // release above a grain in the way, and make up delayed insertions
+};
+
+// settle.*: the settled bed of `dem bed`.
+struct SettleConfig {
+  std::int64_t n = 300;
+  double width = 10.0, time = 0.3;  // d_mean; s
+};
+
+// observables.avalanche_*: the avalanche detector's thresholds (particles/observables.hpp).
+struct AvalancheThresholds {
+  double on = 3.0, off = 1.0;   // moving-grain kinetic energy, in m g d of a mean grain
+  double moving = 0.05;         // in sqrt(g d)
+  double min_duration = 0.01;   // s
+  double displacement = 0.5;    // d
+};
+
+// observables.*: what is sampled, how often, and over which windows.
+struct ObserverConfig {
+  std::int64_t every = 200, profile_every = 2000, snapshot_every = 0;
   double bin_width = 1.0, skip_left = 5.0, skip_right = 2.0, min_height = 1.5;  // in d_mean
   double profile_x = 0.25, profile_halfwidth = 1.0;  // fraction of L; d_mean
   double depth_bin = 1.0, max_depth = 40.0;          // d_mean
@@ -59,20 +86,22 @@ struct DemConfig {
   double wall_layer = 1.0, width_bin = 0.5, layer_thickness = 2.0, center_halfwidth = 0.5;
   double average_from = 0;  // s
   bool wait_for_outflow = true;
-  double aval_on = 3.0, aval_off = 1.0;  // moving-grain kinetic energy, in m g d of a mean grain
-  double aval_moving = 0.05;             // in sqrt(g d)
-  double aval_min_duration = 0.01;       // s
-  double aval_displacement = 0.5;        // d
-  // checkpoints
+  AvalancheThresholds avalanche;
+};
+
+// time.duration, checkpoint.every, time.progress_every.
+struct RunControl {
+  std::int64_t steps = 0;
   std::int64_t checkpoint_every = 0;
   std::int64_t progress_every = 20000;
-  // settle mode
-  std::int64_t settle_n = 300;
-  double settle_width = 10.0, settle_time = 0.3;
-  std::uint64_t seed = 12345;
+};
 
-  double mass_of(double d) const;
-  double smallest_diameter() const { return d_mean - d_cut * d_sigma; }
+struct DemConfig : EngineConfig {
+  InsertionConfig insert;
+  SettleConfig settle;
+  ObserverConfig observe;
+  RunControl run;
+
   static DemConfig from(const Params& p);  // InputError on inconsistent combinations
 };
 

@@ -84,7 +84,7 @@ nlohmann::json run_pile(const Params& p, const RunOptions& o) {
   require_stable_time_step(cfg);
   Simulation sim(cfg);
   Observer obs(cfg);
-  sim.force_rebuild_at(cfg.checkpoint_every);
+  sim.force_rebuild_at(cfg.run.checkpoint_every);
   RunCost before;  // what earlier parts of a resumed run cost
   if (o.resume) {
     before = read_checkpoint(*o.resume, sim, obs);
@@ -92,7 +92,7 @@ nlohmann::json run_pile(const Params& p, const RunOptions& o) {
     if (o.initial) {
       H5Reader r(*o.initial);
       read_configuration(r, "/final", sim);
-    } else if (cfg.insert_interval > 0) {
+    } else if (cfg.insert.interval > 0) {
       sim.insert_grain();  // the first grain at t = 0
     }
     sim.refresh();
@@ -101,21 +101,21 @@ nlohmann::json run_pile(const Params& p, const RunOptions& o) {
   const double cpu0 = process_cpu_seconds();
   const auto cost_so_far = [&] { return RunCost{before.wall_s + prog.elapsed(), before.cpu_s + process_cpu_seconds() - cpu0}; };
   std::int64_t here = 0;
-  std::size_t events_seen = obs.ev_t.size();  // after a resume, only new events reach the hook
+  std::size_t events_seen = obs.events().size();  // after a resume, only new events reach the hook
   int stop = 0;  // the signal that asked the run to stop
   std::chrono::steady_clock::time_point stop_deadline;
-  while (sim.steps() < cfg.steps && (o.max_steps < 0 || here < o.max_steps)) {
+  while (sim.steps() < cfg.run.steps && (o.max_steps < 0 || here < o.max_steps)) {
     sim.step();
     ++here;
     const std::int64_t s = sim.steps();
-    if (s % cfg.obs_every == 0) {
+    if (s % cfg.observe.every == 0) {
       obs.sample(sim);
       if (o.on_event)
-        for (; events_seen < obs.ev_t.size(); ++events_seen) o.on_event(sim, obs, events_seen);
+        for (; events_seen < obs.events().size(); ++events_seen) o.on_event(sim, obs, events_seen);
     }
-    if (cfg.checkpoint_every > 0 && s % cfg.checkpoint_every == 0 && !o.checkpoint.empty())
+    if (cfg.run.checkpoint_every > 0 && s % cfg.run.checkpoint_every == 0 && !o.checkpoint.empty())
       write_checkpoint(o.checkpoint, p, sim, obs, cost_so_far());
-    if (o.progress && s % cfg.progress_every == 0) prog.print(sim, cfg.steps);
+    if (o.progress && s % cfg.run.progress_every == 0) prog.print(sim, cfg.run.steps);
     if (!stop && (stop = stop_signal()) != 0) {
       std::fprintf(stderr, "dem: %s at step %lld: stopping at the next step a checkpoint resumes exactly (another %s stops at once)\n",
                    signal_name(stop).c_str(), (long long)s, signal_name(stop).c_str());
@@ -126,9 +126,9 @@ nlohmann::json run_pile(const Params& p, const RunOptions& o) {
       if ((s + 1) % cfg.mts_every == 0 && std::chrono::steady_clock::now() > stop_deadline) sim.request_rebuild();
     }
   }
-  if (stop && sim.steps() < cfg.steps) {
+  if (stop && sim.steps() < cfg.run.steps) {
     std::string what = signal_name(stop) + " stopped the run at step " + std::to_string(sim.steps()) + " of " +
-                       std::to_string(cfg.steps) + " (t = " + std::to_string(sim.time()) + " s)";
+                       std::to_string(cfg.run.steps) + " (t = " + std::to_string(sim.time()) + " s)";
     if (o.checkpoint.empty()) throw Interrupted(stop, what + "; it has no checkpoint file, nothing was saved");
     write_checkpoint(o.checkpoint, p, sim, obs, cost_so_far());
     throw Interrupted(stop, what + "; its state is in the checkpoint '" + o.checkpoint + "'");
@@ -157,15 +157,15 @@ nlohmann::json settle_block(const Params& p, const std::string& output, bool pro
   // Grains on a square lattice of pitch 1.05 d_max against the left wall, each nudged sideways
   // by up to 0.05 d so the block does not stay a perfect stack.
   const double dmax = cfg.d_mean + cfg.d_cut * cfg.d_sigma, pitch = 1.05 * dmax;
-  const auto cols = std::max<std::int64_t>(1, std::int64_t(cfg.settle_width * cfg.d_mean / pitch));
+  const auto cols = std::max<std::int64_t>(1, std::int64_t(cfg.settle.width * cfg.d_mean / pitch));
   if (double(cols) * pitch > cfg.length)
-    throw InputError("settle.width = " + std::to_string(cfg.settle_width) + " d does not fit in container.length");
+    throw InputError("settle.width = " + std::to_string(cfg.settle.width) + " d does not fit in container.length");
   std::mt19937_64 jitter(cfg.seed ^ 0x9e3779b97f4a7c15ULL);
   std::uniform_real_distribution<double> u(-0.05, 0.05);
   // In 3D the lattice also fills the width: layers of cols x rows grains, rows across z.
   const std::int64_t rows = cfg.dim == 3 ? std::max<std::int64_t>(1, std::int64_t(cfg.width / pitch)) : 1;
   const double z0 = cfg.dim == 3 ? 0.5 * (cfg.width - double(rows - 1) * pitch) : 0.0;
-  for (std::int64_t k = 0; k < cfg.settle_n; ++k) {
+  for (std::int64_t k = 0; k < cfg.settle.n; ++k) {
     const std::int64_t c = k % cols, r = (k / cols) % rows, layer = k / (cols * rows);
     const double x = (double(c) + 0.5) * pitch + u(jitter) * cfg.d_mean * (c ? 1.0 : 0.0);
     const double y = (double(layer) + 0.55) * pitch;
@@ -173,12 +173,12 @@ nlohmann::json settle_block(const Params& p, const std::string& output, bool pro
     sim.add_grain(std::max(x, 0.5 * dmax), y, z, sim.sample_diameter(), false);
   }
   sim.refresh();
-  const auto total = std::llround(cfg.settle_time / cfg.dt);
+  const auto total = std::llround(cfg.settle.time / cfg.dt);
   Progress prog(0);
   while (sim.steps() < total) {
     sim.step();
-    if (sim.steps() % cfg.obs_every == 0) obs.sample(sim);
-    if (progress && sim.steps() % cfg.progress_every == 0) prog.print(sim, total);
+    if (sim.steps() % cfg.observe.every == 0) obs.sample(sim);
+    if (progress && sim.steps() % cfg.run.progress_every == 0) prog.print(sim, total);
   }
   const double wall = prog.elapsed();
   if (!output.empty()) write_run(output, "dem.settle", p, sim, obs, wall, sim.steps(), RunCost{wall, process_cpu_seconds()});

@@ -26,7 +26,7 @@ struct RunOptions {
   bool progress = true;
   std::int64_t max_steps = -1;         // stop after this many steps of this invocation (tests)
   // Called for every event the observer records (insertions, avalanche start/stop), with its index
-  // into Observer::ev_t / ev_kind / ev_data, as soon as it is recorded: the hook through which a
+  // into Observer::events(), as soon as it is recorded: the hook through which a
   // model running alongside the DEM (coupling/alongside.hpp) sees the pile as it evolves.
   std::function<void(const Simulation&, const Observer&, std::size_t)> on_event;
 };

@@ -9,6 +9,7 @@
 
 #include <sstream>
 
+#include "core/errors.hpp"
 #include "core/h5.hpp"
 #include "core/output_file.hpp"
 #include "core/params.hpp"
@@ -18,7 +19,30 @@ namespace magpile::dem {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+// An event as its stored row: time, kind, four numbers (docs/hdf5-schema.md, /events/data).
+void pack(const Event& e, std::vector<double>& t, std::vector<double>& kind, std::vector<double>& data) {
+  t.push_back(event_time(e));
+  kind.push_back(double(e.index()));
+  if (const auto* i = std::get_if<InsertEvent>(&e)) data.insert(data.end(), {double(i->id), i->x, i->y, i->d});
+  if (const auto* a = std::get_if<AvalancheStart>(&e))
+    data.insert(data.end(), {a->alpha_before_deg, a->peak_signal, a->moving_grains, kNaN});
+  if (const auto* s = std::get_if<AvalancheStop>(&e))
+    data.insert(data.end(), {s->alpha_before_deg, s->alpha_after_deg, s->depth_d, s->mass_kg});
+}
+
+Event unpack(double t, int kind, const double* d) {
+  switch (kind) {
+    case kInsert: return InsertEvent{t, std::int64_t(d[0]), d[1], d[2], d[3], 0.0};
+    case kAvalancheStart: return AvalancheStart{t, d[0], d[1], d[2]};
+    case kAvalancheStop: return AvalancheStop{t, d[0], d[1], d[2], d[3]};
+  }
+  throw RunError("checkpoint: unknown event kind " + std::to_string(kind));
+}
 }  // namespace
+
+double event_time(const Event& e) {
+  return std::visit([](const auto& v) { return v.time; }, e);
+}
 
 const char* event_name(int kind) {
   switch (kind) {
@@ -31,8 +55,8 @@ const char* event_name(int kind) {
 
 SurfaceFit fit_surface(const std::vector<double>& x, const std::vector<double>& y, const DemConfig& c) {
   SurfaceFit s;
-  const double d = c.d_mean, w = c.bin_width * d;
-  const double x0 = c.skip_left * d, x1 = c.length - c.skip_right * d;
+  const double d = c.d_mean, w = c.observe.bin_width * d;
+  const double x0 = c.observe.skip_left * d, x1 = c.length - c.observe.skip_right * d;
   const std::size_t nb = std::size_t(std::max(0.0, std::floor((x1 - x0) / w)));
   std::vector<long> best(nb, -1);
   for (std::size_t i = 0; i < x.size(); ++i) {
@@ -41,7 +65,7 @@ SurfaceFit fit_surface(const std::vector<double>& x, const std::vector<double>& 
     if (best[b] < 0 || y[i] > y[std::size_t(best[b])]) best[b] = long(i);
   }
   for (std::size_t b = 0; b < nb; ++b)
-    if (best[b] >= 0 && y[std::size_t(best[b])] >= c.min_height * d) {
+    if (best[b] >= 0 && y[std::size_t(best[b])] >= c.observe.min_height * d) {
       s.xs.push_back(x[std::size_t(best[b])]);
       s.ys.push_back(y[std::size_t(best[b])]);
     }
@@ -53,16 +77,20 @@ SurfaceFit fit_surface(const std::vector<double>& x, const std::vector<double>& 
 }
 
 Observer::Observer(const DemConfig& c)
-    : c_(c), o3_(c), nd_(std::size_t(std::ceil(c.max_depth / c.depth_bin))), nh_(std::size_t(c.height_bins)) {}
+    : c_(c), o3_(c), nd_(std::size_t(std::ceil(c.observe.max_depth / c.observe.depth_bin))), nh_(std::size_t(c.observe.height_bins)) {}
 
 std::vector<std::pair<std::string, std::vector<double>*>> Observer::fields() {
   scalars_ = {avg_start_};
+  ev_t_.clear(); ev_kind_.clear(); ev_data_.clear();
+  for (const Event& e : events_) pack(e, ev_t_, ev_kind_, ev_data_);
+  aval_store_ = {double(aval_.phase), aval_.t_start, aval_.alpha_before_deg, aval_.line_a, aval_.line_b,
+                 aval_.t_crossing, aval_.peak_signal, 0.0};
   std::vector<std::pair<std::string, std::vector<double>*>> f{
           {"t", &t}, {"alpha", &alpha}, {"rough", &rough}, {"ke", &ke}, {"n_grains", &n_grains}, {"n_ins", &n_ins},
-          {"n_rem", &n_rem}, {"z_mean", &z_mean}, {"speed", &speed}, {"aval_signal", &aval_signal}, {"aval_count", &aval_count}, {"ev_t", &ev_t}, {"ev_kind", &ev_kind},
-          {"ev_data", &ev_data}, {"pd_bin", &pd_bin_}, {"pd_speed", &pd_speed_}, {"pd_vx", &pd_vx_}, {"pd_n", &pd_n_},
+          {"n_rem", &n_rem}, {"z_mean", &z_mean}, {"speed", &speed}, {"aval_signal", &aval_signal}, {"aval_count", &aval_count}, {"ev_t", &ev_t_}, {"ev_kind", &ev_kind_},
+          {"ev_data", &ev_data_}, {"pd_bin", &pd_bin_}, {"pd_speed", &pd_speed_}, {"pd_vx", &pd_vx_}, {"pd_n", &pd_n_},
           {"ph_bin", &ph_bin_}, {"ph_speed", &ph_speed_}, {"ph_vx", &ph_vx_}, {"pm_bin", &pm_bin_},
-          {"pm_total", &pm_total_}, {"pm_net", &pm_net_}, {"aval", &aval_}, {"fresh_ids", &fresh_ids_},
+          {"pm_total", &pm_total_}, {"pm_net", &pm_net_}, {"aval", &aval_store_}, {"fresh_ids", &fresh_ids_},
           {"start_id", &start_id_}, {"start_x", &start_x_}, {"start_y", &start_y_}, {"start_m", &start_m_},
           {"scalars", &scalars_}, {"sn_t", &sn_t_}, {"sn_n", &sn_n_}, {"sn_x", &sn_x_}, {"sn_y", &sn_y_},
           {"sn_vx", &sn_vx_}, {"sn_vy", &sn_vy_}, {"sn_w", &sn_w_}, {"sn_r", &sn_r_}, {"sn_fixed", &sn_fixed_},
@@ -74,7 +102,13 @@ std::vector<std::pair<std::string, std::vector<double>*>> Observer::fields() {
 
 void Observer::after_restore() {
   avg_start_ = scalars_.empty() ? kNaN : scalars_[0];
-  aval_.resize(8, 0.0);
+  events_.clear();
+  if (ev_data_.size() != 4 * ev_t_.size() || ev_kind_.size() != ev_t_.size())
+    throw RunError("checkpoint: the event table's columns have different lengths");
+  for (std::size_t k = 0; k < ev_t_.size(); ++k) events_.push_back(unpack(ev_t_[k], int(ev_kind_[k]), &ev_data_[4 * k]));
+  aval_store_.resize(8, 0.0);
+  const auto& a = aval_store_;
+  aval_ = {AvalancheState::Phase(int(a[0])), a[1], a[2], a[3], a[4], a[5], a[6]};
   if (pd_n_.empty() && !pd_bin_.empty()) {
     // A checkpoint without the sample boundaries: within a sample the bins rise, so a bin not above
     // its predecessor starts the next sample (exact unless a sample's first bin lies below the
@@ -92,9 +126,7 @@ void Observer::sample(Simulation& sim) {
   const Grains& g = sim.grains();
   const double now = sim.time();
   for (const auto& e : sim.take_insert_events()) {
-    ev_t.push_back(e.time);
-    ev_kind.push_back(kInsert);
-    ev_data.insert(ev_data.end(), {double(e.id), e.x, e.y, e.d});
+    events_.push_back(e);
     fresh_ids_.push_back(double(e.id));
   }
   const SurfaceFit s = fit_surface(g.x, g.y, c_);
@@ -117,9 +149,9 @@ void Observer::sample(Simulation& sim) {
   z_mean.push_back(mobile ? z_sum / double(mobile) : 0.0);
   speed.push_back(mean_speed);
   detect_avalanche(sim, s);
-  if (c_.snapshot_every > 0 && sim.steps() % c_.snapshot_every == 0) take_snapshot(sim);
-  if (!averaging() && now >= c_.average_from && (!c_.wait_for_outflow || sim.removed() > 0)) avg_start_ = now;
-  if (averaging() && std::isfinite(s.alpha_deg) && sim.steps() % c_.profile_every == 0) {
+  if (c_.observe.snapshot_every > 0 && sim.steps() % c_.observe.snapshot_every == 0) take_snapshot(sim);
+  if (!averaging() && now >= c_.observe.average_from && (!c_.observe.wait_for_outflow || sim.removed() > 0)) avg_start_ = now;
+  if (averaging() && std::isfinite(s.alpha_deg) && sim.steps() % c_.observe.profile_every == 0) {
     sample_profile(sim, s);
     if (c_.R > 0) sample_magnetic(sim, s);
     if (sim.three_d()) {
@@ -132,11 +164,11 @@ void Observer::sample(Simulation& sim) {
 void Observer::detect_avalanche(const Simulation& sim, const SurfaceFit& s) {
   const Grains& g = sim.grains();
   const double now = sim.time();
-  const double vmove = c_.aval_moving * std::sqrt(c_.g * c_.d_mean);
+  const double vmove = c_.observe.avalanche.moving * std::sqrt(c_.g * c_.d_mean);
   const double escale = c_.mass_of(c_.d_mean) * c_.g * c_.d_mean;
   // The slope the alpha fit sees: the insertion zone (impacts) and the rim at the open edge
   // (grains tipping over it into free fall) are not avalanches of the slope.
-  const double x_lo = c_.skip_left * c_.d_mean, x_hi = c_.length - c_.skip_right * c_.d_mean;
+  const double x_lo = c_.observe.skip_left * c_.d_mean, x_hi = c_.length - c_.observe.skip_right * c_.d_mean;
   // A grain just inserted falls and then usually rolls down the slope on its own: that is the
   // feeding of §4.2.7, not an avalanche. It joins the signal once it has been at rest once.
   std::vector<std::uint8_t> fresh(g.size(), 0);
@@ -163,12 +195,12 @@ void Observer::detect_avalanche(const Simulation& sim, const SurfaceFit& s) {
   aval_signal.push_back(sig);
   aval_count.push_back(double(moving.size()));
 
-  int phase = int(aval_[0]);
-  if (phase == kQuiet) {
-    if (!(sig > c_.aval_on)) return;
+  using P = AvalancheState::Phase;
+  if (aval_.phase == P::Quiet) {
+    if (!(sig > c_.observe.avalanche.on)) return;
     // alpha before: the surface of the previous sample, before this motion reshaped it
     const double before = alpha.size() >= 2 && std::isfinite(alpha[alpha.size() - 2]) ? alpha[alpha.size() - 2] : s.alpha_deg;
-    aval_ = {kStarting, now, before, s.line.a, s.line.b, 0, sig, 0};
+    aval_ = {P::Starting, now, before, s.line.a, s.line.b, 0, sig};
     // Depth and mass come from displacements between start and stop, not from speeds: in a fed
     // pile most grains exceed avalanche_moving at some sample (creep, rattling after impacts),
     // and a speed criterion counted most of the pile as "moved" in every avalanche.
@@ -180,33 +212,30 @@ void Observer::detect_avalanche(const Simulation& sim, const SurfaceFit& s) {
       start_y_.push_back(g.y[i]);
       start_m_.push_back(g.mass[i]);
     }
-    phase = kStarting;
   }
-  aval_[6] = std::max(aval_[6], sig);
-  if (phase == kStarting) {
-    if (sig < c_.aval_off) {  // a blip shorter than the minimum duration
-      aval_ = {kQuiet, 0, 0, 0, 0, 0, 0, 0};
+  aval_.peak_signal = std::max(aval_.peak_signal, sig);
+  if (aval_.phase == P::Starting) {
+    if (sig < c_.observe.avalanche.off) {  // a blip shorter than the minimum duration
+      aval_ = {};
       return;
     }
-    if (now - aval_[1] < c_.aval_min_duration) return;
+    if (now - aval_.t_start < c_.observe.avalanche.min_duration) return;
     // Recorded at its start time once confirmed, so it may follow insertions of later time.
-    ev_t.push_back(aval_[1]);
-    ev_kind.push_back(kAvalancheStart);
-    ev_data.insert(ev_data.end(), {aval_[2], aval_[6], double(moving.size()), kNaN});
-    aval_[0] = phase = kMoving;
+    events_.push_back(AvalancheStart{aval_.t_start, aval_.alpha_before_deg, aval_.peak_signal, double(moving.size())});
+    aval_.phase = P::Moving;
   }
-  if (phase == kMoving) {
-    if (!(sig < c_.aval_off)) return;
-    aval_[0] = phase = kStopping;
-    aval_[5] = now;
+  if (aval_.phase == P::Moving) {
+    if (!(sig < c_.observe.avalanche.off)) return;
+    aval_.phase = P::Stopping;
+    aval_.t_crossing = now;
   }
-  if (phase == kStopping) {
-    if (!(sig < c_.aval_off)) {
-      aval_[0] = kMoving;
+  if (aval_.phase == P::Stopping) {
+    if (!(sig < c_.observe.avalanche.off)) {
+      aval_.phase = P::Moving;
       return;
     }
     // alpha after: the surface once it has stayed quiet for the minimum duration
-    if (now - aval_[5] >= c_.aval_min_duration) close_avalanche(g, aval_[5], s.alpha_deg);
+    if (now - aval_.t_crossing >= c_.observe.avalanche.min_duration) close_avalanche(g, aval_.t_crossing, s.alpha_deg);
   }
 }
 
@@ -217,7 +246,7 @@ void Observer::close_avalanche(const Grains& g, double t_stop, double alpha_afte
   for (std::size_t i = 0; i < g.size(); ++i) max_id = std::max(max_id, g.id[i]);
   std::vector<long> where(std::size_t(max_id) + 1, -1);
   for (std::size_t i = 0; i < g.size(); ++i) where[std::size_t(g.id[i])] = long(i);
-  const double thr = c_.aval_displacement * c_.d_mean, la = aval_[3], lb = aval_[4];
+  const double thr = c_.observe.avalanche.displacement * c_.d_mean, la = aval_.line_a, lb = aval_.line_b;
   double depth = 0, mass = 0;
   for (std::size_t k = 0; k < start_id_.size(); ++k) {
     const auto id = std::size_t(start_id_[k]);
@@ -226,10 +255,8 @@ void Observer::close_avalanche(const Grains& g, double t_stop, double alpha_afte
     mass += start_m_[k];
     if (std::isfinite(la)) depth = std::max(depth, (la + lb * start_x_[k] - start_y_[k]) / c_.d_mean);
   }
-  ev_t.push_back(t_stop);
-  ev_kind.push_back(kAvalancheStop);
-  ev_data.insert(ev_data.end(), {aval_[2], alpha_after, depth, mass});
-  aval_ = {kQuiet, 0, 0, 0, 0, 0, 0, 0};
+  events_.push_back(AvalancheStop{t_stop, aval_.alpha_before_deg, alpha_after, depth, mass});
+  aval_ = {};
   start_id_.clear(); start_x_.clear(); start_y_.clear(); start_m_.clear();
 }
 
@@ -238,7 +265,7 @@ void Observer::close_avalanche(const Grains& g, double t_stop, double alpha_afte
 void Observer::write_profile_blocks(H5Writer& w) const {
   const std::size_t ns = pd_n_.size();
   if (ns == 0) return;
-  const std::size_t nb = std::min<std::size_t>(ns, std::size_t(c_.profile_blocks));
+  const std::size_t nb = std::min<std::size_t>(ns, std::size_t(c_.observe.profile_blocks));
   std::vector<double> sp(nb * nd_, 0), vx(nb * nd_, 0), n(nb * nd_, 0);
   std::size_t k = 0;
   for (std::size_t s = 0; s < ns; ++s) {
@@ -265,7 +292,7 @@ void Observer::write_profile_blocks(H5Writer& w) const {
 
 void Observer::sample_profile(const Simulation& sim, const SurfaceFit& s) {
   const Grains& g = sim.grains();
-  const double xc = c_.profile_x * c_.length, hw = c_.profile_halfwidth * c_.d_mean;
+  const double xc = c_.observe.profile_x * c_.length, hw = c_.observe.profile_halfwidth * c_.d_mean;
   const double ys = s.line.a + s.line.b * xc;
   if (!(ys > 0)) return;
   std::vector<double> ds(nd_, 0), dv(nd_, 0), dn(nd_, 0), hs(nh_, 0), hv(nh_, 0), hn(nh_, 0);
@@ -273,7 +300,7 @@ void Observer::sample_profile(const Simulation& sim, const SurfaceFit& s) {
     if (g.fixed[i] || std::fabs(g.x[i] - xc) > hw) continue;
     const double sp = std::hypot(g.vx[i], g.vy[i]);
     const double depth = std::max(0.0, (ys - g.y[i]) / c_.d_mean);
-    const auto bd = std::size_t(depth / c_.depth_bin);
+    const auto bd = std::size_t(depth / c_.observe.depth_bin);
     if (bd < nd_) { ds[bd] += sp; dv[bd] += g.vx[i]; dn[bd] += 1; }
     const auto bh = std::min(nh_ - 1, std::size_t(std::max(0.0, g.y[i] / ys) * double(nh_)));
     hs[bh] += sp; hv[bh] += g.vx[i]; hn[bh] += 1;
@@ -288,7 +315,7 @@ void Observer::sample_profile(const Simulation& sim, const SurfaceFit& s) {
 
 void Observer::sample_magnetic(const Simulation& sim, const SurfaceFit& s) {
   const Grains& g = sim.grains();
-  const double xc = c_.profile_x * c_.length, hw = c_.profile_halfwidth * c_.d_mean;
+  const double xc = c_.observe.profile_x * c_.length, hw = c_.observe.profile_halfwidth * c_.d_mean;
   const double ys = s.line.a + s.line.b * xc;
   if (!(ys > 0) || !(c_.Fv > 0)) return;
   const double kc = dipole::prefactor(1.0, 1.0), rc2 = c_.cutoff * c_.cutoff;
@@ -401,7 +428,7 @@ nlohmann::json Observer::summary() const {
     if (averaging() && t[k] >= avg_start_ && std::isfinite(rough[k])) r.push_back(rough[k]);
   const auto rr = mean_sem(r);
   std::map<std::string, int> counts;
-  for (double k : ev_kind) ++counts[event_name(int(k))];
+  for (const Event& e : events_) ++counts[event_name(int(e.index()))];
   nlohmann::json j{{"alpha_mean_deg", a.mean}, {"alpha_sem_deg", a.sem}, {"alpha_tau_samples", a.tau_int},
                    {"alpha_samples", a.n}, {"roughness_mean_d", rr.mean}, {"events", counts},
                    {"average_start_s", averaging() ? nlohmann::json(avg_start_) : nlohmann::json(nullptr)}};
@@ -436,7 +463,7 @@ void Observer::write(H5Writer& w) const {
   w.attr("/repose", "sem_method", "sqrt(var 2 tau_int / n), tau_int with Sokal window 5 tau");
 
   std::vector<double> depth(nd_), hnorm(nh_);
-  for (std::size_t b = 0; b < nd_; ++b) depth[b] = (double(b) + 0.5) * c_.depth_bin;
+  for (std::size_t b = 0; b < nd_; ++b) depth[b] = (double(b) + 0.5) * c_.observe.depth_bin;
   for (std::size_t b = 0; b < nh_; ++b) hnorm[b] = (double(b) + 0.5) / double(nh_);
   w.dataset("/profile/depth", depth, "d", "depth below the surface line at x = profile_x L (bin centres)");
   write_binned(w, "/profile/speed", pd_bin_, pd_speed_, nd_, "m s^-1", "time-averaged mean speed against depth", "/profile/samples", "samples in which the depth bin held grains");
@@ -444,9 +471,9 @@ void Observer::write(H5Writer& w) const {
   w.dataset("/profile/height_norm", hnorm, "1", "normalised height (base 0, surface line 1), bin centres");
   write_binned(w, "/profile/speed_vs_height", ph_bin_, ph_speed_, nh_, "m s^-1", "time-averaged mean speed against normalised height");
   write_binned(w, "/profile/vx_vs_height", ph_bin_, ph_vx_, nh_, "m s^-1", "time-averaged mean horizontal velocity against normalised height");
-  w.attr("/profile", "x_m", c_.profile_x * c_.length);
+  w.attr("/profile", "x_m", c_.observe.profile_x * c_.length);
   write_profile_blocks(w);
-  w.attr("/profile", "halfwidth_m", c_.profile_halfwidth * c_.d_mean);
+  w.attr("/profile", "halfwidth_m", c_.observe.profile_halfwidth * c_.d_mean);
 
   if (c_.R > 0) {
     w.dataset("/magnetic/height_norm", hnorm, "1", "normalised height, bin centres");
@@ -460,6 +487,8 @@ void Observer::write(H5Writer& w) const {
 
   if (c_.dim == 3) o3_.write(w);
 
+  std::vector<double> ev_t, ev_kind, ev_data;
+  for (const Event& e : events_) pack(e, ev_t, ev_kind, ev_data);
   std::vector<std::string> kinds;
   for (double k : ev_kind) kinds.emplace_back(event_name(int(k)));
   w.group("/events");

@@ -24,6 +24,7 @@
 #pragma once
 #include <cstdint>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include <nlohmann/json_fwd.hpp>
@@ -49,8 +50,33 @@ struct SurfaceFit {
 // with the highest centre, if higher than min_height. alpha = -atan(slope) (the pile descends to +x).
 SurfaceFit fit_surface(const std::vector<double>& x, const std::vector<double>& y, const DemConfig& c);
 
-enum EventKind { kInsert = 0, kAvalancheStart = 1, kAvalancheStop = 2 };
+// The events a run records (thesis §2.5.4 insertions, §4.2.7 avalanches), one type per kind.
+// An insertion is the engine's InsertEvent (dem.hpp).
+struct AvalancheStart {
+  double time;              // s: when the signal first crossed avalanche_on (recorded once confirmed)
+  double alpha_before_deg;  // the surface of the sample before the motion
+  double peak_signal;       // m g d, up to the confirmation
+  double moving_grains;     // at the confirmation
+};
+struct AvalancheStop {
+  double time;              // s: when the signal fell below avalanche_off for good
+  double alpha_before_deg, alpha_after_deg;
+  double depth_d;           // starting depth below the surface line of the deepest displaced grain, in d
+  double mass_kg;           // mass displaced by more than avalanche_displacement d (or gone)
+};
+using Event = std::variant<InsertEvent, AvalancheStart, AvalancheStop>;
+enum EventKind { kInsert = 0, kAvalancheStart = 1, kAvalancheStop = 2 };  // Event::index(), as stored
 const char* event_name(int kind);
+double event_time(const Event& e);
+
+// The avalanche detector's state between samples (see the header comment).
+struct AvalancheState {
+  enum Phase { Quiet = 0, Starting = 1, Moving = 2, Stopping = 3 } phase = Quiet;
+  double t_start = 0, alpha_before_deg = 0;
+  double line_a = 0, line_b = 0;  // the surface line y = a + b x at the start
+  double t_crossing = 0;          // Stopping: when the signal fell below avalanche_off
+  double peak_signal = 0;         // m g d
+};
 
 class Observer {
  public:
@@ -68,8 +94,10 @@ class Observer {
   // Time series (one entry per sample).
   std::vector<double> t, alpha, rough, ke, n_grains, n_ins, n_rem, z_mean, speed;
   std::vector<double> aval_signal, aval_count;  // moving-grain kinetic energy (m g d) and number
-  // Events: time, kind, and four numbers whose meaning depends on the kind (see docs).
-  std::vector<double> ev_t, ev_kind, ev_data;
+  // The events recorded so far, in the order recorded (an avalanche start once confirmed, so it may
+  // follow insertions of later time).
+  const std::vector<Event>& events() const { return events_; }
+  void record(const Event& e) { events_.push_back(e); }
 
   // Every piece of state, by name, for checkpoints.
   std::vector<std::pair<std::string, std::vector<double>*>> fields();
@@ -90,10 +118,11 @@ class Observer {
   // per-sample bin means, as (bin, value) pairs, so they serialise as flat vectors; pd_n_: the pairs
   // each depth-profile sample added (the sample boundaries the time blocks need)
   std::vector<double> pd_bin_, pd_speed_, pd_vx_, pd_n_, ph_bin_, ph_speed_, ph_vx_, pm_bin_, pm_total_, pm_net_;
-  // avalanche state: phase (AvalPhase), t_start, alpha_before, surface line a and b at the start,
-  // time of the pending crossing, peak signal, spare
-  enum AvalPhase { kQuiet = 0, kStarting = 1, kMoving = 2, kStopping = 3 };
-  std::vector<double> aval_{0, 0, 0, 0, 0, 0, 0, 0};
+  std::vector<Event> events_;
+  AvalancheState aval_;
+  // Their serialised forms (fields(), after_restore()): per event its time, kind and four numbers
+  // (docs/hdf5-schema.md, /events/data); the avalanche state as eight numbers.
+  std::vector<double> ev_t_, ev_kind_, ev_data_, aval_store_;
   // the grains of the slope at the avalanche start: id, position, mass
   std::vector<double> start_id_, start_x_, start_y_, start_m_;
   // ids of inserted grains that have not yet been at rest once (excluded from the signal)

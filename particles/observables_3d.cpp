@@ -50,14 +50,14 @@ void write_binned(H5Writer& w, const std::string& path, const std::vector<double
 
 Observer3d::Observer3d(const DemConfig& c)
     : c_(c),
-      x_lo_(c.skip_left * c.d_mean),
-      x_hi_(c.length - c.skip_right * c.d_mean),
-      nz_(std::size_t(std::max(1.0, std::ceil(c.width / (c.width_bin * c.d_mean) - 1e-9)))),
-      nzn_(std::size_t(std::max(1.0, std::round((c.width - c.d_mean) / (c.width_bin * c.d_mean))))),
-      nh_(std::size_t(c.height_bins)) {}
+      x_lo_(c.observe.skip_left * c.d_mean),
+      x_hi_(c.length - c.observe.skip_right * c.d_mean),
+      nz_(std::size_t(std::max(1.0, std::ceil(c.width / (c.observe.width_bin * c.d_mean) - 1e-9)))),
+      nzn_(std::size_t(std::max(1.0, std::round((c.width - c.d_mean) / (c.observe.width_bin * c.d_mean))))),
+      nh_(std::size_t(c.observe.height_bins)) {}
 
 std::size_t Observer3d::cells() const {
-  return std::size_t(std::max(1.0, std::ceil(c_.length / (c_.bin_width * c_.d_mean) - 1e-9)));
+  return std::size_t(std::max(1.0, std::ceil(c_.length / (c_.observe.bin_width * c_.d_mean) - 1e-9)));
 }
 
 double Observer3d::transverse_limit(const Grains& g, std::size_t i) const {
@@ -82,7 +82,7 @@ WallSample Observer3d::wall_sample(Simulation& sim) const {
   std::vector<double> fx, fy, fz;
   if (mag) sim.magnetic_forces(fx, fy, fz);
   const Grains& g = sim.grains();
-  const double W = c_.width, layer = c_.wall_layer * c_.d_mean;
+  const double W = c_.width, layer = c_.observe.wall_layer * c_.d_mean;
   const double mg = c_.mass_of(c_.d_mean) * c_.g, inv_mg = mg > 0 ? 1.0 / mg : kNaN;
   for (std::size_t i = 0; i < g.size(); ++i) {
     if (g.fixed[i]) continue;
@@ -104,7 +104,7 @@ WallSample Observer3d::sample_walls(Simulation& sim) {
   WallSample s = wall_sample(sim);
   const Grains& g = sim.grains();
   const std::size_t nc = cells();
-  const double cw = c_.bin_width * c_.d_mean;
+  const double cw = c_.observe.bin_width * c_.d_mean;
   auto cell_of = [&](std::size_t i) { return std::min(nc - 1, std::size_t(std::max(0.0, g.x[i] / cw))); };
   std::vector<double> ca(nc, 0), cna(nc, 0), cw_sum(nc, 0), cnw(nc, 0);
   double sa = 0, sam = 0, na = 0, sf = 0, nf = 0, sb = 0, nb = 0;
@@ -145,12 +145,12 @@ WallSample Observer3d::sample_walls(Simulation& sim) {
 
 void Observer3d::sample_profiles(const Simulation& sim, double line_a, double line_b) {
   const Grains& g = sim.grains();
-  const double d = c_.d_mean, W = c_.width, xc = c_.profile_x * c_.length, hw = c_.profile_halfwidth * d;
-  const double ys = line_a + line_b * xc, h = c_.layer_thickness * d;
+  const double d = c_.d_mean, W = c_.width, xc = c_.observe.profile_x * c_.length, hw = c_.observe.profile_halfwidth * d;
+  const double ys = line_a + line_b * xc, h = c_.observe.layer_thickness * d;
   if (!(ys > 0)) return;
   // The surface layer's top is half a grain above the line through the surface grains' centres.
   const double s_hi = ys + 0.5 * d, s_lo = s_hi - h, b_lo = 0.5 * ys - 0.5 * h, b_hi = b_lo + h;
-  const double dzb = c_.width_bin * d;
+  const double dzb = c_.observe.width_bin * d;
   std::vector<double> vs(nz_, 0), vb(nz_, 0);
   std::vector<double> us(nzn_, 0), uns(nzn_, 0), ub(nzn_, 0), unb(nzn_, 0), uh(nh_, 0), uvx(nh_, 0), unh(nh_, 0);
   for (std::size_t i = 0; i < g.size(); ++i) {
@@ -172,7 +172,7 @@ void Observer3d::sample_profiles(const Simulation& sim, double line_a, double li
     const auto bz = std::min(nzn_ - 1, std::size_t(zn * double(nzn_)));
     if (surf) { us[bz] += sp; uns[bz] += 1; }
     if (bulk) { ub[bz] += sp; unb[bz] += 1; }
-    if (std::fabs(g.z[i] - 0.5 * W) <= c_.center_halfwidth * d) {
+    if (std::fabs(g.z[i] - 0.5 * W) <= c_.observe.center_halfwidth * d) {
       const auto bh = std::min(nh_ - 1, std::size_t(std::max(0.0, g.y[i] / ys) * double(nh_)));
       uh[bh] += sp; uvx[bh] += g.vx[i]; unh[bh] += 1;
     }
@@ -246,7 +246,7 @@ void Observer3d::write(H5Writer& w) const {
   w.dataset("/walls/series/n_touch", n_touch_, "1", "grains touching the front or back wall (bulk of the box)");
   const std::size_t nc = cells();
   std::vector<double> xc(nc);
-  for (std::size_t c = 0; c < nc; ++c) xc[c] = std::min(c_.length, (double(c) + 0.5) * c_.bin_width * c_.d_mean);
+  for (std::size_t c = 0; c < nc; ++c) xc[c] = std::min(c_.length, (double(c) + 0.5) * c_.observe.bin_width * c_.d_mean);
   w.dataset("/walls/cell_x", xc, "m", "cell centres along x (cells of observables.bin_width)");
   write_binned(w, "/walls/F_a", ca_bin_, ca_val_, nc, "F_v", "time-averaged F_a per cell (near-wall grains, positive towards the bulk)", "/walls/F_a_samples", "samples in which the cell held near-wall grains");
   write_binned(w, "/walls/F_w_mg", cw_bin_, cw_val_, nc, "m g", "time-averaged F_w per wall-touching grain, per cell", "/walls/F_w_samples", "samples in which the cell held wall-touching grains");
@@ -261,13 +261,13 @@ void Observer3d::write(H5Writer& w) const {
   put("F_sum_Fv", f.sum_Fv);
   put("F_sum_mg", f.sum_mg);
   w.attr("/walls", "F_a_Fv_method", c_.R > 0 ? "dipole force" : "R -> 0 limit at the same configuration");
-  w.attr("/walls", "layer_m", c_.wall_layer * c_.d_mean);
+  w.attr("/walls", "layer_m", c_.observe.wall_layer * c_.d_mean);
   w.attr("/walls", "bulk_x_min_m", x_lo_);
   w.attr("/walls", "bulk_x_max_m", x_hi_);
   w.attr("/walls", "F_v_N", c_.Fv);
   w.attr("/walls", "mg_N", c_.mass_of(c_.d_mean) * c_.g);
 
-  const double dzb = c_.width_bin * c_.d_mean;
+  const double dzb = c_.observe.width_bin * c_.d_mean;
   std::vector<double> z(nz_), zn(nzn_), hn(nh_);
   for (std::size_t k = 0; k < nz_; ++k) z[k] = 0.5 * (double(k) * dzb + std::min(c_.width, double(k + 1) * dzb));
   for (std::size_t k = 0; k < nzn_; ++k) zn[k] = (double(k) + 0.5) / double(nzn_);
@@ -281,10 +281,10 @@ void Observer3d::write(H5Writer& w) const {
   w.dataset("/profile3d/height_norm", hn, "1", "normalised height (base 0, surface line 1), bin centres");
   write_binned(w, "/profile3d/speed_vs_height", uh_bin_, uh_val_, nh_, "m s^-1", "time-averaged speed against normalised height, central strip");
   write_binned(w, "/profile3d/vx_vs_height", uh_bin_, uh_vx_, nh_, "m s^-1", "time-averaged horizontal velocity against normalised height, central strip");
-  w.attr("/profile3d", "x_m", c_.profile_x * c_.length);
-  w.attr("/profile3d", "halfwidth_m", c_.profile_halfwidth * c_.d_mean);
-  w.attr("/profile3d", "layer_thickness_m", c_.layer_thickness * c_.d_mean);
-  w.attr("/profile3d", "center_halfwidth_m", c_.center_halfwidth * c_.d_mean);
+  w.attr("/profile3d", "x_m", c_.observe.profile_x * c_.length);
+  w.attr("/profile3d", "halfwidth_m", c_.observe.profile_halfwidth * c_.d_mean);
+  w.attr("/profile3d", "layer_thickness_m", c_.observe.layer_thickness * c_.d_mean);
+  w.attr("/profile3d", "center_halfwidth_m", c_.observe.center_halfwidth * c_.d_mean);
   w.attr("/profile3d", "samples", std::int64_t(vs_bin_.size() / nz_));
 }
 

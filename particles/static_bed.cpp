@@ -130,11 +130,11 @@ nlohmann::json run_static_bed(const Params& p, const std::string& output, bool p
   // Settling: the energy check on the observables.every grid; the time limit ends it too.
   while (sim.steps() < max_steps) {
     sim.step();
-    if (sim.steps() % cfg.obs_every != 0) continue;
+    if (sim.steps() % cfg.observe.every != 0) continue;
     ke = ke_per_grain();
     ts.push_back(sim.time());
     kes.push_back(ke);
-    if (progress && sim.steps() % cfg.progress_every == 0) {
+    if (progress && sim.steps() % cfg.run.progress_every == 0) {
       const double el = elapsed(), rate = double(sim.steps()) / std::max(el, 1e-9);
       std::fprintf(stderr, "dem bed: settling  t = %.4f s  KE = %.3g m g d per grain (threshold %.3g)  %.0f steps/s  "
                    "at most %.0f s more\n", sim.time(), ke, b.ke_threshold, rate, double(max_steps - sim.steps()) / rate);
@@ -163,7 +163,7 @@ nlohmann::json run_static_bed(const Params& p, const std::string& output, bool p
   measure();
   while (sim.steps() < s_end) {
     sim.step();
-    if (sim.steps() % cfg.obs_every == 0) measure();
+    if (sim.steps() % cfg.observe.every == 0) measure();
   }
   const double wall = elapsed();
 

@@ -56,13 +56,12 @@ TEST_CASE("alongside: kappa fed from the DEM's F_net/F_v lies in the range the D
   ro.progress = false;
   ro.on_event = [&](const dem::Simulation& sim, const dem::Observer& obs, std::size_t k) {
     along.on_event(sim, obs, k);
-    if (int(obs.ev_kind[k]) != dem::kInsert || !obs.averaging() || ++inserts % 10 != 0) return;
+    if (!std::holds_alternative<dem::InsertEvent>(obs.events()[k]) || !obs.averaging() || ++inserts % 10 != 0) return;
     const double a = dem::fit_surface(sim.grains().x, sim.grains().y, sim.config()).alpha_deg;
-    for (const int kind : {int(dem::kAvalancheStart), int(dem::kAvalancheStop)}) {
-      synthetic.ev_t.push_back(sim.time());
-      synthetic.ev_kind.push_back(kind);
-      synthetic.ev_data.insert(synthetic.ev_data.end(), {a, a, NAN, NAN});
-      probe.on_event(sim, synthetic, synthetic.ev_t.size() - 1);
+    for (const dem::Event& e : {dem::Event(dem::AvalancheStart{sim.time(), a, NAN, NAN}),
+                                dem::Event(dem::AvalancheStop{sim.time(), a, a, NAN, NAN})}) {
+      synthetic.record(e);
+      probe.on_event(sim, synthetic, synthetic.events().size() - 1);
     }
   };
   dem::run_pile(p, ro);

@@ -38,7 +38,7 @@ const std::string& settled_heap() {
 }
 
 struct Outcome {
-  std::vector<double> t, kind, data;
+  std::vector<Event> events;
   double alpha0, alpha1, peak_signal = 0;
 };
 
@@ -59,13 +59,11 @@ Outcome continue_heap(double tilt_deg, double seconds) {
   const auto steps = std::llround(seconds / cfg.dt);
   for (long long s = 1; s <= steps; ++s) {
     sim.step();
-    if (s % cfg.obs_every == 0) obs.sample(sim);
+    if (s % cfg.observe.every == 0) obs.sample(sim);
   }
   o.alpha1 = fit_surface(sim.grains().x, sim.grains().y, cfg).alpha_deg;
   for (double e : obs.aval_signal) o.peak_signal = std::max(o.peak_signal, e);
-  o.t = obs.ev_t;
-  o.kind = obs.ev_kind;
-  o.data = obs.ev_data;
+  o.events = obs.events();
   return o;
 }
 
@@ -75,30 +73,29 @@ TEST_CASE("a settled heap at rest gives no avalanche", "[dem][avalanche]") {
   const auto o = continue_heap(0.0, 0.3);
   INFO("alpha " << o.alpha0 << " -> " << o.alpha1 << ", peak signal " << o.peak_signal << " m g d");
   CHECK(o.alpha0 > 8.0);
-  CHECK(o.t.empty());  // no insertion here, so no event of any kind
-  CHECK(o.peak_signal < config(kSets).aval_off);
+  CHECK(o.events.empty());  // no insertion here, so no event of any kind
+  CHECK(o.peak_signal < config(kSets).observe.avalanche.off);
 }
 
 TEST_CASE("a heap steeper than repose avalanches: alpha falls, motion reaches below the surface", "[dem][avalanche]") {
   // Tilting gravity by 25 deg towards the open edge makes the heap (~20 deg) ~45 deg steep
   // relative to gravity, well above its angle of repose.
   const auto o = continue_heap(25.0, 0.6);
-  INFO("alpha " << o.alpha0 << " -> " << o.alpha1 << ", peak signal " << o.peak_signal << " m g d, " << o.t.size()
+  INFO("alpha " << o.alpha0 << " -> " << o.alpha1 << ", peak signal " << o.peak_signal << " m g d, " << o.events.size()
                 << " events");
   int starts = 0, stops = 0;
   double drop_of_largest = 0, depth_of_largest = 0, mass_largest = 0;
-  for (std::size_t k = 0; k < o.t.size(); ++k) {
-    const double* row = &o.data[4 * k];
-    if (int(o.kind[k]) == kAvalancheStart) ++starts;
-    if (int(o.kind[k]) == kAvalancheStop) {
+  for (const Event& e : o.events) {
+    if (std::holds_alternative<AvalancheStart>(e)) ++starts;
+    if (const auto* s = std::get_if<AvalancheStop>(&e)) {
       ++stops;
-      INFO("stop at " << o.t[k] << " s: alpha " << row[0] << " -> " << row[1] << ", depth " << row[2] << " d, mass "
-                      << row[3] << " kg");
-      CHECK(row[3] > 0);
-      if (row[3] > mass_largest) {
-        mass_largest = row[3];
-        drop_of_largest = row[0] - row[1];
-        depth_of_largest = row[2];
+      INFO("stop at " << s->time << " s: alpha " << s->alpha_before_deg << " -> " << s->alpha_after_deg << ", depth "
+                      << s->depth_d << " d, mass " << s->mass_kg << " kg");
+      CHECK(s->mass_kg > 0);
+      if (s->mass_kg > mass_largest) {
+        mass_largest = s->mass_kg;
+        drop_of_largest = s->alpha_before_deg - s->alpha_after_deg;
+        depth_of_largest = s->depth_d;
       }
     }
   }
