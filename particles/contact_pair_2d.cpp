@@ -1,5 +1,5 @@
 // Compiled with -fno-math-errno (CMakeLists.txt): sqrt's errno side effect would keep this loop
-// scalar. Only this loop is in the file: in dem_contacts.cpp the flag also let GCC vectorise parts
+// scalar. Only this loop is in the file: in force_field_contacts.cpp the flag also let GCC vectorise parts
 // of the wall loop, which changed their rounding.
 #include "particles/contact_pair_2d.hpp"
 

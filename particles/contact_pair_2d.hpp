@@ -1,6 +1,6 @@
 // One 2D contact of the DEM's contact list as a stateless kernel (thesis §2.3; lever arms eq. 2.10):
 // the force on the second grain j (the first, i, gets minus it), both torques, |F_n| and the overlap,
-// for a pair known to touch. The contact loop (dem_contacts.cpp) calls it per pair, and
+// for a pair known to touch. The contact loop (force_field_contacts.cpp) calls it per pair, and
 // contact_terms_2d_many runs it over all touching entries of a call as one vectorised loop.
 #pragma once
 #include <cmath>

@@ -6,9 +6,9 @@
 // symplectic for the conservative forces). In 2D grains move in the x-y plane and rotate
 // about z; in 3D they translate and rotate freely.
 //
-// One step: half kick, drift, container events (base adhesion, removal at x > L, insertion),
-// neighbour-list rebuilds if needed, forces at the new positions, half kick. Velocity-dependent
-// forces (damping, friction, wall drag) use the half-step velocities, as LAMMPS does.
+// One step: half kick and drift (particles/integrator.hpp), the pile procedure's container events
+// (base adhesion, removal at x > L, insertion; particles/pile_procedure.cpp), neighbour-list
+// rebuilds if needed, forces at the new positions (particles/force_field.hpp), half kick.
 //
 // Multiple time stepping (magnet.mts_every = k > 1): impulse r-RESPA (Tuckerman, Berne
 // & Martyna 1992). The dipole force is split smoothly at magnet.mts_split into a near part,
@@ -17,31 +17,21 @@
 // of k dt / 2 around the k inner steps. Still time-reversible and symplectic for the
 // conservative forces; the far force is slowly varying because its pairs are far apart.
 #pragma once
-#include <functional>
-#include <array>
 #include <cstdint>
 #include <random>
 #include <string>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
 #include "particles/dem_params.hpp"
-#include "particles/dipole_sum.hpp"
+#include "particles/force_field.hpp"
 #include "particles/grains.hpp"
 #include "particles/neighbour_list.hpp"
 
 namespace magpile::dem {
 
+// A grain the pile procedure released (§2.5.4): when, which, where, how large.
 struct InsertEvent { double time; std::int64_t id; double x, y, d, z; };
-
-// Container switches (not user parameters: tests turn the container off for free collisions).
-// side_walls: the 3D front and back walls.
-struct Container { bool base = true, left_wall = true, open_edge = true, insertion = true, side_walls = true; };
-
-// The part of the dipole sum a call adds, with the configuration's r-RESPA switch (magnet.mts_split,
-// magnet.mts_switch): what the simulation passes to DipoleSum::add_forces.
-DipoleSplit split_of(const DemConfig& c, DipolePart part);
 
 class Simulation {
  public:
@@ -65,21 +55,21 @@ class Simulation {
   // The whole dipole force on each grain at the current positions, into (fx, fy, fz) (sized to
   // the grains; fz untouched in 2D): for observables that need the magnetic force alone (F_a, §4.3.5).
   void magnetic_forces(std::vector<double>& fx, std::vector<double>& fy, std::vector<double>& fz);
-  bool multiple_time_stepping() const { return cfg_.mts_every > 1 && cfg_.R > 0; }
+  bool multiple_time_stepping() const { return ff_.multiple_time_stepping(); }
 
   std::int64_t steps() const { return step_; }
   double time() const { return double(step_) * cfg_.dt; }
   std::int64_t inserted() const { return inserted_; }
   std::int64_t removed() const { return removed_; }
   double kinetic_energy() const;  // translational + rotational, mobile grains
-  double max_overlap() const { return max_overlap_; }  // last force call, in d_mean
-  const HalfList& contact_list() const { return clist_; }
+  double max_overlap() const { return ff_.deepest_overlap().depth_d; }  // last force call, in d_mean
+  const HalfList& contact_list() const { return ff_.contact_list(); }
   // The dipole lists hold their build-time positions and reach but no pairs (HalfList::anchor):
   // the dipole sums find their partners in sorted windows. magnet_pair_list() lists the pairs
   // within the cutoff + skin at the current positions, for observables and reports.
-  const HalfList& magnet_list() const { return mlist_; }
-  const HalfList& near_list() const { return nlist_; }  // MTS only
-  HalfList magnet_pair_list() const;
+  const HalfList& magnet_list() const { return ff_.magnet_list(); }
+  const HalfList& near_list() const { return ff_.near_list(); }  // MTS only
+  HalfList magnet_pair_list() const { return ff_.magnet_pair_list(g_); }
   std::vector<InsertEvent> take_insert_events() { return std::exchange(inserts_, {}); }
   // A rebuild forced at this step regardless of the skin (checkpoint steps, so that a resumed
   // run sums forces in the same order as an uninterrupted one).
@@ -92,9 +82,9 @@ class Simulation {
 
   // Checkpoint state beyond the grains. xi holds history_stride() numbers per pair (the scalar
   // spring in 2D, the spring vector in 3D).
-  struct History { std::vector<std::int64_t> a, b; std::vector<double> xi; };
-  std::size_t history_stride() const { return three_d() ? 3 : 1; }
-  History history() const;
+  using History = ContactHistory;
+  std::size_t history_stride() const { return ff_.history_stride(); }
+  History history() const { return ff_.history(g_); }
   std::string rng_state() const;
   void restore(std::int64_t step, std::int64_t inserted, std::int64_t removed, std::int64_t next_id,
                std::int64_t insert_owed, const std::string& rng, const History& h);
@@ -105,54 +95,20 @@ class Simulation {
   void set_next_id(std::int64_t n) { next_id_ = n; }
 
  private:
-  template <class N, class D, class T, bool D3>  // N, D, T: the evaluators (contact_models.hpp)
-  void contact_loop();   // particles/dem_contacts.cpp
-  template <class N, class D, class T>
-  void walls_3d(double& worst, std::int64_t& worst_id, std::int64_t& worst_other);
-  void contact_forces();  // dispatch to the loop of the configured laws
-  void index_contacts();  // per-entry force slots and the reverse index, after each contact-list build
-  void index_pair_constants();  // pc_, after each build and when a grain becomes fixed
-  void magnet_loop(const std::function<void()>& alongside = {});  // alongside: see DipoleSum::add_forces
-  void far_kick();  // r-RESPA: v += (k dt / 2) F_far / m with the stored far forces
-  void kick_drift_z(double h, double dt);  // 3D: the z / x-y-rotation part of the opening half kick and drift
-  bool kick_z(double h);                   // 3D: closing half kick of the same; true if non-finite
-  void rebuild_contacts();
-  void rebuild_magnets();
-  void rebuild_near();  // MTS: the near dipole list
-  void stash_history();
+  // The pile procedure (pile_procedure.cpp): what the container did to the grain set this step.
+  struct ContainerChanges { bool changed = false, fixed_now = false; };
+  ContainerChanges container_events();
   void fix_to_base(std::size_t i);  // the adhesive floor takes grain i (RunError if it went through)
   [[noreturn]] void overlap_blow_up() const;
 
   DemConfig cfg_;
   Container box_;
   Grains g_;
-  HalfList clist_, mlist_, nlist_;  // contacts, dipoles to the cutoff, near dipoles (MTS)
-  DipoleSum dsum_, dsum_near_;  // blocks and buffers of the dipole sums, re-cut at each list rebuild
-  std::vector<double> xi_;  // static-friction spring per contact-list entry (3 numbers per entry in 3D)
-  // Per contact-list entry, the last force call's results (pass 1 of the contact loop), and the
-  // entries naming each grain as the second body (CSR: rc[rstart[k] .. rstart[k+1])).
-  struct ContactTerms {
-    std::vector<double> fx, fy, ti, tj, fn;
-    std::vector<std::uint8_t> touch;
-    std::vector<std::uint32_t> rstart, rc;
-  } cterms_;
-  // Per contact-list entry, what depends only on the two grains (index_pair_constants): r*, the
-  // damping's pair factor (from m*) and the viscous coefficient.
-  struct PairConstants { std::vector<double> rstar, damp, lambda; } pc_;
-  // The serial contact loop's first pass: the touching entries of this call and their rows.
-  struct TouchingEntries {
-    std::vector<std::uint32_t> entry, row;
-    std::vector<double> fx, fy, ti, tj, fn, delta;  // 2D: each one's force on j, torques, |F_n|, overlap
-  } touching_;
-  std::unordered_map<std::uint64_t, std::array<double, 3>> stash_;
-  const std::vector<double>* zs() const { return three_d() ? &g_.z : nullptr; }  // z for the lists (3D)
-  bool stashed_ = false;
-  std::int64_t insert_owed_ = 0;
-  bool rebuild_requested_ = false, rebuilt_all_ = false;
+  ForceField ff_;
   std::mt19937_64 rng_;
   std::int64_t step_ = 0, inserted_ = 0, removed_ = 0, next_id_ = 0, rebuild_every_ = 0;
-  double max_overlap_ = 0;
-  std::int64_t max_overlap_id_ = -1, max_overlap_other_ = -1;
+  std::int64_t insert_owed_ = 0;
+  bool rebuild_requested_ = false, rebuilt_all_ = false;
   std::vector<InsertEvent> inserts_;
   std::vector<std::uint8_t> gone_;
 };

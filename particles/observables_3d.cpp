@@ -91,7 +91,7 @@ WallSample Observer3d::wall_sample(Simulation& sim) const {
       s.fa_Fv.push_back(mag ? side * fz[i] / c_.Fv : side * transverse_limit(g, i));
       s.fa_mg.push_back(mag ? side * fz[i] * inv_mg : 0.0);
     }
-    // Touching: the overlap the engine's wall contact uses (dem_contacts.cpp, walls_3d).
+    // Touching: the overlap the engine's wall contact uses (force_field_contacts.cpp, walls_3d).
     if (g.z[i] < g.radius[i] || g.z[i] > W - g.radius[i]) {
       s.touch.push_back(i);
       s.fw_mg.push_back(g.f_wall[i] * inv_mg);

@@ -13,7 +13,7 @@ namespace magpile::dem {
 // waking a second thread costs more than the loop (on the 2-vCPU development machine the threaded
 // contact loop takes as long on two threads as on one, and the kicks gain nothing; docs/benchmarks.md,
 // "Two threads"). Below it, with R > 0, the serial contact loop runs on one thread alongside the
-// dipole sum on the others (dem.cpp). The threshold is this machine's; a many-core node may want another.
+// dipole sum on the others (force_field.cpp). The threshold is this machine's; a many-core node may want another.
 inline constexpr std::size_t kParallelGrains = 20000;
 
 // Spins until done() holds; after a long spin it yields its core each time, so that an

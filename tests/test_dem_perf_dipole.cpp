@@ -165,7 +165,7 @@ TEST_CASE("fast dipole sum is bit-identical for 1, 2 and 3 threads", "[dem][perf
 
 TEST_CASE("a magnetic DEM trajectory is bit-identical at 1 and 2 threads", "[dem][perf]") {
   // With two threads the contact loop runs on one thread while the other starts on the dipole
-  // blocks (dem.cpp, compute_forces): k = 1, the near part of multiple time stepping, and 3D.
+  // blocks (force_field.cpp, ForceField::compute): k = 1, the near part of multiple time stepping, and 3D.
   const std::vector<std::vector<std::string>> cases{
       {}, {"magnet.mts_every=5", "magnet.mts_split=2.5", "magnet.mts_switch=1"}, {"sim.dimension=3", "container.width=0.004"}};
   for (const auto& extra : cases) {

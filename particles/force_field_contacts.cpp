@@ -24,13 +24,13 @@
 
 #include "particles/contact_pair_2d.hpp"
 #include "particles/contact_pair_3d.hpp"
-#include "particles/dem.hpp"
+#include "particles/force_field.hpp"
 #include "particles/threads.hpp"
 
 namespace magpile::dem {
 
-void Simulation::index_contacts() {
-  const std::size_t n = g_.size(), m = clist_.pairs();
+void ForceField::index_contacts(const Grains& g) {
+  const std::size_t n = g.size(), m = clist_.pairs();
   auto& t = cterms_;
   t.fx.assign(m, 0.0); t.fy.assign(m, 0.0); t.ti.assign(m, 0.0); t.tj.assign(m, 0.0); t.fn.assign(m, 0.0);
   t.touch.assign(m, 0);
@@ -43,7 +43,7 @@ void Simulation::index_contacts() {
     for (std::uint32_t c = clist_.start[i]; c < clist_.start[i + 1]; ++c) t.rc[fill[clist_.j[c]]++] = c;
 }
 
-void Simulation::index_pair_constants() {
+void ForceField::index_pair_constants(const Grains& g) {
   // The same expressions the pair kernels would evaluate per call (bit-identical), once per list
   // build: the divisions they save bound the 2D loop (docs/benchmarks.md, "Contact loop"). A fixed
   // grain counts as infinitely heavy,
@@ -54,12 +54,12 @@ void Simulation::index_pair_constants() {
   const ContactParams p = L.params(cfg_.dt, cfg_.density);
   double (*pair_factor)(const ContactParams&, double, double) = nullptr;
   visit_laws(L, [&]<class N, class D, class T>() { pair_factor = &D::pair_factor; });
-  for (std::size_t i = 0; i < g_.size(); ++i)
+  for (std::size_t i = 0; i < g.size(); ++i)
     for (std::uint32_t c = clist_.start[i]; c < clist_.start[i + 1]; ++c) {
       const std::uint32_t j = clist_.j[c];
-      const double inv_m = (g_.fixed[i] ? 0.0 : g_.inv_mass[i]) + (g_.fixed[j] ? 0.0 : g_.inv_mass[j]);
+      const double inv_m = (g.fixed[i] ? 0.0 : g.inv_mass[i]) + (g.fixed[j] ? 0.0 : g.inv_mass[j]);
       const double meff = 1.0 / inv_m;
-      pc_.rstar[c] = g_.radius[i] * g_.radius[j] / (g_.radius[i] + g_.radius[j]);
+      pc_.rstar[c] = g.radius[i] * g.radius[j] / (g.radius[i] + g.radius[j]);
       pc_.damp[c] = pair_factor(p, L.damping_coef, meff);
       pc_.lambda[c] = viscous_lambda_eff(L, inv_m, cfg_.dt);
     }
@@ -72,29 +72,30 @@ void Simulation::index_pair_constants() {
 // approaching gives v_n < 0, as for pairs), the rest is the slip velocity. The front/back normal
 // force is also kept per grain (Grains::f_wall: the thesis's F_w, §4.3.3).
 template <class N, class D, class T>
-void Simulation::walls_3d(double& worst, std::int64_t& worst_id, std::int64_t& worst_other) {
+void ForceField::walls_3d(Grains& g, const Container& box, double& worst, std::int64_t& worst_id,
+                          std::int64_t& worst_other) {
   const ContactLaws& L = cfg_.laws;
   const ContactParams lp = L.params(cfg_.dt, cfg_.density);
   const double dt = cfg_.dt, coef = L.damping_coef, W = cfg_.width;
   struct Wall { int axis; double sign; bool on; std::vector<double>* xi[2]; int t[2]; };
-  const Wall walls[3] = {{0, 1.0, box_.left_wall, {&g_.wall_xi, &g_.wall_xi_lz}, {1, 2}},
-                         {2, 1.0, box_.side_walls, {&g_.wall_xi_fx, &g_.wall_xi_fy}, {0, 1}},
-                         {2, -1.0, box_.side_walls, {&g_.wall_xi_bx, &g_.wall_xi_by}, {0, 1}}};
-  for (std::size_t i = 0; i < g_.size(); ++i) {
-    const double p[3] = {g_.x[i], g_.y[i], g_.z[i]};
-    const double v[3] = {g_.vx[i], g_.vy[i], g_.vz[i]}, wv[3] = {g_.wx[i], g_.wy[i], g_.w[i]};
-    const double r = g_.radius[i];
+  const Wall walls[3] = {{0, 1.0, box.left_wall, {&g.wall_xi, &g.wall_xi_lz}, {1, 2}},
+                         {2, 1.0, box.side_walls, {&g.wall_xi_fx, &g.wall_xi_fy}, {0, 1}},
+                         {2, -1.0, box.side_walls, {&g.wall_xi_bx, &g.wall_xi_by}, {0, 1}}};
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const double p[3] = {g.x[i], g.y[i], g.z[i]};
+    const double v[3] = {g.vx[i], g.vy[i], g.vz[i]}, wv[3] = {g.wx[i], g.wy[i], g.w[i]};
+    const double r = g.radius[i];
     for (const Wall& wl : walls) {
       if (!wl.on) continue;
       const double delta = wl.sign > 0 ? r - p[wl.axis] : r - (W - p[wl.axis]);
-      if (delta <= 0 || g_.fixed[i]) {
+      if (delta <= 0 || g.fixed[i]) {
         (*wl.xi[0])[i] = (*wl.xi[1])[i] = 0;
         continue;
       }
-      if (delta > worst) { worst = delta; worst_id = g_.id[i]; worst_other = -1; }
+      if (delta > worst) { worst = delta; worst_id = g.id[i]; worst_other = -1; }
       double n[3] = {0, 0, 0};
       n[wl.axis] = wl.sign;
-      const double l = r - 0.5 * delta, meff = 1.0 / g_.inv_mass[i];
+      const double l = r - 0.5 * delta, meff = 1.0 / g.inv_mass[i];
       const double wxn[3] = {wv[1] * n[2] - wv[2] * n[1], wv[2] * n[0] - wv[0] * n[2], wv[0] * n[1] - wv[1] * n[0]};
       const double vn = v[wl.axis] * wl.sign;
       double vt[3];
@@ -105,43 +106,43 @@ void Simulation::walls_3d(double& worst, std::int64_t& worst_id, std::int64_t& w
       double xi[3] = {0, 0, 0};  // the wall's spring in its fixed plane: two stored components
       xi[wl.t[0]] = (*wl.xi[0])[i];
       xi[wl.t[1]] = (*wl.xi[1])[i];
-      T::force_vec(xi, vt, nullptr, lp, fna, L.mu_wall, viscous_lambda_eff(L, g_.inv_mass[i], dt), ft);
+      T::force_vec(xi, vt, nullptr, lp, fna, L.mu_wall, viscous_lambda_eff(L, g.inv_mass[i], dt), ft);
       if constexpr (T::has_spring) {
         (*wl.xi[0])[i] = xi[wl.t[0]];
         (*wl.xi[1])[i] = xi[wl.t[1]];
       }
       // Torque of F_t at -l n: -l (n x F_t).
       const double nxf[3] = {n[1] * ft[2] - n[2] * ft[1], n[2] * ft[0] - n[0] * ft[2], n[0] * ft[1] - n[1] * ft[0]};
-      g_.fx[i] += fn * n[0] + ft[0];
-      g_.fy[i] += fn * n[1] + ft[1];
-      g_.fz[i] += fn * n[2] + ft[2];
-      g_.tqx[i] -= l * nxf[0];
-      g_.tqy[i] -= l * nxf[1];
-      g_.torque[i] -= l * nxf[2];
-      g_.fn_sum[i] += fna;
-      if (wl.axis == 2) g_.f_wall[i] += fn;
-      ++g_.contacts[i];
+      g.fx[i] += fn * n[0] + ft[0];
+      g.fy[i] += fn * n[1] + ft[1];
+      g.fz[i] += fn * n[2] + ft[2];
+      g.tqx[i] -= l * nxf[0];
+      g.tqy[i] -= l * nxf[1];
+      g.torque[i] -= l * nxf[2];
+      g.fn_sum[i] += fna;
+      if (wl.axis == 2) g.f_wall[i] += fn;
+      ++g.contacts[i];
     }
   }
 }
 
 template <class N, class D, class T, bool D3>
-void Simulation::contact_loop() {
+void ForceField::contact_loop(Grains& g, const Container& box) {
   const ContactLaws& L = cfg_.laws;
   const ContactParams p = L.params(cfg_.dt, cfg_.density);
   const double dt = cfg_.dt, coef = L.damping_coef;
-  const std::size_t n = g_.size();
-  const double* x = g_.x.data(); const double* y = g_.y.data();
-  const double* vx = g_.vx.data(); const double* vy = g_.vy.data(); const double* w = g_.w.data();
-  [[maybe_unused]] const double* z = g_.z.data(); [[maybe_unused]] const double* vz = g_.vz.data();
-  [[maybe_unused]] const double* wxa = g_.wx.data(); [[maybe_unused]] const double* wya = g_.wy.data();
-  [[maybe_unused]] double* fz = g_.fz.data(); [[maybe_unused]] double* tqx = g_.tqx.data();
-  [[maybe_unused]] double* tqy = g_.tqy.data();
-  const double* rad = g_.radius.data(); const double* im = g_.inv_mass.data();
-  const std::uint8_t* fixed = g_.fixed.data();
-  double* fx = g_.fx.data(); double* fy = g_.fy.data(); double* tq = g_.torque.data();
-  double* fns = g_.fn_sum.data();
-  std::int32_t* nc = g_.contacts.data();
+  const std::size_t n = g.size();
+  const double* x = g.x.data(); const double* y = g.y.data();
+  const double* vx = g.vx.data(); const double* vy = g.vy.data(); const double* w = g.w.data();
+  [[maybe_unused]] const double* z = g.z.data(); [[maybe_unused]] const double* vz = g.vz.data();
+  [[maybe_unused]] const double* wxa = g.wx.data(); [[maybe_unused]] const double* wya = g.wy.data();
+  [[maybe_unused]] double* fz = g.fz.data(); [[maybe_unused]] double* tqx = g.tqx.data();
+  [[maybe_unused]] double* tqy = g.tqy.data();
+  const double* rad = g.radius.data(); const double* im = g.inv_mass.data();
+  const std::uint8_t* fixed = g.fixed.data();
+  double* fx = g.fx.data(); double* fy = g.fy.data(); double* tq = g.torque.data();
+  double* fns = g.fn_sum.data();
+  std::int32_t* nc = g.contacts.data();
   auto lambda_eff = [&](double inv_m_sum) { return viscous_lambda_eff(L, inv_m_sum, dt); };
   // A contact's force on j, the two torques, |F_n| and the overlap: the stateless kernels, shared
   // by both accumulation schemes below, so there is one copy of the contact physics.
@@ -230,7 +231,7 @@ void Simulation::contact_loop() {
       ++nc[i]; ++nc[j];
     }
   } else {
-    if (cterms_.fx.size() != clist_.pairs() || cterms_.rstart.size() != n + 1) index_contacts();
+    if (cterms_.fx.size() != clist_.pairs() || cterms_.rstart.size() != n + 1) index_contacts(g);
     auto& t = cterms_;
 #pragma omp parallel num_threads(threads())
     {
@@ -268,27 +269,27 @@ void Simulation::contact_loop() {
   std::int64_t worst_id = -1, worst_other = -1;
   if (worst_c != SIZE_MAX) {
     const auto row = std::upper_bound(clist_.start.begin(), clist_.start.end(), std::uint32_t(worst_c)) - clist_.start.begin() - 1;
-    worst_id = g_.id[std::size_t(row)];
-    worst_other = g_.id[clist_.j[worst_c]];
+    worst_id = g.id[std::size_t(row)];
+    worst_other = g.id[clist_.j[worst_c]];
   }
   // Left wall at x = 0: same laws with r* = r, m* = m, wall of the grains' material.
   if constexpr (D3) {
-    walls_3d<N, D, T>(worst, worst_id, worst_other);
-  } else if (box_.left_wall) {
+    walls_3d<N, D, T>(g, box, worst, worst_id, worst_other);
+  } else if (box.left_wall) {
     for (std::size_t i = 0; i < n; ++i) {
       const double delta = rad[i] - x[i];
       if (delta <= 0 || fixed[i]) {
-        g_.wall_xi[i] = 0;
+        g.wall_xi[i] = 0;
         continue;
       }
-      if (delta > worst) { worst = delta; worst_id = g_.id[i]; worst_other = -1; }
+      if (delta > worst) { worst = delta; worst_id = g.id[i]; worst_other = -1; }
       const double meff = 1.0 / im[i];
       const double li = rad[i] - 0.5 * delta;
       const double vn = vx[i];  // wall as the first body, n = +x: approaching gives v_n < 0, as for pairs
       const double fn = N::force(p, delta, rad[i]) - D::eta(coef, D::pair_factor(p, coef, meff), rad[i], delta) * vn;
       const double fna = std::fabs(fn);
       const double vt = vy[i] - w[i] * li;  // contact point at (-li, 0)
-      const double ft = T::force(g_.wall_xi[i], vt, p, fna, L.mu_wall, lambda_eff(im[i]));
+      const double ft = T::force(g.wall_xi[i], vt, p, fna, L.mu_wall, lambda_eff(im[i]));
       fx[i] += fn;
       fy[i] += ft;
       tq[i] -= ft * li;
@@ -296,17 +297,15 @@ void Simulation::contact_loop() {
       ++nc[i];
     }
   }
-  max_overlap_ = worst / cfg_.d_mean;
-  max_overlap_id_ = worst_id;
-  max_overlap_other_ = worst_other;
+  deepest_ = {worst / cfg_.d_mean, worst_id, worst_other};
 }
 
-void Simulation::contact_forces() {
+void ForceField::contact_forces(Grains& g, const Container& box) {
   // Dispatch once per call to the loop compiled for the selected evaluators.
   const bool d3 = cfg_.dim == 3;
   visit_laws(cfg_.laws, [&]<class N, class D, class T>() {
-    if (d3) contact_loop<N, D, T, true>();
-    else contact_loop<N, D, T, false>();
+    if (d3) contact_loop<N, D, T, true>(g, box);
+    else contact_loop<N, D, T, false>(g, box);
   });
 }
 

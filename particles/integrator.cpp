@@ -1,0 +1,116 @@
+#include "particles/integrator.hpp"
+
+#include <cmath>
+#include <cstdint>
+
+#include "particles/threads.hpp"
+
+namespace magpile::dem {
+
+namespace {
+// The grain arrays of a step's kick and drift loops as plain pointers, and one grain's update in
+// each. As functions of a local copy, so that GCC sees the pointers fixed over
+// the loop: as lambdas capturing them, it reloads them per grain and keeps both loops scalar.
+struct StepArrays {
+  double *vx, *vy, *w, *x, *y, *phi;
+  const double *fx, *fy, *tq, *im, *ii;
+  const std::uint8_t* fixed;
+};
+// Closing half kick (and the opening one's kick); 1 if a mobile grain's state is no longer finite.
+inline __attribute__((always_inline)) int kick(const StepArrays& a, std::size_t i, double h) {
+  const std::int64_t f = a.fixed[i];
+  const double vx0 = a.vx[i], vy0 = a.vy[i], w0 = a.w[i];
+  const double vx = vx0 + h * a.fx[i] * a.im[i], vy = vy0 + h * a.fy[i] * a.im[i], w = w0 + h * a.tq[i] * a.ii[i];
+  a.vx[i] = f ? vx0 : vx;
+  a.vy[i] = f ? vy0 : vy;
+  a.w[i] = f ? w0 : w;
+  return int(f == 0) & int(!std::isfinite(a.x[i] + a.y[i] + vx + vy + w));  // & rather than ||: no branch
+}
+// Opening half kick and drift.
+inline __attribute__((always_inline)) void kick_drift(const StepArrays& a, std::size_t i, double h, double dt) {
+  (void)kick(a, i, h);
+  const std::int64_t f = a.fixed[i];
+  const double x0 = a.x[i], y0 = a.y[i], p0 = a.phi[i];
+  a.x[i] = f ? x0 : x0 + dt * a.vx[i];
+  a.y[i] = f ? y0 : y0 + dt * a.vy[i];
+  a.phi[i] = f ? p0 : p0 + dt * a.w[i];
+}
+
+// The third translational and the two extra rotational degrees of freedom of a 3D step (the
+// x-y-about-z part is the 2D update above, shared): opening half kick and drift, then closing
+// half kick (returns true if anything became non-finite). Spheres: I is isotropic, so the
+// Euler equations reduce to dw/dt = torque / I.
+void kick_drift_z(Grains& g, double h, double dt) {
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if (g.fixed[i]) continue;
+    g.vz[i] += h * g.fz[i] * g.inv_mass[i];
+    g.wx[i] += h * g.tqx[i] * g.inv_inertia[i];
+    g.wy[i] += h * g.tqy[i] * g.inv_inertia[i];
+    g.z[i] += dt * g.vz[i];
+  }
+}
+
+bool kick_z(Grains& g, double h) {
+  bool bad = false;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if (g.fixed[i]) continue;
+    g.vz[i] += h * g.fz[i] * g.inv_mass[i];
+    g.wx[i] += h * g.tqx[i] * g.inv_inertia[i];
+    g.wy[i] += h * g.tqy[i] * g.inv_inertia[i];
+    bad |= !std::isfinite(g.z[i] + g.vz[i] + g.wx[i] + g.wy[i]);
+  }
+  return bad;
+}
+
+StepArrays arrays(Grains& g) {
+  return StepArrays{g.vx.data(), g.vy.data(), g.w.data(), g.x.data(), g.y.data(), g.phi.data(), g.fx.data(),
+                    g.fy.data(), g.torque.data(), g.inv_mass.data(), g.inv_inertia.data(), g.fixed.data()};
+}
+}  // namespace
+
+// Plain pointers: through the vectors, every store makes GCC reload the arrays' addresses (a
+// grain's `fixed` flag is a char, which may alias anything), and the loops run scalar. A fixed
+// grain keeps its old values by a select on a 64-bit flag: with `continue` GCC uses masked stores,
+// with a select on the char flag it keeps the loop scalar (both slower).
+void half_kick_and_drift(Grains& g, double h, double dt) {
+  const std::size_t n = g.size();
+  const StepArrays a = arrays(g);
+  // Not an `if` clause on the parallel loop: even when false it enters the OpenMP runtime at
+  // each call (with the closing kick's loop, ~5 % of a one-thread MTS step).
+  if (n > kParallelGrains && threads() > 1) {
+#pragma omp parallel for simd num_threads(threads()) schedule(static)
+    for (std::size_t i = 0; i < n; ++i) kick_drift(a, i, h, dt);
+  } else {
+#pragma omp simd
+    for (std::size_t i = 0; i < n; ++i) kick_drift(a, i, h, dt);
+  }
+  if (g.dim == 3) kick_drift_z(g, h, dt);
+}
+
+bool half_kick(Grains& g, double h) {
+  const std::size_t m = g.size();
+  const StepArrays a = arrays(g);
+  int nonfinite = 0;
+  if (m > kParallelGrains && threads() > 1) {
+#pragma omp parallel for simd num_threads(threads()) schedule(static) reduction(| : nonfinite)
+    for (std::size_t i = 0; i < m; ++i) nonfinite |= kick(a, i, h);
+  } else {
+#pragma omp simd reduction(| : nonfinite)
+    for (std::size_t i = 0; i < m; ++i) nonfinite |= kick(a, i, h);
+  }
+  bool bad = nonfinite != 0;
+  if (g.dim == 3) bad |= kick_z(g, h);
+  return bad;
+}
+
+void far_kick(Grains& g, double h) {
+  const bool d3 = g.dim == 3;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if (g.fixed[i]) continue;
+    g.vx[i] += h * g.ffx[i] * g.inv_mass[i];
+    g.vy[i] += h * g.ffy[i] * g.inv_mass[i];
+    if (d3) g.vz[i] += h * g.ffz[i] * g.inv_mass[i];
+  }
+}
+
+}  // namespace magpile::dem
