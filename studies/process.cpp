@@ -29,6 +29,11 @@ pid_t spawn(const std::vector<std::string>& argv, const std::string& out_path, c
     if (v.rfind("OMPI_", 0) == 0 || v.rfind("PMIX_", 0) == 0 || v.rfind("PMI_", 0) == 0) continue;
     env.push_back(v);
   }
+  // The log's first line is the command, so a run can be repeated (or inspected) by hand. Built
+  // before fork: the child only calls async-signal-safe functions.
+  std::string command = "# ";
+  for (const auto& w : argv) command += (w.find_first_of(" \t'\"") == std::string::npos ? w : "'" + w + "'") + " ";
+  command.back() = '\n';
   const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) throw RunError(std::string("fork failed: ") + std::strerror(errno));
@@ -41,6 +46,10 @@ pid_t spawn(const std::vector<std::string>& argv, const std::string& out_path, c
     const int err = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (out >= 0) dup2(out, 1);
     if (err >= 0) dup2(err, 2);
+    if (err >= 0) {
+      const ssize_t written = write(2, command.data(), command.size());
+      (void)written;  // a log without its first line still runs
+    }
     std::vector<char*> a, e;
     for (const auto& s : argv) a.push_back(const_cast<char*>(s.c_str()));
     a.push_back(nullptr);

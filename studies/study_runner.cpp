@@ -22,6 +22,7 @@
 #include "studies/study_ensemble.hpp"
 #include "studies/ledger.hpp"
 #include "studies/process.hpp"
+#include "studies/run_command.hpp"
 #include "studies/study_paired.hpp"
 
 namespace fs = std::filesystem;
@@ -463,24 +464,11 @@ nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts) {
   std::vector<std::string> resumed;  // runs continued from the checkpoint of a killed study
   auto launch = [&](std::size_t i) {
     const auto& r = runs[i];
-    std::vector<std::string> argv{exe};
-    for (const auto& w : spec.command) argv.push_back(w);
-    // A run killed with the study left its checkpoint (`dem run` writes <output>.ckpt.h5 every
-    // checkpoint.every steps): it continues from there, bit-identical to an unbroken run, if the
-    // checkpoint is this run's (its parameters record the run's overrides).
-    const fs::path ckpt = dir / (r.id + ".h5.ckpt.h5");
-    if (spec.command == std::vector<std::string>{"dem", "run"} && fs::exists(ckpt) && records_run(ckpt.string(), r, "dem.checkpoint")) {
-      argv.insert(argv.end(), {"--resume", ckpt.string()});
-      resumed.push_back(r.id);
-    } else {
-      argv.insert(argv.end(), {"--preset", spec.preset});
-      for (const auto& [k, v] : r.overrides) argv.insert(argv.end(), {"--set", k + "=" + v});
-      if (!r.base_id.empty()) argv.insert(argv.end(), {"--initial", (dir / (r.base_id + ".h5")).string()});
-      else if (!r.initial_file.empty()) argv.insert(argv.end(), {"--initial", r.initial_file});
-      else if (initial && r.id != initial->run_id) argv.insert(argv.end(), {"--initial", initial->path});
-    }
-    argv.insert(argv.end(), {"--output", (dir / (r.id + ".h5")).string(), "--json"});
-    return spawn(argv, (dir / (r.id + ".json")).string(), (dir / (r.id + ".log")).string());
+    // A run killed with the study continues from its checkpoint (studies/run_command.hpp).
+    const auto ckpt = resumable_checkpoint(spec, r, dir);
+    if (ckpt) resumed.push_back(r.id);
+    return spawn(run_command_line(exe, spec, r, dir, initial, ckpt), (dir / (r.id + ".json")).string(),
+                 (dir / (r.id + ".log")).string());
   };
   auto pool = [&](const std::vector<std::size_t>& list) {
     std::map<pid_t, std::size_t> running;
