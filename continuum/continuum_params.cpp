@@ -1,6 +1,21 @@
 #include "continuum/continuum_params.hpp"
 
+#include "continuum/rheology.hpp"
+
 namespace magpile::continuum {
+
+namespace {
+std::string rheology_doc() {
+  std::string doc = "flow law:";
+  for (const auto& r : rheologies()) doc += (doc.back() == ':' ? " " : " or ") + r.doc + " (" + r.name + ")";
+  return doc;
+}
+std::string rheology_sources() {
+  std::string src;
+  for (const auto& r : rheologies()) src += (src.empty() ? "" : "; ") + r.source;
+  return src;
+}
+}  // namespace
 
 void declare_continuum_parameters(ParamSchema& s) {
   // Column geometry and packing.
@@ -49,16 +64,10 @@ void declare_continuum_parameters(ParamSchema& s) {
             "2005 for flows). Below 1 if part of the Coulomb budget is held elsewhere, e.g. wall friction still "
             "carrying weight vertically from the bed's settling (Janssen) must reverse before it resists the slide",
             "§4.3.4; Jop, Forterre & Pouliquen 2005")
-      // Rheology (slipmodel/rheology_fluidity.hpp).
-      .choice("continuum.rheology", "nonlocal", {"nonlocal", "mu_i"}, "flow law: nonlocal granular fluidity or local mu(I)",
-              "Kamrin & Koval 2012; Jop et al. 2006")
-      .real("continuum.fluidity.mu_s", 0.3819, "1", 0, 10, "static friction coefficient mu_s (glass beads)", "Henann & Kamrin 2013")
-      .real("continuum.fluidity.b", 0.9377, "1", 0, 100, "rate coefficient b of g_loc", "Henann & Kamrin 2013", true)
-      .real("continuum.fluidity.A", 0.48, "1", 0, 100, "nonlocal amplitude A of xi = A d / sqrt|mu - mu_s|", "Henann & Kamrin 2013")
-      .real("continuum.mui.mu_s", 0.38186, "1", 0, 10, "mu(I): static friction tan 20.9 deg", "Jop et al. 2006")
-      .real("continuum.mui.mu_2", 0.64322, "1", 0, 10, "mu(I): limiting friction tan 32.76 deg", "Jop et al. 2006")
-      .real("continuum.mui.I0", 0.279, "1", 0, 100, "mu(I): inertial number scale I_0", "Jop et al. 2006", true)
-      .real("continuum.modulus", 1e6, "Pa", 0, 1e12, "elastic shear modulus G of the stress relaxation (steady flow does not depend on it)", "flow_model.hpp", true)
+      // Rheology (continuum/rheology.hpp): the registry's laws, each declaring its own keys.
+      .choice("continuum.rheology", rheology_names().front(), rheology_names(), rheology_doc(), rheology_sources());
+  for (const auto& r : rheologies()) r.declare(s);
+  s.real("continuum.modulus", 1e6, "Pa", 0, 1e12, "elastic shear modulus G of the stress relaxation (steady flow does not depend on it)", "flow_model.hpp", true)
       .real("continuum.damping_ratio", 1.0, "1", 0, 100, "damping ratio of the slowest elastic mode", "flow_model.hpp")
       .real("continuum.relax_time", 1e-3, "s", 0, 1e3, "ODE form (cvode, arkode): fluidity relaxation time t_g", "flow_model.hpp", true)
       .real("continuum.wall_v_reg", 1e-5, "m s^-1", 0, 1,

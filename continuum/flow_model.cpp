@@ -4,9 +4,6 @@
 #include <numbers>
 #include <sstream>
 
-#include <Eigen/Sparse>
-#include <Eigen/SparseLU>
-
 #include "continuum/feeding.hpp"
 #include "core/errors.hpp"
 #include "core/params.hpp"
@@ -67,7 +64,8 @@ void validate(const FlowSpec& s) {
   require_resolvable_modulus(s);
   if (!(s.t_g > 0)) bad("continuum.relax_time", s.t_g, "must be > 0");
   if (!(s.v_reg > 0)) bad("continuum.wall_v_reg", s.v_reg, "must be > 0");
-  if (s.rheology == Rheology::MuI && !(s.mi.mu_2 > s.mi.mu_s)) bad("continuum.mui.mu_2", s.mi.mu_2, "must exceed continuum.mui.mu_s");
+  if (!s.rheology) throw InputError("continuum.rheology: the flow spec has no rheology");
+  s.rheology->validate();
   if (!(s.feed_rate >= 0) || !std::isfinite(s.feed_rate)) bad("continuum.feed_rate", s.feed_rate, "must be >= 0");
   if (s.feeding() && s.tilt_rate != 0)
     bad("continuum.tilt_rate", s.tilt_rate * 180 / std::numbers::pi, "feeding drives the slope itself: set the tilt rate to 0 or continuum.feed_rate = 0");
@@ -76,11 +74,7 @@ void validate(const FlowSpec& s) {
 
 FlowSpec flow_from_params(const Params& p) {
   FlowSpec s;
-  s.rheology = p.choice("continuum.rheology") == "mu_i" ? Rheology::MuI : Rheology::Nonlocal;
-  s.fl.mu_s = p.real("continuum.fluidity.mu_s");
-  s.fl.b = p.real("continuum.fluidity.b");
-  s.fl.A = p.real("continuum.fluidity.A");
-  s.mi = {p.real("continuum.mui.mu_s"), p.real("continuum.mui.mu_2"), p.real("continuum.mui.I0")};
+  s.rheology = rheology_from_params(p);
   s.col = column_from_params(p);
   s.hold = s.col;
   // Flowing walls slide: the regularised Coulomb wall friction is the full mu_w sigma_w whatever part of it the
@@ -106,13 +100,6 @@ FlowSpec flow_from_params(const Params& p) {
   return s;
 }
 
-namespace {
-double local_g(const FlowSpec& s, double mu, double p) {
-  return s.rheology == Rheology::Nonlocal ? slip::local_fluidity(s.fl, mu, p, s.col.rho, s.col.d)
-                                          : slip::mui_fluidity(s.mi, mu, p, s.col.rho, s.col.d);
-}
-}  // namespace
-
 void flow_rhs(const FlowSpec& s, double t, const double* y, long gs, long xs, long xm, double* f, double Hdot, bool held) {
   const long N = s.cells;
   const double a = s.alpha(t), dz = s.dz(), G = s.modulus, td = s.damping_time();
@@ -137,7 +124,6 @@ void flow_rhs(const FlowSpec& s, double t, const double* y, long gs, long xs, lo
     maxwell = gd - gf * tau / pf;
     return tau + td * G * maxwell;
   };
-  const double A2 = s.fl.A * s.fl.A * s.col.d * s.col.d / (dz * dz);
   for (long i = xs; i < xs + xm; ++i) {
     double* fi = f + kDof * (i - xs);
     double rate_i = 0, rate_up = 0;
@@ -158,13 +144,8 @@ void flow_rhs(const FlowSpec& s, double t, const double* y, long gs, long xs, lo
     const double pc = s.pressure(zc, a);
     const double mu = std::fabs(tau_c) / pc;
     const double g = Y(i, kG);
-    if (s.rheology == Rheology::Nonlocal) {
-      const double gu = i == 0 ? g : Y(i - 1, kG);
-      const double gl = i == N - 1 ? g : Y(i + 1, kG);
-      fi[kG] = A2 * (gu - 2 * g + gl) - slip::yield_distance(s.fl, mu) * (g - (held ? 0.0 : local_g(s, mu, pc)));
-    } else {
-      fi[kG] = (held ? 0.0 : local_g(s, mu, pc)) - g;
-    }
+    const FluidityCell cell{mu, pc, g, i == 0 ? g : Y(i - 1, kG), i == N - 1 ? g : Y(i + 1, kG), s.col.rho, s.col.d, dz, held};
+    fi[kG] = s.rheology->fluidity_residual(cell);
   }
 }
 
@@ -175,30 +156,6 @@ void flow_mass(const FlowSpec& s, long xs, long xm, bool dae, double* m) {
     m[kDof * i + kG] = dae ? 0.0 : s.t_g;
   }
   (void)xs;
-}
-
-std::vector<double> solve_fluidity(const slip::FluidityConstants& k, double d, double rho_s, double dz,
-                                   const std::vector<double>& mu, const std::vector<double>& p) {
-  const int n = static_cast<int>(mu.size());
-  if (n < 2 || p.size() != mu.size()) throw InputError("solve_fluidity: need >= 2 cells and matching mu, p");
-  const double A2 = k.A * k.A * d * d / (dz * dz);
-  std::vector<Eigen::Triplet<double>> t;
-  Eigen::VectorXd rhs(n);
-  for (int i = 0; i < n; ++i) {
-    const double dm = slip::yield_distance(k, mu[i]);
-    const int nb = (i > 0) + (i < n - 1);  // Neumann ends: the mirrored neighbour cancels
-    t.emplace_back(i, i, -A2 * nb - dm);
-    if (i > 0) t.emplace_back(i, i - 1, A2);
-    if (i < n - 1) t.emplace_back(i, i + 1, A2);
-    rhs[i] = -dm * slip::local_fluidity(k, mu[i], p[i], rho_s, d);
-  }
-  Eigen::SparseMatrix<double> A(n, n);
-  A.setFromTriplets(t.begin(), t.end());
-  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
-  lu.compute(A);
-  if (lu.info() != Eigen::Success) throw RunError("solve_fluidity: sparse LU failed");
-  const Eigen::VectorXd g = lu.solve(rhs);
-  return {g.data(), g.data() + n};
 }
 
 namespace {
@@ -221,10 +178,7 @@ void static_fields(const FlowSpec& s, double alpha, bool walls, std::vector<doub
   }
 }
 std::vector<double> fluidity_of(const FlowSpec& s, const std::vector<double>& mu, const std::vector<double>& pc) {
-  if (s.rheology == Rheology::Nonlocal) return solve_fluidity(s.fl, s.col.d, s.col.rho, s.dz(), mu, pc);
-  std::vector<double> g(mu.size());
-  for (std::size_t i = 0; i < mu.size(); ++i) g[i] = local_g(s, mu[i], pc[i]);
-  return g;
+  return s.rheology->fluidity(mu, pc, s.col.rho, s.col.d, s.dz());
 }
 }  // namespace
 

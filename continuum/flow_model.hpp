@@ -3,8 +3,8 @@
 // Equations (z = depth from the free surface, v = downslope velocity, gamma_dot = -dv/dz):
 //   momentum      phi rho dv/dt = -d(tau + t_d dtau/dt)/dz + phi rho g sin a - w(z) v / sqrt(v^2 + v_reg^2)
 //   stress        (1/G) dtau/dt = gamma_dot - g tau / p                (elasto-viscoplastic, Maxwell form)
-//   fluidity      nonlocal: A^2 d^2 d2g/dz2 = |mu - mu_s| (g - g_loc(mu, p)),  mu = |tau| / p
-//                 local mu(I): g = gamma_dot(mu) / mu
+//   fluidity      F(g; mu, p) = 0 of the rheology (continuum/rheology.hpp),  mu = |tau| / p; e.g.
+//                 nonlocal: A^2 d^2 d2g/dz2 = |mu - mu_s| (g - g_loc(mu, p)); local mu(I): g = gamma_dot(mu) / mu
 //   p = sigma_n + c(sigma_n)/mu_s (cohesion added to the yield stress), sigma_n and the wall resistance
 //   density w(z) as in column_static.hpp.
 // Why the elastic stress: with tau algebraic (G -> oo) a column at rest has no consistent state once it is
@@ -24,18 +24,16 @@
 // second-order in dz where the fields are smooth; the steady velocity is then a midpoint-rule integral of
 // gamma_dot, O(dz^2) (O(dz^1.5) for cohesionless Bagnold flow, whose gamma_dot ~ sqrt(z) is singular at the surface).
 // DAE form (IDA): v, tau differential, g algebraic. ODE form (CVODE, ARKODE): the fluidity relaxes,
-// t_g dg/dt = A^2 d^2 g'' - |mu - mu_s| (g - g_loc)  (local law: t_g dg/dt = g_loc - g).
+// t_g dg/dt = F (nonlocal: A^2 d^2 g'' - |mu - mu_s| (g - g_loc); local law: g_loc - g).
 #pragma once
 #include <cmath>
 #include <string>
 #include <vector>
 
 #include "continuum/column_static.hpp"
-#include "slipmodel/rheology_fluidity.hpp"
+#include "continuum/rheology.hpp"
 
 namespace magpile::continuum {
-
-enum class Rheology { Nonlocal, MuI };
 
 struct FlowSpec {
   ColumnSpec col;  // col.mu is the rheology's mu_s, and the cohesion law is built with it
@@ -45,9 +43,7 @@ struct FlowSpec {
   // (mu_start > mu_stop, Pouliquen) that turns a slow drive into stick-slip cycles between alpha_m and alpha_r.
   ColumnSpec hold;
   bool static_hold = false;
-  Rheology rheology = Rheology::Nonlocal;
-  slip::FluidityConstants fl;
-  slip::MuIConstants mi;
+  RheologyPtr rheology = default_rheology();  // the flow law, with its constants
   double alpha0 = 0.5;     // rad
   double tilt_rate = 0.0;  // rad/s
   int cells = 100;
@@ -61,7 +57,7 @@ struct FlowSpec {
   double feed_lever = 0;     // m, distance of the column from the heap's foot
   double feed_upstream = 0;  // m, heap area upstream of the column per unit height
 
-  double mu_yield() const { return rheology == Rheology::Nonlocal ? fl.mu_s : mi.mu_s; }
+  double mu_yield() const { return rheology->mu_s(); }
   double alpha(double t) const { return alpha0 + tilt_rate * t; }
   bool feeding() const { return feed_rate > 0; }
   double alpha_at(double t, double H) const { return feeding() ? std::atan(H / feed_lever) : alpha(t); }
@@ -91,11 +87,6 @@ void flow_rhs(const FlowSpec& s, double t, const double* y, long gs, long xs, lo
               bool held = false);
 // Diagonal of M for the owned cells; dae: the fluidity row has M = 0.
 void flow_mass(const FlowSpec& s, long xs, long xm, bool dae, double* m);
-
-// Fluidity of the nonlocal model for a given mu(z_i), p(z_i) on the cell grid (dg/dz = 0 at both ends):
-// a linear tridiagonal problem, solved with Eigen's sparse LU.
-std::vector<double> solve_fluidity(const slip::FluidityConstants& k, double d, double rho_s, double dz,
-                                   const std::vector<double>& mu, const std::vector<double>& p);
 
 // The steady flow on the same grid at tilt alpha (walls fully mobilised where the column moves):
 // tau from the flux balance, g from the rheology, v by integrating gamma_dot up from the base.

@@ -13,6 +13,8 @@
 #include <mpi.h>
 
 #include "continuum/flow_solver.hpp"
+#include "continuum/rheology_mui.hpp"
+#include "continuum/rheology_nonlocal.hpp"
 #include "core/errors.hpp"
 
 using namespace magpile;
@@ -20,12 +22,14 @@ using namespace magpile::continuum;
 
 namespace {
 constexpr double kDeg = std::numbers::pi / 180;
+const slip::MuIConstants kMuI;             // Jop et al.'s glass beads, the mu(I) law's defaults
+const slip::FluidityConstants kFluidity;  // Henann & Kamrin's, the default FlowSpec's law
 
 FlowSpec mui_column(double H_d, int cells, double c0 = 0) {
   FlowSpec s;
-  s.rheology = Rheology::MuI;
+  s.rheology = std::make_shared<MuIRheology>(kMuI);
   s.col.H = H_d * s.col.d;
-  s.col.mu = s.mi.mu_s;
+  s.col.mu = kMuI.mu_s;
   s.col.cohesion = slip::affine_law(c0, 0.0);
   s.alpha0 = 25 * kDeg;
   s.cells = cells;
@@ -38,10 +42,10 @@ std::vector<double> reference_velocity(const FlowSpec& s, const std::vector<doub
   auto gd = [&](double x) {
     const double p = s.pressure(x, s.alpha0);
     const double mu = s.col.shear(x, s.alpha0) / p;
-    return slip::inertial_number(s.mi, mu) * std::sqrt(p / s.col.rho) / s.col.d;
+    return slip::inertial_number(kMuI, mu) * std::sqrt(p / s.col.rho) / s.col.d;
   };
-  const double k = s.col.unit_stress(), c = s.col.cohesion.c0 / s.mi.mu_s;
-  const double zy = c / (k * (std::sin(s.alpha0) - s.mi.mu_s * std::cos(s.alpha0)));
+  const double k = s.col.unit_stress(), c = s.col.cohesion.c0 / kMuI.mu_s;
+  const double zy = c / (k * (std::sin(s.alpha0) - kMuI.mu_s * std::cos(s.alpha0)));
   using GK = boost::math::quadrature::gauss_kronrod<double, 31>;
   auto integral = [&](double a, double b) {
     if (zy > a && zy < b) return GK::integrate(gd, a, zy, 10, 1e-14) + GK::integrate(gd, zy, b, 10, 1e-14);
@@ -72,14 +76,14 @@ double max_rel_error(const FlowSpec& s) {
 TEST_CASE("steady mu(I) flow on an incline is the Bagnold profile", "[continuum]") {
   const FlowSpec s = mui_column(10, 400);
   const auto pr = steady_profile(s, s.alpha0);
-  const double I = slip::inertial_number(s.mi, std::tan(s.alpha0));
+  const double I = slip::inertial_number(kMuI, std::tan(s.alpha0));
   const double k = 2.0 / 3.0 * I / s.col.d * std::sqrt(s.col.phi * s.col.g * std::cos(s.alpha0));
   for (int i = 0; i < s.cells; i += 37) {
     const double z = pr.z_cell[i];
     CHECK(pr.v[i] == Approx(k * (std::pow(s.col.H, 1.5) - std::pow(z, 1.5))).epsilon(2e-3));
   }
   // I is uniform: mu = tan(alpha) at every depth.
-  CHECK(slip::mu_of_I(s.mi, I) == Approx(std::tan(s.alpha0)).epsilon(1e-12));
+  CHECK(slip::mu_of_I(kMuI, I) == Approx(std::tan(s.alpha0)).epsilon(1e-12));
 }
 
 TEST_CASE("grid convergence: O(dz^2) with cohesion, O(dz^1.5) for cohesionless Bagnold flow", "[continuum]") {
@@ -155,8 +159,8 @@ TEST_CASE("SUNDIALS integrators relax to the steady profile", "[continuum]") {
 
 TEST_CASE("failure onset under a slow tilt at the closed-form time and depth", "[continuum]") {
   FlowSpec s;  // nonlocal fluidity, magnetic cohesion R = 2
-  s.col.mu = s.fl.mu_s;
-  s.col.cohesion = slip::magnetic_law(s.fl.mu_s, 2.0, 0.4, s.col.phi, s.col.rho, s.col.g, s.col.d);
+  s.col.mu = kFluidity.mu_s;
+  s.col.cohesion = slip::magnetic_law(kFluidity.mu_s, 2.0, 0.4, s.col.phi, s.col.rho, s.col.g, s.col.d);
   s.cells = 40;
   s.alpha0 = 20 * kDeg;
   s.tilt_rate = 10 * kDeg;
@@ -182,7 +186,7 @@ TEST_CASE("failure onset under a slow tilt at the closed-form time and depth", "
   const double zk = 19 * s.col.d;
   CHECK(front->depth == Approx(zk));
   double a = ay;
-  for (int i = 0; i < 100; ++i) a = std::atan(s.fl.mu_s + s.col.cohesion.c0 / (s.col.unit_stress() * std::cos(a) * zk));
+  for (int i = 0; i < 100; ++i) a = std::atan(kFluidity.mu_s + s.col.cohesion.c0 / (s.col.unit_stress() * std::cos(a) * zk));
   CHECK(front->alpha == Approx(a).epsilon(5e-3));
 }
 

@@ -18,6 +18,7 @@
 #include <boost/math/tools/minima.hpp>
 
 #include "continuum/continuum_params.hpp"
+#include "continuum/rheology_mui.hpp"
 #include "continuum/flow_model.hpp"
 #include "core/common_params.hpp"
 #include "core/errors.hpp"
@@ -29,6 +30,7 @@ using namespace magpile::continuum;
 
 namespace {
 using magpile::continuum::testing::schema;
+const slip::MuIConstants kMuI;  // Jop et al.'s glass beads, the mu(I) law's defaults
 ColumnSpec column_3d(std::vector<std::string> sets) {
   std::vector<std::string> base{"sim.dimension=3", "walls.model=none"};
   base.insert(base.end(), sets.begin(), sets.end());
@@ -71,16 +73,16 @@ TEST_CASE("3D sidewalls with magnetic cohesion in a narrow box: interior failure
 
 TEST_CASE("3D sidewalls: steady mu(I) heap flow confined to z_h = W (tan a - mu_s) / (mu_w K)", "[continuum][walls3d]") {
   FlowSpec s;
-  s.rheology = Rheology::MuI;
+  s.rheology = std::make_shared<MuIRheology>(kMuI);
   s.col.dimension = 3;
   s.col.walls.width = 8e-3;
   s.col.walls.mu_w = 0.3;
-  s.col.mu = s.mi.mu_s;
+  s.col.mu = kMuI.mu_s;
   s.col.cohesion = slip::affine_law(0, 0);
   s.alpha0 = 25 * std::numbers::pi / 180;
   s.cells = 400;
   const double W = s.col.walls.width, mw = s.col.walls.mu_w;
-  const double zh = W * (std::tan(s.alpha0) - s.mi.mu_s) / mw;
+  const double zh = W * (std::tan(s.alpha0) - kMuI.mu_s) / mw;
   const auto pr = steady_profile(s, s.alpha0);
   for (int i = 0; i < s.cells; ++i) {
     if (pr.z_cell[i] > zh + s.dz()) CHECK(pr.v[i] == 0.0);
@@ -89,7 +91,7 @@ TEST_CASE("3D sidewalls: steady mu(I) heap flow confined to z_h = W (tan a - mu_
   // Surface speed: int_0^{z_h} gamma_dot dz with mu(z) = tan a - mu_w z / W, gamma_dot = I(mu) sqrt(p / rho) / d.
   auto gd = [&](double z) {
     const double p = s.col.unit_stress() * z * std::cos(s.alpha0);
-    return slip::inertial_number(s.mi, std::tan(s.alpha0) - mw * z / W) * std::sqrt(p / s.col.rho) / s.col.d;
+    return slip::inertial_number(kMuI, std::tan(s.alpha0) - mw * z / W) * std::sqrt(p / s.col.rho) / s.col.d;
   };
   const double v0 = boost::math::quadrature::gauss_kronrod<double, 31>::integrate(gd, 0.0, zh, 10, 1e-12);
   CHECK(pr.v[0] == Approx(v0).epsilon(5e-3));  // midpoint rule on the sqrt(z) surface singularity: O(dz^1.5)
