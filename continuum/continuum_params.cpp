@@ -1,5 +1,6 @@
 #include "continuum/continuum_params.hpp"
 
+#include "continuum/integrator.hpp"
 #include "continuum/rheology.hpp"
 
 namespace magpile::continuum {
@@ -14,6 +15,11 @@ std::string rheology_sources() {
   std::string src;
   for (const auto& r : rheologies()) src += (src.empty() ? "" : "; ") + r.source;
   return src;
+}
+std::string integrator_doc() {
+  std::string doc = "SUNDIALS integrator:";
+  for (const auto& e : integrators()) doc += (doc.back() == ':' ? " " : ", ") + e.name + " (" + e.doc + ")";
+  return doc;
 }
 }  // namespace
 
@@ -74,8 +80,8 @@ void declare_continuum_parameters(ParamSchema& s) {
             "velocity regularising the wall friction sign (smaller is stiffer; alpha_r with walls depends on it)", "flow_model.hpp", true)
       // Discretisation and solver.
       .integer("continuum.cells", 200, 2, 1e7, "finite volumes in depth", "flow_model.hpp")
-      .choice("continuum.integrator", "ida", {"ida", "cvode", "arkode"}, "SUNDIALS integrator: ida (DAE), cvode (BDF), arkode (DIRK)", "")
-      .choice("continuum.linear_solver", "spgmr", {"spgmr", "spfgmr", "spbcgs", "sptfqmr"}, "SUNDIALS Krylov solver", "")
+      .choice("continuum.integrator", integrator_names().front(), integrator_names(), integrator_doc(), "")
+      .choice("continuum.linear_solver", linear_solver_names().front(), linear_solver_names(), "SUNDIALS Krylov solver", "")
       .real("continuum.rtol", 1e-8, "1", 0, 1,
             "relative tolerance (front-crossing events can be missed above ~1e-7)", "", true)
       .real("continuum.atol", 1e-10, "1", 0, 1, "absolute tolerance, in units of sqrt(g d), phi rho g d and sqrt(g/d)", "", true)

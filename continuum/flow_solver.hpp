@@ -3,7 +3,8 @@
 //   integrator "ida":    the DAE form (v, tau differential; the elliptic fluidity equation algebraic),
 //                        consistent initial fluidity from IDACalcIC;
 //   integrator "cvode":  the ODE (relaxation) form with BDF;
-//   integrator "arkode": the same ODE form with ARKStep's implicit (DIRK) methods.
+//   integrator "arkode": the same ODE form with ARKStep's implicit (DIRK) methods
+// (one class each behind continuum/integrator.hpp, chosen at run time by name).
 // Newton iterations with a Krylov solver (spgmr, spfgmr, spbcgs, sptfqmr) preconditioned by the block-Jacobi
 // exact local Jacobian. Root-finding records events: failure onset / restabilisation (the smallest margin
 // mu_s - |tau|/p over the faces crosses zero), arrest / motion onset (max |v| crosses v_arrest), and the
@@ -21,8 +22,8 @@
 namespace magpile::continuum {
 
 struct SolverOptions {
-  std::string integrator = "ida";       // ida | cvode | arkode
-  std::string linear_solver = "spgmr";  // spgmr | spfgmr | spbcgs | sptfqmr
+  std::string integrator = "ida";       // a name of integrators() (integrator.hpp): ida | cvode | arkode
+  std::string linear_solver = "spgmr";  // a name of linear_solver_names(): spgmr | spfgmr | spbcgs | sptfqmr
   double rtol = 1e-8;
   double atol = 1e-10;  // scaled by sqrt(g d), phi rho g d and sqrt(g/d) for v, tau and g
   long max_steps = 100000;
@@ -58,8 +59,6 @@ struct FlowResult {
 };
 
 void validate(const SolverOptions& o);
-// The SUNDIALS counters of an integrator memory (flow_stats.cpp); jac_evals and wall_s are the caller's.
-void collect_stats(void* mem, const std::string& integrator, bool roots, SolverStats& s);
 // Collective over PETSC_COMM_WORLD; profiles are complete on rank 0. init: optional kDof-interleaved
 // initial state (default: rest_state at alpha0); when feeding, the initial height col.H follows it.
 FlowResult run_flow(const FlowSpec& spec, const SolverOptions& opts, const std::vector<double>* init = nullptr);

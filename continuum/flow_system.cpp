@@ -64,6 +64,15 @@ Vec FlowSystem::create_global() const {
   return v;
 }
 
+void FlowSystem::fill_owned(Vec v, const std::function<double(long cell, int dof)>& value) const {
+  PetscScalar* a = nullptr;
+  check(VecGetArray(v, &a), "VecGetArray", Lib::Petsc);
+  for (long i = 0; i < xm_; ++i)
+    for (int q = 0; q < kDof; ++q) a[kDof * i + q] = value(xs_ + i, q);
+  if (owns_h_) a[kDof * xm_] = value(spec_.cells, 0);
+  check(VecRestoreArray(v, &a), "VecRestoreArray", Lib::Petsc);
+}
+
 double FlowSystem::height(Vec global) const {
   if (!spec_.feeding()) return spec_.col.H;
   double H = 0;

@@ -11,6 +11,7 @@
 // linear in v); its column is differenced on the last rank and dropped elsewhere, and the advection speed
 // dH/dt is frozen within the preconditioner (a rank-one coupling the Krylov iterations recover).
 #pragma once
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -36,6 +37,9 @@ class FlowSystem {
   long owned_size() const { return kDof * xm_ + (owns_h_ ? 1 : 0); }
 
   Vec create_global() const;
+  // Sets the owned part of a global vector to value(cell, dof); the height unknown of a feeding run is
+  // value(cells, 0).
+  void fill_owned(Vec v, const std::function<double(long cell, int dof)>& value) const;
   // Ghosted copy of a global vector (values of cells gxs .. gxs + gxm - 1); returns the column height H
   // (the unknown when feeding, else spec().col.H) on every rank.
   double ghosted(Vec global, std::vector<double>& yg) const;
