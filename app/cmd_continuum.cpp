@@ -57,7 +57,7 @@ void run_sweep(const Opts& o) {
   Params params = resolve(o.p);
   const auto Rs = cont::parse_range(o.R_range, "--R");
   check_output(o);
-  const auto s = cont::sweep_R(params, Rs, o.dynamic, "sweep-R --dynamic");
+  const auto s = continuum::sweep_R(params, Rs, o.dynamic, "sweep-R --dynamic");
   if (o.output) {
     H5Writer w(*o.output, "continuum.sweep_R", &params);
     cont::write_sweep(w, s, o.dynamic);
@@ -76,7 +76,7 @@ void run_sweep(const Opts& o) {
 void run_flow_cmd(const Opts& o) {
   const Params params = resolve(o.p);
   check_output(o);
-  const auto fr = cont::run_flow(params, !o.quiet);
+  const auto fr = continuum::run_flow(params, !o.quiet);
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   if (rank != 0) return;

@@ -37,7 +37,7 @@ void run_slip(const SlipOpts& o) {
   const auto c = continuum::column_from_params(params);
   const double alpha = params.real("continuum.alpha") / kDeg;
   const auto st = cont::static_summary(c, params, alpha);
-  const auto fr = cont::run_flow(params, !o.quiet, times);
+  const auto fr = continuum::run_flow(params, !o.quiet, times);
   // alpha_r: the arrests of the stick-slip cycles when the run has them, else a slowly lowered steady flow.
   const auto fj_all = cont::flow_summary(fr);  // rank-0 data; evaluated on every rank for the collective below
   double alpha_r = std::nan("");
@@ -47,11 +47,11 @@ void run_slip(const SlipOpts& o) {
     for (const auto& cy : fj_all["cycles"]) sum += cy["alpha_r_deg"].get<double>();
     alpha_r = sum / static_cast<double>(fj_all["cycles"].size());
   } else {
-    alpha_r = cont::dynamic_repose_angle(params, "slip");
+    alpha_r = continuum::dynamic_repose_angle(params, "slip");
     alpha_r_from = "lowered steady flow";
   }
-  cont::SweepResult sw;
-  if (o.sweep) sw = cont::sweep_R(params, Rs, true, "slip --sweep");
+  continuum::SweepResult sw;
+  if (o.sweep) sw = continuum::sweep_R(params, Rs, true, "slip --sweep");
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   if (rank != 0) return;

@@ -1,13 +1,9 @@
 #include "app/continuum_report.hpp"
 
 #include <cmath>
-#include <iostream>
 #include <sstream>
 
-#include <mpi.h>
-
 #include "continuum/feeding.hpp"
-#include "continuum/petsc_session.hpp"
 #include "core/errors.hpp"
 
 namespace magpile::app::cont {
@@ -89,76 +85,6 @@ std::vector<double> parse_times(const std::string& s, const std::string& what) {
   }
   if (t.empty()) throw InputError(what + " '" + s + "': no times");
   return t;
-}
-
-continuum::SolverOptions solver_options(const Params& params) {
-  continuum::SolverOptions so;
-  so.integrator = params.choice("continuum.integrator");
-  so.linear_solver = params.choice("continuum.linear_solver");
-  so.rtol = params.real("continuum.rtol");
-  so.atol = params.real("continuum.atol");
-  so.t_end = params.real("continuum.t_end");
-  so.outputs = static_cast<int>(params.integer("continuum.outputs"));
-  so.max_steps = params.integer("continuum.max_steps");
-  so.v_arrest = params.real("continuum.v_arrest");
-  return so;
-}
-
-std::vector<double> steady_state(const continuum::FlowSpec& spec) {
-  const auto st0 = continuum::steady_profile(spec, spec.alpha0);
-  std::vector<double> y0(continuum::kDof * spec.cells, 0.0);
-  for (int i = 0; i < spec.cells; ++i) {
-    y0[continuum::kDof * i + continuum::kV] = st0.v[i];
-    y0[continuum::kDof * i + continuum::kTau] = st0.tau[i];
-    y0[continuum::kDof * i + continuum::kG] = st0.g[i];
-  }
-  return y0;
-}
-
-double dynamic_repose_angle(const Params& params, const std::string& who) {
-  auto spec = continuum::flow_from_params(params);
-  spec.feed_rate = 0;
-  spec.static_hold = false;
-  auto yield = spec.col;
-  yield.min_depth = 0;
-  const double ay = continuum::max_stable_angle(yield).alpha_max;
-  spec.alpha0 = ay + 2.0 / kDeg;
-  spec.tilt_rate = spec.tilt_rate < 0 ? spec.tilt_rate : -1.0 / kDeg;
-  auto so = solver_options(params);
-  so.t_end = (10.0 / kDeg) / -spec.tilt_rate;
-  so.outputs = 1;
-  const auto y0 = steady_state(spec);
-  try {
-    const auto res = continuum::run_flow(spec, so, &y0);
-    for (const auto& e : res.events)
-      if (e.kind == "arrest") return e.alpha * kDeg;
-  } catch (const RunError& e) {
-    std::cerr << who << ": R = " << params.real("magnet.R") << ": " << e.what() << "\n";
-    return std::nan("");
-  }
-  std::cerr << who << ": R = " << params.real("magnet.R") << ": no arrest within 10 degrees below the yield angle\n";
-  return std::nan("");
-}
-
-double fit_slope(const std::vector<double>& x, const std::vector<double>& y) {
-  if (x.size() < 2) return 0.0;
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  const double n = static_cast<double>(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) { sx += x[i]; sy += y[i]; sxx += x[i] * x[i]; sxy += x[i] * y[i]; }
-  return (sxy - sx * sy / n) / (sxx - sx * sx / n);
-}
-
-FlowRun run_flow(const Params& params, bool progress, const std::vector<double>& times) {
-  FlowRun fr;
-  fr.spec = continuum::flow_from_params(params);
-  fr.so = solver_options(params);
-  fr.so.progress = progress;
-  fr.so.output_times = times;
-  continuum::ensure_petsc();
-  std::vector<double> y0;
-  if (params.choice("continuum.initial") == "steady") y0 = steady_state(fr.spec);
-  fr.res = continuum::run_flow(fr.spec, fr.so, y0.empty() ? nullptr : &y0);
-  return fr;
 }
 
 nlohmann::json flow_summary(const FlowRun& fr) {
@@ -279,32 +205,6 @@ void write_flow(H5Writer& w, const FlowRun& fr, const nlohmann::json& j) {
   w.group("/solver");
   for (const auto& [k, val] : j["stats"].items())
     w.attr("/solver", k, val.is_number_integer() ? static_cast<double>(val.get<long>()) : val.get<double>());
-}
-
-SweepResult sweep_R(Params params, const std::vector<double>& Rs, bool dynamic, const std::string& who) {
-  SweepResult s;
-  s.R = Rs;
-  if (dynamic) continuum::ensure_petsc();
-  const bool fed = params.real("continuum.feed_rate") > 0 && params.boolean("continuum.static_hold");
-  s.alpha_r_method = fed ? "first stick-slip cycle" : "lowered steady flow";
-  for (double R : Rs) {
-    params.set_value("magnet.R", R, "--R");
-    const auto c = continuum::column_from_params(params);
-    const auto lim = continuum::max_stable_angle(c);
-    s.alpha_max.push_back(lim.alpha_max * kDeg);
-    s.failure_depth.push_back(lim.failure_depth);
-    if (!dynamic) continue;
-    if (!fed) {
-      s.alpha_r.push_back(dynamic_repose_angle(params, who));
-      continue;
-    }
-    const auto cycles = continuum::stick_slip_cycles(run_flow(params, false).res.events);
-    if (cycles.empty()) std::cerr << who << ": R = " << R << ": no stick-slip cycle within continuum.t_end\n";
-    s.alpha_r.push_back(cycles.empty() ? std::nan("") : cycles.front().alpha_r * kDeg);
-  }
-  s.dalpha_dR = fit_slope(Rs, s.alpha_max);
-  if (dynamic) s.dalpha_r_dR = fit_slope(Rs, s.alpha_r);
-  return s;
 }
 
 nlohmann::json sweep_json(const SweepResult& s, bool dynamic) {

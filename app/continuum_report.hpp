@@ -1,6 +1,6 @@
 // What `magpile continuum ...` and `magpile slip` share (app/cmd_continuum.cpp, app/cmd_slip.cpp): the static
-// summary, the flow run from parameters with its JSON summary and HDF5 groups, the R sweep. One writer per
-// group, so both commands write the layout docs/hdf5-schema.md describes.
+// summary, the JSON summary and HDF5 groups of a flow run and of the R sweep (the procedures themselves are
+// continuum/procedures.hpp). One writer per group, so both commands write the layout docs/hdf5-schema.md describes.
 #pragma once
 #include <string>
 #include <vector>
@@ -9,6 +9,7 @@
 
 #include "continuum/column_static.hpp"
 #include "continuum/flow_solver.hpp"
+#include "continuum/procedures.hpp"
 #include "core/h5.hpp"
 #include "core/params.hpp"
 
@@ -26,33 +27,14 @@ std::vector<double> parse_range(const std::string& s, const std::string& what);
 // Comma-separated increasing times (s) (InputError naming `what` otherwise).
 std::vector<double> parse_times(const std::string& s, const std::string& what);
 
-continuum::SolverOptions solver_options(const Params& params);
-std::vector<double> steady_state(const continuum::FlowSpec& spec);
-// Arrest angle of a steady flow started 2 deg above the yield angle and lowered at continuum.tilt_rate
-// (default -1 deg/s), feeding off; NaN (with a note on stderr) if it does not arrest within 10 deg.
-double dynamic_repose_angle(const Params& params, const std::string& who);
-double fit_slope(const std::vector<double>& x, const std::vector<double>& y);  // least squares
+using continuum::FlowRun;
+using continuum::SweepResult;
 
-struct FlowRun {
-  continuum::FlowSpec spec;
-  continuum::SolverOptions so;
-  continuum::FlowResult res;
-};
-// Collective; times: if not empty, the profile output times.
-FlowRun run_flow(const Params& params, bool progress, const std::vector<double>& times = {});
 // JSON summary of a run (rank 0): surface speed, shear depths, lambda, events, stick-slip cycles, statistics.
 nlohmann::json flow_summary(const FlowRun& fr);
 // /flow, /events, /cycles (when there are any) and /solver.
 void write_flow(H5Writer& w, const FlowRun& fr, const nlohmann::json& summary);
 
-struct SweepResult {
-  std::vector<double> R, alpha_max, failure_depth, alpha_r;
-  double dalpha_dR = 0, dalpha_r_dR = 0;
-  std::string alpha_r_method;  // "first stick-slip cycle" (fed, held column) or "lowered steady flow"
-};
-// dynamic: alpha_r(R) too — from the first stick-slip cycle of the same flow run at each R when the
-// parameters feed a held column (NaN if none within continuum.t_end), else dynamic_repose_angle.
-SweepResult sweep_R(Params params, const std::vector<double>& Rs, bool dynamic, const std::string& who);
 nlohmann::json sweep_json(const SweepResult& s, bool dynamic);
 void write_sweep(H5Writer& w, const SweepResult& s, bool dynamic);
 
