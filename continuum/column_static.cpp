@@ -39,32 +39,67 @@ void validate(const ColumnSpec& c) {
           "the thinnest sliding layer must be >= 0 and thinner than the column");
 }
 
-ColumnSpec column_from_params(const Params& p) {
+WallKind wall_kind(const std::string& name) {
+  if (name == "fraction") return WallKind::Fraction;
+  if (name == "drag") return WallKind::Drag;
+  if (name == "none") return WallKind::None;
+  throw InputError("walls.model = " + name + ": valid: none, fraction, drag");
+}
+
+ColumnInputs column_inputs_from_params(const Params& p) {
+  ColumnInputs in;
+  in.phi = p.real("continuum.phi");
+  in.rho = p.real("grain.density");
+  in.g = p.real("gravity.g");
+  in.d = p.real("grain.diameter");
+  in.H = p.real("continuum.height");
+  in.mu = p.real("friction.mu");
+  in.dimension = static_cast<int>(p.integer("sim.dimension"));
+  in.wall_kind = wall_kind(p.choice("walls.model"));
+  in.walls_mu = p.real("walls.mu");
+  in.walls_p = p.real("walls.p");
+  in.walls_beta = p.real("walls.beta");
+  in.width = p.real("container.width");
+  in.janssen_K = p.real("continuum.janssen_K");
+  in.janssen = p.boolean("continuum.janssen");
+  in.wall_mobilisation = p.real("continuum.wall_mobilisation");
+  in.wall_attraction = p.real("continuum.wall_attraction");
+  in.wall_contacts = p.real("continuum.wall_contacts");
+  in.cohesion.kind = slip::cohesion_kind(p.choice("continuum.cohesion"), "continuum.cohesion");
+  in.cohesion.R = p.real("magnet.R");
+  in.cohesion.kappa = p.real("continuum.kappa");
+  in.cohesion.k = p.real("continuum.cohesion_k");
+  in.cohesion.c0 = p.real("continuum.cohesion_c0");
+  in.min_layer = p.real("continuum.min_layer");
+  return in;
+}
+
+ColumnSpec column_from_inputs(const ColumnInputs& in) {
   ColumnSpec c;
-  c.phi = p.real("continuum.phi");
-  c.rho = p.real("grain.density");
-  c.g = p.real("gravity.g");
-  c.d = p.real("grain.diameter");
-  c.H = p.real("continuum.height");
-  c.mu = p.real("friction.mu");
-  c.dimension = static_cast<int>(p.integer("sim.dimension"));
-  const std::string& w = p.choice("walls.model");
-  c.walls.kind = w == "fraction" ? WallKind::Fraction : w == "drag" ? WallKind::Drag : WallKind::None;
-  c.walls.mu_w = p.real("walls.mu");
-  c.walls.p = p.real("walls.p");
-  c.walls.beta = p.real("walls.beta");
-  c.walls.width = c.dimension == 3 ? p.real("container.width") : 0.0;
-  c.walls.janssen_K = p.real("continuum.janssen_K");
-  c.walls.janssen = p.boolean("continuum.janssen");
-  c.walls.mobilised = p.real("continuum.wall_mobilisation");
+  c.phi = in.phi;
+  c.rho = in.rho;
+  c.g = in.g;
+  c.d = in.d;
+  c.H = in.H;
+  c.mu = in.mu;
+  c.dimension = in.dimension;
+  c.walls.kind = in.wall_kind;
+  c.walls.mu_w = in.walls_mu;
+  c.walls.p = in.walls_p;
+  c.walls.beta = in.walls_beta;
+  c.walls.width = c.dimension == 3 ? in.width : 0.0;
+  c.walls.janssen_K = in.janssen_K;
+  c.walls.janssen = in.janssen;
+  c.walls.mobilised = in.wall_mobilisation;
   if (c.dimension == 3)
-    c.walls.suction = wall_suction_stress(p.real("continuum.wall_attraction"), p.real("continuum.wall_contacts"),
-                                          p.real("magnet.R"), c.phi, c.rho, c.g, c.d);
-  c.cohesion = slip::cohesion_law_from_params(p, c.mu, c.phi);
-  c.min_depth = p.real("continuum.min_layer") * c.d;
+    c.walls.suction = wall_suction_stress(in.wall_attraction, in.wall_contacts, in.cohesion.R, c.phi, c.rho, c.g, c.d);
+  c.cohesion = slip::cohesion_law(in.cohesion, c.mu, c.phi, c.rho, c.g, c.d);
+  c.min_depth = in.min_layer * c.d;
   validate(c);
   return c;
 }
+
+ColumnSpec column_from_params(const Params& p) { return column_from_inputs(column_inputs_from_params(p)); }
 
 double ColumnSpec::wall_lambda() const {
   double l = 0;

@@ -50,6 +50,7 @@
 #include <cmath>
 #include <numbers>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "slipmodel/cohesion_laws.hpp"
@@ -103,8 +104,26 @@ struct ColumnSpec {
   double margin_rate(double z, double alpha) const;
 };
 
-// Validates the column (InputError naming the parameter) and builds it from continuum.* and the shared keys.
-ColumnSpec column_from_params(const Params& p);
+// The typed values a column is built from, as the parameters state them (the continuum's own keys and the
+// shared grain, gravity, walls and container keys): the DEM coupling fills it from calibrated values.
+struct ColumnInputs {
+  double phi = 0.55, rho = 7500, g = 9.81, d = 0.8e-3, H = 16e-3, mu = 0.5;  // mu: friction.mu
+  int dimension = 2;
+  WallKind wall_kind = WallKind::None;
+  double walls_mu = 0.5, walls_p = 0, walls_beta = 0;
+  double width = 0;  // container.width, used in 3D
+  double janssen_K = 1;
+  bool janssen = false;
+  double wall_mobilisation = 1, wall_attraction = 0, wall_contacts = 1;  // 3D
+  slip::CohesionInputs cohesion;  // cohesion.R is also the R of the 3D wall suction
+  double min_layer = 1;           // thinnest sliding layer in grain diameters
+};
+ColumnInputs column_inputs_from_params(const Params& p);
+// The name of walls.model as a kind; InputError naming walls.model otherwise.
+WallKind wall_kind(const std::string& name);
+// Validates the column (InputError naming the parameter) and builds it.
+ColumnSpec column_from_inputs(const ColumnInputs& in);
+ColumnSpec column_from_params(const Params& p);  // column_from_inputs(column_inputs_from_params(p))
 void validate(const ColumnSpec& c);
 
 struct MarginProfile {

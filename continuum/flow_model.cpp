@@ -72,33 +72,53 @@ void validate(const FlowSpec& s) {
   if (s.feeding() && !(s.feed_lever > 0 && s.feed_upstream > 0)) bad("continuum.feed_rate", s.feed_rate, "feeding needs the heap geometry (feed_geometry)");
 }
 
-FlowSpec flow_from_params(const Params& p) {
+FlowInputs flow_inputs_from_params(const Params& p) {
+  FlowInputs in;
+  in.column = column_inputs_from_params(p);
+  in.rheology = rheology_from_params(p);
+  in.static_hold = p.boolean("continuum.static_hold");
+  in.alpha_deg = p.real("continuum.alpha");
+  in.tilt_rate_deg = p.real("continuum.tilt_rate");
+  in.cells = static_cast<int>(p.integer("continuum.cells"));
+  in.v_reg = p.real("continuum.wall_v_reg");
+  in.modulus = p.real("continuum.modulus");
+  in.damping_ratio = p.real("continuum.damping_ratio");
+  in.relax_time = p.real("continuum.relax_time");
+  in.feed_rate = p.real("continuum.feed_rate");
+  in.container_length = p.real("container.length");
+  return in;
+}
+
+FlowSpec flow_from_inputs(const FlowInputs& in) {
   FlowSpec s;
-  s.rheology = rheology_from_params(p);
-  s.col = column_from_params(p);
+  s.rheology = in.rheology;
+  s.col = column_from_inputs(in.column);
   s.hold = s.col;
   // Flowing walls slide: the regularised Coulomb wall friction is the full mu_w sigma_w whatever part of it the
   // static column mobilises (continuum.wall_mobilisation is a property of the held state, kept in `hold`).
   s.col.walls.mobilised = 1;
-  s.static_hold = p.boolean("continuum.static_hold");
+  s.static_hold = in.static_hold;
+  if (!s.rheology) throw InputError("continuum.rheology: the flow spec has no rheology");
   s.col.mu = s.mu_yield();
-  s.col.cohesion = slip::cohesion_law_from_params(p, s.col.mu, s.col.phi);
-  s.alpha0 = p.real("continuum.alpha") * std::numbers::pi / 180.0;
-  s.tilt_rate = p.real("continuum.tilt_rate") * std::numbers::pi / 180.0;
-  s.cells = static_cast<int>(p.integer("continuum.cells"));
-  s.v_reg = p.real("continuum.wall_v_reg");
-  s.modulus = p.real("continuum.modulus");
-  s.damping_ratio = p.real("continuum.damping_ratio");
-  s.t_g = p.real("continuum.relax_time");
-  s.feed_rate = p.real("continuum.feed_rate");
+  s.col.cohesion = slip::cohesion_law(in.column.cohesion, s.col.mu, s.col.phi, s.col.rho, s.col.g, s.col.d);
+  s.alpha0 = in.alpha_deg * std::numbers::pi / 180.0;
+  s.tilt_rate = in.tilt_rate_deg * std::numbers::pi / 180.0;
+  s.cells = in.cells;
+  s.v_reg = in.v_reg;
+  s.modulus = in.modulus;
+  s.damping_ratio = in.damping_ratio;
+  s.t_g = in.relax_time;
+  s.feed_rate = in.feed_rate;
   if (s.feeding()) {
-    const auto geo = feed_geometry(s.col.H, s.alpha0, p.real("container.length"));
+    const auto geo = feed_geometry(s.col.H, s.alpha0, in.container_length);
     s.feed_lever = geo.lever;
     s.feed_upstream = geo.upstream;
   }
   validate(s);
   return s;
 }
+
+FlowSpec flow_from_params(const Params& p) { return flow_from_inputs(flow_inputs_from_params(p)); }
 
 void flow_rhs(const FlowSpec& s, double t, const double* y, long gs, long xs, long xm, double* f, double Hdot, bool held) {
   const long N = s.cells;

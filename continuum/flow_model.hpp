@@ -72,7 +72,22 @@ struct FlowSpec {
   double fluidity_scale() const;                  // sqrt(g / d)
 };
 
-FlowSpec flow_from_params(const Params& p);
+// The typed values a flow spec is built from, as the parameters state them (angles in degrees): the DEM
+// coupling fills it from calibrated values.
+struct FlowInputs {
+  ColumnInputs column;  // column.mu is the static friction of the held column (friction.mu)
+  RheologyPtr rheology = default_rheology();
+  bool static_hold = false;
+  double alpha_deg = 25, tilt_rate_deg = 0;  // deg, deg/s
+  int cells = 200;
+  double v_reg = 1e-5, modulus = 1e6, damping_ratio = 1, relax_time = 1e-3;
+  double feed_rate = 0;           // m/s
+  double container_length = 40e-3;  // m: the fed heap's foot (continuum/feeding.hpp)
+};
+FlowInputs flow_inputs_from_params(const Params& p);
+// Validates (InputError naming the parameter) and builds the spec.
+FlowSpec flow_from_inputs(const FlowInputs& in);
+FlowSpec flow_from_params(const Params& p);  // flow_from_inputs(flow_inputs_from_params(p))
 void validate(const FlowSpec& s);
 
 inline constexpr int kDof = 3;  // v, tau, g per cell

@@ -19,14 +19,13 @@ constexpr double kDeg = 180.0 / std::numbers::pi;
 
 }  // namespace
 
-Alongside::Alongside(const Params& p, double mu) : p_(p), mu_(mu) {
+Alongside::Alongside(const Params& p, double mu) : in_(continuum::flow_inputs_from_params(p)), mu_(mu) {
   d_ = p.real("grain.diameter");
   profile_x_ = p.real("observables.profile_x") * p.real("container.length");
   kappa_default_ = p.real("continuum.kappa");
   if (!(mu > 0) || !std::isfinite(mu)) throw InputError("alongside: the bulk friction mu must be positive, got " + std::to_string(mu));
-  p_.set_value("friction.mu", mu, "alongside calibration");
-  p_.set_value("continuum.fluidity.mu_s", mu, "alongside calibration");
-  p_.set_value("continuum.mui.mu_s", mu, "alongside calibration");
+  in_.column.mu = mu;  // the calibration: the bulk friction is the column's and the rheology's mu_s
+  in_.rheology = in_.rheology->with_mu_s(mu);
 }
 
 void Alongside::on_event(const dem::Simulation& sim, const dem::Observer& obs, std::size_t k) {
@@ -47,14 +46,14 @@ void Alongside::on_event(const dem::Simulation& sim, const dem::Observer& obs, s
     r.H = cp.H;
     r.phi = cp.phi;
     if (!(r.H > 4 * d_) || !(r.phi > 0) || !(r.alpha_start_deg > 0)) return;  // no pile (or no slope) at L/4 yet
-    Params p = p_;
-    p.set_value("continuum.height", r.H, "alongside");
-    p.set_value("continuum.phi", std::min(r.phi, 0.999), "alongside");
+    continuum::FlowInputs in = in_;
+    in.column.H = r.H;
+    in.column.phi = std::min(r.phi, 0.999);
     const double kr = probe_.kappa_running();
     r.kappa_measured = std::isfinite(kr) && kr > 0;
     r.kappa = r.kappa_measured ? std::min(kr, 10.0) : kappa_default_;
-    p.set_value("continuum.kappa", r.kappa, "alongside (DEM F_net/F_v so far)");
-    const auto col = continuum::column_from_params(p);
+    in.column.cohesion.kappa = r.kappa;  // the DEM's F_net/F_v so far
+    const auto col = continuum::column_from_inputs(in.column);
     const auto lim = continuum::max_stable_angle(col);
     r.cont_alpha_max_deg = lim.alpha_max * kDeg;
     const double a = r.alpha_start_deg / kDeg;
@@ -65,7 +64,7 @@ void Alongside::on_event(const dem::Simulation& sim, const dem::Observer& obs, s
       r.cont_failure_depth_d = lim.failure_depth / d_;
     }
     if (!lim.holds_everywhere) {
-      const auto spec = continuum::flow_from_params(p);
+      const auto spec = continuum::flow_from_inputs(in);
       const auto prof = continuum::steady_profile(spec, std::max(a, lim.alpha_max) + 0.5 / kDeg);
       std::vector<double> z, v;
       for (std::size_t i = 0; i < prof.z_cell.size(); ++i) { z.push_back(prof.z_cell[i] / d_); v.push_back(prof.v[i]); }

@@ -17,6 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "continuum/flow_model.hpp"
 #include "core/params.hpp"
 #include "coupling/kappa_probe.hpp"
 
@@ -55,7 +56,7 @@ class Alongside {
   const KappaProbe& probe() const { return probe_; }
 
  private:
-  Params p_;
+  continuum::FlowInputs in_;  // the continuum at the calibrated mu; H, phi and kappa set per avalanche
   double mu_, d_, profile_x_, kappa_default_;
   std::vector<AlongsideRecord> rec_;
   std::vector<KappaSample> kap_;

@@ -49,28 +49,30 @@ double data_failure_depth(const ProfileData& p, double max_depth) {
   }
 }
 
-Params continuum_params(const Params& base, const DemRun& run, const Calibration& cal) {
-  Params p = base;
-  const std::string origin = "coupling (from " + run.path + ")";
-  p.set_value("magnet.R", run.R, origin);
-  p.set_value("grain.diameter", run.d, origin);
-  p.set_value("grain.density", run.rho, origin);
-  p.set_value("gravity.g", run.g, origin);
-  p.set_value("walls.model", run.walls, origin);
-  p.set_value("walls.p", run.walls_p, origin);
-  p.set_value("walls.beta", run.walls_beta, origin);
-  p.set_value("walls.mu", run.walls_mu, origin);
-  p.set_value("sim.dimension", static_cast<long long>(run.dimension), origin);
-  p.set_value("container.width", run.width, origin);
+// The continuum of one DEM run: base's own continuum.* values, the run's grains, gravity, walls and
+// container, the calibrated phi and kappa, and the bulk friction mu as both the held column's friction and
+// the rheology's mu_s.
+continuum::FlowInputs continuum_inputs(const continuum::FlowInputs& base, const DemRun& run, const Calibration& cal) {
+  continuum::FlowInputs in = base;
+  auto& c = in.column;
+  c.cohesion.R = run.R;
+  c.d = run.d;
+  c.rho = run.rho;
+  c.g = run.g;
+  c.wall_kind = continuum::wall_kind(run.walls);
+  c.walls_p = run.walls_p;
+  c.walls_beta = run.walls_beta;
+  c.walls_mu = run.walls_mu;
+  c.dimension = run.dimension;
+  c.width = run.width;
   // The continuum's F_a = a_w R m g (continuum/column_static.hpp) with the run's own F_a / F_v.
-  p.set_value("continuum.wall_attraction", std::clamp(run.wall_attraction, -1.0, 1.0), origin);
-  p.set_value("continuum.height", run.surface_height, origin);
-  p.set_value("continuum.phi", cal.phi, origin);
-  p.set_value("continuum.kappa", cal.kappa, origin);
-  p.set_value("friction.mu", cal.mu, origin);
-  p.set_value("continuum.fluidity.mu_s", cal.mu, origin);
-  p.set_value("continuum.mui.mu_s", cal.mu, origin);
-  return p;
+  c.wall_attraction = std::clamp(run.wall_attraction, -1.0, 1.0);
+  c.H = run.surface_height;
+  c.phi = cal.phi;
+  c.cohesion.kappa = cal.kappa;
+  c.mu = cal.mu;
+  in.rheology = in.rheology->with_mu_s(cal.mu);
+  return in;
 }
 
 }  // namespace
@@ -80,14 +82,14 @@ namespace {
 // With walls (2D wall models, or the front/back walls of a 3D box) the continuum's alpha_max at R = 0
 // is atan(mu) plus the walls' share, so mu = tan alpha_r(0) would count the walls twice: mu is the
 // root of alpha_max(mu; R = 0) = alpha_r(0) instead (bisection; alpha_max rises with mu).
-void calibrate_mu_with_walls(const std::vector<DemRun>& runs, const Params& base, Calibration& cal) {
+void calibrate_mu_with_walls(const std::vector<DemRun>& runs, const continuum::FlowInputs& base, Calibration& cal) {
   const auto zero = std::find_if(runs.begin(), runs.end(), [](const DemRun& r) { return r.R == 0; });
   if (zero == runs.end() || (zero->walls == "none" && zero->dimension != 3)) return;
   const double target = std::atan(cal.mu);
   auto alpha_at = [&](double mu) {
     Calibration c = cal;
     c.mu = mu;
-    return continuum::max_stable_angle(continuum::column_from_params(continuum_params(base, *zero, c))).alpha_max;
+    return continuum::max_stable_angle(continuum::column_from_inputs(continuum_inputs(base, *zero, c).column)).alpha_max;
   };
   double lo = 1e-3, hi = cal.mu;
   if (alpha_at(lo) > target) {
@@ -101,69 +103,63 @@ void calibrate_mu_with_walls(const std::vector<DemRun>& runs, const Params& base
   cal.mu = 0.5 * (lo + hi);
 }
 
-}  // namespace
 
-PairedResult compare(const std::vector<DemRun>& runs_in, const Params& base, const PairedOptions& opts) {
-  PairedResult res;
-  res.opts = opts;
-  res.cal = calibrate(runs_in, opts.kappa_default);
-  calibrate_mu_with_walls(runs_in, base, res.cal);
-  auto runs = runs_in;
-  std::sort(runs.begin(), runs.end(), [](const DemRun& a, const DemRun& b) { return a.R < b.R; });
-  for (const auto& run : runs) {
-    res.files.push_back(run.path);
-    PairedPoint pt;
-    pt.R = run.R;
-    pt.H = run.surface_height;
-    pt.H_d = run.surface_height / run.d;
-    pt.dem_alpha = run.alpha_deg;
-    pt.dem_alpha_err = run.alpha_sem_deg;
-    const double window = opts.depth_window * run.surface_height / run.d;
-    std::string no_lambda;
-    if (const auto why = decay_length_of(run.profile, pt.H_d, pt.dem_lambda, pt.dem_lambda_err); !why.empty())
-      no_lambda = "DEM: " + why;
-    for (std::size_t i = 0; i < run.profile.depth.size(); ++i)
-      if (std::isfinite(run.profile.speed[i])) {
-        pt.dem_profile.depth.push_back(run.profile.depth[i]);
-        pt.dem_profile.speed.push_back(run.profile.speed[i]);
-      }
-    pt.dem_failure = data_failure_depth(pt.dem_profile, window);
-
-    const Params p = continuum_params(base, run, res.cal);
-    const auto col = continuum::column_from_params(p);
-    const auto lim = continuum::max_stable_angle(col);
-    pt.cont_alpha = lim.alpha_max * kDeg;
-    pt.cont_failure_static = lim.failure_depth / run.d;
-    if (!lim.holds_everywhere) {
-      const auto spec = continuum::flow_from_params(p);
-      const auto prof = continuum::steady_profile(spec, lim.alpha_max + opts.excess_angle_deg / kDeg);
-      slip::Profile cp;
-      for (std::size_t i = 0; i < prof.z_cell.size(); ++i) {
-        cp.depth.push_back(prof.z_cell[i] / run.d);
-        cp.speed.push_back(prof.v[i]);
-      }
-      pt.cont_profile = {cp.depth, cp.speed};
-      if (const auto why = decay_length_of(cp, p.real("continuum.height") / run.d, pt.cont_lambda, pt.cont_lambda_err);
-          !why.empty())
-        no_lambda += (no_lambda.empty() ? "continuum: " : "; continuum: ") + why;
-      pt.cont_failure_flow = data_failure_depth(pt.cont_profile, window);
-    } else {
-      no_lambda += std::string(no_lambda.empty() ? "" : "; ") + "continuum: the column holds at every angle, no flow";
+// One DEM run against the continuum on its parameters: angles, decay lengths, failure depths and verdicts.
+PairedPoint compare_point(const DemRun& run, const continuum::FlowInputs& base_in, const Calibration& cal,
+                          const PairedOptions& opts) {
+  PairedPoint pt;
+  pt.R = run.R;
+  pt.H = run.surface_height;
+  pt.H_d = run.surface_height / run.d;
+  pt.dem_alpha = run.alpha_deg;
+  pt.dem_alpha_err = run.alpha_sem_deg;
+  const double window = opts.depth_window * run.surface_height / run.d;
+  std::string no_lambda;
+  if (const auto why = decay_length_of(run.profile, pt.H_d, pt.dem_lambda, pt.dem_lambda_err); !why.empty())
+    no_lambda = "DEM: " + why;
+  for (std::size_t i = 0; i < run.profile.depth.size(); ++i)
+    if (std::isfinite(run.profile.speed[i])) {
+      pt.dem_profile.depth.push_back(run.profile.depth[i]);
+      pt.dem_profile.speed.push_back(run.profile.speed[i]);
     }
-    // Three outcomes (slipmodel/ensemble.hpp): the difference's 2 sigma interval against the tolerance band,
-    // so a pile whose own error is large is inconclusive, never in agreement.
-    // At R = 0 the continuum's mu is tan alpha_r(0) of these very piles: equal by construction, not a test.
-    pt.alpha_verdict = pt.R == 0 ? std::string("calibrated (mu = tan alpha_r(0))")
-                                 : slip::verdict(pt.dem_alpha - pt.cont_alpha, pt.dem_alpha_err, 0.0, opts.alpha_tol_deg);
-    if (std::isfinite(pt.dem_lambda) && std::isfinite(pt.cont_lambda))
-      pt.lambda_verdict = slip::verdict(pt.dem_lambda - pt.cont_lambda, std::hypot(pt.dem_lambda_err, std::isfinite(pt.cont_lambda_err) ? pt.cont_lambda_err : 0.0), 0.0,
-                                        opts.lambda_tol_rel * pt.dem_lambda);
-    else
-      pt.lambda_verdict = "no lambda" + (no_lambda.empty() ? std::string() : " (" + no_lambda + ")");
-    res.points.push_back(pt);
-  }
+  pt.dem_failure = data_failure_depth(pt.dem_profile, window);
 
-  // d alpha / dR on both sides.
+  const auto in = continuum_inputs(base_in, run, cal);
+  const auto col = continuum::column_from_inputs(in.column);
+  const auto lim = continuum::max_stable_angle(col);
+  pt.cont_alpha = lim.alpha_max * kDeg;
+  pt.cont_failure_static = lim.failure_depth / run.d;
+  if (!lim.holds_everywhere) {
+    const auto spec = continuum::flow_from_inputs(in);
+    const auto prof = continuum::steady_profile(spec, lim.alpha_max + opts.excess_angle_deg / kDeg);
+    slip::Profile cp;
+    for (std::size_t i = 0; i < prof.z_cell.size(); ++i) {
+      cp.depth.push_back(prof.z_cell[i] / run.d);
+      cp.speed.push_back(prof.v[i]);
+    }
+    pt.cont_profile = {cp.depth, cp.speed};
+    if (const auto why = decay_length_of(cp, in.column.H / run.d, pt.cont_lambda, pt.cont_lambda_err);
+        !why.empty())
+      no_lambda += (no_lambda.empty() ? "continuum: " : "; continuum: ") + why;
+    pt.cont_failure_flow = data_failure_depth(pt.cont_profile, window);
+  } else {
+    no_lambda += std::string(no_lambda.empty() ? "" : "; ") + "continuum: the column holds at every angle, no flow";
+  }
+  // Three outcomes (slipmodel/ensemble.hpp): the difference's 2 sigma interval against the tolerance band,
+  // so a pile whose own error is large is inconclusive, never in agreement.
+  // At R = 0 the continuum's mu is tan alpha_r(0) of these very piles: equal by construction, not a test.
+  pt.alpha_verdict = pt.R == 0 ? std::string("calibrated (mu = tan alpha_r(0))")
+                               : slip::verdict(pt.dem_alpha - pt.cont_alpha, pt.dem_alpha_err, 0.0, opts.alpha_tol_deg);
+  if (std::isfinite(pt.dem_lambda) && std::isfinite(pt.cont_lambda))
+    pt.lambda_verdict = slip::verdict(pt.dem_lambda - pt.cont_lambda, std::hypot(pt.dem_lambda_err, std::isfinite(pt.cont_lambda_err) ? pt.cont_lambda_err : 0.0), 0.0,
+                                      opts.lambda_tol_rel * pt.dem_lambda);
+  else
+    pt.lambda_verdict = "no lambda" + (no_lambda.empty() ? std::string() : " (" + no_lambda + ")");
+  return pt;
+}
+
+// d alpha / dR on both sides.
+void fit_slopes(PairedResult& res, const PairedOptions& opts) {
   std::vector<double> R, a, s, ac;
   for (const auto& pt : res.points) {
     if (pt.R < opts.slope_R_min || !std::isfinite(pt.dem_alpha)) continue;  // a run without a time average
@@ -189,6 +185,23 @@ PairedResult compare(const std::vector<DemRun>& runs_in, const Params& base, con
   } else {
     res.slope_verdict = "needs >= 3 distinct values of R";
   }
+}
+
+}  // namespace
+
+PairedResult compare(const std::vector<DemRun>& runs_in, const Params& base, const PairedOptions& opts) {
+  PairedResult res;
+  res.opts = opts;
+  res.cal = calibrate(runs_in, opts.kappa_default);
+  const auto base_in = continuum::flow_inputs_from_params(base);
+  calibrate_mu_with_walls(runs_in, base_in, res.cal);
+  auto runs = runs_in;
+  std::sort(runs.begin(), runs.end(), [](const DemRun& a, const DemRun& b) { return a.R < b.R; });
+  for (const auto& run : runs) {
+    res.files.push_back(run.path);
+    res.points.push_back(compare_point(run, base_in, res.cal, opts));
+  }
+  fit_slopes(res, opts);
   return res;
 }
 

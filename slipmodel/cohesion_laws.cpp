@@ -1,17 +1,16 @@
 #include "slipmodel/cohesion_laws.hpp"
 
-#include "core/params.hpp"
+#include "core/errors.hpp"
 
 namespace magpile::slip {
 
-CohesionLaw cohesion_law_from_params(const Params& p, double mu, double phi) {
-  const std::string& kind = p.choice("continuum.cohesion");
-  if (kind == "magnetic")
-    return magnetic_law(mu, p.real("magnet.R"), p.real("continuum.kappa"), phi, p.real("grain.density"),
-                        p.real("gravity.g"), p.real("grain.diameter"));
-  if (kind == "liquid_bridge") return liquid_bridge_law(p.real("continuum.cohesion_k"));
-  if (kind == "affine") return affine_law(p.real("continuum.cohesion_c0"), p.real("continuum.cohesion_k"));
-  return {};
+CohesionLaw cohesion_law(const CohesionInputs& in, double mu, double phi, double rho, double g, double d) {
+  switch (in.kind) {
+    case CohesionKind::Magnetic: return magnetic_law(mu, in.R, in.kappa, phi, rho, g, d);
+    case CohesionKind::LiquidBridge: return liquid_bridge_law(in.k);
+    case CohesionKind::Affine: return affine_law(in.c0, in.k);
+    default: return {};
+  }
 }
 
 const char* to_string(CohesionKind k) {
@@ -21,6 +20,12 @@ const char* to_string(CohesionKind k) {
     case CohesionKind::Affine: return "affine";
     default: return "none";
   }
+}
+
+CohesionKind cohesion_kind(const std::string& name, const std::string& key) {
+  for (auto k : {CohesionKind::None, CohesionKind::Magnetic, CohesionKind::LiquidBridge, CohesionKind::Affine})
+    if (name == to_string(k)) return k;
+  throw InputError(key + " = " + name + ": valid: none, magnetic, liquid_bridge, affine");
 }
 
 }  // namespace magpile::slip

@@ -21,10 +21,6 @@
 #include <numbers>
 #include <string>
 
-namespace magpile {
-class Params;
-}
-
 namespace magpile::slip {
 
 enum class CohesionKind { None, Magnetic, LiquidBridge, Affine };
@@ -55,9 +51,20 @@ inline double layered_block_angle(double mu, double f) {
   return std::fmin(a, std::numbers::pi / 2);
 }
 
-// Builds the law selected by continuum.cohesion from resolved parameters (mu is the static friction
-// coefficient the law is combined with).
-CohesionLaw cohesion_law_from_params(const Params& p, double mu, double phi);
+// What selects and sizes a law; the continuum's parameter layer fills it from its continuum.* keys
+// (continuum/column_static.cpp), the coupling from calibrated DEM values.
+struct CohesionInputs {
+  CohesionKind kind = CohesionKind::None;
+  double R = 0;      // magnetic: cohesion strength F_v / (m g)
+  double kappa = 0;  // magnetic: cancellation factor F_net / F_v
+  double k = 0;      // liquid_bridge, affine: load-proportional part
+  double c0 = 0;     // affine: load-independent part [Pa]
+};
+// The law `in` selects, combined with the static friction mu, for a packing of solid fraction phi of grains
+// of density rho and diameter d under gravity g.
+CohesionLaw cohesion_law(const CohesionInputs& in, double mu, double phi, double rho, double g, double d);
 const char* to_string(CohesionKind k);
+// The kind a name of to_string() denotes; InputError naming `key` otherwise.
+CohesionKind cohesion_kind(const std::string& name, const std::string& key);
 
 }  // namespace magpile::slip
