@@ -34,7 +34,7 @@ double finite_mean(const std::vector<double>& v) {
 // The run's decay length by the one definition (slipmodel/decay_length.hpp), then, as named variants
 // beside it, exp and linexp4 over 0-0.8 H (or 0 to --max-depth) with the one the identified fits prefer.
 void decay_lengths(const coupling::DemRun& dem, const Opts& o, nlohmann::json& j) {
-  const PileHeight h{true, dem.surface_height / dem.d, ""};
+  const PileHeight h{true, dem.surface_height / dem.physics.d_mean, ""};
   const auto lam = slip::decay_length(dem.profile, h.H_d);
   j["decay_length"] = decay_length_json(lam, h);
   // flat copies of the definition's lambda, the numbers a table or a regression test reads
@@ -123,9 +123,9 @@ void run(const Opts& o) {
     throw InputError("--max-depth must be a positive number of diameters, got " + std::to_string(*o.max_depth));
   const auto dem = coupling::read_dem_run(o.file);  // InputError for a missing, truncated or foreign file
   const H5Reader r(o.file);
-  nlohmann::json j{{"file", o.file}, {"R", dem.R}, {"alpha_r_deg", dem.alpha_deg}, {"alpha_r_sem_deg", dem.alpha_sem_deg},
+  nlohmann::json j{{"file", o.file}, {"R", dem.physics.R}, {"alpha_r_deg", dem.alpha_deg}, {"alpha_r_sem_deg", dem.alpha_sem_deg},
                    {"roughness_d", finite_mean(r.doubles("/series/roughness_d"))},
-                   {"pile_height_at_profile_d", dem.surface_height / dem.d}, {"solid_fraction", dem.solid_fraction}};
+                   {"pile_height_at_profile_d", dem.surface_height / dem.physics.d_mean}, {"solid_fraction", dem.solid_fraction}};
   if (dem.kappa > 0) j["F_net_bulk_over_F_v"] = -dem.kappa;
   if (r.exists("/magnetic/F_total")) j["F_total_mean_over_F_v"] = finite_mean(r.doubles("/magnetic/F_total"));
   decay_lengths(dem, o, j);

@@ -17,7 +17,6 @@
 namespace magpile::app {
 namespace {
 
-using cont::kDeg;
 
 const RegisterSchema reg_schema(20, continuum::declare_continuum_parameters);
 
@@ -37,7 +36,7 @@ void run_failure(const Opts& o) {
   const Params params = resolve(o.p);
   check_output(o);
   const auto c = continuum::column_from_params(params);
-  const double alpha = params.real("continuum.alpha") / kDeg;
+  const double alpha = params.real("continuum.alpha") / kDegPerRad;
   const auto j = cont::static_summary(c, params, alpha);
   if (o.output) {
     H5Writer w(*o.output, "continuum.failure", &params);
@@ -48,9 +47,9 @@ void run_failure(const Opts& o) {
   std::cout << "alpha_max = " << j["alpha_max_deg"].get<double>() << " deg, failing first at z = "
             << j["failure_depth_m"].get<double>() << " m (" << j["failure_location"].get<std::string>() << ")\n";
   if (j["first_failure_depth_m"].is_null())
-    std::cout << "at alpha = " << alpha * kDeg << " deg the column holds\n";
+    std::cout << "at alpha = " << alpha * kDegPerRad << " deg the column holds\n";
   else
-    std::cout << "at alpha = " << alpha * kDeg << " deg it yields below z* = " << j["first_failure_depth_m"].get<double>() << " m\n";
+    std::cout << "at alpha = " << alpha * kDegPerRad << " deg it yields below z* = " << j["first_failure_depth_m"].get<double>() << " m\n";
 }
 
 void run_sweep(const Opts& o) {
@@ -93,7 +92,7 @@ void run_flow_cmd(const Opts& o) {
             << j["v_surface_steady_m_per_s"].get<double>() << "), " << fr.res.events.size() << " events, " << s.steps
             << " steps in " << s.wall_s << " s\n";
   for (const auto& e : fr.res.events)
-    std::cout << "  " << e.kind << " t = " << e.t << " s, z = " << e.depth << " m, alpha = " << e.alpha * kDeg << " deg\n";
+    std::cout << "  " << e.kind << " t = " << e.t << " s, z = " << e.depth << " m, alpha = " << e.alpha * kDegPerRad << " deg\n";
   for (const auto& c : j["cycles"])
     std::cout << "  cycle: alpha_m = " << c["alpha_m_deg"].get<double>() << " deg -> alpha_r = " << c["alpha_r_deg"].get<double>()
               << " deg, failure depth " << c["failure_depth_m"].get<double>() << " m, " << c["duration_s"].get<double>() << " s\n";

@@ -123,7 +123,7 @@ void run_grouped(const Opts& o, const Params& base, const std::vector<coupling::
   }
   H5Writer w(o.output, "coupling.paired_groups", &base);
   coupling::write_groups(w, "/paired_groups", o.group_by, groups);
-  if (!runs.empty()) w.attr("/paired_groups", "grain_diameter_m", runs.front().d);
+  if (!runs.empty()) w.attr("/paired_groups", "grain_diameter_m", runs.front().physics.d_mean);
   w.commit();
   write_file_atomically(stem + ".md", "# Paired DEM / continuum comparison per " + o.group_by + "\n\n" + tables +
                                           coupling::groups_markdown(o.group_by, groups));

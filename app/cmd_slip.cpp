@@ -16,7 +16,6 @@
 namespace magpile::app {
 namespace {
 
-using cont::kDeg;
 
 struct SlipOpts {
   ParamOptions p;
@@ -35,7 +34,7 @@ void run_slip(const SlipOpts& o) {
   (void)continuum::flow_from_params(params);  // the flow's settings are checked before any solving
   if (o.out) require_writable_output("--out", *o.out, o.force);
   const auto c = continuum::column_from_params(params);
-  const double alpha = params.real("continuum.alpha") / kDeg;
+  const double alpha = params.real("continuum.alpha") / kDegPerRad;
   const auto st = cont::static_summary(c, params, alpha);
   const auto fr = continuum::run_flow(params, !o.quiet, times);
   // alpha_r: the arrests of the stick-slip cycles when the run has them, else a slowly lowered steady flow.

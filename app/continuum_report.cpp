@@ -15,7 +15,7 @@ std::string location(double z, double H, double d, double zmin) {
   return "interior";
 }
 std::vector<double> to_deg(std::vector<double> a) {
-  for (auto& x : a) x *= kDeg;
+  for (auto& x : a) x *= kDegPerRad;
   return a;
 }
 }  // namespace
@@ -26,14 +26,14 @@ nlohmann::json static_summary(const continuum::ColumnSpec& c, const Params& para
   // Layered sliding block (eqs. 4.5-4.6): critical angle of each grain layer with F_c = kappa F_v.
   std::vector<double> layer_deg;
   const double Rk = params.real("magnet.R") * params.real("continuum.kappa");
-  for (int jl = 1; jl * c.d <= c.H + 1e-12; ++jl) layer_deg.push_back(slip::layered_block_angle(c.mu, Rk / jl) * kDeg);
+  for (int jl = 1; jl * c.d <= c.H + 1e-12; ++jl) layer_deg.push_back(slip::layered_block_angle(c.mu, Rk / jl) * kDegPerRad);
   return {{"layered_block_alpha_deg", layer_deg},
-          {"alpha_max_deg", lim.alpha_max * kDeg},
+          {"alpha_max_deg", lim.alpha_max * kDegPerRad},
           {"failure_depth_m", lim.failure_depth},
           {"failure_depth_d", lim.failure_depth / c.d},
           {"failure_location", location(lim.failure_depth, c.H, c.d, c.min_depth)},
           {"holds_at_all_angles", lim.holds_everywhere},
-          {"alpha_deg", alpha * kDeg},
+          {"alpha_deg", alpha * kDegPerRad},
           {"first_failure_depth_m", zs ? nlohmann::json(*zs) : nlohmann::json(nullptr)},
           {"height_m", c.H},
           {"cohesion", {{"law", slip::to_string(c.cohesion.kind)}, {"c0_Pa", c.cohesion.c0}, {"k", c.cohesion.k}}}};
@@ -52,7 +52,7 @@ void write_static(H5Writer& w, const continuum::ColumnSpec& c, double alpha, int
   w.dataset("/static/layered_block_alpha", layer_deg, "deg", "critical angle of layer j (eq. 4.6)");
   w.attr("/static", "alpha_max_deg", j["alpha_max_deg"].get<double>());
   w.attr("/static", "failure_depth_m", j["failure_depth_m"].get<double>());
-  w.attr("/static", "alpha_deg", alpha * kDeg);
+  w.attr("/static", "alpha_deg", alpha * kDegPerRad);
 }
 
 std::vector<double> parse_range(const std::string& s, const std::string& what) {
@@ -110,16 +110,16 @@ nlohmann::json flow_summary(const FlowRun& fr) {
   }
   nlohmann::json ev = nlohmann::json::array();
   for (const auto& e : res.events)
-    ev.push_back({{"kind", e.kind}, {"t_s", e.t}, {"depth_m", e.depth}, {"alpha_deg", e.alpha * kDeg}, {"duration_s", e.duration},
-                  {"alpha_start_deg", e.alpha_start * kDeg}, {"height_m", e.height}});
+    ev.push_back({{"kind", e.kind}, {"t_s", e.t}, {"depth_m", e.depth}, {"alpha_deg", e.alpha * kDegPerRad}, {"duration_s", e.duration},
+                  {"alpha_start_deg", e.alpha_start * kDegPerRad}, {"height_m", e.height}});
   nlohmann::json cyc = nlohmann::json::array();
   for (const auto& c : continuum::stick_slip_cycles(res.events))
-    cyc.push_back({{"t_fail_s", c.t_fail}, {"alpha_m_deg", c.alpha_m * kDeg}, {"height_m_m", c.height_m}, {"failure_depth_m", c.depth},
-                   {"t_arrest_s", c.t_arrest}, {"alpha_r_deg", c.alpha_r * kDeg}, {"height_r_m", c.height_r},
+    cyc.push_back({{"t_fail_s", c.t_fail}, {"alpha_m_deg", c.alpha_m * kDegPerRad}, {"height_m_m", c.height_m}, {"failure_depth_m", c.depth},
+                   {"t_arrest_s", c.t_arrest}, {"alpha_r_deg", c.alpha_r * kDegPerRad}, {"height_r_m", c.height_r},
                    {"duration_s", c.duration}, {"loading_time_s", c.loading_time}});
   const auto& s = res.stats;
   return {{"integrator", fr.so.integrator}, {"linear_solver", fr.so.linear_solver}, {"ranks", res.ranks},
-          {"cells", spec.cells}, {"t_end_s", fr.so.t_end}, {"alpha_end_deg", a_end * kDeg}, {"height_end_m", H},
+          {"cells", spec.cells}, {"t_end_s", fr.so.t_end}, {"alpha_end_deg", a_end * kDegPerRad}, {"height_end_m", H},
           {"feed_rate_m_per_s", spec.feed_rate}, {"static_hold", spec.static_hold},
           {"v_surface_m_per_s", v.front()}, {"v_surface_steady_m_per_s", st.v.front()},
           {"max_shear_depth_m", zmax_shear}, {"mean_shear_depth_m", sw > 0 ? szw / sw : std::nan("")},
@@ -164,7 +164,7 @@ void write_flow(H5Writer& w, const FlowRun& fr, const nlohmann::json& j) {
   std::vector<double> et, ez, ea, ed, eh;
   std::vector<std::string> ek;
   for (const auto& e : res.events) {
-    et.push_back(e.t); ez.push_back(e.depth); ea.push_back(e.alpha * kDeg); ed.push_back(e.duration); eh.push_back(e.height);
+    et.push_back(e.t); ez.push_back(e.depth); ea.push_back(e.alpha * kDegPerRad); ed.push_back(e.duration); eh.push_back(e.height);
     ek.push_back(e.kind);
   }
   w.dataset("/events/time", et, "s", "event time (SUNDIALS root)");
@@ -177,8 +177,8 @@ void write_flow(H5Writer& w, const FlowRun& fr, const nlohmann::json& j) {
   const double nan = std::nan("");
   for (const auto& e : res.events) {
     const double zd = e.depth / spec.col.d;
-    if (e.kind == "arrest") data.insert(data.end(), {e.alpha_start * kDeg, e.alpha * kDeg, zd, e.duration});
-    else data.insert(data.end(), {e.alpha * kDeg, zd, nan, nan});
+    if (e.kind == "arrest") data.insert(data.end(), {e.alpha_start * kDegPerRad, e.alpha * kDegPerRad, zd, e.duration});
+    else data.insert(data.end(), {e.alpha * kDegPerRad, zd, nan, nan});
   }
   w.dataset("/events/data", data, {res.events.size(), 4}, "mixed",
             "arrest: alpha at motion onset (deg), alpha at arrest (deg), depth (d), duration (s); others: alpha (deg), depth (d), NaN, NaN");
@@ -187,8 +187,8 @@ void write_flow(H5Writer& w, const FlowRun& fr, const nlohmann::json& j) {
   if (!cycles.empty()) {
     std::vector<double> tf, am, hm, zd, ta, ar, hr, du, lt;
     for (const auto& c : cycles) {
-      tf.push_back(c.t_fail); am.push_back(c.alpha_m * kDeg); hm.push_back(c.height_m); zd.push_back(c.depth);
-      ta.push_back(c.t_arrest); ar.push_back(c.alpha_r * kDeg); hr.push_back(c.height_r); du.push_back(c.duration);
+      tf.push_back(c.t_fail); am.push_back(c.alpha_m * kDegPerRad); hm.push_back(c.height_m); zd.push_back(c.depth);
+      ta.push_back(c.t_arrest); ar.push_back(c.alpha_r * kDegPerRad); hr.push_back(c.height_r); du.push_back(c.duration);
       lt.push_back(c.loading_time);
     }
     w.group("/cycles");

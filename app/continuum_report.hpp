@@ -12,10 +12,10 @@
 #include "continuum/procedures.hpp"
 #include "core/h5.hpp"
 #include "core/params.hpp"
+#include "core/units.hpp"
 
 namespace magpile::app::cont {
 
-inline constexpr double kDeg = 57.29577951308232;  // 180 / pi
 
 // alpha_max, where and at what depth the column fails, z*(alpha), the layered-block angles (eq. 4.6).
 nlohmann::json static_summary(const continuum::ColumnSpec& c, const Params& params, double alpha);

@@ -17,7 +17,7 @@ PileHeight pile_height_of(const std::string& path) {
   try {
     const auto run = coupling::read_dem_run(path);
     h.known = true;
-    h.H_d = run.surface_height / run.d;
+    h.H_d = run.surface_height / run.physics.d_mean;
   } catch (const InputError& e) {
     h.why = e.what();
   }

@@ -39,34 +39,20 @@ void validate(const ColumnSpec& c) {
           "the thinnest sliding layer must be >= 0 and thinner than the column");
 }
 
-WallKind wall_kind(const std::string& name) {
-  if (name == "fraction") return WallKind::Fraction;
-  if (name == "drag") return WallKind::Drag;
-  if (name == "none") return WallKind::None;
-  throw InputError("walls.model = " + name + ": valid: none, fraction, drag");
-}
 
 ColumnInputs column_inputs_from_params(const Params& p) {
   ColumnInputs in;
+  in.physics = PilePhysics::from(p);
   in.phi = p.real("continuum.phi");
-  in.rho = p.real("grain.density");
-  in.g = p.real("gravity.g");
-  in.d = p.real("grain.diameter");
   in.H = p.real("continuum.height");
   in.mu = p.real("friction.mu");
-  in.dimension = static_cast<int>(p.integer("sim.dimension"));
-  in.wall_kind = wall_kind(p.choice("walls.model"));
-  in.walls_mu = p.real("walls.mu");
-  in.walls_p = p.real("walls.p");
-  in.walls_beta = p.real("walls.beta");
-  in.width = p.real("container.width");
   in.janssen_K = p.real("continuum.janssen_K");
   in.janssen = p.boolean("continuum.janssen");
   in.wall_mobilisation = p.real("continuum.wall_mobilisation");
   in.wall_attraction = p.real("continuum.wall_attraction");
   in.wall_contacts = p.real("continuum.wall_contacts");
   in.cohesion.kind = slip::cohesion_kind(p.choice("continuum.cohesion"), "continuum.cohesion");
-  in.cohesion.R = p.real("magnet.R");
+  in.cohesion.R = in.physics.R;
   in.cohesion.kappa = p.real("continuum.kappa");
   in.cohesion.k = p.real("continuum.cohesion_k");
   in.cohesion.c0 = p.real("continuum.cohesion_c0");
@@ -77,17 +63,17 @@ ColumnInputs column_inputs_from_params(const Params& p) {
 ColumnSpec column_from_inputs(const ColumnInputs& in) {
   ColumnSpec c;
   c.phi = in.phi;
-  c.rho = in.rho;
-  c.g = in.g;
-  c.d = in.d;
+  c.rho = in.physics.density;
+  c.g = in.physics.g;
+  c.d = in.physics.d_mean;
   c.H = in.H;
   c.mu = in.mu;
-  c.dimension = in.dimension;
-  c.walls.kind = in.wall_kind;
-  c.walls.mu_w = in.walls_mu;
-  c.walls.p = in.walls_p;
-  c.walls.beta = in.walls_beta;
-  c.walls.width = c.dimension == 3 ? in.width : 0.0;
+  c.dimension = in.physics.dim;
+  c.walls.kind = in.physics.walls;
+  c.walls.mu_w = in.physics.walls_mu;
+  c.walls.p = in.physics.walls_p;
+  c.walls.beta = in.physics.walls_beta;
+  c.walls.width = c.dimension == 3 ? in.physics.width : 0.0;
   c.walls.janssen_K = in.janssen_K;
   c.walls.janssen = in.janssen;
   c.walls.mobilised = in.wall_mobilisation;
@@ -103,7 +89,7 @@ ColumnSpec column_from_params(const Params& p) { return column_from_inputs(colum
 
 double ColumnSpec::wall_lambda() const {
   double l = 0;
-  if (walls.kind == WallKind::Fraction) l += walls.mu_w * walls.p * dimension / d;
+  if (walls.kind == WallModel::Fraction) l += walls.mu_w * walls.p * dimension / d;
   if (real_walls()) l += walls.mobilised * 2.0 * walls.mu_w * walls.janssen_K / walls.width;
   return l;
 }
@@ -116,7 +102,7 @@ struct Clipped {
 };
 Clipped clipped(const ColumnSpec& c) {
   const auto& w = c.walls;
-  return {w.kind == WallKind::Fraction ? w.mu_w * w.p * c.dimension / c.d : 0.0, w.mobilised * 2.0 * w.mu_w / w.width,
+  return {w.kind == WallModel::Fraction ? w.mu_w * w.p * c.dimension / c.d : 0.0, w.mobilised * 2.0 * w.mu_w / w.width,
           w.janssen_K, w.suction};
 }
 // Janssen region 1 (sigma_w = 0): d sigma/dz = s - lf sigma.
@@ -157,7 +143,7 @@ double ColumnSpec::wall_normal_stress(double z, double alpha) const {
 }
 
 double ColumnSpec::wall_density(double z, double alpha) const {
-  const double drag = walls.kind == WallKind::Drag ? walls.beta * unit_stress() : 0.0;
+  const double drag = walls.kind == WallModel::Drag ? walls.beta * unit_stress() : 0.0;
   if (!real_walls() || walls.suction == 0) return wall_lambda() * sigma_n(z, alpha) + drag;
   const auto k = clipped(*this);
   const double w = k.lf * sigma_n(z, alpha) + k.l3 * wall_normal_stress(z, alpha);
@@ -167,7 +153,7 @@ double ColumnSpec::wall_density(double z, double alpha) const {
 
 double ColumnSpec::wall_stress(double z, double alpha) const {
   const double s = unit_stress() * std::cos(alpha);
-  const double drag = walls.kind == WallKind::Drag ? walls.beta * unit_stress() * z : 0.0;
+  const double drag = walls.kind == WallModel::Drag ? walls.beta * unit_stress() * z : 0.0;
   if (!real_walls() || walls.suction == 0) {
     const double l = wall_lambda();
     if (!walls.janssen || l * z < 1e-8) return drag + 0.5 * l * s * z * z;

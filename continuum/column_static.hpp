@@ -47,6 +47,7 @@
 // (Thesis slip: §4.3.1 says the container *length* was varied between 3 and 10 d; it is the width W, Table 2.2.)
 // Janssen (continuum.janssen): d sigma_n/dz = s - w(z) with the clipped w, solved piecewise in closed form.
 #pragma once
+#include "core/common_params.hpp"
 #include <cmath>
 #include <numbers>
 #include <optional>
@@ -61,10 +62,9 @@ class Params;
 
 namespace magpile::continuum {
 
-enum class WallKind { None, Fraction, Drag };
 
 struct WallSpec {
-  WallKind kind = WallKind::None;
+  WallModel kind = WallModel::None;
   double mu_w = 0.5, p = 0, beta = 0;
   double width = 0;  // 3D: front/back wall separation W (0: none)
   double janssen_K = 1;
@@ -107,11 +107,8 @@ struct ColumnSpec {
 // The typed values a column is built from, as the parameters state them (the continuum's own keys and the
 // shared grain, gravity, walls and container keys): the DEM coupling fills it from calibrated values.
 struct ColumnInputs {
-  double phi = 0.55, rho = 7500, g = 9.81, d = 0.8e-3, H = 16e-3, mu = 0.5;  // mu: friction.mu
-  int dimension = 2;
-  WallKind wall_kind = WallKind::None;
-  double walls_mu = 0.5, walls_p = 0, walls_beta = 0;
-  double width = 0;  // container.width, used in 3D
+  PilePhysics physics;  // the grains, gravity, R, container and wall model the DEM reads too
+  double phi = 0.55, H = 16e-3, mu = 0.5;  // mu: friction.mu
   double janssen_K = 1;
   bool janssen = false;
   double wall_mobilisation = 1, wall_attraction = 0, wall_contacts = 1;  // 3D
@@ -119,8 +116,6 @@ struct ColumnInputs {
   double min_layer = 1;           // thinnest sliding layer in grain diameters
 };
 ColumnInputs column_inputs_from_params(const Params& p);
-// The name of walls.model as a kind; InputError naming walls.model otherwise.
-WallKind wall_kind(const std::string& name);
 // Validates the column (InputError naming the parameter) and builds it.
 ColumnSpec column_from_inputs(const ColumnInputs& in);
 ColumnSpec column_from_params(const Params& p);  // column_from_inputs(column_inputs_from_params(p))

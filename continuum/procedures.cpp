@@ -7,11 +7,11 @@
 #include "continuum/petsc_session.hpp"
 #include "core/errors.hpp"
 #include "slipmodel/fit_line.hpp"
+#include "core/units.hpp"
 
 namespace magpile::continuum {
 
 namespace {
-constexpr double kDeg = 57.29577951308232;  // 180 / pi, the same constant as the CLI's
 }  // namespace
 
 SolverOptions solver_options_from_params(const Params& params) {
@@ -45,16 +45,16 @@ double dynamic_repose_angle(const Params& params, const std::string& who) {
   auto yield = spec.col;
   yield.min_depth = 0;
   const double ay = max_stable_angle(yield).alpha_max;
-  spec.alpha0 = ay + 2.0 / kDeg;
-  spec.tilt_rate = spec.tilt_rate < 0 ? spec.tilt_rate : -1.0 / kDeg;
+  spec.alpha0 = ay + 2.0 / kDegPerRad;
+  spec.tilt_rate = spec.tilt_rate < 0 ? spec.tilt_rate : -1.0 / kDegPerRad;
   auto so = solver_options_from_params(params);
-  so.t_end = (10.0 / kDeg) / -spec.tilt_rate;
+  so.t_end = (10.0 / kDegPerRad) / -spec.tilt_rate;
   so.outputs = 1;
   const auto y0 = steady_state(spec);
   try {
     const auto res = run_flow(spec, so, &y0);
     for (const auto& e : res.events)
-      if (e.kind == "arrest") return e.alpha * kDeg;
+      if (e.kind == "arrest") return e.alpha * kDegPerRad;
   } catch (const RunError& e) {
     std::cerr << who << ": R = " << params.real("magnet.R") << ": " << e.what() << "\n";
     return std::nan("");
@@ -94,7 +94,7 @@ SweepResult sweep_R(Params params, const std::vector<double>& Rs, bool dynamic, 
     params.set_value("magnet.R", R, "--R");
     const auto c = column_from_params(params);
     const auto lim = max_stable_angle(c);
-    s.alpha_max.push_back(lim.alpha_max * kDeg);
+    s.alpha_max.push_back(lim.alpha_max * kDegPerRad);
     s.failure_depth.push_back(lim.failure_depth);
     if (!dynamic) continue;
     if (!fed) {
@@ -103,7 +103,7 @@ SweepResult sweep_R(Params params, const std::vector<double>& Rs, bool dynamic, 
     }
     const auto cycles = stick_slip_cycles(run_flow(params, false).res.events);
     if (cycles.empty()) std::cerr << who << ": R = " << R << ": no stick-slip cycle within continuum.t_end\n";
-    s.alpha_r.push_back(cycles.empty() ? std::nan("") : cycles.front().alpha_r * kDeg);
+    s.alpha_r.push_back(cycles.empty() ? std::nan("") : cycles.front().alpha_r * kDegPerRad);
   }
   s.dalpha_dR = sweep_slope(Rs, s.alpha_max);
   if (dynamic) s.dalpha_r_dR = sweep_slope(Rs, s.alpha_r);

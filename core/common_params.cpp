@@ -1,6 +1,31 @@
 #include "core/common_params.hpp"
 
+#include "core/errors.hpp"
+
 namespace magpile {
+
+WallModel wall_model(const std::string& name) {
+  if (name == "none") return WallModel::None;
+  if (name == "fraction") return WallModel::Fraction;
+  if (name == "drag") return WallModel::Drag;
+  throw InputError("walls.model = " + name + ": valid: none, fraction, drag");
+}
+
+PilePhysics PilePhysics::from(const Params& p) {
+  PilePhysics c;
+  c.dim = int(p.integer("sim.dimension"));
+  c.d_mean = p.real("grain.diameter");
+  c.density = p.real("grain.density");
+  c.g = p.real("gravity.g");
+  c.R = p.real("magnet.R");
+  c.length = p.real("container.length");
+  c.width = p.real("container.width");
+  c.walls = wall_model(p.choice("walls.model"));
+  c.walls_mu = p.real("walls.mu");
+  c.walls_p = p.real("walls.p");
+  c.walls_beta = p.real("walls.beta");
+  return c;
+}
 
 void declare_common_parameters(ParamSchema& s) {
   constexpr double inf = std::numeric_limits<double>::infinity();

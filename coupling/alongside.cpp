@@ -11,11 +11,11 @@
 #include "particles/dem.hpp"
 #include "particles/observables.hpp"
 #include "slipmodel/profile_failure.hpp"
+#include "core/units.hpp"
 
 namespace magpile::coupling {
 
 namespace {
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 }  // namespace
 
@@ -54,8 +54,8 @@ void Alongside::on_event(const dem::Simulation& sim, const dem::Observer& obs, s
     in.column.cohesion.kappa = r.kappa;  // the DEM's F_net/F_v so far
     const auto col = continuum::column_from_inputs(in.column);
     const auto lim = continuum::max_stable_angle(col);
-    r.cont_alpha_max_deg = lim.alpha_max * kDeg;
-    const double a = r.alpha_start_deg / kDeg;
+    r.cont_alpha_max_deg = lim.alpha_max * kDegPerRad;
+    const double a = r.alpha_start_deg / kDegPerRad;
     if (const auto z = continuum::first_failure_depth(col, a)) {
       r.cont_predicts_failure = true;
       r.cont_failure_depth_d = *z / d_;
@@ -64,7 +64,7 @@ void Alongside::on_event(const dem::Simulation& sim, const dem::Observer& obs, s
     }
     if (!lim.holds_everywhere) {
       const auto spec = continuum::flow_from_inputs(in);
-      const auto prof = continuum::steady_profile(spec, std::max(a, lim.alpha_max) + 0.5 / kDeg);
+      const auto prof = continuum::steady_profile(spec, std::max(a, lim.alpha_max) + 0.5 / kDegPerRad);
       std::vector<double> z, v;
       for (std::size_t i = 0; i < prof.z_cell.size(); ++i) { z.push_back(prof.z_cell[i] / d_); v.push_back(prof.v[i]); }
       try {

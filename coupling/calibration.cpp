@@ -26,8 +26,8 @@ Calibration calibrate(const std::vector<DemRun>& runs, double kappa_default) {
   std::vector<double> phis, kappas;
   for (const auto& r : runs) {
     phis.push_back(r.solid_fraction);
-    if (r.R > 0 && r.kappa > 0) kappas.push_back(r.kappa);
-    if (r.R != 0) continue;
+    if (r.physics.R > 0 && r.kappa > 0) kappas.push_back(r.kappa);
+    if (r.physics.R != 0) continue;
     if (!std::isfinite(r.alpha_deg))
       throw InputError("calibration: the zero-field run '" + r.path + "' has no angle of repose (alpha_r is not finite: "
                        "the pile never spanned the container, so no time average started; run it longer)");

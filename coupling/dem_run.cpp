@@ -17,16 +17,20 @@ DemRun read_dem_run(const std::string& path) {
   if (kind != "dem.run") throw InputError("'" + path + "' is a " + kind + " file, not a DEM pile run (dem.run)");
   DemRun run;
   run.path = path;
-  run.R = r.attr_double("/parameters", "magnet.R");
-  run.d = r.attr_double("/parameters", "grain.diameter");
-  run.rho = r.attr_double("/parameters", "grain.density");
-  run.g = r.attr_double("/parameters", "gravity.g");
-  run.length = r.attr_double("/parameters", "container.length");
+  // The shared block as the run resolved it (core/common_params.hpp), from its /parameters.
+  auto& ph = run.physics;
+  ph.dim = int(r.attr_int("/parameters", "sim.dimension"));
+  ph.d_mean = r.attr_double("/parameters", "grain.diameter");
+  ph.density = r.attr_double("/parameters", "grain.density");
+  ph.g = r.attr_double("/parameters", "gravity.g");
+  ph.R = r.attr_double("/parameters", "magnet.R");
+  ph.length = r.attr_double("/parameters", "container.length");
+  ph.width = r.attr_double("/parameters", "container.width");
+  ph.walls = wall_model(r.attr_string("/parameters", "walls.model"));
+  ph.walls_mu = r.attr_double("/parameters", "walls.mu");
+  ph.walls_p = r.attr_double("/parameters", "walls.p");
+  ph.walls_beta = r.attr_double("/parameters", "walls.beta");
   run.mu_contact = r.attr_double("/parameters", "friction.mu");
-  run.walls = r.attr_string("/parameters", "walls.model");
-  run.walls_p = r.attr_double("/parameters", "walls.p");
-  run.walls_beta = r.attr_double("/parameters", "walls.beta");
-  run.walls_mu = r.attr_double("/parameters", "walls.mu");
   run.alpha_deg = r.attr_double("/repose", "alpha_mean_deg");
   run.alpha_sem_deg = r.attr_double("/repose", "alpha_sem_deg");
   run.profile.depth = r.doubles("/profile/depth");
@@ -38,14 +42,12 @@ DemRun read_dem_run(const std::string& path) {
   const auto x = r.doubles("/final/x"), y = r.doubles("/final/y"), dia = r.doubles("/final/diameter");
   std::vector<double> rad(dia.size());
   for (std::size_t i = 0; i < dia.size(); ++i) rad[i] = 0.5 * dia[i];
-  run.width = r.attr_double("/parameters", "container.width");
-  run.dimension = int(r.attr_int("/parameters", "sim.dimension"));
-  if (run.dimension == 3 && r.exists("/walls")) {
+  if (ph.dim == 3 && r.exists("/walls")) {
     const double a = r.attr_double("/walls", "F_a_Fv");
     if (std::isfinite(a)) run.wall_attraction = a;
   }
-  const ColumnPacking cp = column_packing(x.data(), y.data(), rad.data(), x.size(), run.profile_x, run.d, run.width);
-  if (!(cp.H > 4 * run.d)) throw InputError("'" + path + "': no pile at the profile column x = " + std::to_string(run.profile_x) + " m");
+  const ColumnPacking cp = column_packing(x.data(), y.data(), rad.data(), x.size(), run.profile_x, ph.d_mean, ph.width);
+  if (!(cp.H > 4 * ph.d_mean)) throw InputError("'" + path + "': no pile at the profile column x = " + std::to_string(run.profile_x) + " m");
   run.surface_height = cp.H;
   run.solid_fraction = cp.phi;
 

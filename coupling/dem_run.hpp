@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common_params.hpp"
 #include "slipmodel/decay_bootstrap.hpp"
 #include "slipmodel/fit_profile.hpp"
 
@@ -14,16 +15,13 @@ namespace magpile::coupling {
 
 struct DemRun {
   std::string path;
-  double R = 0, d = 0, rho = 0, g = 0, length = 0, mu_contact = 0;
-  std::string walls;
-  double walls_p = 0, walls_beta = 0, walls_mu = 0;
+  PilePhysics physics;    // the run's grains, gravity, R, container and wall model (its /parameters)
+  double mu_contact = 0;  // friction.mu of the contacts
   double alpha_deg = 0, alpha_sem_deg = 0;
   slip::Profile profile;  // depth [d], speed [m/s], sem [m/s]
   double profile_x = 0;   // [m]
   double surface_height = 0;  // pile height H at the profile column [m]
   double solid_fraction = 0;  // volume fraction phi of the column's bulk (coupling/column_packing.hpp)
-  int dimension = 2;          // sim.dimension
-  double width = 0;           // container.width (3D; 0 in 2D)
   double wall_attraction = 0; // 3D: F_a / F_v near the front/back walls (/walls@F_a_Fv; 0 if absent)
   double kappa = -1;          // |F_net| / F_v averaged over the bulk (0.2-0.8 of the height); -1: no magnetic data
 };

@@ -16,12 +16,12 @@
 #include "slipmodel/fit_line.hpp"
 #include "slipmodel/fit_profile.hpp"
 #include "slipmodel/profile_failure.hpp"
+#include "core/units.hpp"
 
 namespace magpile::coupling {
 
 namespace {
 
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 
 // The decay length by the one definition (slipmodel/decay_length.hpp) on both sides: the DEM's
@@ -55,16 +55,8 @@ double data_failure_depth(const ProfileData& p, double max_depth) {
 continuum::FlowInputs continuum_inputs(const continuum::FlowInputs& base, const DemRun& run, const Calibration& cal) {
   continuum::FlowInputs in = base;
   auto& c = in.column;
-  c.cohesion.R = run.R;
-  c.d = run.d;
-  c.rho = run.rho;
-  c.g = run.g;
-  c.wall_kind = continuum::wall_kind(run.walls);
-  c.walls_p = run.walls_p;
-  c.walls_beta = run.walls_beta;
-  c.walls_mu = run.walls_mu;
-  c.dimension = run.dimension;
-  c.width = run.width;
+  c.physics = run.physics;
+  c.cohesion.R = run.physics.R;
   // The continuum's F_a = a_w R m g (continuum/column_static.hpp) with the run's own F_a / F_v.
   c.wall_attraction = std::clamp(run.wall_attraction, -1.0, 1.0);
   c.H = run.surface_height;
@@ -83,8 +75,8 @@ namespace {
 // is atan(mu) plus the walls' share, so mu = tan alpha_r(0) would count the walls twice: mu is the
 // root of alpha_max(mu; R = 0) = alpha_r(0) instead (bisection; alpha_max rises with mu).
 void calibrate_mu_with_walls(const std::vector<DemRun>& runs, const continuum::FlowInputs& base, Calibration& cal) {
-  const auto zero = std::find_if(runs.begin(), runs.end(), [](const DemRun& r) { return r.R == 0; });
-  if (zero == runs.end() || (zero->walls == "none" && zero->dimension != 3)) return;
+  const auto zero = std::find_if(runs.begin(), runs.end(), [](const DemRun& r) { return r.physics.R == 0; });
+  if (zero == runs.end() || (zero->physics.walls == WallModel::None && zero->physics.dim != 3)) return;
   const double target = std::atan(cal.mu);
   auto alpha_at = [&](double mu) {
     Calibration c = cal;
@@ -108,12 +100,12 @@ void calibrate_mu_with_walls(const std::vector<DemRun>& runs, const continuum::F
 PairedPoint compare_point(const DemRun& run, const continuum::FlowInputs& base_in, const Calibration& cal,
                           const PairedOptions& opts) {
   PairedPoint pt;
-  pt.R = run.R;
+  pt.R = run.physics.R;
   pt.H = run.surface_height;
-  pt.H_d = run.surface_height / run.d;
+  pt.H_d = run.surface_height / run.physics.d_mean;
   pt.dem_alpha = run.alpha_deg;
   pt.dem_alpha_err = run.alpha_sem_deg;
-  const double window = opts.depth_window * run.surface_height / run.d;
+  const double window = opts.depth_window * run.surface_height / run.physics.d_mean;
   std::string no_lambda;
   if (const auto why = decay_length_of(run.profile, pt.H_d, pt.dem_lambda, pt.dem_lambda_err); !why.empty())
     no_lambda = "DEM: " + why;
@@ -127,18 +119,18 @@ PairedPoint compare_point(const DemRun& run, const continuum::FlowInputs& base_i
   const auto in = continuum_inputs(base_in, run, cal);
   const auto col = continuum::column_from_inputs(in.column);
   const auto lim = continuum::max_stable_angle(col);
-  pt.cont_alpha = lim.alpha_max * kDeg;
-  pt.cont_failure_static = lim.failure_depth / run.d;
+  pt.cont_alpha = lim.alpha_max * kDegPerRad;
+  pt.cont_failure_static = lim.failure_depth / run.physics.d_mean;
   if (!lim.holds_everywhere) {
     const auto spec = continuum::flow_from_inputs(in);
-    const auto prof = continuum::steady_profile(spec, lim.alpha_max + opts.excess_angle_deg / kDeg);
+    const auto prof = continuum::steady_profile(spec, lim.alpha_max + opts.excess_angle_deg / kDegPerRad);
     slip::Profile cp;
     for (std::size_t i = 0; i < prof.z_cell.size(); ++i) {
-      cp.depth.push_back(prof.z_cell[i] / run.d);
+      cp.depth.push_back(prof.z_cell[i] / run.physics.d_mean);
       cp.speed.push_back(prof.v[i]);
     }
     pt.cont_profile = {cp.depth, cp.speed};
-    if (const auto why = decay_length_of(cp, in.column.H / run.d, pt.cont_lambda, pt.cont_lambda_err);
+    if (const auto why = decay_length_of(cp, in.column.H / run.physics.d_mean, pt.cont_lambda, pt.cont_lambda_err);
         !why.empty())
       no_lambda += (no_lambda.empty() ? "continuum: " : "; continuum: ") + why;
     pt.cont_failure_flow = data_failure_depth(pt.cont_profile, window);
@@ -196,7 +188,7 @@ PairedResult compare(const std::vector<DemRun>& runs_in, const Params& base, con
   const auto base_in = continuum::flow_inputs_from_params(base);
   calibrate_mu_with_walls(runs_in, base_in, res.cal);
   auto runs = runs_in;
-  std::sort(runs.begin(), runs.end(), [](const DemRun& a, const DemRun& b) { return a.R < b.R; });
+  std::sort(runs.begin(), runs.end(), [](const DemRun& a, const DemRun& b) { return a.physics.R < b.physics.R; });
   for (const auto& run : runs) {
     res.files.push_back(run.path);
     res.points.push_back(compare_point(run, base_in, res.cal, opts));

@@ -7,11 +7,11 @@
 #include "core/errors.hpp"
 #include "core/h5.hpp"
 #include "core/output_file.hpp"
+#include "core/units.hpp"
 
 namespace magpile::coupling {
 
 namespace {
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 }  // namespace
 
@@ -40,8 +40,8 @@ std::vector<PairedGroup> compare_grouped(const std::vector<DemRun>& runs, const 
     double hs = 0, h0 = 0;
     int n0 = 0;
     for (const auto& r : m) {
-      hs += r.surface_height / r.d;
-      if (r.R == 0) { h0 += r.surface_height / r.d; ++n0; }
+      hs += r.surface_height / r.physics.d_mean;
+      if (r.physics.R == 0) { h0 += r.surface_height / r.physics.d_mean; ++n0; }
     }
     g.H_mean_d = hs / double(m.size());
     if (n0 == 0) {
@@ -58,7 +58,7 @@ std::vector<PairedGroup> compare_grouped(const std::vector<DemRun>& runs, const 
     }
     // d a/dR at R -> 0 of tan a = mu (1 + kappa R d / (H cos a)): sec^2 a0 a' = mu kappa d / (H cos a0).
     const double a0 = std::atan(g.result.cal.mu);
-    g.small_R_slope = kDeg * g.result.cal.kappa * std::sin(a0) / g.H0_d;
+    g.small_R_slope = kDegPerRad * g.result.cal.kappa * std::sin(a0) / g.H0_d;
   }
   return out;
 }

@@ -85,7 +85,7 @@ nlohmann::json summarize_dem_run(const std::string& path) {
   obs["roughness_d"] = num(rm.mean);
   obs["roughness_sem_d"] = num(rm.sem);
 
-  const double H = run.surface_height / run.d;
+  const double H = run.surface_height / run.physics.d_mean;
   obs["pile_height_d"] = num(H);
   obs["solid_fraction"] = num(run.solid_fraction);
   const auto lam = slip::decay_length(run.profile, H);
@@ -125,7 +125,7 @@ nlohmann::json summarize_dem_run(const std::string& path) {
     prof["F_total_Fv"] = compact(r.doubles("/magnetic/F_total"));
     prof["F_net_Fv"] = compact(r.doubles("/magnetic/F_net"));
   }
-  if (run.dimension == 3) obs["wall_attraction_Fa_Fv"] = num(run.wall_attraction);
+  if (run.physics.dim == 3) obs["wall_attraction_Fa_Fv"] = num(run.wall_attraction);
   obs["grains"] = r.doubles("/final/x").size();
   // The thesis's Fig 4.13 plots the horizontal velocity against the normalised height at L/4: the
   // horizontal component and its decay length are kept beside the speed's (a named variant).

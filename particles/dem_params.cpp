@@ -141,12 +141,9 @@ void require_stable_time_step(const DemConfig& c) {
 
 DemConfig DemConfig::from(const Params& p) {
   DemConfig c;
-  c.dim = int(p.integer("sim.dimension"));
-  c.d_mean = p.real("grain.diameter");
+  static_cast<PilePhysics&>(c) = PilePhysics::from(p);
   c.d_sigma = p.real("grain.diameter_sigma");
   c.d_cut = p.real("grain.diameter_cut");
-  c.density = p.real("grain.density");
-  c.g = p.real("gravity.g");
   if (c.d_mean - c.d_cut * c.d_sigma <= 0)
     throw InputError("grain.diameter_sigma = " + p.value_string("grain.diameter_sigma") +
                      ": the truncated distribution reaches non-positive diameters");
@@ -167,7 +164,6 @@ DemConfig DemConfig::from(const Params& p) {
   // Calibrated on a pair of mean grains (m* = m/2, r* = d/4).
   L.damping_coef = calibrate_damping(L, 0.5 * c.mass_of(c.d_mean), 0.25 * c.d_mean);
 
-  c.R = p.real("magnet.R");
   const Vec3 b = p.vector3("magnet.field_direction");
   if (norm(b) == 0) throw InputError("magnet.field_direction = (0, 0, 0): the field needs a direction");
   c.field_dir = normalized(b);
@@ -187,17 +183,14 @@ DemConfig DemConfig::from(const Params& p) {
                        "so it may be at most mts_split - 1 = " + std::to_string(p.real("magnet.mts_split") - 1.0) + " d");
   }
 
-  c.length = p.real("container.length");
   const double dmax = c.d_mean + c.d_cut * c.d_sigma;
   if (c.length < dmax)
     throw InputError("container.length = " + p.value_string("container.length") + " m is shorter than a grain (" +
                      std::to_string(dmax) + " m)");
   const std::string wm = p.choice("walls.model");
-  c.walls = wm == "none" ? Walls::None : wm == "fraction" ? Walls::Fraction : Walls::Drag;
-  c.width = p.real("container.width");
   if (c.dim == 3) {
     // §2.6: the front and back walls are contacts; the §2.5.5 models stand in for them in 2D only.
-    if (c.walls != Walls::None)
+    if (c.walls != WallModel::None)
       throw InputError("walls.model = " + wm + ": the front/back wall models of §2.5.5 are for 2D runs; in 3D "
                        "(sim.dimension = 3) the walls are contacts a container.width apart (use walls.model = none)");
     if (c.width < dmax)
@@ -207,9 +200,6 @@ DemConfig DemConfig::from(const Params& p) {
     throw InputError("container.width = " + p.value_string("container.width") +
                      " m: a 2D run has no width (set sim.dimension = 3 for front and back walls)");
   }
-  c.walls_mu = p.real("walls.mu");
-  c.walls_p = p.real("walls.p");
-  c.walls_beta = p.real("walls.beta");
 
   c.dt = p.real("time.dt");
   c.run.steps = std::llround(p.real("time.duration") / c.dt);

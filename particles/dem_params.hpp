@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 
+#include "core/common_params.hpp"
 #include "core/params.hpp"
 #include "core/vec3.hpp"
 #include "particles/contact_laws.hpp"
@@ -19,15 +20,15 @@ void declare_dem_parameters(ParamSchema& s);
 // needs to step), the pile procedure (insertion, settling), the observers (sampling, averaging
 // windows, avalanche thresholds) and run control (length, checkpoints, progress). Each block
 // mirrors its parameter keys.
-struct EngineConfig {
+// The shared physical block (core/common_params.hpp: dim, d_mean, density, g, R, length, width,
+// walls, walls_mu/p/beta) and what only the DEM needs.
+struct EngineConfig : PilePhysics {
   // grains
-  double d_mean = 0.8e-3, d_sigma = 0.03e-3, d_cut = 3.35, density = 7500;
-  double g = 9.81;
+  double d_sigma = 0.03e-3, d_cut = 3.35;
   Vec3 g_dir{0, -1, 0};  // not a parameter (the thesis's gravity is vertical); tests tilt it
   // contact laws (immutable; per-contact history lives in the contact list)
   ContactLaws laws;
   // magnetism
-  double R = 0;
   Vec3 field_dir{0, 1, 0};       // unit vector
   double magnetisation = 0;      // M = m/V (A/m) giving R at d_mean
   double cutoff = 12.5 * 0.8e-3; // m
@@ -35,13 +36,6 @@ struct EngineConfig {
   // multiple time stepping (impulse r-RESPA): far dipole part every mts_every steps
   std::int64_t mts_every = 1;
   double mts_split = 3 * 0.8e-3, mts_switch = 0.8e-3;  // m
-  // container
-  int dim = 2;            // sim.dimension
-  double length = 40e-3;
-  double width = 0;       // 3D: front/back wall separation W (m)
-  // front/back walls (§2.5.5)
-  enum class Walls { None, Fraction, Drag } walls = Walls::None;
-  double walls_mu = 0.5, walls_p = 0, walls_beta = 0;
   // time step
   double dt = 5e-6;
   double max_overlap = 0.1;  // blow-up threshold, fraction of d_mean

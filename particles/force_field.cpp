@@ -181,12 +181,12 @@ void ForceField::compute(Grains& g, const Container& box) {
   // mu_w p sum|F_n| (fraction) or beta m g (drag). Its impulse over one step is capped at the
   // grain's momentum, so that it stops a grain rather than reversing it (the discrete form of
   // kinetic friction that lets a grain come to rest).
-  if (cfg_.walls != EngineConfig::Walls::None)
+  if (cfg_.walls != WallModel::None)
     for (std::size_t i = 0; i < n; ++i) {
       if (g.fixed[i]) continue;
       const double v = std::hypot(g.vx[i], g.vy[i]);
       if (v == 0) continue;
-      double f = cfg_.walls == EngineConfig::Walls::Fraction ? cfg_.walls_mu * cfg_.walls_p * g.fn_sum[i]
+      double f = cfg_.walls == WallModel::Fraction ? cfg_.walls_mu * cfg_.walls_p * g.fn_sum[i]
                                                           : cfg_.walls_beta * g.mass[i] * cfg_.g;
       f = std::min(f, g.mass[i] * v / cfg_.dt);
       g.fx[i] -= f * g.vx[i] / v;

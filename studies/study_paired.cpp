@@ -36,7 +36,7 @@ PairedPart paired_part(const StudySpec& spec, const RunnerOptions& opts, const f
   PairedPart out;
   std::vector<coupling::DemRun> dem;
   for (const auto& f : files) dem.push_back(coupling::read_dem_run(f));
-  if (!dem.empty()) out.d = dem.front().d;
+  if (!dem.empty()) out.d = dem.front().physics.d_mean;
   coupling::PairedOptions po;
   po.slope_R_min = spec.paired_R_min;
 

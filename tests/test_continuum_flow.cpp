@@ -16,12 +16,12 @@
 #include "continuum/rheology_mui.hpp"
 #include "continuum/rheology_nonlocal.hpp"
 #include "core/errors.hpp"
+#include "core/units.hpp"
 
 using namespace magpile;
 using namespace magpile::continuum;
 
 namespace {
-constexpr double kDeg = std::numbers::pi / 180;
 const slip::MuIConstants kMuI;             // Jop et al.'s glass beads, the mu(I) law's defaults
 const slip::FluidityConstants kFluidity;  // Henann & Kamrin's, the default FlowSpec's law
 
@@ -31,7 +31,7 @@ FlowSpec mui_column(double H_d, int cells, double c0 = 0) {
   s.col.H = H_d * s.col.d;
   s.col.mu = kMuI.mu_s;
   s.col.cohesion = slip::affine_law(c0, 0.0);
-  s.alpha0 = 25 * kDeg;
+  s.alpha0 = 25 * kRadPerDeg;
   s.cells = cells;
   return s;
 }
@@ -162,8 +162,8 @@ TEST_CASE("failure onset under a slow tilt at the closed-form time and depth", "
   s.col.mu = kFluidity.mu_s;
   s.col.cohesion = slip::magnetic_law(kFluidity.mu_s, 2.0, 0.4, s.col.phi, s.col.rho, s.col.g, s.col.d);
   s.cells = 40;
-  s.alpha0 = 20 * kDeg;
-  s.tilt_rate = 10 * kDeg;
+  s.alpha0 = 20 * kRadPerDeg;
+  s.tilt_rate = 10 * kRadPerDeg;
   ColumnSpec yield = s.col;  // min_depth = 0: the dynamic margin is tested on every face
   const double ay = max_stable_angle(yield).alpha_max;
   const double t_star = (ay - s.alpha0) / s.tilt_rate;
@@ -209,7 +209,7 @@ TEST_CASE("flow: bad input is an InputError naming the field", "[continuum]") {
   FlowSpec s = mui_column(8, 1);
   CHECK_THROWS_WITH(validate(s), Catch::Contains("continuum.cells"));
   s = mui_column(8, 32);
-  s.alpha0 = 90 * kDeg;
+  s.alpha0 = 90 * kRadPerDeg;
   CHECK_THROWS_WITH(validate(s), Catch::Contains("continuum.alpha"));
   SolverOptions o;
   o.rtol = 0;

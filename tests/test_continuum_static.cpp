@@ -102,7 +102,7 @@ TEST_CASE("sliding block eq. 4.6 and its continuum limit", "[continuum]") {
 TEST_CASE("wall models: drag and depth-dependent fraction closed forms", "[continuum]") {
   SECTION("constant drag beta: sin a - mu cos a = beta at every depth") {
     ColumnSpec c;
-    c.walls.kind = WallKind::Drag;
+    c.walls.kind = WallModel::Drag;
     c.walls.beta = 0.1;
     const auto lim = max_stable_angle(c);
     CHECK(lim.alpha_max == Approx(std::atan(c.mu) + std::asin(0.1 / std::sqrt(1 + c.mu * c.mu))).epsilon(1e-8));
@@ -110,7 +110,7 @@ TEST_CASE("wall models: drag and depth-dependent fraction closed forms", "[conti
   SECTION("fraction p with cohesion: interior failure at z_m = sqrt(2 c / (phi rho g cos a l))") {
     ColumnSpec c = magnetic_column(2.0);
     c.H = 0.1;
-    c.walls.kind = WallKind::Fraction;
+    c.walls.kind = WallModel::Fraction;
     c.walls.p = 0.02;
     const double l = c.wall_lambda();
     CHECK(l == Approx(c.walls.mu_w * c.walls.p * 2 / c.d));
@@ -122,7 +122,7 @@ TEST_CASE("wall models: drag and depth-dependent fraction closed forms", "[conti
   }
   SECTION("Janssen saturation of the overburden") {
     ColumnSpec c;
-    c.walls.kind = WallKind::Fraction;
+    c.walls.kind = WallModel::Fraction;
     c.walls.p = 0.1;
     c.walls.janssen = true;
     const double l = c.wall_lambda();

@@ -32,13 +32,13 @@ using magpile::continuum::testing::schema;
 coupling::DemRun run(double R, double a0, double slope, double H, double L) {
   coupling::DemRun r;
   r.path = "synthetic-L" + std::to_string(L) + "-R" + std::to_string(R);
-  r.R = R;
-  r.d = 0.8e-3;
-  r.rho = 7500;
-  r.g = 9.81;
-  r.length = L;
-  r.walls = "none";
-  r.walls_mu = 0.5;
+  r.physics.R = R;
+  r.physics.d_mean = 0.8e-3;
+  r.physics.density = 7500;
+  r.physics.g = 9.81;
+  r.physics.length = L;
+  r.physics.walls = WallModel::None;
+  r.physics.walls_mu = 0.5;
   r.alpha_deg = a0 + slope * R;
   r.alpha_sem_deg = 0.2;
   for (int i = 0; i < 30; ++i) {
@@ -182,8 +182,8 @@ TEST_CASE("with front/back walls (3D) mu is calibrated so the continuum's alpha_
   std::vector<coupling::DemRun> runs;
   for (double R : {0.0, 1.0, 2.0}) {
     auto r = run(R, 30.0, 0.5, 8e-3, 20e-3);
-    r.dimension = 3;
-    r.width = 2.4e-3;
+    r.physics.dim = 3;
+    r.physics.width = 2.4e-3;
     r.wall_attraction = 0.1;
     runs.push_back(r);
   }
@@ -191,7 +191,7 @@ TEST_CASE("with front/back walls (3D) mu is calibrated so the continuum's alpha_
   CHECK(res.cal.mu < std::tan(30.0 * std::numbers::pi / 180) - 0.02);
   CHECK(res.points.front().cont_alpha == Approx(30.0).margin(1e-6));
   // Without walls the closed form stands: mu = tan alpha_r(0).
-  for (auto& r : runs) r.dimension = 2, r.width = 0;
+  for (auto& r : runs) r.physics.dim = 2, r.physics.width = 0;
   const auto flat = coupling::compare(runs, base, {});
   CHECK(flat.cal.mu == Approx(std::tan(30.0 * std::numbers::pi / 180)).epsilon(1e-12));
 }

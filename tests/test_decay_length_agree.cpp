@@ -50,7 +50,7 @@ TEST_CASE("analyze, fit and the coupling give the same decay length on the same 
               out) == 0);
 
   const auto dem = coupling::read_dem_run(h5);
-  const double H_d = dem.surface_height / dem.d;
+  const double H_d = dem.surface_height / dem.physics.d_mean;
   const auto lam = slip::decay_length(dem.profile, H_d);
   INFO("H = " << H_d << " d: " << lam.reason);
   REQUIRE(lam.found);
