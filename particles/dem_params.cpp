@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "core/format.hpp"
 #include "core/magnetism.hpp"
 
 namespace magpile::dem {
@@ -106,12 +107,7 @@ void declare_dem_parameters(ParamSchema& s) {
 double EngineConfig::mass_of(double d) const { return density * magnetism::sphere_volume(d); }
 
 namespace {
-std::string seconds(double s) {
-  std::ostringstream os;
-  os.precision(3);
-  os << s << " s";
-  return os.str();
-}
+std::string seconds(double s) { return format_number(s, 3) + " s"; }
 }  // namespace
 
 TimeStepLimit time_step_limit(const DemConfig& c) {

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "core/format.hpp"
 #include "particles/dem.hpp"
 
 namespace magpile::dem {
@@ -108,12 +109,7 @@ Simulation::ContainerChanges Simulation::container_events() {
 }
 
 namespace {
-std::string short_number(double v) {
-  std::ostringstream os;
-  os.precision(4);
-  os << v;
-  return os.str();
-}
+std::string short_number(double v) { return format_number(v, 4); }
 
 // What to change depends on which side of the time-step limit the run is: near it, the step; well
 // below it, the contacts are too soft for the load (or the overlap limit too strict).

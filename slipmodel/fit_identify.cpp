@@ -9,15 +9,12 @@
 
 #include <Eigen/Dense>
 
+#include "core/format.hpp"
+
 namespace magpile::slip {
 namespace {
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(3);
-  os << v;
-  return os.str();
-}
+std::string num(double v) { return format_number(v, 3); }
 
 Identification fail(std::string why) { return {false, std::move(why)}; }
 
