@@ -1,69 +1,27 @@
 #include "studies/study_runner.hpp"
 
-#include <mpi.h>
-
 #include <algorithm>
-#include <csignal>
-#include <cstdio>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <set>
 #include <sstream>
 
 #include "core/errors.hpp"
 #include "core/h5.hpp"
-#include "core/progress.hpp"
 #include "slipmodel/ensemble.hpp"
 #include "slipmodel/fit_line.hpp"
 #include "studies/ensemble_table.hpp"
 #include "studies/study_ensemble.hpp"
 #include "studies/ledger.hpp"
-#include "studies/process.hpp"
-#include "studies/run_command.hpp"
+#include "studies/runner_internal.hpp"
 #include "studies/study_paired.hpp"
 
 namespace fs = std::filesystem;
 
 namespace magpile::studies {
 
-namespace {
-
-struct MpiWorld {
-  int rank = 0, size = 1;
-  bool active = false;
-  MpiWorld() {
-    // Only when launched by mpirun: a plain run stays a plain process.
-    if (!std::getenv("OMPI_COMM_WORLD_SIZE") && !std::getenv("PMI_SIZE")) return;
-    int init = 0;
-    MPI_Initialized(&init);
-    if (!init) MPI_Init(nullptr, nullptr);
-    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-    MPI_Comm_size(MPI_COMM_WORLD, &size);
-    active = true;
-  }
-  void barrier() const { if (active) MPI_Barrier(MPI_COMM_WORLD); }
-  ~MpiWorld() {
-    int fin = 0;
-    if (active && (MPI_Finalized(&fin), !fin)) MPI_Finalize();
-  }
-};
-
-// A shared run appears in this study's folder as a hard link (same file, no copy); a copy where the
-// file system refuses links. Its JSON summary and log come along when they exist.
-void link_run(const std::string& src, const std::string& dst) {
-  auto one = [](const fs::path& a, const fs::path& b) {
-    if (!fs::exists(a)) return;
-    std::error_code ec;
-    fs::create_hard_link(a, b, ec);
-    if (ec) fs::copy_file(a, b, fs::copy_options::overwrite_existing);
-  };
-  const fs::path s(src), d(dst);
-  for (const char* ext : {".json", ".log"}) one(fs::path(s).replace_extension(ext), fs::path(d).replace_extension(ext));
-  one(s, d);  // last: the .h5 marks the run complete
-}
+namespace detail {
 
 fs::path study_dir(const StudySpec& s, const RunnerOptions& o) { return fs::path(o.out_dir) / (s.name + (o.fast ? "-fast" : "")); }
 
@@ -135,7 +93,9 @@ bool record_is_current(const StudySpec& spec, const RunnerOptions& opts, const s
          record_is_current(spec, opts, runs, hashes, ledger, *base, *base_rec);
 }
 
-}  // namespace
+}  // namespace detail
+
+using namespace detail;
 
 std::vector<nlohmann::json> current_records(const StudySpec& spec, const RunnerOptions& opts, std::size_t* stale) {
   const Ledger ledger(ledger_dir_for(spec, opts));
@@ -320,250 +280,6 @@ nlohmann::json aggregate_study(const StudySpec& spec, const RunnerOptions& opts)
   out["summary_h5"] = (dir / "summary.h5").string();
   out["summary_csv"] = (dir / "summary.csv").string();
   out["summary_md"] = (dir / "summary.md").string();
-  return out;
-}
-
-nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts) {
-  if (opts.jobs < 1) throw InputError("--jobs must be >= 1, got " + std::to_string(opts.jobs));
-  const MpiWorld mpi;
-  const fs::path dir = study_dir(spec, opts);
-  {
-    std::error_code ec;
-    if (fs::exists(opts.out_dir, ec) && !fs::is_directory(opts.out_dir, ec))
-      throw InputError("--out '" + opts.out_dir + "' is a file, not a folder");
-  }
-  const auto runs = expand(spec, opts.fast);
-  const std::string exe = opts.exe.empty() ? self_exe() : opts.exe;
-  {  // The run command must be one the binary has, before anything runs.
-    std::string cmd = "'" + exe + "'";
-    for (const auto& w : spec.command) cmd += " '" + w + "'";
-    if (std::system((cmd + " --help >/dev/null 2>&1").c_str()) != 0) {
-      std::string words;
-      for (const auto& w : spec.command) words += (words.empty() ? "" : " ") + w;
-      throw InputError("study file '" + spec.path + "': [study] command = '" + words + "' is not a magpile command (see magpile --help)");
-    }
-  }
-
-  // A named initial pile: checked before anything runs; a run of the study that grows it runs first
-  // (on rank 0) and the others start from its /final configuration once it is complete.
-  const auto initial = resolve_initial(spec, opts.fast, dir.string());
-  std::string initial_hash;
-  if (initial && initial->run_id.empty()) initial_hash = file_hash(initial->path);
-  // Every run's parameters resolved (so every sweep value checked) before the folder is made.
-  auto hashes = run_hashes(spec, opts, runs, initial_hash);
-  if (initial && !initial->run_id.empty() && !hashes.empty()) {  // runs continuing one of the study's own runs
-    const auto grown = hashes.at(initial->run_id);
-    hashes = run_hashes(spec, opts, runs, grown);
-    hashes[initial->run_id] = grown;
-  }
-  {
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec) throw InputError("cannot create the study folder '" + dir.string() + "': " + ec.message());
-  }
-  // One runner per study folder at a time; the runs die with the runner, a signal stops them cleanly.
-  const FolderLock lock(dir.string());
-  const StopSignals signals;
-  const bool use_ledger = is_pile_study(spec) && !hashes.empty();
-  const Ledger ledger(use_ledger ? ledger_dir_for(spec, opts) : std::string());
-  auto base_of = [&](const RunPoint& r) {
-    if (!r.base_id.empty()) {
-      // The hash the base pile's record carries (it may predate a parameter added since, see same_parameters).
-      const auto rec = use_ledger ? ledger.find(spec.name, r.base_id) : std::nullopt;
-      return std::make_pair(r.base_id, rec ? rec->value("param_hash", hashes.at(r.base_id)) : hashes.at(r.base_id));
-    }
-    if (!r.initial_file.empty()) return std::make_pair(r.initial_given, file_hash(r.initial_file));
-    if (initial && r.id != initial->run_id) return std::make_pair(initial->run_id.empty() ? initial->path : initial->run_id, initial_hash.empty() && !initial->run_id.empty() ? hashes.at(initial->run_id) : initial_hash);
-    return std::make_pair(std::string(), std::string());
-  };
-  // A record or a run file made with other parameters is never mixed in, nor silently replaced.
-  std::vector<std::string> in_ledger, recorded;
-  if (!hashes.empty()) {
-    std::vector<std::string> clash;
-    for (const auto& r : runs) {
-      const auto rec = use_ledger ? ledger.find(spec.name, r.id) : std::nullopt;
-      if (rec && !record_is_current(spec, opts, runs, hashes, ledger, r, *rec))
-        clash.push_back("the ledger's record " + ledger.record_path(spec.name, r.id).string() + " has parameter hash " +
-                        rec->value("param_hash", std::string("?")) + ", this study's run " + r.id + " has " + hashes.at(r.id));
-      const fs::path f = dir / (r.id + ".h5");
-      if (fs::exists(f)) {
-        std::string fh;
-        try {
-          fh = file_hash(f.string(), base_of(r).second);
-        } catch (const InputError&) {
-          fh = "unreadable";
-        }
-        const bool same = fh == hashes.at(r.id) || (fh == "unreadable" && !use_ledger) ||
-                          (fh != "unreadable" && same_parameters(parameter_values(nlohmann::json::parse(H5Reader(f.string()).attr_string("/parameters", "json"))),
-                                                                 parameter_values(opts.resolve(spec.preset, r.overrides)), r.overrides));
-        if (!same)
-          clash.push_back("the run file " + f.string() + " was made with other parameters (hash " + fh + ", this study's run has " + hashes.at(r.id) + ")");
-      }
-    }
-    if (!clash.empty()) {
-      std::string msg = "study " + spec.name + ": " + std::to_string(clash.size()) + " run(s) exist with other parameters than the study now asks for: ";
-      for (std::size_t i = 0; i < clash.size() && i < 3; ++i) msg += clash[i] + "; ";
-      throw InputError(msg + "nothing was run. To keep both, give the changed study another name, or use --out and --ledger "
-                             "folders of its own; to replace the old results, remove them deliberately (git rm the records).");
-    }
-    // Complete run files without a record (made before the ledger, or by a runner that was stopped between
-    // the run and its record) get their records now.
-    for (const auto& r : runs) {
-      const fs::path f = dir / (r.id + ".h5");
-      if (use_ledger && !ledger.find(spec.name, r.id) && fs::exists(f) && records_run(f.string(), r, "dem.run")) {
-        const auto [bid, bh] = base_of(r);
-        if (ledger.append(make_record(spec, r, f.string(), file_hash(f.string(), bh), bid, bh))) recorded.push_back(r.id);
-      }
-    }
-  }
-  if (opts.record_only)
-    return {{"study", spec.name}, {"dir", dir.string()}, {"runs", runs.size()}, {"recorded", recorded},
-            {"ledger", use_ledger ? ledger.dir().string() : std::string()}};
-  // A base pile is needed as a file while a point of its realisation has still to run.
-  std::set<std::string> bases_needed;
-  for (const auto& r : runs)
-    if (!r.base_id.empty() && !(use_ledger && ledger.find(spec.name, r.id)) && !fs::exists(dir / (r.id + ".h5"))) bases_needed.insert(r.base_id);
-  std::vector<std::size_t> first, todo;
-  std::size_t skipped = 0;
-  std::vector<std::string> reused;  // "id <- source file"
-  auto selected = [&](const RunPoint& r) {
-    if (r.is_base) return true;
-    for (const auto& [key, values] : opts.only) {
-      const auto it = std::find_if(r.overrides.begin(), r.overrides.end(), [&](const auto& kv) { return kv.first == key; });
-      if (it == r.overrides.end()) return false;
-      if (std::none_of(values.begin(), values.end(), [&](const std::string& v) { return same_value(v, it->second); })) return false;
-    }
-    return true;
-  };
-  for (const auto& [key, values] : opts.only)
-    if (std::none_of(runs.begin(), runs.end(), [&](const RunPoint& r) {
-          return !r.is_base && std::any_of(r.overrides.begin(), r.overrides.end(), [&](const auto& kv) { return kv.first == key; });
-        }))
-      throw InputError("--only " + key + ": no run of study " + spec.name + " sets " + key);
-  std::size_t not_selected = 0;
-  for (std::size_t i = 0, k = 0, kb = 0; i < runs.size(); ++i) {
-    if (!selected(runs[i])) {
-      ++not_selected;
-      continue;
-    }
-    const bool grows = (initial && runs[i].id == initial->run_id) || runs[i].is_base;
-    const bool mine = grows ? (runs[i].is_base ? static_cast<int>(kb++ % static_cast<std::size_t>(mpi.size)) == mpi.rank : mpi.rank == 0)
-                            : static_cast<int>(k++ % static_cast<std::size_t>(mpi.size)) == mpi.rank;
-    if (!mine) continue;
-    if (fs::exists(dir / (runs[i].id + ".h5"))) ++skipped;
-    else if (use_ledger && ledger.find(spec.name, runs[i].id) && !bases_needed.count(runs[i].id)) in_ledger.push_back(runs[i].id);
-    else if (const auto src = reusable_run(spec, runs[i], opts.fast, opts.out_dir)) {
-      link_run(*src, (dir / (runs[i].id + ".h5")).string());
-      reused.push_back(runs[i].id + " <- " + *src);
-    } else (grows ? first : todo).push_back(i);
-  }
-  Progress progress("study " + spec.name + (mpi.active ? " rank " + std::to_string(mpi.rank) : ""),
-                    static_cast<double>(first.size() + todo.size()), "runs", 5.0);
-  std::vector<std::string> failed;
-  std::size_t done = 0;
-  std::vector<std::string> resumed;  // runs continued from the checkpoint of a killed study
-  auto launch = [&](std::size_t i) {
-    const auto& r = runs[i];
-    // A run killed with the study continues from its checkpoint (studies/run_command.hpp).
-    const auto ckpt = resumable_checkpoint(spec, r, dir);
-    if (ckpt) resumed.push_back(r.id);
-    return spawn(run_command_line(exe, spec, r, dir, initial, ckpt), (dir / (r.id + ".json")).string(),
-                 (dir / (r.id + ".log")).string());
-  };
-  auto pool = [&](const std::vector<std::size_t>& list) {
-    std::map<pid_t, std::size_t> running;
-    std::size_t next = 0;
-    while ((next < list.size() && !stop_signal()) || !running.empty()) {
-      while (!stop_signal() && next < list.size() && static_cast<int>(running.size()) < opts.jobs) {
-        const std::size_t i = list[next++];
-        running[launch(i)] = i;
-      }
-      int code = 0;
-      const pid_t pid = wait_any_for(code, 30.0);
-      if (pid == 0) {  // every 30 s: where each active run stands, by its own log
-        std::string line;
-        for (const auto& [child, i] : running) {
-          double f = 0;
-          std::string eta;
-          if (run_progress((dir / (runs[i].id + ".log")).string(), f, eta))
-            line += " " + runs[i].id + " " + std::to_string(int(100 * f)) + "% (ETA " + eta + ");";
-          else
-            line += " " + runs[i].id + " starting;";
-        }
-        std::fprintf(stderr, "\nstudy %s: %zu of %zu runs done; running:%s\n", spec.name.c_str(), done, first.size() + todo.size(), line.c_str());
-        continue;
-      }
-      if (pid < 0) {  // a stop signal: pass it on; each run writes its checkpoint and exits
-        if (const int sig = stop_signal())
-          for (const auto& [child, i] : running) kill(child, sig);
-        continue;
-      }
-      const auto it = running.find(pid);
-      if (it == running.end()) continue;
-      if (code != 0) failed.push_back(runs[it->second].id + " (exit " + std::to_string(code) + ", see " + (dir / (runs[it->second].id + ".log")).string() + ")");
-      else if (use_ledger) {
-        const RunPoint& r = runs[it->second];
-        const std::string f = (dir / (r.id + ".h5")).string();
-        const auto [bid, bh] = base_of(r);
-        const auto ran = parameter_values(nlohmann::json::parse(H5Reader(f).attr_string("/parameters", "json")));
-        if (ran != parameter_values(opts.resolve(spec.preset, r.overrides)))
-          failed.push_back(r.id + " (its file records other parameters than the study resolved: not recorded)");
-        else if (ledger.append(make_record(spec, r, f, file_hash(f, bh), bid, bh)))
-          recorded.push_back(r.id);
-      }
-      running.erase(it);
-      progress.update(static_cast<double>(++done));
-    }
-  };
-  auto stopped = [&] {
-    const int sig = stop_signal();
-    if (!sig) return;
-    std::fprintf(stderr, "magpile: study %s stopped by signal %d; the runs it stopped wrote checkpoints. Run the same command "
-                         "again to resume.\n", spec.name.c_str(), sig);
-    throw ExitCode{128 + sig};
-  };
-  pool(first);
-  stopped();
-  mpi.barrier();
-  if (initial && !fs::exists(initial->path))
-    throw RunError("the initial pile '" + initial->path + "' was not made" +
-                   (failed.empty() ? std::string() : ": " + failed.front()) + "; the runs that start from it were not started");
-  // A realisation whose base pile was not made cannot run its points: they are reported, the others run.
-  std::vector<std::size_t> ready;
-  for (auto i : todo) {
-    if (!runs[i].base_id.empty() && !fs::exists(dir / (runs[i].base_id + ".h5"))) {
-      failed.push_back(runs[i].id + " (not started: its base pile " + runs[i].base_id + " was not made)");
-      continue;
-    }
-    ready.push_back(i);
-  }
-  pool(ready);
-  stopped();
-  mpi.barrier();
-  nlohmann::json out{{"study", spec.name}, {"fast", opts.fast}, {"dir", dir.string()}, {"runs", runs.size()},
-                     {"ran", first.size() + todo.size() - std::min(failed.size(), first.size() + todo.size())}, {"skipped_complete", skipped}, {"not_selected", not_selected}, {"in_ledger", in_ledger}, {"recorded", recorded},
-                     {"ledger", use_ledger ? ledger.dir().string() : std::string()}, {"reused", reused}, {"resumed", resumed}, {"failed", failed}};
-  if (mpi.rank == 0) {
-    try {
-      out["aggregate"] = aggregate_study(spec, opts);
-    } catch (const InputError& e) {
-      if (opts.only.empty()) throw;
-      // A subset (--only) may lack what the whole study's aggregation needs (a zero-field run to calibrate from).
-      out["aggregate"] = nlohmann::json{{"error", std::string("aggregation of the --only subset: ") + e.what()}};
-    }
-    // The paired comparison is part of the aggregation; its keys are lifted to the top level.
-    for (const char* k : {"paired", "paired_h5", "paired_table", "paired_figure", "paired_groups", "paired_groups_csv", "figure",
-                          "figure_error"})
-      if (out["aggregate"].contains(k)) {
-        out[k] = std::move(out["aggregate"][k]);
-        out["aggregate"].erase(k);
-      }
-  }
-  if (!failed.empty()) {
-    std::string msg = std::to_string(failed.size()) + " run(s) failed: ";
-    for (const auto& f : failed) msg += f + "; ";
-    throw RunError(msg + "summary so far: " + out.dump());
-  }
   return out;
 }
 

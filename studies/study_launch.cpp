@@ -1,0 +1,389 @@
+// run_study: the runs of a study, each one child process (docs/process-interface.md), in the order
+//  1. check: the run command exists, every run's parameters resolve (their hashes), the folder and
+//     its lock, and nothing on disk or in the ledger was made with other parameters (refused whole);
+//  2. record: complete run files without a ledger record get one;
+//  3. plan: which runs still have to run (not selected by --only, complete, in the ledger, reusable
+//     from another study), the piles others start from first, and this MPI rank's share;
+//  4. run: a pool of --jobs children, each recorded in the ledger as it finishes, signals passed on;
+//  5. report: the summary JSON and, on rank 0, the study's aggregation.
+#include <mpi.h>
+
+#include <algorithm>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <set>
+
+#include "core/errors.hpp"
+#include "core/h5.hpp"
+#include "core/progress.hpp"
+#include "studies/process.hpp"
+#include "studies/run_command.hpp"
+#include "studies/runner_internal.hpp"
+
+namespace fs = std::filesystem;
+
+namespace magpile::studies {
+
+using namespace detail;
+
+namespace {
+
+struct MpiWorld {
+  int rank = 0, size = 1;
+  bool active = false;
+  MpiWorld() {
+    // Only when launched by mpirun: a plain run stays a plain process.
+    if (!std::getenv("OMPI_COMM_WORLD_SIZE") && !std::getenv("PMI_SIZE")) return;
+    int init = 0;
+    MPI_Initialized(&init);
+    if (!init) MPI_Init(nullptr, nullptr);
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &size);
+    active = true;
+  }
+  void barrier() const { if (active) MPI_Barrier(MPI_COMM_WORLD); }
+  ~MpiWorld() {
+    int fin = 0;
+    if (active && (MPI_Finalized(&fin), !fin)) MPI_Finalize();
+  }
+};
+
+// A shared run appears in this study's folder as a hard link (same file, no copy); a copy where the
+// file system refuses links. Its JSON summary and log come along when they exist.
+void link_run(const std::string& src, const std::string& dst) {
+  auto one = [](const fs::path& a, const fs::path& b) {
+    if (!fs::exists(a)) return;
+    std::error_code ec;
+    fs::create_hard_link(a, b, ec);
+    if (ec) fs::copy_file(a, b, fs::copy_options::overwrite_existing);
+  };
+  const fs::path s(src), d(dst);
+  for (const char* ext : {".json", ".log"}) one(fs::path(s).replace_extension(ext), fs::path(d).replace_extension(ext));
+  one(s, d);  // last: the .h5 marks the run complete
+}
+
+void require_command(const StudySpec& spec, const std::string& exe) {
+  std::string cmd = "'" + exe + "'";
+  for (const auto& w : spec.command) cmd += " '" + w + "'";
+  if (std::system((cmd + " --help >/dev/null 2>&1").c_str()) == 0) return;
+  std::string words;
+  for (const auto& w : spec.command) words += (words.empty() ? "" : " ") + w;
+  throw InputError("study file '" + spec.path + "': [study] command = '" + words + "' is not a magpile command (see magpile --help)");
+}
+
+// --only key=value...: a base pile always, a point if each key it names has one of the values.
+bool selected(const RunnerOptions& opts, const RunPoint& r) {
+  if (r.is_base) return true;
+  for (const auto& [key, values] : opts.only) {
+    const auto it = std::find_if(r.overrides.begin(), r.overrides.end(), [&](const auto& kv) { return kv.first == key; });
+    if (it == r.overrides.end()) return false;
+    if (std::none_of(values.begin(), values.end(), [&](const std::string& v) { return same_value(v, it->second); })) return false;
+  }
+  return true;
+}
+
+class StudyLaunch {
+ public:
+  StudyLaunch(const StudySpec& spec, const RunnerOptions& opts)
+      : spec_(spec), opts_(opts), dir_(study_dir(spec, opts)), runs_(expand(spec, opts.fast)),
+        exe_(opts.exe.empty() ? self_exe() : opts.exe) {}
+
+  nlohmann::json run() {
+    require_command(spec_, exe_);
+    resolve_hashes();
+    std::error_code ec;
+    fs::create_directories(dir_, ec);
+    if (ec) throw InputError("cannot create the study folder '" + dir_.string() + "': " + ec.message());
+    // One runner per study folder at a time; the runs die with the runner, a signal stops them cleanly.
+    const FolderLock lock(dir_.string());
+    const StopSignals signals;
+    use_ledger_ = is_pile_study(spec_) && !hashes_.empty();
+    ledger_.emplace(use_ledger_ ? ledger_dir_for(spec_, opts_) : std::string());
+    if (!hashes_.empty()) {
+      refuse_clashes();
+      record_complete_files();
+    }
+    if (opts_.record_only)
+      return {{"study", spec_.name}, {"dir", dir_.string()}, {"runs", runs_.size()}, {"recorded", recorded_},
+              {"ledger", use_ledger_ ? ledger_->dir().string() : std::string()}};
+    plan();
+    Progress progress("study " + spec_.name + (mpi_.active ? " rank " + std::to_string(mpi_.rank) : ""),
+                      static_cast<double>(first_.size() + todo_.size()), "runs", 5.0);
+    progress_ = &progress;
+    pool(first_);
+    stop_if_signalled();
+    mpi_.barrier();
+    if (initial_ && !fs::exists(initial_->path))
+      throw RunError("the initial pile '" + initial_->path + "' was not made" +
+                     (failed_.empty() ? std::string() : ": " + failed_.front()) + "; the runs that start from it were not started");
+    pool(ready_points());
+    stop_if_signalled();
+    mpi_.barrier();
+    return report();
+  }
+
+ private:
+  // Every run's parameters resolved (so every sweep value checked) before the folder is made. A named
+  // initial pile is checked too; a run of the study that grows it runs first (on rank 0) and the others
+  // start from its /final configuration once it is complete.
+  void resolve_hashes() {
+    initial_ = resolve_initial(spec_, opts_.fast, dir_.string());
+    if (initial_ && initial_->run_id.empty()) initial_hash_ = file_hash(initial_->path);
+    hashes_ = run_hashes(spec_, opts_, runs_, initial_hash_);
+    if (initial_ && !initial_->run_id.empty() && !hashes_.empty()) {  // runs continuing one of the study's own runs
+      const auto grown = hashes_.at(initial_->run_id);
+      hashes_ = run_hashes(spec_, opts_, runs_, grown);
+      hashes_[initial_->run_id] = grown;
+    }
+  }
+
+  // What run r continues, and that pile's parameter hash: its base pile, its [base] file, the study's
+  // initial pile, or nothing.
+  std::pair<std::string, std::string> base_of(const RunPoint& r) const {
+    if (!r.base_id.empty()) {
+      // The hash the base pile's record carries (it may predate a parameter added since, see same_parameters).
+      const auto rec = use_ledger_ ? ledger_->find(spec_.name, r.base_id) : std::nullopt;
+      return std::make_pair(r.base_id, rec ? rec->value("param_hash", hashes_.at(r.base_id)) : hashes_.at(r.base_id));
+    }
+    if (!r.initial_file.empty()) return std::make_pair(r.initial_given, file_hash(r.initial_file));
+    if (initial_ && r.id != initial_->run_id)
+      return std::make_pair(initial_->run_id.empty() ? initial_->path : initial_->run_id,
+                            initial_hash_.empty() && !initial_->run_id.empty() ? hashes_.at(initial_->run_id) : initial_hash_);
+    return std::make_pair(std::string(), std::string());
+  }
+
+  // The run file on disk was made with the parameters the study now resolves for r; fh: its hash.
+  bool file_matches(const RunPoint& r, const fs::path& f, std::string& fh) const {
+    try {
+      fh = file_hash(f.string(), base_of(r).second);
+    } catch (const InputError&) {
+      fh = "unreadable";
+    }
+    return fh == hashes_.at(r.id) || (fh == "unreadable" && !use_ledger_) ||
+           (fh != "unreadable" &&
+            same_parameters(parameter_values(nlohmann::json::parse(H5Reader(f.string()).attr_string("/parameters", "json"))),
+                            parameter_values(opts_.resolve(spec_.preset, r.overrides)), r.overrides));
+  }
+
+  // A record or a run file made with other parameters is never mixed in, nor silently replaced.
+  void refuse_clashes() const {
+    std::vector<std::string> clash;
+    for (const auto& r : runs_) {
+      const auto rec = use_ledger_ ? ledger_->find(spec_.name, r.id) : std::nullopt;
+      if (rec && !record_is_current(spec_, opts_, runs_, hashes_, *ledger_, r, *rec))
+        clash.push_back("the ledger's record " + ledger_->record_path(spec_.name, r.id).string() + " has parameter hash " +
+                        rec->value("param_hash", std::string("?")) + ", this study's run " + r.id + " has " + hashes_.at(r.id));
+      const fs::path f = dir_ / (r.id + ".h5");
+      std::string fh;
+      if (fs::exists(f) && !file_matches(r, f, fh))
+        clash.push_back("the run file " + f.string() + " was made with other parameters (hash " + fh + ", this study's run has " +
+                        hashes_.at(r.id) + ")");
+    }
+    if (clash.empty()) return;
+    std::string msg = "study " + spec_.name + ": " + std::to_string(clash.size()) + " run(s) exist with other parameters than the study now asks for: ";
+    for (std::size_t i = 0; i < clash.size() && i < 3; ++i) msg += clash[i] + "; ";
+    throw InputError(msg + "nothing was run. To keep both, give the changed study another name, or use --out and --ledger "
+                           "folders of its own; to replace the old results, remove them deliberately (git rm the records).");
+  }
+
+  // Complete run files without a record (made before the ledger, or by a runner that was stopped between
+  // the run and its record) get their records now.
+  void record_complete_files() {
+    for (const auto& r : runs_) {
+      const fs::path f = dir_ / (r.id + ".h5");
+      if (use_ledger_ && !ledger_->find(spec_.name, r.id) && fs::exists(f) && records_run(f.string(), r, "dem.run")) {
+        const auto [bid, bh] = base_of(r);
+        if (ledger_->append(make_record(spec_, r, f.string(), file_hash(f.string(), bh), bid, bh))) recorded_.push_back(r.id);
+      }
+    }
+  }
+
+  void plan() {
+    for (const auto& [key, values] : opts_.only)
+      if (std::none_of(runs_.begin(), runs_.end(), [&](const RunPoint& r) {
+            return !r.is_base && std::any_of(r.overrides.begin(), r.overrides.end(), [&](const auto& kv) { return kv.first == key; });
+          }))
+        throw InputError("--only " + key + ": no run of study " + spec_.name + " sets " + key);
+    // A base pile is needed as a file while a point of its realisation has still to run.
+    std::set<std::string> bases_needed;
+    for (const auto& r : runs_)
+      if (!r.base_id.empty() && !(use_ledger_ && ledger_->find(spec_.name, r.id)) && !fs::exists(dir_ / (r.id + ".h5")))
+        bases_needed.insert(r.base_id);
+    // Piles others start from run first; with MPI, base piles and points are dealt out to the ranks in turn
+    // and the study's own initial pile is grown on rank 0.
+    for (std::size_t i = 0, k = 0, kb = 0; i < runs_.size(); ++i) {
+      const RunPoint& r = runs_[i];
+      if (!selected(opts_, r)) {
+        ++not_selected_;
+        continue;
+      }
+      const bool grows = (initial_ && r.id == initial_->run_id) || r.is_base;
+      const auto ranks = static_cast<std::size_t>(mpi_.size);
+      const bool mine = grows ? (r.is_base ? static_cast<int>(kb++ % ranks) == mpi_.rank : mpi_.rank == 0)
+                              : static_cast<int>(k++ % ranks) == mpi_.rank;
+      if (!mine) continue;
+      if (fs::exists(dir_ / (r.id + ".h5"))) ++skipped_;
+      else if (use_ledger_ && ledger_->find(spec_.name, r.id) && !bases_needed.count(r.id)) in_ledger_.push_back(r.id);
+      else if (const auto src = reusable_run(spec_, r, opts_.fast, opts_.out_dir)) {
+        link_run(*src, (dir_ / (r.id + ".h5")).string());
+        reused_.push_back(r.id + " <- " + *src);
+      } else (grows ? first_ : todo_).push_back(i);
+    }
+  }
+
+  // A realisation whose base pile was not made cannot run its points: they are reported, the others run.
+  std::vector<std::size_t> ready_points() {
+    std::vector<std::size_t> ready;
+    for (auto i : todo_) {
+      if (!runs_[i].base_id.empty() && !fs::exists(dir_ / (runs_[i].base_id + ".h5"))) {
+        failed_.push_back(runs_[i].id + " (not started: its base pile " + runs_[i].base_id + " was not made)");
+        continue;
+      }
+      ready.push_back(i);
+    }
+    return ready;
+  }
+
+  pid_t launch(std::size_t i) {
+    const auto& r = runs_[i];
+    // A run killed with the study continues from its checkpoint (studies/run_command.hpp).
+    const auto ckpt = resumable_checkpoint(spec_, r, dir_);
+    if (ckpt) resumed_.push_back(r.id);
+    return spawn(run_command_line(exe_, spec_, r, dir_, initial_, ckpt), (dir_ / (r.id + ".json")).string(),
+                 (dir_ / (r.id + ".log")).string());
+  }
+
+  // A run ended with exit code `code`: failed, or recorded in the ledger if its file holds the parameters
+  // the study resolved.
+  void finished(std::size_t i, int code) {
+    const RunPoint& r = runs_[i];
+    if (code != 0) {
+      failed_.push_back(r.id + " (exit " + std::to_string(code) + ", see " + (dir_ / (r.id + ".log")).string() + ")");
+      return;
+    }
+    if (!use_ledger_) return;
+    const std::string f = (dir_ / (r.id + ".h5")).string();
+    const auto [bid, bh] = base_of(r);
+    const auto ran = parameter_values(nlohmann::json::parse(H5Reader(f).attr_string("/parameters", "json")));
+    if (ran != parameter_values(opts_.resolve(spec_.preset, r.overrides)))
+      failed_.push_back(r.id + " (its file records other parameters than the study resolved: not recorded)");
+    else if (ledger_->append(make_record(spec_, r, f, file_hash(f, bh), bid, bh)))
+      recorded_.push_back(r.id);
+  }
+
+  // Every 30 s: where each active run stands, by its own log.
+  void print_status(const std::map<pid_t, std::size_t>& running) const {
+    std::string line;
+    for (const auto& [child, i] : running) {
+      double f = 0;
+      std::string eta;
+      if (run_progress((dir_ / (runs_[i].id + ".log")).string(), f, eta))
+        line += " " + runs_[i].id + " " + std::to_string(int(100 * f)) + "% (ETA " + eta + ");";
+      else
+        line += " " + runs_[i].id + " starting;";
+    }
+    std::fprintf(stderr, "\nstudy %s: %zu of %zu runs done; running:%s\n", spec_.name.c_str(), done_, first_.size() + todo_.size(),
+                 line.c_str());
+  }
+
+  void pool(const std::vector<std::size_t>& list) {
+    std::map<pid_t, std::size_t> running;
+    std::size_t next = 0;
+    while ((next < list.size() && !stop_signal()) || !running.empty()) {
+      while (!stop_signal() && next < list.size() && static_cast<int>(running.size()) < opts_.jobs) {
+        const std::size_t i = list[next++];
+        running[launch(i)] = i;
+      }
+      int code = 0;
+      const pid_t pid = wait_any_for(code, 30.0);
+      if (pid == 0) {
+        print_status(running);
+        continue;
+      }
+      if (pid < 0) {  // a stop signal: pass it on; each run writes its checkpoint and exits
+        if (const int sig = stop_signal())
+          for (const auto& [child, i] : running) kill(child, sig);
+        continue;
+      }
+      const auto it = running.find(pid);
+      if (it == running.end()) continue;
+      finished(it->second, code);
+      running.erase(it);
+      progress_->update(static_cast<double>(++done_));
+    }
+  }
+
+  void stop_if_signalled() const {
+    const int sig = stop_signal();
+    if (!sig) return;
+    std::fprintf(stderr, "magpile: study %s stopped by signal %d; the runs it stopped wrote checkpoints. Run the same command "
+                         "again to resume.\n", spec_.name.c_str(), sig);
+    throw ExitCode{128 + sig};
+  }
+
+  nlohmann::json report() const {
+    const std::size_t planned = first_.size() + todo_.size();
+    nlohmann::json out{{"study", spec_.name}, {"fast", opts_.fast}, {"dir", dir_.string()}, {"runs", runs_.size()},
+                       {"ran", planned - std::min(failed_.size(), planned)}, {"skipped_complete", skipped_},
+                       {"not_selected", not_selected_}, {"in_ledger", in_ledger_}, {"recorded", recorded_},
+                       {"ledger", use_ledger_ ? ledger_->dir().string() : std::string()}, {"reused", reused_},
+                       {"resumed", resumed_}, {"failed", failed_}};
+    if (mpi_.rank == 0) {
+      try {
+        out["aggregate"] = aggregate_study(spec_, opts_);
+      } catch (const InputError& e) {
+        if (opts_.only.empty()) throw;
+        // A subset (--only) may lack what the whole study's aggregation needs (a zero-field run to calibrate from).
+        out["aggregate"] = nlohmann::json{{"error", std::string("aggregation of the --only subset: ") + e.what()}};
+      }
+      // The paired comparison is part of the aggregation; its keys are lifted to the top level.
+      for (const char* k : {"paired", "paired_h5", "paired_table", "paired_figure", "paired_groups", "paired_groups_csv", "figure",
+                            "figure_error"})
+        if (out["aggregate"].contains(k)) {
+          out[k] = std::move(out["aggregate"][k]);
+          out["aggregate"].erase(k);
+        }
+    }
+    if (!failed_.empty()) {
+      std::string msg = std::to_string(failed_.size()) + " run(s) failed: ";
+      for (const auto& f : failed_) msg += f + "; ";
+      throw RunError(msg + "summary so far: " + out.dump());
+    }
+    return out;
+  }
+
+  const StudySpec& spec_;
+  const RunnerOptions& opts_;
+  const MpiWorld mpi_;
+  const fs::path dir_;
+  const std::vector<RunPoint> runs_;
+  const std::string exe_;
+  std::optional<InitialPile> initial_;
+  std::string initial_hash_;
+  std::map<std::string, std::string> hashes_;
+  bool use_ledger_ = false;
+  std::optional<Ledger> ledger_;
+  // The plan: runs to make first (piles others continue), then the rest; what is left alone and why.
+  std::vector<std::size_t> first_, todo_;
+  std::size_t skipped_ = 0, not_selected_ = 0, done_ = 0;
+  std::vector<std::string> in_ledger_, recorded_, reused_, resumed_, failed_;
+  Progress* progress_ = nullptr;
+};
+
+}  // namespace
+
+nlohmann::json run_study(const StudySpec& spec, const RunnerOptions& opts) {
+  if (opts.jobs < 1) throw InputError("--jobs must be >= 1, got " + std::to_string(opts.jobs));
+  {
+    std::error_code ec;
+    if (fs::exists(opts.out_dir, ec) && !fs::is_directory(opts.out_dir, ec))
+      throw InputError("--out '" + opts.out_dir + "' is a file, not a folder");
+  }
+  return StudyLaunch(spec, opts).run();
+}
+
+}  // namespace magpile::studies
