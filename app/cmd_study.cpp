@@ -49,6 +49,12 @@ void run(const Opts& o) {
     r.only.emplace_back(e.substr(0, eq), vals);
   }
   const auto out = o.aggregate_only ? studies::aggregate_study(spec, r) : studies::run_study(spec, r);
+  // Under mpirun every rank runs its share; rank 0 aggregates and speaks for the study, so stdout holds
+  // one summary (the others say on stderr what they did).
+  if (out.contains("mpi") && out["mpi"].value("rank", 0) != 0) {
+    std::cerr << "study " << spec.name << ": rank " << out["mpi"]["rank"] << " ran " << out["ran"] << " run(s); rank 0 reports\n";
+    return;
+  }
   if (o.json) {
     print_json(out);
     return;

@@ -147,7 +147,8 @@ nlohmann::json run_static_bed(const Params& p, const std::string& output, bool p
   const double t_settle = sim.time();
   if (!settled && progress)
     std::fprintf(stderr, "dem bed: KE = %.3g m g d per grain after bed.max_time = %g s, above bed.ke_threshold = %g; "
-                 "measuring anyway (\"settled\": false)\n", ke, b.max_time, b.ke_threshold);
+                 "measuring anyway (\"settled\": false); raise bed.max_time for a bed that is still settling, or "
+                 "bed.ke_threshold if its energy has stopped falling\n", ke, b.max_time, b.ke_threshold);
   PerGrain ga, gw, gam;
   const std::int64_t s_end = sim.steps() + window_steps;
   auto measure = [&] {

@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <exception>
 #include <optional>
 #include <set>
 
@@ -46,6 +47,17 @@ struct MpiWorld {
     active = true;
   }
   void barrier() const { if (active) MPI_Barrier(MPI_COMM_WORLD); }
+  int broadcast(int v) const {  // rank 0's v on every rank
+    if (active) MPI_Bcast(&v, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    return v;
+  }
+  // A rank that fails ends the whole job: the others would wait for it at the next barrier forever.
+  void fail(const std::exception& e, int code) const {
+    if (!active || size < 2) return;
+    std::fprintf(stderr, "magpile: rank %d of %d: %s\n", rank, size, e.what());
+    std::fflush(stderr);
+    MPI_Abort(MPI_COMM_WORLD, code);
+  }
   ~MpiWorld() {
     int fin = 0;
     if (active && (MPI_Finalized(&fin), !fin)) MPI_Finalize();
@@ -93,13 +105,29 @@ class StudyLaunch {
         exe_(opts.exe.empty() ? self_exe() : opts.exe) {}
 
   nlohmann::json run() {
+    try {
+      return run_all();
+    } catch (const InputError& e) {
+      mpi_.fail(e, 2);
+      throw;
+    } catch (const RunError& e) {
+      mpi_.fail(e, 3);
+      throw;
+    }
+  }
+
+ private:
+  nlohmann::json run_all() {
     require_command(spec_, exe_);
     resolve_hashes();
     std::error_code ec;
     fs::create_directories(dir_, ec);
     if (ec) throw InputError("cannot create the study folder '" + dir_.string() + "': " + ec.message());
-    // One runner per study folder at a time; the runs die with the runner, a signal stops them cleanly.
-    const FolderLock lock(dir_.string());
+    // One runner per study folder at a time (under mpirun, rank 0 holds the lock for the job); the runs
+    // die with the runner, a signal stops them cleanly.
+    std::optional<FolderLock> lock;
+    if (mpi_.rank == 0) lock.emplace(dir_.string());
+    mpi_.broadcast(1);  // the others start once rank 0 holds it
     const StopSignals signals;
     use_ledger_ = is_pile_study(spec_) && !hashes_.empty();
     ledger_.emplace(use_ledger_ ? ledger_dir_for(spec_, opts_) : std::string());
@@ -126,7 +154,6 @@ class StudyLaunch {
     return report();
   }
 
- private:
   // Every run's parameters resolved (so every sweep value checked) before the folder is made. A named
   // initial pile is checked too; a run of the study that grows it runs first (on rank 0) and the others
   // start from its /final configuration once it is complete.
@@ -332,6 +359,7 @@ class StudyLaunch {
                        {"not_selected", not_selected_}, {"in_ledger", in_ledger_}, {"recorded", recorded_},
                        {"ledger", use_ledger_ ? ledger_->dir().string() : std::string()}, {"reused", reused_},
                        {"resumed", resumed_}, {"failed", failed_}};
+    if (mpi_.active) out["mpi"] = {{"rank", mpi_.rank}, {"size", mpi_.size}};
     if (mpi_.rank == 0) {
       try {
         out["aggregate"] = aggregate_study(spec_, opts_);

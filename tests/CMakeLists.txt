@@ -54,3 +54,7 @@ set_tests_properties(install_consumer PROPERTIES TIMEOUT 300 PROCESSORS 2)
 add_test(NAME python_reader COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_reader.sh $<TARGET_FILE:magpile>
   ${MAGPILE_PYTHON} ${PROJECT_SOURCE_DIR})
 set_tests_properties(python_reader PROPERTIES TIMEOUT 300)
+
+# A study under mpirun: one summary on stdout (rank 0), the runs shared between the ranks.
+add_test(NAME study_mpi2 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_mpi.sh $<TARGET_FILE:magpile> ${PROJECT_SOURCE_DIR})
+set_tests_properties(study_mpi2 PROPERTIES TIMEOUT 300 PROCESSORS 2)
