@@ -50,7 +50,7 @@ void declare_dem_parameters(ParamSchema& s) {
       .integer("observables.profile_every", 2000, 1, 1e12,
                "steps between samples of the velocity profile and magnetic forces (a multiple of observables.every)")
       .integer("observables.snapshot_every", 0, 0, 1e12,
-               "steps between snapshots (positions, velocities, radii, fixed, F_net) for <output>.snap.h5 + .xmf (0: none)",
+               "steps between snapshots (positions, velocities, spins, radii, fixed, F_net), written as taken to <output>.snap/ (HDF5 + LAMMPS dump) with the index <output>.snap.xmf (0: none)",
                "Fig 4.11")
       .real("observables.bin_width", 1.0, "d", 0, 1e3, "width of the surface bins for the angle of repose", "§2.5.4", true)
       .real("observables.skip_left", 5.0, "d", 0, 1e4, "bins closer than this to the left wall (insertion zone) are left out", "§2.5.4")

@@ -84,6 +84,9 @@ nlohmann::json run_pile(const Params& p, const RunOptions& o) {
   require_stable_time_step(cfg);
   Simulation sim(cfg);
   Observer obs(cfg);
+  // Snapshots go to files beside the output as they are taken (particles/snapshots.hpp).
+  const std::string base = o.output.size() > 3 && o.output.ends_with(".h5") ? o.output.substr(0, o.output.size() - 3) : o.output;
+  if (!o.output.empty() && cfg.observe.snapshot_every > 0) obs.write_snapshots_as(base, p);
   sim.force_rebuild_at(cfg.run.checkpoint_every);
   RunCost before;  // what earlier parts of a resumed run cost
   if (o.resume) {
@@ -138,10 +141,10 @@ nlohmann::json run_pile(const Params& p, const RunOptions& o) {
   nlohmann::json j = summary_json(sim, obs, wall, here, total);
   if (!o.output.empty()) {
     write_run(o.output, "dem.run", p, sim, obs, wall, here, total);
-    const std::string base = o.output.size() > 3 && o.output.ends_with(".h5") ? o.output.substr(0, o.output.size() - 3) : o.output;
-    if (const auto n = obs.write_snapshots(base + ".snap.h5", base + ".snap.xmf", p)) {
-      j["snapshots"] = n;
-      j["snapshot_file"] = base + ".snap.h5";
+    if (cfg.observe.snapshot_every > 0) {
+      j["snapshots"] = obs.snapshots();
+      j["snapshot_folder"] = base + ".snap";
+      j["snapshot_index"] = base + ".snap.xmf";
     }
   }
   return j;

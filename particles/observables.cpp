@@ -92,9 +92,7 @@ std::vector<std::pair<std::string, std::vector<double>*>> Observer::fields() {
           {"ph_bin", &ph_bin_}, {"ph_speed", &ph_speed_}, {"ph_vx", &ph_vx_}, {"pm_bin", &pm_bin_},
           {"pm_total", &pm_total_}, {"pm_net", &pm_net_}, {"aval", &aval_store_}, {"fresh_ids", &fresh_ids_},
           {"start_id", &start_id_}, {"start_x", &start_x_}, {"start_y", &start_y_}, {"start_m", &start_m_},
-          {"scalars", &scalars_}, {"sn_t", &sn_t_}, {"sn_n", &sn_n_}, {"sn_x", &sn_x_}, {"sn_y", &sn_y_},
-          {"sn_vx", &sn_vx_}, {"sn_vy", &sn_vy_}, {"sn_w", &sn_w_}, {"sn_r", &sn_r_}, {"sn_fixed", &sn_fixed_},
-          {"sn_id", &sn_id_}, {"sn_fnet", &sn_fnet_}};
+          {"scalars", &scalars_}, {"sn_t", &sn_t_}, {"sn_n", &sn_n_}};
   if (c_.dim == 3)
     for (auto& [name, v] : o3_.fields()) f.emplace_back("o3_" + name, v);
   return f;
@@ -362,56 +360,15 @@ void Observer::take_snapshot(const Simulation& sim) {
         ft[j] += f;
       }
   }
+  std::vector<double> fnet(n);
+  for (std::size_t i = 0; i < n; ++i) fnet[i] = g.contacts[i] > 0 && c_.R > 0 ? ft[i] / g.contacts[i] : kNaN;
   sn_t_.push_back(sim.time());
   sn_n_.push_back(double(n));
-  for (std::size_t i = 0; i < n; ++i) {
-    sn_x_.push_back(g.x[i]); sn_y_.push_back(g.y[i]); sn_vx_.push_back(g.vx[i]); sn_vy_.push_back(g.vy[i]);
-    sn_w_.push_back(g.w[i]); sn_r_.push_back(g.radius[i]); sn_fixed_.push_back(g.fixed[i]);
-    sn_id_.push_back(double(g.id[i]));
-    sn_fnet_.push_back(g.contacts[i] > 0 && c_.R > 0 ? ft[i] / g.contacts[i] : kNaN);
-  }
+  if (snap_) snap_->write(sn_t_.size() - 1, sim.steps(), g, fnet, c_.length, c_.width, sn_t_, sn_n_);
 }
 
-std::size_t Observer::write_snapshots(const std::string& path, const std::string& xmf, const Params& p) const {
-  if (sn_t_.empty()) return 0;
-  H5Writer w(path, "dem.snapshots", &p);
-  std::ostringstream x;
-  const std::string h5name = path.substr(path.find_last_of('/') + 1);
-  x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"2.0\">\n <Domain>\n"
-    << "  <Grid Name=\"dem\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-  std::size_t o = 0;
-  for (std::size_t k = 0; k < sn_t_.size(); ++k) {
-    const auto n = std::size_t(sn_n_[k]);
-    char name[32];
-    std::snprintf(name, sizeof name, "/snapshots/%06zu", k);
-    const std::string gname = name;
-    auto part = [&](const std::vector<double>& v) { return std::vector<double>(v.begin() + long(o), v.begin() + long(o + n)); };
-    std::vector<double> xyz(3 * n, 0.0);
-    for (std::size_t i = 0; i < n; ++i) { xyz[3 * i] = sn_x_[o + i]; xyz[3 * i + 1] = sn_y_[o + i]; }
-    w.dataset(gname + "/xyz", xyz, {n, 3}, "m", "positions (z = 0)");
-    w.dataset(gname + "/vx", part(sn_vx_), "m s^-1", "horizontal velocity");
-    w.dataset(gname + "/vy", part(sn_vy_), "m s^-1", "vertical velocity");
-    w.dataset(gname + "/omega", part(sn_w_), "rad s^-1", "angular velocity");
-    w.dataset(gname + "/radius", part(sn_r_), "m", "grain radius");
-    w.dataset(gname + "/fixed", part(sn_fixed_), "1", "1: stuck to the base");
-    w.dataset(gname + "/id", part(sn_id_), "1", "grain identity");
-    w.dataset(gname + "/F_net", part(sn_fnet_), "F_v", "F_total / touching neighbours (NaN: no contacts or R = 0)");
-    w.attr(gname, "time_s", sn_t_[k]);
-    x << "   <Grid Name=\"t" << k << "\" GridType=\"Uniform\">\n    <Time Value=\"" << sn_t_[k] << "\"/>\n"
-      << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n"
-      << "    <Geometry GeometryType=\"XYZ\"><DataItem Dimensions=\"" << n << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">"
-      << h5name << ":" << gname << "/xyz</DataItem></Geometry>\n";
-    for (const char* a : {"vx", "vy", "omega", "radius", "fixed", "id", "F_net"})
-      x << "    <Attribute Name=\"" << a << "\" Center=\"Node\"><DataItem Dimensions=\"" << n
-        << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5name << ":" << gname << "/" << a
-        << "</DataItem></Attribute>\n";
-    x << "   </Grid>\n";
-    o += n;
-  }
-  x << "  </Grid>\n </Domain>\n</Xdmf>\n";
-  w.commit();
-  write_file_atomically(xmf, x.str());
-  return sn_t_.size();
+void Observer::write_snapshots_as(const std::string& base, const Params& p) {
+  snap_ = std::make_shared<SnapshotWriter>(base, p);
 }
 
 MeanSem Observer::alpha_average() const {

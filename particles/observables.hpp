@@ -23,6 +23,7 @@
 // All state is plain named vectors so a checkpoint can store and restore it exactly.
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <variant>
 #include <vector>
@@ -31,6 +32,7 @@
 
 #include "particles/dem.hpp"
 #include "particles/observables_3d.hpp"
+#include "particles/snapshots.hpp"
 #include "particles/statistics.hpp"
 
 namespace magpile {
@@ -83,9 +85,10 @@ class Observer {
   explicit Observer(const DemConfig& c);
   void sample(Simulation& sim);
   void write(H5Writer& w) const;
-  // Snapshots (observables.snapshot_every) to `path` (kind dem.snapshots) and an XDMF index
-  // `xmf` that ParaView opens; returns the number written.
-  std::size_t write_snapshots(const std::string& path, const std::string& xmf, const Params& p) const;
+  // Snapshots (observables.snapshot_every) are written as they are taken, under `base`
+  // (particles/snapshots.hpp); without this call they are counted only.
+  void write_snapshots_as(const std::string& base, const Params& p);
+  std::size_t snapshots() const { return sn_t_.size(); }
   nlohmann::json summary() const;
   MeanSem alpha_average() const;
   const Observer3d& obs3d() const { return o3_; }
@@ -128,8 +131,9 @@ class Observer {
   // ids of inserted grains that have not yet been at rest once (excluded from the signal)
   std::vector<double> fresh_ids_;
   std::vector<double> scalars_;  // avg_start (serialised)
-  // snapshots, flattened: per snapshot its time and grain count; per grain the fields below
-  std::vector<double> sn_t_, sn_n_, sn_x_, sn_y_, sn_vx_, sn_vy_, sn_w_, sn_r_, sn_fixed_, sn_id_, sn_fnet_;
+  // snapshots so far: each one's time and grain count (the files hold the grains)
+  std::vector<double> sn_t_, sn_n_;
+  std::shared_ptr<const SnapshotWriter> snap_;
 };
 
 }  // namespace magpile::dem

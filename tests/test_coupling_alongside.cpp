@@ -130,5 +130,5 @@ TEST_CASE("alongside: kappa fed from the DEM's F_net/F_v lies in the range the D
   CHECK(a.doubles("/alongside/kappa").size() == along.records().size());
   CHECK(a.doubles("/alongside/kappa_series/kappa_running").size() == series.size());
   CHECK(a.attr_string("/alongside/kappa", "units") == "1");
-  for (const auto& x : {out, ap, stem + ".snap.h5", stem + ".snap.xmf"}) std::remove(x.c_str());
+  for (const auto& x : {out, ap}) std::remove(x.c_str());
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <unistd.h>
@@ -75,7 +76,7 @@ TEST_CASE("dem run: a small pile by insertion has a sensible angle and the docum
 }
 
 TEST_CASE("dem run: snapshots with an XDMF index; R > 0 writes the magnetic profile", "[dem]") {
-  const std::string h5 = tmp("snap.h5"), snap = tmp("snap.snap.h5"), xmf = tmp("snap.snap.xmf");
+  const std::string h5 = tmp("snap.h5"), snap = tmp("snap.snap/000002.h5"), xmf = tmp("snap.snap.xmf");
   std::string out;
   REQUIRE(run("dem run -q --json -o " + h5 +
                   " --set container.length=8e-3 --set insert.interval=600 --set time.duration=0.3 --set magnet.R=2"
@@ -84,15 +85,37 @@ TEST_CASE("dem run: snapshots with an XDMF index; R > 0 writes the magnetic prof
               &out) == 0);
   INFO(out);
   CHECK(nlohmann::json::parse(out)["snapshots"] == 3);
-  H5Reader s(snap);
-  CHECK(s.attr_string("/", "kind") == "dem.snapshots");
-  CHECK(s.attr_double("/snapshots/000002", "time_s") == Approx(0.3));
-  CHECK(s.doubles("/snapshots/000002/xyz").size() == 3 * s.doubles("/snapshots/000002/radius").size());
+  {
+    H5Reader s(snap);
+    CHECK(s.attr_string("/", "kind") == "dem.snapshot");
+    CHECK(s.attr_double("/", "time_s") == Approx(0.3));
+    CHECK(s.doubles("/xyz").size() == 3 * s.doubles("/radius").size());
+    CHECK(s.doubles("/velocity").size() == s.doubles("/xyz").size());
+  }
   std::ifstream x(xmf);
   std::stringstream ss;
   ss << x.rdbuf();
   CHECK(ss.str().find("CollectionType=\"Temporal\"") != std::string::npos);
-  CHECK(ss.str().find(":/snapshots/000002/F_net</DataItem>") != std::string::npos);
+  CHECK(ss.str().find("snap.snap/000002.h5:/F_net</DataItem>") != std::string::npos);
+  CHECK(ss.str().find("Name=\"velocity\" AttributeType=\"Vector\"") != std::string::npos);
+  // The LAMMPS-style dump beside it: the header OVITO reads, then one line per grain.
+  std::ifstream dump(tmp("snap.snap/000002.dump"));
+  std::string line;
+  std::getline(dump, line);
+  CHECK(line == "ITEM: TIMESTEP");
+  std::getline(dump, line);
+  CHECK(line == "60000");  // 0.3 s at 5 us
+  std::getline(dump, line);
+  std::getline(dump, line);
+  const auto atoms = std::stoul(line);
+  CHECK(3 * atoms == H5Reader(snap).doubles("/xyz").size());
+  std::size_t rows = 0;
+  bool in_atoms = false;
+  while (std::getline(dump, line)) {
+    if (in_atoms && !line.empty()) ++rows;
+    if (line.rfind("ITEM: ATOMS id type x y z", 0) == 0) in_atoms = true;
+  }
+  CHECK(rows == atoms);
   H5Reader r(h5);
   // F_total in the pile is attractive (negative) and of order F_v (thesis: -1.76 F_v in the bulk)
   const auto ft = r.doubles("/magnetic/F_total");
@@ -100,7 +123,8 @@ TEST_CASE("dem run: snapshots with an XDMF index; R > 0 writes the magnetic prof
   for (double v : ft) if (std::isfinite(v)) lo = std::min(lo, v);
   CHECK(lo < -0.3);
   CHECK(lo > -4.0);
-  for (const auto& f : {h5, snap, xmf}) std::remove(f.c_str());
+  std::filesystem::remove_all(tmp("snap.snap"));
+  for (const auto& f : {h5, xmf}) std::remove(f.c_str());
 }
 
 TEST_CASE("dem run: bad input exits 2 and writes nothing", "[dem]") {

@@ -228,7 +228,8 @@ TEST_CASE("a pile stopped by SIGTERM checkpoints a state that resumes bit for bi
   const Scratch s("signal");
   const Params p = params({"container.length=8e-3", "insert.interval=150", "time.duration=0.03", "magnet.R=2",
                            "contact.tangential=static", "observables.every=100", "observables.skip_left=1",
-                           "observables.skip_right=1", "observables.wait_for_outflow=false", mts});
+                           "observables.skip_right=1", "observables.wait_for_outflow=false", "observables.snapshot_every=1000",
+                           mts});
   RunOptions whole;
   whole.output = s / "whole.h5";
   whole.progress = false;
@@ -255,6 +256,10 @@ TEST_CASE("a pile stopped by SIGTERM checkpoints a state that resumes bit for bi
   CHECK(Interrupted(SIGTERM, "").exit_code() == 143);
   REQUIRE(fs::exists(stopped.checkpoint));
   CHECK_FALSE(fs::exists(stopped.output));
+  // Snapshots are written as they are taken: the stopped run kept the ones it reached (steps 1000, 2000).
+  CHECK(fs::exists(s / "stopped.snap/000001.h5"));
+  CHECK(fs::exists(s / "stopped.snap/000001.dump"));
+  CHECK(fs::exists(s / "stopped.snap.xmf"));
 
   RunOptions resumed = stopped;
   resumed.on_event = nullptr;
@@ -269,5 +274,11 @@ TEST_CASE("a pile stopped by SIGTERM checkpoints a state that resumes bit for bi
     bool same = true;
     for (std::size_t i = 0; i < va.size(); ++i) same &= (va[i] == vb[i]) || (std::isnan(va[i]) && std::isnan(vb[i]));
     CHECK(same);
+  }
+  // Six snapshots (every 1000 of 6000 steps), each the same grains as the unbroken run's.
+  CHECK_FALSE(fs::exists(s / "stopped.snap/000006.h5"));
+  for (const char* k : {"000000.h5", "000002.h5", "000005.h5"}) {
+    INFO(k);
+    CHECK(H5Reader(s / ("whole.snap/" + std::string(k))).doubles("/xyz") == H5Reader(s / ("stopped.snap/" + std::string(k))).doubles("/xyz"));
   }
 }
