@@ -85,7 +85,6 @@ FlowInputs flow_inputs_from_params(const Params& p) {
   in.damping_ratio = p.real("continuum.damping_ratio");
   in.relax_time = p.real("continuum.relax_time");
   in.feed_rate = p.real("continuum.feed_rate");
-  in.container_length = p.real("container.length");
   return in;
 }
 
@@ -110,7 +109,7 @@ FlowSpec flow_from_inputs(const FlowInputs& in) {
   s.t_g = in.relax_time;
   s.feed_rate = in.feed_rate;
   if (s.feeding()) {
-    const auto geo = feed_geometry(s.col.H, s.alpha0, in.container_length);
+    const auto geo = feed_geometry(s.col.H, s.alpha0, in.column.physics.length);
     s.feed_lever = geo.lever;
     s.feed_upstream = geo.upstream;
   }

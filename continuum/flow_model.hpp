@@ -82,7 +82,6 @@ struct FlowInputs {
   int cells = 200;
   double v_reg = 1e-5, modulus = 1e6, damping_ratio = 1, relax_time = 1e-3;
   double feed_rate = 0;           // m/s
-  double container_length = 40e-3;  // m: the fed heap's foot (continuum/feeding.hpp)
 };
 FlowInputs flow_inputs_from_params(const Params& p);
 // Validates (InputError naming the parameter) and builds the spec.
