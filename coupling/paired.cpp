@@ -230,7 +230,8 @@ std::string markdown_table(const PairedResult& res) {
   }
   md << "\nd alpha/dR (R >= " << res.opts.slope_R_min << "): DEM " << res.dem_slope << " +- " << res.dem_slope_err
      << ", continuum " << res.cont_slope << " +- " << res.cont_slope_err << " deg per unit R: " << res.slope_verdict
-     << " (agrees: the 2 sigma interval of the difference within +-" << res.opts.slope_tol << "). Thesis (Fig 4.5): 0.50 deg per unit R; lambda(0) = 3.8 d (§4.2.7).\n";
+     << " (agrees if the 2 sigma interval of the difference lies within +-" << res.opts.slope_tol
+     << ", differs if it lies outside). Thesis (Fig 4.5): 0.50 deg per unit R; lambda(0) = 3.8 d (§4.2.7).\n";
   return md.str();
 }
 
