@@ -52,12 +52,17 @@ ColumnInputs column_inputs_from_params(const Params& p) {
   in.wall_attraction = p.real("continuum.wall_attraction");
   in.wall_contacts = p.real("continuum.wall_contacts");
   in.cohesion.kind = slip::cohesion_kind(p.choice("continuum.cohesion"), "continuum.cohesion");
-  in.cohesion.R = in.physics.R;
   in.cohesion.kappa = p.real("continuum.kappa");
   in.cohesion.k = p.real("continuum.cohesion_k");
   in.cohesion.c0 = p.real("continuum.cohesion_c0");
   in.min_layer = p.real("continuum.min_layer");
   return in;
+}
+
+slip::CohesionInputs cohesion_inputs(const ColumnInputs& in) {
+  slip::CohesionInputs coh = in.cohesion;
+  coh.R = in.physics.R;  // the one R: the shared block's magnet.R
+  return coh;
 }
 
 ColumnSpec column_from_inputs(const ColumnInputs& in) {
@@ -78,8 +83,8 @@ ColumnSpec column_from_inputs(const ColumnInputs& in) {
   c.walls.janssen = in.janssen;
   c.walls.mobilised = in.wall_mobilisation;
   if (c.dimension == 3)
-    c.walls.suction = wall_suction_stress(in.wall_attraction, in.wall_contacts, in.cohesion.R, c.phi, c.rho, c.g, c.d);
-  c.cohesion = slip::cohesion_law(in.cohesion, c.mu, c.phi, c.rho, c.g, c.d);
+    c.walls.suction = wall_suction_stress(in.wall_attraction, in.wall_contacts, in.physics.R, c.phi, c.rho, c.g, c.d);
+  c.cohesion = slip::cohesion_law(cohesion_inputs(in), c.mu, c.phi, c.rho, c.g, c.d);
   c.min_depth = in.min_layer * c.d;
   validate(c);
   return c;

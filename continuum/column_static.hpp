@@ -112,10 +112,12 @@ struct ColumnInputs {
   double janssen_K = 1;
   bool janssen = false;
   double wall_mobilisation = 1, wall_attraction = 0, wall_contacts = 1;  // 3D
-  slip::CohesionInputs cohesion;  // cohesion.R is also the R of the 3D wall suction
+  slip::CohesionInputs cohesion;  // its R is ignored: physics.R is the cohesion strength (and the 3D wall suction's)
   double min_layer = 1;           // thinnest sliding layer in grain diameters
 };
 ColumnInputs column_inputs_from_params(const Params& p);
+// The cohesion law's inputs with the one R (physics.R) filled in; every cohesion_law call goes through it.
+slip::CohesionInputs cohesion_inputs(const ColumnInputs& in);
 // Validates the column (InputError naming the parameter) and builds it.
 ColumnSpec column_from_inputs(const ColumnInputs& in);
 ColumnSpec column_from_params(const Params& p);  // column_from_inputs(column_inputs_from_params(p))

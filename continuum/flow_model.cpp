@@ -99,7 +99,7 @@ FlowSpec flow_from_inputs(const FlowInputs& in) {
   s.static_hold = in.static_hold;
   if (!s.rheology) throw InputError("continuum.rheology: the flow spec has no rheology");
   s.col.mu = s.mu_yield();
-  s.col.cohesion = slip::cohesion_law(in.column.cohesion, s.col.mu, s.col.phi, s.col.rho, s.col.g, s.col.d);
+  s.col.cohesion = slip::cohesion_law(cohesion_inputs(in.column), s.col.mu, s.col.phi, s.col.rho, s.col.g, s.col.d);
   s.alpha0 = in.alpha_deg * std::numbers::pi / 180.0;
   s.tilt_rate = in.tilt_rate_deg * std::numbers::pi / 180.0;
   s.cells = in.cells;

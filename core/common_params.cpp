@@ -12,19 +12,8 @@ WallModel wall_model(const std::string& name) {
 }
 
 PilePhysics PilePhysics::from(const Params& p) {
-  PilePhysics c;
-  c.dim = int(p.integer("sim.dimension"));
-  c.d_mean = p.real("grain.diameter");
-  c.density = p.real("grain.density");
-  c.g = p.real("gravity.g");
-  c.R = p.real("magnet.R");
-  c.length = p.real("container.length");
-  c.width = p.real("container.width");
-  c.walls = wall_model(p.choice("walls.model"));
-  c.walls_mu = p.real("walls.mu");
-  c.walls_p = p.real("walls.p");
-  c.walls_beta = p.real("walls.beta");
-  return c;
+  return read([&](const char* k) { return p.real(k); }, [&](const char* k) { return p.integer(k); },
+              [&](const char* k) { return p.choice(k); });
 }
 
 void declare_common_parameters(ParamSchema& s) {

@@ -30,6 +30,27 @@ struct PilePhysics {
   WallModel walls = WallModel::None;    // walls.model
   double walls_mu = 0.5, walls_p = 0, walls_beta = 0;  // walls.mu, walls.p, walls.beta
   static PilePhysics from(const Params& p);
+  // The same block through any lookup by key: real(key), integer(key), text(key) (a Params, or the
+  // /parameters attributes of a run file, coupling/dem_run.cpp).
+  template <class Real, class Integer, class Text>
+  static PilePhysics read(Real real, Integer integer, Text text);
 };
+
+template <class Real, class Integer, class Text>
+PilePhysics PilePhysics::read(Real real, Integer integer, Text text) {
+  PilePhysics c;
+  c.dim = int(integer("sim.dimension"));
+  c.d_mean = real("grain.diameter");
+  c.density = real("grain.density");
+  c.g = real("gravity.g");
+  c.R = real("magnet.R");
+  c.length = real("container.length");
+  c.width = real("container.width");
+  c.walls = wall_model(text("walls.model"));
+  c.walls_mu = real("walls.mu");
+  c.walls_p = real("walls.p");
+  c.walls_beta = real("walls.beta");
+  return c;
+}
 
 }  // namespace magpile

@@ -18,18 +18,10 @@ DemRun read_dem_run(const std::string& path) {
   DemRun run;
   run.path = path;
   // The shared block as the run resolved it (core/common_params.hpp), from its /parameters.
-  auto& ph = run.physics;
-  ph.dim = int(r.attr_int("/parameters", "sim.dimension"));
-  ph.d_mean = r.attr_double("/parameters", "grain.diameter");
-  ph.density = r.attr_double("/parameters", "grain.density");
-  ph.g = r.attr_double("/parameters", "gravity.g");
-  ph.R = r.attr_double("/parameters", "magnet.R");
-  ph.length = r.attr_double("/parameters", "container.length");
-  ph.width = r.attr_double("/parameters", "container.width");
-  ph.walls = wall_model(r.attr_string("/parameters", "walls.model"));
-  ph.walls_mu = r.attr_double("/parameters", "walls.mu");
-  ph.walls_p = r.attr_double("/parameters", "walls.p");
-  ph.walls_beta = r.attr_double("/parameters", "walls.beta");
+  run.physics = PilePhysics::read([&](const char* k) { return r.attr_double("/parameters", k); },
+                                  [&](const char* k) { return r.attr_int("/parameters", k); },
+                                  [&](const char* k) { return r.attr_string("/parameters", k); });
+  const PilePhysics& ph = run.physics;
   run.mu_contact = r.attr_double("/parameters", "friction.mu");
   run.alpha_deg = r.attr_double("/repose", "alpha_mean_deg");
   run.alpha_sem_deg = r.attr_double("/repose", "alpha_sem_deg");

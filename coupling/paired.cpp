@@ -56,7 +56,6 @@ continuum::FlowInputs continuum_inputs(const continuum::FlowInputs& base, const 
   continuum::FlowInputs in = base;
   auto& c = in.column;
   c.physics = run.physics;
-  c.cohesion.R = run.physics.R;
   // The continuum's F_a = a_w R m g (continuum/column_static.hpp) with the run's own F_a / F_v.
   c.wall_attraction = std::clamp(run.wall_attraction, -1.0, 1.0);
   c.H = run.surface_height;
