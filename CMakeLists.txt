@@ -46,6 +46,7 @@ find_package(nlohmann_json REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Catch2 2 REQUIRED CONFIG)
+find_package(hwy REQUIRED CONFIG)  # Google Highway: the portable SIMD kernels and their run-time dispatch
 
 # Each source folder is one library; sources are globbed so that adding a file
 # to a folder needs no edit here. Headers are included as "<folder>/<name>.hpp", from the source
@@ -59,7 +60,13 @@ function(magpile_library name dir)
 endfunction()
 
 magpile_library(magpile_core core)
-target_link_libraries(magpile_core PUBLIC PkgConfig::HDF5 MPI::MPI_C PkgConfig::TOMLPP nlohmann_json::nlohmann_json)
+target_link_libraries(magpile_core PUBLIC PkgConfig::HDF5 MPI::MPI_C PkgConfig::TOMLPP nlohmann_json::nlohmann_json hwy::hwy)
+# The Highway sources are compiled for every target Highway can reach (not only those above the
+# baseline), so that one binary runs on any x86-64, MAGPILE_SIMD can pick a lesser target, and the
+# tests check each one (core/simd.hpp); AVX3_DL (Ice Lake and later AVX-512) too, which a -march=native
+# build there has as its baseline.
+set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/core/simd.cpp ${CMAKE_CURRENT_SOURCE_DIR}/particles/dipole_block.cpp
+             APPEND PROPERTY COMPILE_DEFINITIONS HWY_COMPILE_ALL_ATTAINABLE HWY_WANT_AVX3_DL)
 target_compile_definitions(magpile_core PUBLIC MAGPILE_VERSION="${PROJECT_VERSION}")
 # Provenance (core/provenance.hpp): the git commit is read at every build, the build's flags at configure time.
 set(MAGPILE_GENERATED ${CMAKE_CURRENT_BINARY_DIR}/generated)
@@ -89,14 +96,12 @@ foreach(lib particles continuum slipmodel coupling studies)
 endforeach()
 if(TARGET magpile_particles)
   target_link_libraries(magpile_particles PUBLIC magpile_core OpenMP::OpenMP_CXX)
-  # The dipole pair loop and the contact terms' loop vectorise only when sqrt has no errno side effect
-  # (never triggered there: r^2 > 0).
-  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/particles/dipole_sum.cpp
-                              ${CMAKE_CURRENT_SOURCE_DIR}/particles/contact_pair_2d.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+  # The contact terms' loop vectorises only when sqrt has no errno side effect (never triggered there: r^2 > 0).
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/particles/contact_pair_2d.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
   # GCC does not schedule instructions before register allocation on x86 by default; the dipole
   # blocks' long dependency chains (square root, division, then a dozen multiplies per chunk) run
   # faster when it interleaves independent work (same bits; docs/benchmarks.md, "Compiler flags").
-  set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/particles/dipole_sum.cpp APPEND PROPERTY COMPILE_OPTIONS
+  set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/particles/dipole_block.cpp APPEND PROPERTY COMPILE_OPTIONS
                -fschedule-insns -fsched-pressure)
 endif()
 if(TARGET magpile_slipmodel)

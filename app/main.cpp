@@ -9,6 +9,7 @@
 #include "core/common_params.hpp"
 #include "core/errors.hpp"
 #include "core/provenance.hpp"
+#include "core/simd.hpp"
 
 namespace magpile::app {
 
@@ -51,7 +52,16 @@ void add_param_options(CLI::App* cmd, ParamOptions& opts) {
 
 Params resolve(const ParamOptions& opts) { return Params::resolve(full_schema(), opts.preset, opts.config, opts.sets); }
 
-void print_json(const nlohmann::json& j) { std::cout << j.dump() << std::endl; }
+// Every command's --json says which SIMD target its kernels ran on (core/simd.hpp).
+void print_json(const nlohmann::json& j) {
+  if (j.is_object() && !j.contains("simd_target")) {
+    nlohmann::json out = j;
+    out["simd_target"] = simd::target();
+    std::cout << out.dump() << std::endl;
+    return;
+  }
+  std::cout << j.dump() << std::endl;
+}
 
 }  // namespace magpile::app
 
@@ -99,6 +109,7 @@ int main(int argc, char** argv) {
   // instead of the process being killed with no message.
   std::signal(SIGXFSZ, SIG_IGN);
   try {
+    simd::apply_environment();  // MAGPILE_SIMD, checked before any work
     root.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return root.exit(e);

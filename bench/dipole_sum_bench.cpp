@@ -7,7 +7,7 @@
 // neighbour.magnet_skin; near: magnet.mts_split + neighbour.near_skin) and times add_forces at fixed
 // positions: the best of 5 rounds of N calls, wall clock (one thread unless OMP_NUM_THREADS says
 // otherwise). It times what dem_phases's dipole_part_ms leaves mixed with the contacts; rebuilt
-// against an altered copy of the AVX-512 block, it shows what a chunk's time is made of
+// against an altered copy of the block kernel (particles/dipole_block.cpp), it shows what a chunk's time is made of
 // (docs/benchmarks.md, "What bounds the dipole kernel"). One JSON object on stdout: us per call, pairs computed, chunks,
 // ns per chunk, and the sum of |F| over the grains (a check that the variants computed something).
 #include <algorithm>
@@ -24,6 +24,7 @@
 #include "core/common_params.hpp"
 #include "core/errors.hpp"
 #include "core/h5.hpp"
+#include "core/simd.hpp"
 #include "particles/dem.hpp"
 #include "particles/dem_io.hpp"
 #include "particles/dipole_kernel.hpp"
@@ -93,7 +94,8 @@ int run(int argc, char** argv) {
                          {"pairs_computed", sum.computed_pairs()},
                          {"chunks", sum.chunks()},
                          {"ns_per_chunk", sum.chunks() > 0 ? 1e9 * best / double(sum.chunks()) : 0.0},
-                         {"sum_abs_force_N", total}};
+                         {"sum_abs_force_N", total},
+                         {"simd_target", simd::target()}};
   std::cout << j.dump() << "\n";
   return 0;
 }

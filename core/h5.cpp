@@ -163,6 +163,7 @@ void H5Writer::write_header(const std::string& kind, const Params* params) {
   attr("/", "build_flags", prov.build_flags);
   attr("/", "compiler", prov.compiler);
   attr("/", "vector_isa", prov.vector_isa);
+  attr("/", "simd_target", prov.simd_target);
   attr("/", "command_line", prov.command_line);
   attr("/", "cpu_model", prov.cpu_model);
   if (params) {

@@ -4,6 +4,7 @@
 
 #include <fstream>
 
+#include "core/simd.hpp"
 #include "magpile_git.hpp"
 
 namespace magpile {
@@ -44,7 +45,11 @@ Provenance& mutable_provenance() {
 double seconds(const timeval& t) { return double(t.tv_sec) + 1e-6 * double(t.tv_usec); }
 }  // namespace
 
-const Provenance& provenance() { return mutable_provenance(); }
+const Provenance& provenance() {
+  Provenance& p = mutable_provenance();
+  p.simd_target = simd::target();  // MAGPILE_SIMD may have restricted it since the first call
+  return p;
+}
 
 void set_command_line(int argc, char** argv) {
   std::string s;
@@ -59,6 +64,7 @@ nlohmann::json provenance_json() {
   const auto& p = provenance();
   return {{"git_commit", p.git_commit}, {"git_dirty", p.git_dirty}, {"build_type", p.build_type},
           {"build_flags", p.build_flags}, {"compiler", p.compiler}, {"vector_isa", p.vector_isa},
+          {"simd_target", p.simd_target},
           {"command_line", p.command_line}, {"cpu_model", p.cpu_model}};
 }
 

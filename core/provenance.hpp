@@ -14,7 +14,8 @@ struct Provenance {
   std::string build_type;    // CMAKE_BUILD_TYPE
   std::string build_flags;   // the C++ compiler flags of that build type
   std::string compiler;      // compiler id and version
-  std::string vector_isa;    // the widest x86 vector extension compiled in: avx512, avx2, sse2, or the machine
+  std::string vector_isa;    // the widest x86 vector extension the baseline build allows: avx512, avx2, sse2, ...
+  std::string simd_target;   // the SIMD target the dispatched kernels run on (core/simd.hpp): avx3, avx2, sse4, ...
   std::string command_line;  // argv of this process, space-joined ("" for a library caller)
   std::string cpu_model;     // the machine's processor (/proc/cpuinfo "model name"; "unknown" elsewhere)
 };

@@ -1,4 +1,3 @@
-// Compiled with -fno-math-errno (CMakeLists.txt): sqrt's errno side effect would keep the pair loop scalar.
 #include "particles/dipole_sum.hpp"
 
 #include <omp.h>
@@ -10,17 +9,11 @@
 #include <numeric>
 #include <stdexcept>
 
-#include "particles/dipole_kernel.hpp"
-#include "particles/dipole_block_avx512.hpp"
+#include "particles/dipole_block.hpp"
 #include "particles/threads.hpp"
 
 namespace magpile::dem {
 namespace {
-#if defined(__AVX512F__)
-constexpr bool kBlockKernel = true;  // the 2D sums run dipole_block_avx512.hpp
-#else
-constexpr bool kBlockKernel = false;
-#endif
 // Columns half the list's reach wide: a pair closer than the reach is at most 2 columns apart
 // (the fastest of 1-4 columns per reach, docs/benchmarks.md). A loop index of 32 bits would make
 // GCC gather and scatter even over unit stride (wrap-around).
@@ -125,7 +118,7 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
         add_range(k, xx * ncz + zz, false);
     rstart_[k + 1] = std::uint32_t(lo_.size());
   }
-  // The flat chunk list of the AVX-512 block kernel (2D only): a grain's ranges one after the
+  // The flat chunk list of the block kernel (dipole_block.hpp): a grain's ranges one after the
   // other, cut into chunks of kLanes partners, one-part (each chunk within one range) or two-part:
   // a chunk may take the end of one range and the start of the next (lanes t < a: j = ja + t;
   // a <= t < n: j = jb + t), so that only a grain's last chunk runs partly empty, at the cost of two
@@ -137,7 +130,7 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
     cstart_.assign(n + 1, 0);
     chunks_.clear();
     std::size_t count = 0;
-    for (std::size_t k = 0; k < n && kBlockKernel && !d3; ++k) {
+    for (std::size_t k = 0; k < n; ++k) {
       std::uint32_t r = rstart_[k], at = r < rstart_[k + 1] ? lo_[r] : 0;
       auto take = [&](std::uint32_t want, std::uint32_t& from) {  // up to `want` partners from the current range
         const std::uint32_t got = std::min(want, hi_[r] - at);
@@ -183,7 +176,7 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
   } else {
     cstart_.assign(n + 1, 0);
     chunks_.clear();
-    for (std::size_t k = 0; k < n && kBlockKernel && !d3; ++k) {
+    for (std::size_t k = 0; k < n; ++k) {
       for (std::uint32_t r = rstart_[k]; r < rstart_[k + 1]; ++r)
         for (std::uint32_t j0 = lo_[r]; j0 < hi_[r]; j0 += std::uint32_t(kLanes)) {
           const auto a = std::uint8_t(std::min<std::uint32_t>(std::uint32_t(kLanes), hi_[r] - j0));
@@ -216,118 +209,18 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
 template <DipolePart P, bool D3>
 void DipoleSum::sum_blocks(bool team, Claims& claims, double kc, double bx, double by, double bz, double rc2,
                            double r_in, double inv_width) {
-  const std::size_t n = n_, stride = n + kLanes;
-  const double* X = px_.data(); const double* Y = py_.data(); const double* M = pm_.data();
-  [[maybe_unused]] const double* Z = pz_.data();
-  // The pair force on j in the chosen dimension (the 2D form is the 3D one with dz = 0, tested).
-  auto force = [&](std::size_t j, double xi, double yi, [[maybe_unused]] double zi, double r2, double K) {
-    if constexpr (D3) return dipole::pair_force(X[j] - xi, Y[j] - yi, Z[j] - zi, bx, by, bz, K);
-    else {
-      const dipole::Force2 f = dipole::pair_force_2d(X[j] - xi, Y[j] - yi, bx, by, K);
-      (void)r2;
-      return dipole::Force{f.x, f.y, 0.0};
-    }
-  };
-  // The same from 1/r (the split parts, which need r for the switch weight).
-  auto force_inv_r = [&](std::size_t j, double xi, double yi, [[maybe_unused]] double zi, double inv_r, double K) {
-    if constexpr (D3) return dipole::pair_force_inv_r(X[j] - xi, Y[j] - yi, Z[j] - zi, inv_r, bx, by, bz, K);
-    else {
-      const dipole::Force2 f = dipole::pair_force_2d_inv_r(X[j] - xi, Y[j] - yi, inv_r, bx, by, K);
-      return dipole::Force{f.x, f.y, 0.0};
-    }
-  };
-  auto dist2 = [&](std::size_t j, double xi, double yi, [[maybe_unused]] double zi) {
-    const double dx = X[j] - xi, dy = Y[j] - yi;
-    if constexpr (D3) {
-      const double dz = Z[j] - zi;
-      return dx * dx + dy * dy + dz * dz;
-    } else {
-      return dx * dx + dy * dy;
-    }
-  };
+  const std::size_t stride = n_ + kLanes;
   auto one_block = [&](std::size_t b) {
     double* ox = bx_.data() + b * stride;
     double* oy = by_.data() + b * stride;
-    [[maybe_unused]] double* oz = D3 ? bz_.data() + b * stride : nullptr;
+    double* oz = D3 ? bz_.data() + b * stride : nullptr;
     // A block writes only to the slots [first_[b], last_[b]) (every range lies above k).
     std::fill(ox + first_[b], ox + last_[b], 0.0);
     std::fill(oy + first_[b], oy + last_[b], 0.0);
     if constexpr (D3) std::fill(oz + first_[b], oz + last_[b], 0.0);
-#if defined(__AVX512F__)
-    if constexpr (!D3) {
-      if (two_part_)
-        avx512::block_2d<P, true>(X, Y, M, cstart_.data(), chunks_.data(), first_[b], first_[b + 1], kc, bx, by, rc2,
-                                  r_in, inv_width, ox, oy);
-      else
-        avx512::block_2d<P, false>(X, Y, M, cstart_.data(), chunks_.data(), first_[b], first_[b + 1], kc, bx, by, rc2,
-                                   r_in, inv_width, ox, oy);
-      return;
-    }
-#endif
-    for (std::size_t k = first_[b]; k < first_[b + 1]; ++k) {
-      const double xi = X[k], yi = Y[k], ki = kc * M[k];
-      const double zi = D3 ? Z[k] : 0.0;
-      double sx = 0, sy = 0, sz = 0;
-      // Near sums: whole chunks of kLanes partners, summed lane by lane into (ax, ay, az) and
-      // reduced once per grain. A near range is ~10 grains long: a remainder loop would run
-      // most of it scalar, and a reduction per chunk costs as much as the pairs. Lanes past u
-      // get K = 0 (their +0 lands on grains of this block's own buffer or its padding).
-      [[maybe_unused]] double ax[kLanes] = {}, ay[kLanes] = {}, az[kLanes] = {};
-      for (std::uint32_t r = rstart_[k]; r < rstart_[k + 1]; ++r) {
-        const std::size_t l = lo_[r], u = hi_[r];
-        if constexpr (P == DipolePart::Near) {
-          for (std::size_t j0 = l; j0 < u; j0 += kLanes) {
-#pragma omp simd
-            for (std::size_t t = 0; t < kLanes; ++t) {
-              const std::size_t j = j0 + t;
-              const double r2 = dist2(j, xi, yi, zi), dist = std::sqrt(r2);
-              const double K = (r2 < rc2) & (j < u) ? ki * M[j] * dipole::near_weight(dist, r_in, inv_width) : 0.0;
-              const dipole::Force F = force_inv_r(j, xi, yi, zi, 1.0 / dist, K);
-              ox[j] += F.x;
-              oy[j] += F.y;
-              ax[t] += F.x;
-              ay[t] += F.y;
-              if constexpr (D3) {
-                oz[j] += F.z;
-                az[t] += F.z;
-              }
-            }
-          }
-        } else {
-          // Contiguous j: unit-stride loads and updates, no gathers or scatters.
-#pragma omp simd reduction(+ : sx, sy, sz)
-          for (std::size_t j = l; j < u; ++j) {
-            const double r2 = dist2(j, xi, yi, zi);
-            double K = r2 < rc2 ? ki * M[j] : 0.0;  // select, not a branch
-            dipole::Force F;
-            if constexpr (P == DipolePart::Far) {
-              const double dist = std::sqrt(r2);
-              K *= 1.0 - dipole::near_weight(dist, r_in, inv_width);
-              F = force_inv_r(j, xi, yi, zi, 1.0 / dist, K);
-            } else {
-              F = force(j, xi, yi, zi, r2, K);
-            }
-            ox[j] += F.x;
-            oy[j] += F.y;
-            sx += F.x;
-            sy += F.y;
-            if constexpr (D3) {
-              oz[j] += F.z;
-              sz += F.z;
-            }
-          }
-        }
-      }
-      if constexpr (P == DipolePart::Near)
-        for (std::size_t t = 0; t < kLanes; ++t) {
-          sx += ax[t];
-          sy += ay[t];
-          if constexpr (D3) sz += az[t];
-        }
-      ox[k] -= sx;
-      oy[k] -= sy;
-      if constexpr (D3) oz[k] -= sz;
-    }
+    const DipoleBlock blk{px_.data(), py_.data(), D3 ? pz_.data() : nullptr, pm_.data(), cstart_.data(), chunks_.data(),
+                          first_[b], first_[b + 1], kc, bx, by, bz, rc2, r_in, inv_width, ox, oy, oz};
+    dipole_block(blk, P, two_part_, D3);
   };
   if (!team) {
     for (std::size_t b = 0; b < kBlocks; ++b) one_block(b);

@@ -11,16 +11,12 @@
 //    column. Every partner of sorted grain k that the half list can hold then lies in the rest
 //    of k's column or in the next two columns, inside |dy| < reach at build time (narrower in a
 //    column farther across, where the reach leaves less of a circle): a few contiguous index
-//    ranges. The inner loop runs over such a range with unit stride (no
-//    gathers or scatters), is branch-free (the cutoff is a select on K; pairs of the window
-//    outside the cutoff give exactly 0) and vectorised with `omp simd`; it adds +F to j and
-//    sums -F into k (Newton's third law). The windows evaluate more pairs than the list holds
-//    (computed_pairs()), but each costs far less than a gathered one;
-//  * where the compiler targets AVX-512 (the default -march=native build on this project's
-//    machines), the 2D sums run the hand-vectorised block of dipole_block_avx512.hpp instead:
-//    each grain's ranges as one flat list of 8-lane chunks (cstart_, chunks_), the
-//    i-side sums in registers (docs/benchmarks.md, "AVX-512 block kernel"); elsewhere, and in
-//    3D, the portable loops;
+//    ranges. Each grain's ranges are cut into one flat list of chunks of kLanes partners
+//    (cstart_, chunks_), which the block kernel (dipole_block.hpp: one Highway source, run on the
+//    best SIMD target the CPU has) loads with unit stride (no gathers or scatters), branch-free
+//    (the cutoff is a mask on K; pairs of the window outside the cutoff give exactly 0); it adds
+//    +F to j and sums -F into k (Newton's third law). The windows evaluate more pairs than the
+//    list holds (computed_pairs()), but each costs far less than a gathered one;
 //  * the sorted grains are cut into a FIXED number of contiguous blocks of equal work
 //    (kBlocks, independent of the thread count); each block adds into its own force buffer, and
 //    the buffers are summed per grain in block order. Which thread runs a block never changes a
@@ -48,7 +44,7 @@ struct DipoleSplit { DipolePart part = DipolePart::All; double r_in = 0, inv_wid
 class DipoleSum {
  public:
   static constexpr std::size_t kBlocks = 16;
-  static constexpr std::size_t kLanes = 8;  // partners per vector chunk (AVX-512 doubles)
+  static constexpr std::size_t kLanes = 8;  // partners per chunk: one AVX-512 vector of doubles, two AVX2 ones
   // kLanes partners of one grain: lanes t < a are j = ja + t, lanes a <= t < n are j = jb + t (the
   // start of its next range), lanes from n on are empty.
   struct Chunk { std::uint32_t ja, jb; std::uint8_t a, n; };
@@ -73,7 +69,7 @@ class DipoleSum {
 
  // Pairs the vector loop evaluates (the listed pairs plus the extra ones of the windows).
   std::size_t computed_pairs() const { return computed_; }
-  // The AVX-512 block kernel's 8-lane chunks (0 where the portable loops run).
+  // The block kernel's chunks of up to kLanes partners.
   std::size_t chunks() const { return chunks_.size(); }
 
  private:
@@ -104,7 +100,7 @@ class DipoleSum {
   std::vector<std::uint32_t> rank_;          // grain i sits at sorted position rank_[i]
   std::vector<std::uint32_t> rstart_, lo_, hi_;  // per sorted grain: ranges [lo, hi) of partners
   std::vector<std::uint32_t> cstart_;  // sorted grain k's chunks: chunks_[cstart_[k] .. cstart_[k+1])
-  std::vector<Chunk> chunks_;          // the AVX-512 block kernel's kLanes-wide chunks (2D)
+  std::vector<Chunk> chunks_;          // the block kernel's chunks of up to kLanes partners
   bool two_part_ = false;              // chunks_ may take two ranges (prepare says when)
   std::vector<double> px_, py_, pz_, pm_;    // positions and moments in sorted order (pz_ 3D only)
   std::vector<double> bx_, by_, bz_;         // kBlocks buffers of forces, sorted order (bz_ 3D only)

@@ -4,7 +4,7 @@
 set -euo pipefail
 pkgs=(build-essential cmake pkg-config git
       libsundials-dev petsc-dev libeigen3-dev libhdf5-openmpi-dev libopenmpi-dev openmpi-bin
-      catch2 libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libboost-dev
+      catch2 libhwy-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libboost-dev
       hdf5-tools python3-matplotlib python3-h5py python3-numpy)
 missing=()
 for p in "${pkgs[@]}"; do

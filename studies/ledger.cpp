@@ -148,7 +148,7 @@ nlohmann::json make_record(const StudySpec& spec, const RunPoint& run, const std
                                      : nlohmann::json{{"kind", "continued"}, {"base_run", base_run}, {"base_hash", base_hash}};
   if (run.is_base) rec["protocol"]["base_of_realisation"] = run.realisation;
   nlohmann::json prov;
-  for (const char* k : {"git_commit", "build_type", "build_flags", "compiler", "vector_isa", "command_line", "cpu_model", "magpile_version", "created_utc"})
+  for (const char* k : {"git_commit", "build_type", "build_flags", "compiler", "vector_isa", "simd_target", "command_line", "cpu_model", "magpile_version", "created_utc"})
     prov[k] = r.has_attr("/", k) ? nlohmann::json(r.attr_string("/", k)) : nlohmann::json(nullptr);
   prov["git_dirty"] = r.has_attr("/", "git_dirty") ? nlohmann::json(r.attr_int("/", "git_dirty") != 0) : nlohmann::json(nullptr);
   rec["provenance"] = prov;

@@ -52,6 +52,8 @@ expect 2 "unknown subcommand 'frob' of 'magpile continuum'" continuum frob
 expect 2 "config file 'folder' is a folder" params --config folder
 expect 2 "config file 'folder' is a folder" pile --config folder --out x.h5
 expect 2 "config file 'folder' is a folder" slip --config folder
+# MAGPILE_SIMD names a dispatch target: a bad one is an input error before any work.
+MAGPILE_SIMD=avx9000 expect 2 "MAGPILE_SIMD = 'avx9000': not a SIMD target" pile --out x.h5
 expect 2 "cannot read config file" pile --config missing.toml --out x.h5
 
 # ---- time step: refused up front with the limit (Hertz: Rayleigh time; linear: contact time)

@@ -1,0 +1,148 @@
+// [simd] The dipole block kernel (particles/dipole_block.cpp) on every SIMD target this binary has and
+// this CPU runs (core/simd.hpp), each against the reference pair kernel (dipole::pair_force weighted by
+// dipole::near_weight, summed over all pairs inside the cutoff): the whole sum and both parts of the
+// multiple-time-stepping split, 2D and 3D, to 1e-12 of each grain's force scale; and each target
+// deterministic (the same bits twice, and at 1 and 2 threads).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/errors.hpp"
+#include "core/simd.hpp"
+#include "particles/dipole_kernel.hpp"
+#include "particles/dipole_sum.hpp"
+#include "particles/neighbour_list.hpp"
+#include "particles/threads.hpp"
+
+using namespace magpile;
+using namespace magpile::dem;
+
+namespace {
+constexpr double d = 0.8e-3;
+
+// A random cloud in a 40 d x 25 d box (and 6 d deep in 3D), some moments negative, a random field.
+struct Cloud {
+  std::vector<double> x, y, z, m;
+  double b[3];
+};
+Cloud cloud(unsigned seed, int n, bool d3) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Cloud c;
+  for (int k = 0; k < n; ++k) {
+    c.x.push_back(40 * d * u(rng));
+    c.y.push_back(25 * d * u(rng));
+    if (d3) c.z.push_back(6 * d * u(rng));
+    c.m.push_back((u(rng) < 0.1 ? -1.0 : 1.0) * 1e-6 * (0.5 + u(rng)));
+  }
+  std::normal_distribution<double> g(0.0, 1.0);
+  const double a = g(rng), b = g(rng), z = d3 ? g(rng) : 0.0, s = std::sqrt(a * a + b * b + z * z);
+  c.b[0] = a / s; c.b[1] = b / s; c.b[2] = z / s;
+  return c;
+}
+
+using Forces = std::vector<std::vector<double>>;
+
+Forces fast(const Cloud& c, double rc, DipoleSplit split, int threads) {
+  const bool d3 = !c.z.empty();
+  const std::size_t n = c.x.size();
+  HalfList l;
+  l.build(c.x, c.y, d3 ? &c.z : nullptr, nullptr, rc, 1.0 * d);
+  DipoleSum s;
+  s.prepare(l, n);
+  Forces f(3, std::vector<double>(n, 0.0));
+  set_threads(threads);
+  const double kc = dipole::prefactor(1.0, 1.0);
+  if (d3)
+    s.add_forces_3d(c.x.data(), c.y.data(), c.z.data(), c.m.data(), kc, c.b, rc * rc, f[0].data(), f[1].data(), f[2].data(),
+                    split);
+  else
+    s.add_forces(c.x.data(), c.y.data(), c.m.data(), kc, c.b[0], c.b[1], rc * rc, f[0].data(), f[1].data(), split);
+  set_threads(0);
+  return f;
+}
+
+// Every pair i < j inside the cutoff, the 3D kernel (dz = 0 in 2D), weighted by the split's part;
+// scale[k] sums |F| over grain k's pairs.
+Forces reference(const Cloud& c, double rc, DipoleSplit split, std::vector<double>& scale) {
+  const bool d3 = !c.z.empty();
+  const std::size_t n = c.x.size();
+  Forces f(3, std::vector<double>(n, 0.0));
+  scale.assign(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const double dx = c.x[j] - c.x[i], dy = c.y[j] - c.y[i], dz = d3 ? c.z[j] - c.z[i] : 0.0;
+      const double r2 = dx * dx + dy * dy + dz * dz;
+      if (r2 >= rc * rc) continue;
+      double w = 1;
+      if (split.part != DipolePart::All) {
+        const double S = dipole::near_weight(std::sqrt(r2), split.r_in, split.inv_width);
+        w = split.part == DipolePart::Near ? S : 1 - S;
+      }
+      const auto F = dipole::pair_force(dx, dy, dz, c.b[0], c.b[1], c.b[2], w * dipole::prefactor(c.m[i], c.m[j]));
+      const double Fk[3] = {F.x, F.y, F.z};
+      for (int a = 0; a < 3; ++a) {
+        f[std::size_t(a)][j] += Fk[a];
+        f[std::size_t(a)][i] -= Fk[a];
+      }
+      const double mag = std::sqrt(F.x * F.x + F.y * F.y + F.z * F.z);
+      scale[i] += mag;
+      scale[j] += mag;
+    }
+  return f;
+}
+
+// The largest error over grains and components, in units of the grain's force scale.
+double worst_error(const Forces& f, const Forces& ref, const std::vector<double>& scale) {
+  double worst = 0;
+  for (std::size_t k = 0; k < scale.size(); ++k)
+    for (std::size_t a = 0; a < 3; ++a)
+      if (scale[k] > 0) worst = std::max(worst, std::fabs(f[a][k] - ref[a][k]) / scale[k]);
+  return worst;
+}
+
+struct Restore {  // back to the CPU's best target whatever a check does
+  ~Restore() { simd::restrict_to(""); }
+};
+}  // namespace
+
+TEST_CASE("every SIMD target's dipole block equals the reference pair kernel (2D, 3D, whole and split, 1e-12)", "[simd]") {
+  Restore restore;
+  const auto targets = simd::available_targets();
+  REQUIRE(!targets.empty());
+  const double rc = 12.5 * d;
+  const DipoleSplit parts[] = {{}, {DipolePart::Near, 2 * d, 1 / d}, {DipolePart::Far, 2 * d, 1 / d}};
+  for (const bool d3 : {false, true}) {
+    const Cloud c = cloud(d3 ? 5u : 4u, d3 ? 500 : 700, d3);
+    for (const DipoleSplit& split : parts) {
+      std::vector<double> scale;
+      const Forces ref = reference(c, rc, split, scale);
+      for (const auto& t : targets) {
+        simd::restrict_to(t);
+        INFO("target " << t << (d3 ? ", 3D" : ", 2D") << ", part " << int(split.part));
+        CHECK(simd::target() == t);
+        const Forces f = fast(c, rc, split, 1);
+        CHECK(worst_error(f, ref, scale) < 1e-12);
+        CHECK(fast(c, rc, split, 1) == f);  // deterministic
+        CHECK(fast(c, rc, split, 2) == f);  // at any thread count
+      }
+    }
+  }
+}
+
+TEST_CASE("MAGPILE_SIMD names a target this CPU runs, or the error lists those it does", "[simd]") {
+  Restore restore;
+  const auto targets = simd::available_targets();
+  REQUIRE(!targets.empty());
+  CHECK_THROWS_AS(simd::restrict_to("avx9000"), InputError);
+  CHECK_THROWS_WITH(simd::restrict_to("avx9000"), Catch::Contains("MAGPILE_SIMD") && Catch::Contains("avx9000") &&
+                                                      Catch::Contains(targets.front()));
+  // Restricting to the worst target runs it; lifting the restriction returns to the best.
+  simd::restrict_to(targets.back());
+  CHECK(simd::target() == targets.back());
+  simd::restrict_to("");
+  CHECK(simd::target() == targets.front());
+}
