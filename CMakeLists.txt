@@ -18,7 +18,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(MAGPILE_WERROR "Treat warnings as errors" OFF)
-option(MAGPILE_NATIVE "Tune for the build machine (-march=native)" ON)
+# Off by default: the hot kernels pick the CPU's best SIMD target at run time (core/simd.hpp), so a default
+# build runs on any x86-64 at the speed of a native one; ON ties the binary to CPUs like the build machine.
+option(MAGPILE_NATIVE "Tune the whole build for the build machine (-march=native)" OFF)
 
 add_library(magpile_warnings INTERFACE)
 target_compile_options(magpile_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
@@ -65,8 +67,10 @@ target_link_libraries(magpile_core PUBLIC PkgConfig::HDF5 MPI::MPI_C PkgConfig::
 # baseline), so that one binary runs on any x86-64, MAGPILE_SIMD can pick a lesser target, and the
 # tests check each one (core/simd.hpp); AVX3_DL (Ice Lake and later AVX-512) too, which a -march=native
 # build there has as its baseline.
-set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/core/simd.cpp ${CMAKE_CURRENT_SOURCE_DIR}/particles/dipole_block.cpp
-             APPEND PROPERTY COMPILE_DEFINITIONS HWY_COMPILE_ALL_ATTAINABLE HWY_WANT_AVX3_DL)
+set(MAGPILE_DISPATCHED_SOURCES core/simd.cpp particles/dipole_block.cpp particles/contact_pair_2d.cpp
+    particles/integrator.cpp)
+list(TRANSFORM MAGPILE_DISPATCHED_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+set_property(SOURCE ${MAGPILE_DISPATCHED_SOURCES} APPEND PROPERTY COMPILE_DEFINITIONS HWY_COMPILE_ALL_ATTAINABLE HWY_WANT_AVX3_DL)
 target_compile_definitions(magpile_core PUBLIC MAGPILE_VERSION="${PROJECT_VERSION}")
 # Provenance (core/provenance.hpp): the git commit is read at every build, the build's flags at configure time.
 set(MAGPILE_GENERATED ${CMAKE_CURRENT_BINARY_DIR}/generated)

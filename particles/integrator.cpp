@@ -5,9 +5,16 @@
 
 #include "particles/threads.hpp"
 
-namespace magpile::dem {
+// Compiled for every SIMD target through Highway's dispatch (core/simd.hpp): the loops below are plain
+// `omp simd` loops, which GCC vectorises for each target's instruction set, so a portable build runs
+// them with the CPU's widest vectors.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "particles/integrator.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
 
-namespace {
+HWY_BEFORE_NAMESPACE();
+namespace magpile::dem::HWY_NAMESPACE {
 // The grain arrays of a step's kick and drift loops as plain pointers, and one grain's update in
 // each. As functions of a local copy, so that GCC sees the pointers fixed over
 // the loop: as lambdas capturing them, it reloads them per grain and keeps both loops scalar.
@@ -66,13 +73,12 @@ StepArrays arrays(Grains& g) {
   return StepArrays{g.vx.data(), g.vy.data(), g.w.data(), g.x.data(), g.y.data(), g.phi.data(), g.fx.data(),
                     g.fy.data(), g.torque.data(), g.inv_mass.data(), g.inv_inertia.data(), g.fixed.data()};
 }
-}  // namespace
 
 // Plain pointers: through the vectors, every store makes GCC reload the arrays' addresses (a
 // grain's `fixed` flag is a char, which may alias anything), and the loops run scalar. A fixed
 // grain keeps its old values by a select on a 64-bit flag: with `continue` GCC uses masked stores,
 // with a select on the char flag it keeps the loop scalar (both slower).
-void half_kick_and_drift(Grains& g, double h, double dt) {
+void HalfKickAndDrift(Grains& g, double h, double dt) {
   const std::size_t n = g.size();
   const StepArrays a = arrays(g);
   // Not an `if` clause on the parallel loop: even when false it enters the OpenMP runtime at
@@ -87,7 +93,7 @@ void half_kick_and_drift(Grains& g, double h, double dt) {
   if (g.dim == 3) kick_drift_z(g, h, dt);
 }
 
-bool half_kick(Grains& g, double h) {
+bool HalfKick(Grains& g, double h) {
   const std::size_t m = g.size();
   const StepArrays a = arrays(g);
   int nonfinite = 0;
@@ -103,7 +109,7 @@ bool half_kick(Grains& g, double h) {
   return bad;
 }
 
-void far_kick(Grains& g, double h) {
+void FarKick(Grains& g, double h) {
   const bool d3 = g.dim == 3;
   for (std::size_t i = 0; i < g.size(); ++i) {
     if (g.fixed[i]) continue;
@@ -113,4 +119,17 @@ void far_kick(Grains& g, double h) {
   }
 }
 
+}  // namespace magpile::dem::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace magpile::dem {
+HWY_EXPORT(HalfKickAndDrift);
+HWY_EXPORT(HalfKick);
+HWY_EXPORT(FarKick);
+
+void half_kick_and_drift(Grains& g, double h, double dt) { HWY_DYNAMIC_DISPATCH(HalfKickAndDrift)(g, h, dt); }
+bool half_kick(Grains& g, double h) { return HWY_DYNAMIC_DISPATCH(HalfKick)(g, h); }
+void far_kick(Grains& g, double h) { HWY_DYNAMIC_DISPATCH(FarKick)(g, h); }
 }  // namespace magpile::dem
+#endif
