@@ -68,7 +68,7 @@ target_link_libraries(magpile_core PUBLIC PkgConfig::HDF5 MPI::MPI_C PkgConfig::
 # tests check each one (core/simd.hpp); AVX3_DL (Ice Lake and later AVX-512) too, which a -march=native
 # build there has as its baseline.
 set(MAGPILE_DISPATCHED_SOURCES core/simd.cpp particles/dipole_block.cpp particles/contact_pair_2d.cpp
-    particles/integrator.cpp)
+    particles/contact_pair_3d.cpp particles/integrator.cpp)
 list(TRANSFORM MAGPILE_DISPATCHED_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 set_property(SOURCE ${MAGPILE_DISPATCHED_SOURCES} APPEND PROPERTY COMPILE_DEFINITIONS HWY_COMPILE_ALL_ATTAINABLE HWY_WANT_AVX3_DL)
 target_compile_definitions(magpile_core PUBLIC MAGPILE_VERSION="${PROJECT_VERSION}")
@@ -100,8 +100,9 @@ foreach(lib particles continuum slipmodel coupling studies)
 endforeach()
 if(TARGET magpile_particles)
   target_link_libraries(magpile_particles PUBLIC magpile_core OpenMP::OpenMP_CXX)
-  # The contact terms' loop vectorises only when sqrt has no errno side effect (never triggered there: r^2 > 0).
-  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/particles/contact_pair_2d.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+  # The contact terms' loops vectorise only when sqrt has no errno side effect (never triggered there: r^2 > 0).
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/particles/contact_pair_2d.cpp
+                              ${CMAKE_CURRENT_SOURCE_DIR}/particles/contact_pair_3d.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
   # GCC does not schedule instructions before register allocation on x86 by default; the dipole
   # blocks' long dependency chains (square root, division, then a dozen multiplies per chunk) run
   # faster when it interleaves independent work (same bits; docs/benchmarks.md, "Compiler flags").

@@ -105,7 +105,8 @@ class ForceField {
   // The serial contact loop's first pass: the touching entries of this call and their rows.
   struct TouchingEntries {
     std::vector<std::uint32_t> entry, row;
-    std::vector<double> fx, fy, ti, tj, fn, delta;  // 2D: each one's force on j, torques, |F_n|, overlap
+    std::vector<double> fx, fy, ti, tj, fn, delta;  // each one's force on j, torques, |F_n|, overlap
+    std::vector<double> fz, tix, tiy, tjx, tjy;     // 3D: the rest of its force and torques
   } touching_;
   std::unordered_map<std::uint64_t, std::array<double, 3>> stash_;
   bool stashed_ = false;

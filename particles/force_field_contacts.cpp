@@ -204,9 +204,15 @@ void ForceField::contact_loop(Grains& g, const Container& box) {
         te.row[nt] = std::uint32_t(i);
         nt += t ? 1 : 0;
       }
-    if constexpr (!D3) {
-      // 2D: the terms of all touching entries at once (vectorised; agree with `terms` to rounding).
-      for (auto* v : {&te.fx, &te.fy, &te.ti, &te.tj, &te.fn, &te.delta}) v->resize(nt);
+    // The terms of all touching entries at once (vectorised for the CPU's SIMD target; they agree with
+    // the per-pair kernels to rounding).
+    for (auto* v : {&te.fx, &te.fy, &te.ti, &te.tj, &te.fn, &te.delta}) v->resize(nt);
+    if constexpr (D3) {
+      for (auto* v : {&te.fz, &te.tix, &te.tiy, &te.tjx, &te.tjy}) v->resize(nt);
+      contact_terms_3d_many(L, arr3, te.row.data(), te.entry.data(), nt,
+                            {te.fx.data(), te.fy.data(), te.ti.data(), te.tj.data(), te.fn.data(), te.delta.data(),
+                             te.fz.data(), te.tix.data(), te.tiy.data(), te.tjx.data(), te.tjy.data()});
+    } else {
       contact_terms_2d_many(L, arr, te.row.data(), te.entry.data(), nt,
                             {te.fx.data(), te.fy.data(), te.ti.data(), te.tj.data(), te.fn.data(), te.delta.data()});
     }
@@ -214,10 +220,9 @@ void ForceField::contact_loop(Grains& g, const Container& box) {
     for (std::size_t q = 0; q < nt; ++q) {
       const std::size_t i = te.row[q];
       const std::uint32_t c = te.entry[q];
+      o.fx = te.fx[q]; o.fy = te.fy[q]; o.ti = te.ti[q]; o.tj = te.tj[q]; o.fn = te.fn[q]; o.delta = te.delta[q];
       if constexpr (D3) {
-        contact_terms_3d<N, D, T>(arr3, i, c, o);
-      } else {
-        o.fx = te.fx[q]; o.fy = te.fy[q]; o.ti = te.ti[q]; o.tj = te.tj[q]; o.fn = te.fn[q]; o.delta = te.delta[q];
+        o.fz = te.fz[q]; o.tix = te.tix[q]; o.tiy = te.tiy[q]; o.tjx = te.tjx[q]; o.tjy = te.tjy[q];
       }
       const std::uint32_t j = clist_.j[c];
       if (o.delta > worst) { worst = o.delta; worst_c = c; }

@@ -10,7 +10,9 @@
 
 #include "core/errors.hpp"
 #include "core/magnetism.hpp"
+#include "core/simd.hpp"
 #include "particles/contact_pair_2d.hpp"
+#include "particles/contact_pair_3d.hpp"
 #include "particles/dem.hpp"
 #include "test_dem_util.hpp"
 
@@ -325,13 +327,80 @@ void many_matches_single(std::size_t count) {
 }
 }  // namespace
 
-TEST_CASE("the vectorised contact kernel gives the per-pair kernel's numbers for every law", "[dem]") {
-  for (std::size_t count : {1u, 7u, 8u, 9u, 61u}) {
-    int combinations = 0;
-    for_each_law_combination([&]<class N, class D, class T>() {
-      many_matches_single<N, D, T>(count);
-      ++combinations;
-    });
-    CHECK(combinations == 8);
+namespace {
+// The same for the 3D kernel: a chain of grains along a tilted line, spinning about all three axes.
+template <class N, class D, class T>
+void many_matches_single_3d(std::size_t count) {
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const std::size_t n = count + 1;
+  std::vector<double> x(n), y(n), z(n), vx(n), vy(n), vz(n), wx(n), wy(n), wz(n), rad(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    rad[i] = 0.5 * d * (1 + 0.01 * u(rng));
+    x[i] = double(i) * 0.8 * d + 1e-6 * u(rng);  // |r_i+1 - r_i| ~ 0.97 d: ~3 % overlaps
+    y[i] = 1e-5 * u(rng);
+    z[i] = double(i) * 0.5657 * d + 1e-6 * u(rng);
+    vx[i] = 0.1 * u(rng); vy[i] = 0.1 * u(rng); vz[i] = 0.1 * u(rng);
+    wx[i] = 50 * u(rng); wy[i] = 50 * u(rng); wz[i] = 50 * u(rng);
+  }
+  std::vector<std::uint32_t> j(count), row(count), entry(count);
+  std::vector<double> rstar(count), damp(count), lambda(count), xi(3 * count);
+  for (std::size_t c = 0; c < count; ++c) {
+    j[c] = std::uint32_t(c + 1);
+    row[c] = entry[c] = std::uint32_t(c);
+    rstar[c] = rad[c] * rad[c + 1] / (rad[c] + rad[c + 1]);
+    damp[c] = std::is_same_v<D, LinearDamping> ? 2.0 * 0.2 * std::sqrt(2e-7 * 9425) : 6.0 * 2e-7 * 8e6;
+    lambda[c] = 5.0;
+  }
+  for (auto& v : xi) v = 2e-6 * u(rng);
+  std::vector<double> xi_many = xi;
+  const ContactArrays3D one{x.data(), y.data(), z.data(), vx.data(), vy.data(), vz.data(), wx.data(), wy.data(),
+                            wz.data(), rad.data(), j.data(), rstar.data(), damp.data(), lambda.data(), xi.data(),
+                            ContactParams{9425, 8e6, 0.02, 0.5, 9425, 5e-6, 0.25, 1.5e7, 2500}};
+  ContactArrays3D many = one;
+  many.xi = xi_many.data();
+  std::vector<double> f[11];
+  for (auto& v : f) v.assign(count, 0.0);
+  ContactLaws laws;
+  laws.normal = index_in<N, NormalModels>;
+  laws.damping = index_in<D, DampingModels>;
+  laws.tangential = index_in<T, TangentialModels>;
+  contact_terms_3d_many(laws, many, row.data(), entry.data(), count,
+                        {f[0].data(), f[1].data(), f[2].data(), f[3].data(), f[4].data(), f[5].data(), f[6].data(),
+                         f[7].data(), f[8].data(), f[9].data(), f[10].data()});
+  for (std::size_t q = 0; q < count; ++q) {
+    PairTerms o;
+    contact_terms_3d<N, D, T>(one, row[q], entry[q], o);
+    REQUIRE(o.delta > 0);  // touching
+    const double g[11] = {o.fx, o.fy, o.ti, o.tj, o.fn, o.delta, o.fz, o.tix, o.tiy, o.tjx, o.tjy};
+    // A term is a difference of larger products: 1e-13 of the pair's largest term of its kind.
+    const double force = std::max({std::fabs(o.fx), std::fabs(o.fy), std::fabs(o.fz), o.fn});
+    const double torque = std::max({std::fabs(o.ti), std::fabs(o.tj), std::fabs(o.tix), std::fabs(o.tiy),
+                                    std::fabs(o.tjx), std::fabs(o.tjy)});
+    for (int k = 0; k < 11; ++k) {
+      const bool is_torque = k == 2 || k == 3 || k >= 7;
+      CHECK(f[k][q] == Approx(g[k]).margin(1e-13 * (k == 5 ? o.delta : is_torque ? torque : force)));
+    }
+  }
+  for (std::size_t c = 0; c < 3 * count; ++c) CHECK(xi_many[c] == Approx(xi[c]).epsilon(1e-13).margin(1e-300));
+}
+}  // namespace
+
+TEST_CASE("the vectorised contact kernels give the per-pair kernels' numbers for every law, on every SIMD target", "[dem]") {
+  struct Restore {
+    ~Restore() { simd::restrict_to(""); }
+  } restore;
+  for (const auto& target : simd::available_targets()) {
+    simd::restrict_to(target);
+    INFO("SIMD target " << target);
+    for (std::size_t count : {1u, 7u, 8u, 9u, 61u}) {
+      int combinations = 0;
+      for_each_law_combination([&]<class N, class D, class T>() {
+        many_matches_single<N, D, T>(count);
+        many_matches_single_3d<N, D, T>(count);
+        ++combinations;
+      });
+      CHECK(combinations == 8);
+    }
   }
 }
