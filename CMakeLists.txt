@@ -67,8 +67,8 @@ target_link_libraries(magpile_core PUBLIC PkgConfig::HDF5 MPI::MPI_C PkgConfig::
 # baseline), so that one binary runs on any x86-64, MAGPILE_SIMD can pick a lesser target, and the
 # tests check each one (core/simd.hpp); AVX3_DL (Ice Lake and later AVX-512) too, which a -march=native
 # build there has as its baseline.
-set(MAGPILE_DISPATCHED_SOURCES core/simd.cpp particles/dipole_block.cpp particles/contact_pair_2d.cpp
-    particles/contact_pair_3d.cpp particles/integrator.cpp)
+set(MAGPILE_DISPATCHED_SOURCES core/simd.cpp particles/dipole_block.cpp particles/contact_terms_many.cpp
+    particles/integrator.cpp)
 list(TRANSFORM MAGPILE_DISPATCHED_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 set_property(SOURCE ${MAGPILE_DISPATCHED_SOURCES} APPEND PROPERTY COMPILE_DEFINITIONS HWY_COMPILE_ALL_ATTAINABLE HWY_WANT_AVX3_DL)
 target_compile_definitions(magpile_core PUBLIC MAGPILE_VERSION="${PROJECT_VERSION}")
@@ -101,8 +101,7 @@ endforeach()
 if(TARGET magpile_particles)
   target_link_libraries(magpile_particles PUBLIC magpile_core OpenMP::OpenMP_CXX)
   # The contact terms' loops vectorise only when sqrt has no errno side effect (never triggered there: r^2 > 0).
-  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/particles/contact_pair_2d.cpp
-                              ${CMAKE_CURRENT_SOURCE_DIR}/particles/contact_pair_3d.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/particles/contact_terms_many.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
   # GCC does not schedule instructions before register allocation on x86 by default; the dipole
   # blocks' long dependency chains (square root, division, then a dozen multiplies per chunk) run
   # faster when it interleaves independent work (same bits; docs/benchmarks.md, "Compiler flags").

@@ -56,7 +56,7 @@ inline void contact_terms_2d(const ContactArrays2D& a, std::size_t i, std::uint3
 }
 
 // The kernel over `count` touching entries (entry[q] of row[q]), into out[q], with the laws `laws`
-// selects. Defined in contact_pair_2d.cpp, which is compiled without errno for sqrt so that the
+// selects. Defined in contact_terms_many.cpp, which is compiled without errno for sqrt so that the
 // loop vectorises; it compiles the loop for every combination of the registry's lists. The
 // results agree with the per-pair calls to rounding (tested to 1e-13): GCC fuses some multiplies
 // and adds differently in the vector loop, which moves the last bit of some terms.

@@ -59,7 +59,7 @@ inline void contact_terms_3d(const ContactArrays3D& a, std::size_t i, std::uint3
 
 // Many touching entries at once (entry[q] of grain row[q], q < count), each one's terms into the
 // arrays of `out` at q: one `omp simd` loop over contact_terms_3d, compiled for every SIMD target
-// (contact_pair_3d.cpp). The 3D counterpart of contact_terms_2d_many.
+// (contact_terms_many.cpp). The 3D counterpart of contact_terms_2d_many.
 struct ContactTerms3D { double *fx, *fy, *ti, *tj, *fn, *delta, *fz, *tix, *tiy, *tjx, *tjy; };
 void contact_terms_3d_many(const ContactLaws& laws, const ContactArrays3D& a, const std::uint32_t* row,
                            const std::uint32_t* entry, std::size_t count, const ContactTerms3D& out);
