@@ -39,10 +39,22 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
   px_.assign(n + kLanes, 1e3); py_.assign(n + kLanes, 1e3); pm_.assign(n + kLanes, 0.0);
   pz_.assign(d3 ? n + kLanes : 0, 1e3);
   if (n == 0) return;
+  const Columns columns = sort_into_columns(list);
+  build_windows(list, columns);
+  cut_chunks();
+  cut_blocks();
+}
+
+// The grains sorted into columns of side h in x (and in 3D in z too, where that leaves some columns out of
+// a grain's windows), by y inside a column: perm_ and rank_, and what the windows need of the columns.
+DipoleSum::Columns DipoleSum::sort_into_columns(const HalfList& list) {
+  const std::size_t n = n_;
+  const bool d3 = !list.z0.empty();
   const std::vector<double>& x = list.x0;
   const std::vector<double>& y = list.y0;
   const double reach = list.cutoff + list.skin;
-  const auto [xlo, xhi] = std::minmax_element(x.begin(), x.end());
+  const auto [xlo_it, xhi_it] = std::minmax_element(x.begin(), x.end());
+  const double xlo = *xlo_it, xhi = *xhi_it;
   // Columns of side h in x (and in 3D in z too, so that the short near-part list of multiple time
   // stepping does not sweep the whole width of a wide box), sorted by y inside.
   double zlo = 0, zspan = 0;
@@ -51,7 +63,7 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
     zlo = *a;
     zspan = *b - *a;
   }
-  const double h = std::max(reach / double(kSpan), (*xhi - *xlo + zspan) / double(4 * n + 64));  // caps the column count
+  const double h = std::max(reach / double(kSpan), (xhi - xlo + zspan) / double(4 * n + 64));  // caps the column count
   // Cut z only where that leaves some columns out of a grain's windows (more than 2 kSpan + 1 of
   // them); otherwise the cut only shortens the ranges, which costs more than it saves.
   const std::size_t ncz_cut = d3 ? std::size_t(zspan / h) + 1 : 1;
@@ -59,7 +71,7 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
   std::vector<std::size_t> col(n);
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t cz = d3 ? std::min(ncz - 1, std::size_t((list.z0[i] - zlo) / h)) : 0;
-    col[i] = std::size_t((x[i] - *xlo) / h) * ncz + cz;
+    col[i] = std::size_t((x[i] - xlo) / h) * ncz + cz;
   }
   std::sort(perm_.begin(), perm_.end(), [&](std::uint32_t a, std::uint32_t b) {
     return col[a] != col[b] ? col[a] < col[b] : y[a] != y[b] ? y[a] < y[b] : a < b;
@@ -74,6 +86,19 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
     sy[k] = y[perm_[k]];
   }
   for (std::size_t c = 0; c < ncol; ++c) cstart[c + 1] += cstart[c];
+  return Columns{h, xlo, zlo, ncz, ncol, std::move(col), std::move(cstart), std::move(sy)};
+}
+
+// Per sorted grain, the index ranges of its partners in the columns' order (rstart_, lo_, hi_).
+void DipoleSum::build_windows(const HalfList& list, const Columns& columns) {
+  const std::size_t n = n_;
+  const std::vector<double>& x = list.x0;
+  const double reach = list.cutoff + list.skin;
+  const double h = columns.h, xlo = columns.xlo, zlo = columns.zlo;
+  const std::size_t ncz = columns.ncz, ncol = columns.ncol;
+  const std::vector<std::size_t>& col = columns.col;
+  const std::vector<std::size_t>& cstart = columns.cstart;
+  const std::vector<double>& sy = columns.sy;
   // Per sorted grain k in column (cx, cz): the rest of its own column, the next kSpan columns in z,
   // and the next kSpan columns in x at z offsets -kSpan .. kSpan (2D: only the x ones), each
   // within |dy| < e at build time (sorted by y within a column, so each is one index range). In its
@@ -93,7 +118,7 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
     double e = reach;
     if (!own) {
       const std::size_t g = perm_[k];
-      const double xc = *xlo + double(cc / ncz) * h, px = across(x[g], xc, xc + h);
+      const double xc = xlo + double(cc / ncz) * h, px = across(x[g], xc, xc + h);
       double pz = 0;
       if (ncz > 1) {
         const double zc = zlo + double(cc % ncz) * h;
@@ -118,6 +143,11 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
         add_range(k, xx * ncz + zz, false);
     rstart_[k + 1] = std::uint32_t(lo_.size());
   }
+}
+
+// The block kernel's chunks (cstart_, chunks_), one-part or two-part (two_part_).
+void DipoleSum::cut_chunks() {
+  const std::size_t n = n_;
   // The flat chunk list of the block kernel (dipole_block.hpp): a grain's ranges one after the
   // other, cut into chunks of kLanes partners, one-part (each chunk within one range) or two-part:
   // a chunk may take the end of one range and the start of the next (lanes t < a: j = ja + t;
@@ -185,6 +215,11 @@ void DipoleSum::prepare(const HalfList& list, std::size_t n) {
       cstart_[k + 1] = std::uint32_t(chunks_.size());
     }
   }
+}
+
+// The fixed blocks of equal work (first_, last_) and the pairs the windows compute.
+void DipoleSum::cut_blocks() {
+  const std::size_t n = n_;
   // Blocks of equal work (pairs computed plus one per grain): depends on the list only, never on the threads.
   std::vector<std::size_t> work(n + 1, 0);
   for (std::size_t k = 0; k < n; ++k) {

@@ -80,6 +80,17 @@ class DipoleSum {
     std::atomic<std::size_t> front{0};            // the next block for the non-master threads
     std::atomic<std::size_t> master_low{kBlocks};  // the master's lowest block (kBlocks: none)
   };
+  // prepare()'s steps.
+  struct Columns {
+    double h, xlo, zlo;                    // column side, lowest x and z
+    std::size_t ncz, ncol;                 // columns across z, columns in all
+    std::vector<std::size_t> col, cstart;  // each grain's column; each column's first sorted grain
+    std::vector<double> sy;                // y in sorted order
+  };
+  Columns sort_into_columns(const HalfList& list);
+  void build_windows(const HalfList& list, const Columns& columns);
+  void cut_chunks();
+  void cut_blocks();
   template <DipolePart P, bool D3>
   // team: called by every thread of a parallel region (work-shared); else by one thread alone.
   void sum_blocks(bool team, Claims& claims, double kc, double bx, double by, double bz, double rc2, double r_in,
