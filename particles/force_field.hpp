@@ -82,6 +82,8 @@ class ForceField {
   void contact_loop(Grains& g, const Container& box);  // particles/force_field_contacts.cpp
   template <class N, class D, class T>
   void walls_3d(Grains& g, const Container& box, double& worst, std::int64_t& worst_id, std::int64_t& worst_other);
+  template <class N, class D, class T>
+  void left_wall_2d(Grains& g, double& worst, std::int64_t& worst_id, std::int64_t& worst_other);
   void contact_forces(Grains& g, const Container& box);  // dispatch to the loop of the configured laws
   void index_contacts(const Grains& g);  // per-entry force slots and the reverse index, after each build
   void index_pair_constants(const Grains& g);  // pc_, after each build and when a grain becomes fixed

@@ -126,11 +126,45 @@ void ForceField::walls_3d(Grains& g, const Container& box, double& worst, std::i
   }
 }
 
+// The left wall at x = 0 (2D): the pair laws with r* = r, m* = m, a wall of the grains' material.
+template <class N, class D, class T>
+void ForceField::left_wall_2d(Grains& g, double& worst, std::int64_t& worst_id, std::int64_t& worst_other) {
+  const ContactLaws& L = cfg_.laws;
+  const ContactParams p = L.params(cfg_.dt, cfg_.density);
+  const double dt = cfg_.dt, coef = L.damping_coef;
+  const std::size_t n = g.size();
+  const double* x = g.x.data(); const double* vx = g.vx.data(); const double* vy = g.vy.data();
+  const double* w = g.w.data(); const double* rad = g.radius.data(); const double* im = g.inv_mass.data();
+  const std::uint8_t* fixed = g.fixed.data();
+  double* fx = g.fx.data(); double* fy = g.fy.data(); double* tq = g.torque.data(); double* fns = g.fn_sum.data();
+  std::int32_t* nc = g.contacts.data();
+  auto lambda_eff = [&](double inv_m_sum) { return viscous_lambda_eff(L, inv_m_sum, dt); };
+  for (std::size_t i = 0; i < n; ++i) {
+    const double delta = rad[i] - x[i];
+    if (delta <= 0 || fixed[i]) {
+      g.wall_xi[i] = 0;
+      continue;
+    }
+    if (delta > worst) { worst = delta; worst_id = g.id[i]; worst_other = -1; }
+    const double meff = 1.0 / im[i];
+    const double li = rad[i] - 0.5 * delta;
+    const double vn = vx[i];  // wall as the first body, n = +x: approaching gives v_n < 0, as for pairs
+    const double fn = N::force(p, delta, rad[i]) - D::eta(coef, D::pair_factor(p, coef, meff), rad[i], delta) * vn;
+    const double fna = std::fabs(fn);
+    const double vt = vy[i] - w[i] * li;  // contact point at (-li, 0)
+    const double ft = T::force(g.wall_xi[i], vt, p, fna, L.mu_wall, lambda_eff(im[i]));
+    fx[i] += fn;
+    fy[i] += ft;
+    tq[i] -= ft * li;
+    fns[i] += fna;
+    ++nc[i];
+  }
+}
+
 template <class N, class D, class T, bool D3>
 void ForceField::contact_loop(Grains& g, const Container& box) {
   const ContactLaws& L = cfg_.laws;
   const ContactParams p = L.params(cfg_.dt, cfg_.density);
-  const double dt = cfg_.dt, coef = L.damping_coef;
   const std::size_t n = g.size();
   const double* x = g.x.data(); const double* y = g.y.data();
   const double* vx = g.vx.data(); const double* vy = g.vy.data(); const double* w = g.w.data();
@@ -138,12 +172,11 @@ void ForceField::contact_loop(Grains& g, const Container& box) {
   [[maybe_unused]] const double* wxa = g.wx.data(); [[maybe_unused]] const double* wya = g.wy.data();
   [[maybe_unused]] double* fz = g.fz.data(); [[maybe_unused]] double* tqx = g.tqx.data();
   [[maybe_unused]] double* tqy = g.tqy.data();
-  const double* rad = g.radius.data(); const double* im = g.inv_mass.data();
+  const double* rad = g.radius.data();
   const std::uint8_t* fixed = g.fixed.data();
   double* fx = g.fx.data(); double* fy = g.fy.data(); double* tq = g.torque.data();
   double* fns = g.fn_sum.data();
   std::int32_t* nc = g.contacts.data();
-  auto lambda_eff = [&](double inv_m_sum) { return viscous_lambda_eff(L, inv_m_sum, dt); };
   // A contact's force on j, the two torques, |F_n| and the overlap: the stateless kernels, shared
   // by both accumulation schemes below, so there is one copy of the contact physics.
   using Terms = PairTerms;
@@ -277,30 +310,11 @@ void ForceField::contact_loop(Grains& g, const Container& box) {
     worst_id = g.id[std::size_t(row)];
     worst_other = g.id[clist_.j[worst_c]];
   }
-  // Left wall at x = 0: same laws with r* = r, m* = m, wall of the grains' material.
+  // The walls: in 3D the front, back and left ones (walls_3d), in 2D the left one.
   if constexpr (D3) {
     walls_3d<N, D, T>(g, box, worst, worst_id, worst_other);
   } else if (box.left_wall) {
-    for (std::size_t i = 0; i < n; ++i) {
-      const double delta = rad[i] - x[i];
-      if (delta <= 0 || fixed[i]) {
-        g.wall_xi[i] = 0;
-        continue;
-      }
-      if (delta > worst) { worst = delta; worst_id = g.id[i]; worst_other = -1; }
-      const double meff = 1.0 / im[i];
-      const double li = rad[i] - 0.5 * delta;
-      const double vn = vx[i];  // wall as the first body, n = +x: approaching gives v_n < 0, as for pairs
-      const double fn = N::force(p, delta, rad[i]) - D::eta(coef, D::pair_factor(p, coef, meff), rad[i], delta) * vn;
-      const double fna = std::fabs(fn);
-      const double vt = vy[i] - w[i] * li;  // contact point at (-li, 0)
-      const double ft = T::force(g.wall_xi[i], vt, p, fna, L.mu_wall, lambda_eff(im[i]));
-      fx[i] += fn;
-      fy[i] += ft;
-      tq[i] -= ft * li;
-      fns[i] += fna;
-      ++nc[i];
-    }
+    left_wall_2d<N, D, T>(g, worst, worst_id, worst_other);
   }
   deepest_ = {worst / cfg_.d_mean, worst_id, worst_other};
 }
