@@ -1,7 +1,8 @@
 // The dipole force sum of the DEM over a half Verlet list (thesis §2.5.3), 2D
-// or 3D: in 3D the windows below are the same x columns and y ranges, holding every z (the
-// thesis's containers are at most 10 d wide, less than the 12.5 d cutoff, so cutting z too would
-// save nothing), and the kernel adds dz.
+// or 3D: in 3D the windows below are the same x columns and y ranges, cut in z as well only where
+// the box is wide enough for that to leave columns out of a window (the short near-part list of
+// multiple time stepping in a wide box; the thesis's 3-10 d boxes hold every z in one column), and
+// the kernel adds dz.
 //
 // Moments are induced and aligned with one field direction b, so a pair's force depends only on
 // its separation, b and the product m_i m_j (dipole::pair_force_2d). The sum is organised for
