@@ -3,6 +3,8 @@
 // dipole_block() calls the one the CPU supports best (core/simd.hpp).
 #include "particles/dipole_block.hpp"
 
+#include "particles/dipole_kernel.hpp"
+
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "particles/dipole_block.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
@@ -11,6 +13,15 @@
 HWY_BEFORE_NAMESPACE();
 namespace magpile::dem::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
+
+// Highway's operations under the names dipole::folded_force uses.
+template <class D>
+struct VectorOps {
+  using V = decltype(hn::Zero(D()));
+  static V mul(V a, V b) { return hn::Mul(a, b); }
+  static V mul_add(V a, V b, V c) { return hn::MulAdd(a, b, c); }
+  static V neg_mul_add(V a, V b, V c) { return hn::NegMulAdd(a, b, c); }
+};
 
 template <DipolePart P, bool Two, bool D3>
 void BlockOf(const DipoleBlock& b) {
@@ -22,13 +33,11 @@ void BlockOf(const DipoleBlock& b) {
 #else
   constexpr bool kWhole = hn::MaxLanes(decltype(d)()) >= DipoleSum::kLanes;
 #endif
-  // F = K / r^5 [(1 - 5 (b.r)^2 / r^2) r + 2 (b.r) b] with the constants folded into b: with
-  // s = sqrt(5) b.r, 5 (b.r)^2 = s^2 and 2 (b.r) b = s (2 / sqrt(5)) b (two multiplies fewer per
-  // vector; the last bits differ from dipole::pair_force, tested to 1e-12).
-  const double r5 = 2.23606797749978969641;  // sqrt(5)
-  const V v5bx = hn::Set(d, r5 * b.bx), v5by = hn::Set(d, r5 * b.by), v5bz = hn::Set(d, D3 ? r5 * b.bz : 0.0);
-  const V v2bx = hn::Set(d, 2.0 / r5 * b.bx), v2by = hn::Set(d, 2.0 / r5 * b.by);
-  const V v2bz = hn::Set(d, D3 ? 2.0 / r5 * b.bz : 0.0);
+  // The pair force is dipole::folded_force (dipole_kernel.hpp) on vectors: b folded with sqrt(5) and 2 / sqrt(5).
+  const double r5 = dipole::kSqrt5;
+  const V b5[3] = {hn::Set(d, r5 * b.bx), hn::Set(d, r5 * b.by), hn::Set(d, D3 ? r5 * b.bz : 0.0)};
+  const V b2[3] = {hn::Set(d, 2.0 / r5 * b.bx), hn::Set(d, 2.0 / r5 * b.by), hn::Set(d, D3 ? 2.0 / r5 * b.bz : 0.0)};
+  const VectorOps<decltype(d)> op;
   const V vrc2 = hn::Set(d, b.rc2), vrin = hn::Set(d, b.r_in), viw = hn::Set(d, b.inv_width);
   const double r_out = P == DipolePart::Far ? b.r_in + 1.0 / b.inv_width : 0.0;  // where the switch ends (S = 0 beyond)
   const V vrout2 = hn::Set(d, r_out * r_out);
@@ -79,14 +88,9 @@ void BlockOf(const DipoleBlock& b) {
           inv_r = hn::Div(one, dist);  // the split's 1/r form (dipole::pair_force_inv_r)
           inv_r2 = hn::Mul(inv_r, inv_r);
         }
-        const V inv_r5 = hn::Mul(hn::Mul(inv_r2, inv_r2), inv_r);
-        V sr = hn::MulAdd(v5by, dy, hn::Mul(v5bx, dx));
-        if constexpr (D3) sr = hn::MulAdd(v5bz, dz, sr);
-        const V Kr5 = hn::Mul(K, inv_r5);
-        const V a = hn::Mul(Kr5, hn::NegMulAdd(hn::Mul(sr, sr), inv_r2, one));
-        const V bc = hn::Mul(Kr5, sr);
-        const V fx = hn::MulAdd(a, dx, hn::Mul(bc, v2bx)), fy = hn::MulAdd(a, dy, hn::Mul(bc, v2by));
-        const V fz = D3 ? hn::MulAdd(a, dz, hn::Mul(bc, v2bz)) : zero;
+        V force[3] = {zero, zero, zero};
+        dipole::folded_force<D3>(op, dx, dy, dz, inv_r, inv_r2, b5, b2, K, one, force);
+        const V fx = force[0], fy = force[1], fz = force[2];
         auto add_to = [&](double* out, V f) {
           if constexpr (Two) {
             const V s = hn::Add(load(out), f);

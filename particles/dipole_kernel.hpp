@@ -29,14 +29,42 @@ inline constexpr double prefactor(double m_i, double m_j) {
 
 struct Force { double x, y, z; };
 
+// The force's arithmetic, written once for any number type T: double here, a SIMD vector of doubles in
+// the dipole sum's block kernel (particles/dipole_block.cpp), with `op` its multiply (mul), add,
+// multiply-add (mul_add(a, b, c) = a b + c) and negated multiply-add (neg_mul_add(a, b, c) = c - a b).
+// With s = sqrt(5) b.r the bracket is (1 - s^2 / r^2) r + s (2 / sqrt(5)) b, so the callers pass the
+// field direction twice, folded: b5 = sqrt(5) b and b2 = (2 / sqrt(5)) b (two multiplies fewer per pair).
+// D3 = false: the in-plane force (dz and b_z drop out, b.r = b_x dx + b_y dy). Always inlined: the block
+// kernel's per-target code calls it with vector types, and a call out of line would be compiled for the
+// baseline instruction set, not the caller's.
+inline constexpr double kSqrt5 = 2.23606797749978969641;
+template <bool D3, class Ops, class T>
+[[gnu::always_inline]] inline void folded_force(const Ops& op, T dx, T dy, T dz, T inv_r, T inv_r2, const T b5[3], const T b2[3], T K, T one,
+                         T f[3]) {
+  const T inv_r5 = op.mul(op.mul(inv_r2, inv_r2), inv_r);
+  T s = op.mul_add(b5[1], dy, op.mul(b5[0], dx));
+  if constexpr (D3) s = op.mul_add(b5[2], dz, s);
+  const T Kr5 = op.mul(K, inv_r5);
+  const T a = op.mul(Kr5, op.neg_mul_add(op.mul(s, s), inv_r2, one));
+  const T bc = op.mul(Kr5, s);
+  f[0] = op.mul_add(a, dx, op.mul(bc, b2[0]));
+  f[1] = op.mul_add(a, dy, op.mul(bc, b2[1]));
+  if constexpr (D3) f[2] = op.mul_add(a, dz, op.mul(bc, b2[2]));
+}
+struct ScalarOps {
+  static double mul(double a, double b) { return a * b; }
+  static double mul_add(double a, double b, double c) { return a * b + c; }
+  static double neg_mul_add(double a, double b, double c) { return c - a * b; }
+};
+
 // The force from 1/r and 1/r^2 (each caller forms them in its own order, below).
 inline Force pair_force_from(double dx, double dy, double dz, double inv_r, double inv_r2, double bx, double by,
                              double bz, double K) {
-  const double inv_r5 = inv_r2 * inv_r2 * inv_r;
-  const double br = bx * dx + by * dy + bz * dz;
-  const double a = K * inv_r5 * (1.0 - 5.0 * br * br * inv_r2);
-  const double bcoef = 2.0 * K * inv_r5 * br;
-  return {a * dx + bcoef * bx, a * dy + bcoef * by, a * dz + bcoef * bz};
+  const double b5[3] = {kSqrt5 * bx, kSqrt5 * by, kSqrt5 * bz};
+  const double b2[3] = {2.0 / kSqrt5 * bx, 2.0 / kSqrt5 * by, 2.0 / kSqrt5 * bz};
+  double f[3];
+  folded_force<true>(ScalarOps{}, dx, dy, dz, inv_r, inv_r2, b5, b2, K, 1.0, f);
+  return {f[0], f[1], f[2]};
 }
 
 // Force on j from i, with separation (dx, dy, dz) = x_j - x_i and unit field direction (bx, by, bz).
@@ -50,11 +78,11 @@ inline Force pair_force(double dx, double dy, double dz, double bx, double by, d
 // b.r = b_x dx + b_y dy. This is the form the 2D force loop vectorises (dipole_sum.cpp).
 struct Force2 { double x, y; };
 inline Force2 pair_force_2d_from(double dx, double dy, double inv_r, double inv_r2, double bx, double by, double K) {
-  const double inv_r5 = inv_r2 * inv_r2 * inv_r;
-  const double br = bx * dx + by * dy;
-  const double a = K * inv_r5 * (1.0 - 5.0 * br * br * inv_r2);
-  const double bcoef = 2.0 * K * inv_r5 * br;
-  return {a * dx + bcoef * bx, a * dy + bcoef * by};
+  const double b5[3] = {kSqrt5 * bx, kSqrt5 * by, 0.0};
+  const double b2[3] = {2.0 / kSqrt5 * bx, 2.0 / kSqrt5 * by, 0.0};
+  double f[3];
+  folded_force<false>(ScalarOps{}, dx, dy, 0.0, inv_r, inv_r2, b5, b2, K, 1.0, f);
+  return {f[0], f[1]};
 }
 inline Force2 pair_force_2d(double dx, double dy, double bx, double by, double K) {
   const double inv_r2 = 1.0 / (dx * dx + dy * dy);
