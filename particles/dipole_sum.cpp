@@ -15,8 +15,7 @@
 namespace magpile::dem {
 namespace {
 // Columns half the list's reach wide: a pair closer than the reach is at most 2 columns apart
-// (the fastest of 1-4 columns per reach, docs/benchmarks.md). A loop index of 32 bits would make
-// GCC gather and scatter even over unit stride (wrap-around).
+// (the fastest of 1-4 columns per reach, docs/benchmarks.md).
 constexpr std::size_t kSpan = 2;
 }  // namespace
 
