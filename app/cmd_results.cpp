@@ -7,6 +7,8 @@
 //   docs                             docs/results.md from docs/results.md.in (--check: exit 1 if it differs)
 //   ingest <study.toml> --out DIR    give complete run files their records without running anything
 //   plot <study> -o fig.png          the ensemble figure of a study
+//   predict <study>                  the continuum calibrated at R = 0 predicting alpha_r, lambda and the failure
+//                                    depth at every R of the study's sweep, with verdicts and the ablation
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -16,6 +18,7 @@
 #include "app/command.hpp"
 #include "core/errors.hpp"
 #include "studies/ensemble_table.hpp"
+#include "studies/prediction_inputs.hpp"
 #include "studies/results_report.hpp"
 #include "studies/study_runner.hpp"
 
@@ -30,6 +33,7 @@ struct Opts {
   double family_alpha = 0.05, margin = 1.0;
   std::vector<std::string> observables;
   bool json = false, check = false, fast = false;
+  coupling::PredictOptions predict;
 };
 
 studies::RunnerOptions runner_options(const Opts& o) {
@@ -141,6 +145,22 @@ void plot(const Opts& o) {
   else std::cout << "wrote " << png << "\n";
 }
 
+void predict(const Opts& o) {
+  need_ledger(o.ledger);
+  const auto spec = named_study(o, o.study);
+  const auto recs = studies::current_records(spec, runner_options(o));
+  if (recs.empty()) throw InputError("results predict: the ledger '" + o.ledger + "' has no records of study " + spec.name);
+  const auto rep = studies::prediction_report(spec, recs, o.predict);
+  if (!o.output.empty()) {
+    if (fs::exists(o.output)) throw InputError("results predict: -o " + o.output + " exists (remove it first)");
+    std::ofstream(o.output + ".tmp") << rep.dump(1) << "\n";
+    fs::rename(o.output + ".tmp", o.output);
+  }
+  if (o.json) return print_json(rep);
+  std::cout << "# " << spec.name << ": the continuum calibrated at R = 0, predicting every R\n\n"
+            << studies::prediction_report_markdown(rep);
+}
+
 const RegisterCommand reg("results", [](CLI::App& root) {
   auto o = std::make_shared<Opts>();
   auto* cmd = root.add_subcommand("results", "tables, figures, checks and docs from the results ledger (results/)");
@@ -185,6 +205,18 @@ const RegisterCommand reg("results", [](CLI::App& root) {
   pl->add_option("-o,--output", o->output, "PNG file");
   common(pl);
   pl->callback([o] { plot(*o); });
+  auto* pr = cmd->add_subcommand("predict", "the continuum calibrated at R = 0 predicting alpha_r, lambda and failure depth at every R");
+  pr->add_option("study", o->study, "study name or file (a 2D sweep of magnet.R with an R = 0 point)")->required();
+  pr->add_option("--A", o->predict.A, "nonlocal amplitude A (not identified at R = 0; Henann & Kamrin: 0.48)")
+      ->capture_default_str()->check(CLI::Range(0.01, 10.0));
+  pr->add_option("--cells", o->predict.cells, "cells of the creep column")->capture_default_str()->check(CLI::Range(20, 20000));
+  pr->add_flag("--constant-kappa", [o](std::int64_t) { o->predict.depth_resolved_kappa = false; },
+               "replace kappa(z) by its bulk mean");
+  pr->add_flag("--dem-tilt", [o](std::int64_t) { o->predict.flux_balance = false; },
+               "take alpha_r(R) from the DEM (lambda and failure depth at the DEM's tilt)");
+  pr->add_option("-o,--output", o->output, "also write the JSON report to this file (refused if it exists)");
+  common(pr);
+  pr->callback([o] { predict(*o); });
 });
 
 }  // namespace

@@ -38,7 +38,8 @@ RheologyPtr NonlocalRheology::from_params(const Params& p) {
 }
 
 std::vector<double> solve_fluidity(const slip::FluidityConstants& k, double d, double rho_s, double dz,
-                                   const std::vector<double>& mu, const std::vector<double>& p) {
+                                   const std::vector<double>& mu, const std::vector<double>& p,
+                                   std::optional<double> surface_fluidity) {
   const int n = static_cast<int>(mu.size());
   if (n < 2 || p.size() != mu.size()) throw InputError("solve_fluidity: need >= 2 cells and matching mu, p");
   const double A2 = k.A * k.A * d * d / (dz * dz);
@@ -51,6 +52,10 @@ std::vector<double> solve_fluidity(const slip::FluidityConstants& k, double d, d
     if (i > 0) t.emplace_back(i, i - 1, A2);
     if (i < n - 1) t.emplace_back(i, i + 1, A2);
     rhs[i] = -dm * slip::local_fluidity(k, mu[i], p[i], rho_s, d);
+  }
+  if (surface_fluidity) {  // ghost g_{-1} = 2 g_s - g_0 in row 0: one more -A2 on the diagonal, 2 A2 g_s moved right
+    t.emplace_back(0, 0, -2 * A2);
+    rhs[0] -= 2 * A2 * *surface_fluidity;
   }
   Eigen::SparseMatrix<double> A(n, n);
   A.setFromTriplets(t.begin(), t.end());

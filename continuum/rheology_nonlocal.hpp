@@ -6,6 +6,8 @@
 //   F_i = (A d / dz)^2 (g_{i-1} - 2 g_i + g_{i+1}) - |mu_i - mu_s| (g_i - g_loc,i).
 // Keys: continuum.fluidity.mu_s, .b, .A.
 #pragma once
+#include <optional>
+
 #include "continuum/rheology.hpp"
 #include "slipmodel/rheology_fluidity.hpp"
 
@@ -35,9 +37,12 @@ class NonlocalRheology final : public Rheology {
   slip::FluidityConstants k_;
 };
 
-// Fluidity of the nonlocal model for a given mu(z_i), p(z_i) on the cell grid (dg/dz = 0 at both ends):
-// a linear tridiagonal problem, solved with Eigen's sparse LU.
+// Fluidity of the nonlocal model for a given mu(z_i), p(z_i) on the cell grid: a linear tridiagonal
+// problem, solved with Eigen's sparse LU. dg/dz = 0 at the base; at the free surface dg/dz = 0 too, or,
+// with surface_fluidity, g = g_s on the surface face (the ghost cell g_{-1} = 2 g_s - g_0): the fluidity
+// that an agitated surface layer imposes on the column below it (continuum/creep_column.hpp).
 std::vector<double> solve_fluidity(const slip::FluidityConstants& k, double d, double rho_s, double dz,
-                                   const std::vector<double>& mu, const std::vector<double>& p);
+                                   const std::vector<double>& mu, const std::vector<double>& p,
+                                   std::optional<double> surface_fluidity = std::nullopt);
 
 }  // namespace magpile::continuum

@@ -1,4 +1,5 @@
 #include "studies/results_report.hpp"
+#include "studies/prediction_inputs.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -253,10 +254,15 @@ std::string results_document(const std::string& tmpl, const std::string& ledger_
       const auto cmp = protocol_comparison(c, current_records(c, opts), g, current_records(g, opts), 1.0);
       if (cmp["rows"].empty()) out << "*No R has records of both protocols yet.*\n";
       else out << protocol_markdown(cmp);
+    } else if (what == "predict") {
+      const auto spec = study_named(studies_dir, a);
+      const auto recs = current_records(spec, opts);
+      if (recs.empty()) out << "*No records of `" << a << "` in the ledger yet.*\n";
+      else out << prediction_report_markdown(prediction_report(spec, recs, coupling::PredictOptions{}));
     } else if (what == "ledger") {
       out << inventory(ledger);
     } else {
-      throw InputError("results document template: unknown directive '" + line + "' (valid: @@study NAME@@, @@protocol CONTINUED GROWN@@, @@ledger@@)");
+      throw InputError("results document template: unknown directive '" + line + "' (valid: @@study NAME@@, @@protocol CONTINUED GROWN@@, @@predict NAME@@, @@ledger@@)");
     }
   }
   return out.str();

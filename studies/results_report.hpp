@@ -33,7 +33,8 @@ nlohmann::json regression_check(const StudySpec& spec, const std::vector<nlohman
 std::string regression_markdown(const nlohmann::json& check);
 
 // docs/results.md from its template: each line "@@study NAME@@" becomes that study's ensemble table and
-// fits, "@@protocol CONTINUED GROWN@@" the protocol comparison, "@@ledger@@" the ledger's inventory.
+// fits, "@@protocol CONTINUED GROWN@@" the protocol comparison, "@@predict NAME@@" the continuum's prediction
+// of that study's R sweep with its ablation (studies/prediction_inputs.hpp), "@@ledger@@" the ledger's inventory.
 // Studies are read from studies_dir/<NAME>.toml.
 // resolve: as RunnerOptions::resolve (the records are matched to each study's current parameter sets).
 std::string results_document(const std::string& template_text, const std::string& ledger_dir, const std::string& studies_dir,

@@ -1,0 +1,75 @@
+#include "continuum/creep_column.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "continuum/rheology_nonlocal.hpp"
+#include "core/errors.hpp"
+
+namespace magpile::continuum {
+
+namespace {
+void require(bool ok, const std::string& field, double value, const char* rule) {
+  if (!ok) throw InputError("creep column: " + field + " = " + std::to_string(value) + " " + rule);
+}
+}  // namespace
+
+void validate(const CreepColumn& c) {
+  require(c.H > 0 && std::isfinite(c.H), "H", c.H, "must be positive");
+  require(c.d > 0 && std::isfinite(c.d), "d", c.d, "must be positive");
+  require(c.phi > 0 && c.phi <= 1, "phi", c.phi, "must lie in (0, 1]");
+  require(c.rho > 0, "rho", c.rho, "must be positive");
+  require(c.g > 0, "g", c.g, "must be positive");
+  require(c.alpha > 0 && c.alpha < 1.5707963267948966, "alpha", c.alpha, "must lie in (0, pi/2) rad");
+  require(c.cells >= 4, "cells", c.cells, "must be at least 4");
+  require(c.surface_fluidity >= 0 && std::isfinite(c.surface_fluidity), "surface_fluidity", c.surface_fluidity,
+          "must be finite and >= 0");
+  require(c.k.A > 0, "fluidity.A", c.k.A, "must be positive");
+  require(c.k.mu_s > 0, "fluidity.mu_s", c.k.mu_s, "must be positive");
+  require(c.cohesion_depth.size() == c.cohesion_stress.size(), "cohesion_stress size",
+          static_cast<double>(c.cohesion_stress.size()), "must match cohesion_depth's");
+  require(std::is_sorted(c.cohesion_depth.begin(), c.cohesion_depth.end()), "cohesion_depth", 0,
+          "must be sorted by depth");
+}
+
+double cohesive_stress(const CreepColumn& c, double z) {
+  const auto& zs = c.cohesion_depth;
+  const auto& s = c.cohesion_stress;
+  if (zs.empty()) return 0.0;
+  if (z <= zs.front()) return s.front();
+  if (z >= zs.back()) return s.back();
+  const auto hi = static_cast<std::size_t>(std::upper_bound(zs.begin(), zs.end(), z) - zs.begin());
+  const double t = (z - zs[hi - 1]) / (zs[hi] - zs[hi - 1]);
+  return s[hi - 1] + t * (s[hi] - s[hi - 1]);
+}
+
+CreepProfile creep_profile(const CreepColumn& c) {
+  validate(c);
+  const int n = c.cells;
+  const double dz = c.H / n, unit = c.phi * c.rho * c.g;
+  CreepProfile out;
+  out.z.resize(n);
+  out.mu.resize(n);
+  out.p.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const double z = (i + 0.5) * dz;
+    out.z[i] = z;
+    out.p[i] = unit * z * std::cos(c.alpha) + cohesive_stress(c, z);
+    out.mu[i] = unit * z * std::sin(c.alpha) / out.p[i];
+  }
+  out.g = solve_fluidity(c.k, c.d, c.rho, dz, out.mu, out.p, c.surface_fluidity);
+  out.gamma_dot.resize(n);
+  out.v.assign(n, 0.0);
+  for (int i = 0; i < n; ++i) out.gamma_dot[i] = out.g[i] * out.mu[i];
+  // v at cell centres, integrated up from the no-slip base (midpoint rule, as steady_profile does).
+  double below = 0;  // v on the lower face of cell i
+  for (int i = n - 1; i >= 0; --i) {
+    out.v[i] = below + 0.5 * dz * out.gamma_dot[i];
+    below += dz * out.gamma_dot[i];
+  }
+  for (int i = 0; i < n; ++i) out.flux += out.v[i] * dz;
+  return out;
+}
+
+}  // namespace magpile::continuum

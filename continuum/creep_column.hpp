@@ -1,0 +1,60 @@
+// The time-averaged column of a fed heap: nonlocal creep beneath an agitated surface (the continuum side
+// of the DEM's time-averaged v(z) at x = L/4, thesis §4.2.7, Fig 4.13).
+//
+// Why this model. The DEM's heap flows intermittently (avalanches, §1.4) and its time-averaged speed decays
+// exponentially with depth below the surface (lambda(0) = 3.8 d in the thesis). A 1D column under the
+// hydrostatic stress of an infinite slope has one stress ratio mu = tan a at every depth, so a local law
+// either flows over the whole depth or not at all, and the nonlocal fluidity without a boundary source
+// gives g = 0 below yield: neither has a creep tail (the steady plug of continuum/flow_model.hpp, whose
+// lambda exceeds the column). In the nonlocal fluidity model a below-yield region next to a flowing one
+// creeps with g ~ exp(-z / xi), xi = A d / sqrt(mu_s - mu) (Kamrin & Koval, PRL 108, 178301 (2012);
+// Bouzid et al., PRL 111, 238301 (2013): the exponential creep beneath surface flows; Kamrin & Henann,
+// Soft Matter 11, 179 (2015): flows down inclines). Here the agitated surface is that flowing region: its
+// time-averaged fluidity enters as the boundary value g(0) = g_s, and the column below creeps.
+//
+// Equations (z = depth from the free surface, 0 <= z <= H; stresses of a slope at tilt a, solid fraction phi):
+//   sigma_n = phi rho g z cos a,   tau = phi rho g z sin a,
+//   p = sigma_n + sigma_c(z)                 (sigma_c: the magnetic cohesive normal stress, depth-resolved,
+//                                             kappa(z) R phi rho g d with kappa(z) = |F_net(z)| / F_v measured
+//                                             by the DEM; slipmodel/cohesion_laws.hpp: c = mu_s sigma_c)
+//   mu(z) = tau / p,
+//   A^2 d^2 g'' = |mu - mu_s| (g - g_loc(mu, p))      (continuum/rheology_nonlocal.hpp)
+//   g(0) = g_s,  g'(H) = 0,  gamma_dot = g mu,  v(z) = int_z^H gamma_dot dz'  (no slip at the base),
+//   q = int_0^H v dz, the bulk volume flux per unit width through the column.
+// Cohesion lowers mu near the surface (sigma_c dominates where sigma_n is small) and so shortens xi there;
+// deeper, mu climbs back towards tan a, xi grows and the creep reaches further down.
+// Expected answer (tests/test_continuum_creep.cpp): without cohesion and below yield everywhere,
+//   g = g_s cosh((H - z)/xi) / cosh(H/xi),   v = mu g_s xi sinh((H - z)/xi) / cosh(H/xi),
+//   q = mu g_s xi^2 (1 - 1/cosh(H/xi)),
+// which the finite-volume solution reproduces to O(dz^2).
+#pragma once
+#include <vector>
+
+#include "slipmodel/rheology_fluidity.hpp"
+
+namespace magpile::continuum {
+
+struct CreepColumn {
+  double phi = 0.55, rho = 7500, g = 9.81, d = 0.8e-3;  // solid fraction, grain density [kg/m^3], [m/s^2], [m]
+  double H = 16e-3;                                     // column height [m]
+  double alpha = 0.35;                                  // tilt [rad]
+  // sigma_c(z): the cohesive normal stress [Pa] at depths depth[i] [m], interpolated linearly and held
+  // constant beyond the first and last depth; empty: no cohesion.
+  std::vector<double> cohesion_depth, cohesion_stress;
+  slip::FluidityConstants k;   // mu_s, b, A of the nonlocal fluidity
+  double surface_fluidity = 0; // g_s [1/s]
+  int cells = 200;
+};
+
+struct CreepProfile {
+  std::vector<double> z, mu, p, g, gamma_dot, v;  // cell centres [m], 1, [Pa], [1/s], [1/s], [m/s]
+  double flux = 0;                                 // q [m^2/s]
+};
+
+// InputError naming the field for a non-physical column (H, d, phi, rho, g <= 0, cells < 4, g_s < 0,
+// mismatched or unsorted cohesion table).
+void validate(const CreepColumn& c);
+double cohesive_stress(const CreepColumn& c, double z);  // sigma_c(z) [Pa]
+CreepProfile creep_profile(const CreepColumn& c);
+
+}  // namespace magpile::continuum

@@ -1,0 +1,105 @@
+// The continuum as a forecast of the DEM: calibrated once at R = 0, it predicts alpha_r, lambda and the
+// failure depth at every R of a 2D sweep (the realisation means of the results ledger), with no parameter
+// refitted beyond R = 0. The column is the time-averaged creep column of continuum/creep_column.hpp.
+//
+// Inputs measured by the DEM, per R: the cohesive stress profile sigma_c(z) = kappa(z) R phi rho g d with
+// kappa(z) = |F_net(z)| / F_v of that R's piles (§4.2.6, Fig 4.12: the surface layer and the base are not the
+// bulk), the solid fraction phi and the pile height H at x = L/4.
+// Calibration at R = 0 only: mu_s and g_s of the creep column are fitted by weighted least squares
+// (slip::least_squares, Levenberg-Marquardt, finite-difference Jacobian over column solves) to the R = 0
+// piles' time-averaged speed v(z) over 0 <= z <= 0.8 H, at the DEM's alpha_r(0). The nonlocal amplitude A is
+// NOT identified there: with no cohesion mu is the same at every depth, and the profile depends on A and
+// mu_s only through xi_0 = A d / sqrt(mu_s - tan alpha_r(0)) (continuum/creep_column.hpp's closed form), so a
+// fit of both is degenerate. A is a run-time choice (default Henann & Kamrin's 0.48) and the ablation shows
+// what each A predicts. b does not enter while mu < mu_s everywhere.
+// Prediction at R > 0:
+//   alpha_r(R)  the tilt at which the column carries the R = 0 column's flux q_0: every pile is fed at the same
+//               rate (one grain per insert.interval steps), so in steady state the same flux passes x = L/4
+//               whatever R is; cohesion lowers mu(z) and slows the creep, and the heap steepens until it
+//               carries the feed again;
+//   lambda(R)   the one decay-length definition (slipmodel/decay_length.hpp, unweighted) of the predicted
+//               v(z) at that tilt, over 0 <= z <= 0.8 H;
+//   failure     the depth where the predicted v first falls to 0.1 v(0) (as the DEM's is read).
+// Errors: the DEM's are the realisations' sems; the prediction's propagate the calibration's covariance
+// (mu_s, ln g_s) by finite differences. Verdicts are three-valued (slipmodel/ensemble.hpp) against the
+// tolerances of the continuum-prediction targets: lambda within 30 % of the DEM's, failure depth within 3 d,
+// d alpha/dR within 0.1 deg per unit R.
+#pragma once
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace magpile::coupling {
+
+// One sweep point of a DEM ensemble: realisation means and their sems (NaN where no realisation has it).
+struct EnsemblePoint {
+  double R = 0;
+  int n = 0;  // realisations
+  double alpha_deg = 0, alpha_err = 0;
+  double lambda_d = 0, lambda_err = 0;
+  double failure_d = 0, failure_err = 0;
+  double H_d = 0;  // pile height at x = L/4 [d]
+  double phi = 0;  // solid fraction of the column's bulk
+  std::vector<double> height_norm, kappa;             // |F_net| / F_v per normalised height (0: base, 1: surface)
+  std::vector<double> depth_d, speed, speed_err;      // time-averaged speed at x = L/4 [d], [m/s], [m/s]
+};
+
+struct Grains {
+  double d = 0.8e-3, rho = 7500, g = 9.81;  // diameter [m], density [kg/m^3], gravity [m/s^2]
+};
+
+struct PredictOptions {
+  double A = 0.48;              // nonlocal amplitude (not identified at R = 0; Henann & Kamrin's glass beads)
+  double b = 0.9377;            // rate coefficient of g_loc (enters only where mu > mu_s)
+  bool depth_resolved_kappa = true;  // false: kappa(z) replaced by its bulk mean over 0.2-0.8 of the height
+  bool flux_balance = true;          // false: alpha_r(R) taken from the DEM (lambda and failure at the DEM's tilt)
+  double lambda_tol_rel = 0.3, failure_tol_d = 3.0, slope_tol = 0.1;
+  double slope_R_min = 2.0;     // d alpha/dR over R >= this (thesis §4.2.4: non-linear below R = 2)
+  int cells = 200;
+};
+
+struct CreepCalibration {
+  double alpha0_deg = 0, H0_d = 0;
+  double mu_s = 0, mu_s_err = 0;
+  double g_s = 0, ln_g_s_err = 0;  // surface fluidity [1/s] and the error of its logarithm
+  double cov_mu_lng = 0;
+  double xi0_d = 0;                // A / sqrt(mu_s - tan alpha0): the one length the R = 0 profile fixes
+  double reduced_chi2 = 0;
+  int points = 0;
+  double flux0 = 0;                // q_0 [m^2/s] of the calibrated column
+};
+
+struct PredictedPoint {
+  double R = 0;
+  double alpha_deg = 0, alpha_err = 0;    // flux balance (or the DEM's)
+  double lambda_d = 0, lambda_err = 0;
+  double failure_d = 0, failure_err = 0;
+  std::string lambda_note;                // why lambda is missing, when it is
+  std::string lambda_verdict, failure_verdict;
+  std::vector<double> depth_d, speed;     // predicted v(z) [d], [m/s]
+};
+
+struct Prediction {
+  PredictOptions opts;
+  CreepCalibration cal;
+  std::vector<EnsemblePoint> dem;        // sorted by R
+  std::vector<PredictedPoint> points;    // the same R
+  double slope = 0, slope_err = 0;       // predicted d alpha/dR over R >= slope_R_min
+  double dem_slope = 0, dem_slope_err = 0, dem_slope_chi2 = 0;
+  std::string slope_verdict;
+};
+
+// InputError (naming the field) without an R = 0 point, with a profile too short to fit, or with options
+// out of range.
+Prediction predict(const std::vector<EnsemblePoint>& dem, const Grains& grains, const PredictOptions& opts);
+
+// The ablation: the prediction with one ingredient changed per row (A, kappa(z) or constant kappa, the flux
+// balance or the DEM's tilt), each recalibrated at R = 0; the summary numbers of each row.
+nlohmann::json ablation(const std::vector<EnsemblePoint>& dem, const Grains& grains, const PredictOptions& base);
+
+nlohmann::json to_json(const Prediction& p);
+std::string prediction_markdown(const Prediction& p);
+std::string ablation_markdown(const nlohmann::json& rows);
+
+}  // namespace magpile::coupling

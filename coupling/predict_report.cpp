@@ -1,0 +1,194 @@
+// The continuum prediction's ablation, JSON and markdown (coupling/predict.hpp).
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "continuum/column_static.hpp"
+#include "coupling/predict.hpp"
+#include "slipmodel/cohesion_laws.hpp"
+#include "slipmodel/ensemble.hpp"
+#include "slipmodel/fit_line.hpp"
+
+namespace magpile::coupling {
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+std::string fmt(double v, int digits = 2) {
+  if (!std::isfinite(v)) return "-";
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
+
+// The summary of one prediction: verdict counts and errors over R > 0.
+nlohmann::json summary(const Prediction& p, const std::string& name, const std::string& what) {
+  int la = 0, ld = 0, li = 0, fa = 0, fd = 0, fi = 0, n = 0;
+  double lam_rel = 0, fail = 0, alpha = 0;
+  int nl = 0, nf = 0;
+  for (std::size_t i = 0; i < p.points.size(); ++i) {
+    const auto& q = p.points[i];
+    const auto& d = p.dem[i];
+    if (d.R <= 0) continue;
+    ++n;
+    la += q.lambda_verdict == "agrees";
+    ld += q.lambda_verdict == "differs";
+    li += q.lambda_verdict == "inconclusive";
+    fa += q.failure_verdict == "agrees";
+    fd += q.failure_verdict == "differs";
+    fi += q.failure_verdict == "inconclusive";
+    if (std::isfinite(q.lambda_d) && std::isfinite(d.lambda_d)) { lam_rel += std::pow(q.lambda_d / d.lambda_d - 1, 2); ++nl; }
+    if (std::isfinite(q.failure_d) && std::isfinite(d.failure_d)) { fail += std::pow(q.failure_d - d.failure_d, 2); ++nf; }
+    alpha += std::pow(q.alpha_deg - d.alpha_deg, 2);
+  }
+  return {{"name", name}, {"what", what}, {"A", p.opts.A}, {"mu_s", num(p.cal.mu_s)}, {"xi0_d", num(p.cal.xi0_d)},
+          {"slope", num(p.slope)}, {"slope_err", num(p.slope_err)}, {"slope_verdict", p.slope_verdict},
+          {"lambda_verdicts", {{"agrees", la}, {"differs", ld}, {"inconclusive", li}}},
+          {"failure_verdicts", {{"agrees", fa}, {"differs", fd}, {"inconclusive", fi}}},
+          {"lambda_rms_relative", num(nl ? std::sqrt(lam_rel / nl) : NAN)},
+          {"failure_rms_d", num(nf ? std::sqrt(fail / nf) : NAN)},
+          {"alpha_rms_deg", num(n ? std::sqrt(alpha / n) : NAN)}, {"points", n}};
+}
+
+// The static Mohr-Coulomb column of `couple paired` (continuum/column_static.hpp) on the same inputs:
+// mu = tan alpha_r(0), the bulk kappa, the DEM's H; it fails at its base, so its flow is a plug.
+nlohmann::json static_row(const Prediction& ref, const Grains& gr) {
+  std::vector<double> x, y;
+  double a0 = 0;
+  for (const auto& d : ref.dem)
+    if (d.R == 0) a0 = d.alpha_deg * kDeg;
+  double rms = 0;
+  int n = 0;
+  for (const auto& d : ref.dem) {
+    if (d.R <= 0) continue;
+    double kb = 0;
+    int nk = 0;
+    for (std::size_t i = 0; i < d.kappa.size(); ++i)
+      if (d.height_norm[i] >= 0.2 && d.height_norm[i] <= 0.8) { kb += d.kappa[i]; ++nk; }
+    kb = nk ? kb / nk : 0.0;
+    continuum::ColumnSpec c;
+    c.phi = d.phi;
+    c.rho = gr.rho;
+    c.g = gr.g;
+    c.d = gr.d;
+    c.H = d.H_d * gr.d;
+    c.mu = std::tan(a0);
+    c.min_depth = gr.d;
+    c.cohesion = slip::magnetic_law(c.mu, d.R, kb, d.phi, gr.rho, gr.g, gr.d);
+    const double a = continuum::max_stable_angle(c).alpha_max / kDeg;
+    rms += std::pow(a - d.alpha_deg, 2);
+    ++n;
+    if (d.R >= ref.opts.slope_R_min) { x.push_back(d.R); y.push_back(a); }
+  }
+  const double slope = x.size() >= 2 ? slip::fit_line(x, y).slope : NAN;
+  return {{"name", "static Mohr-Coulomb column"},
+          {"what", "couple paired's column: mu = tan alpha_r(0), bulk kappa, fails at its base (its flow is a plug: no lambda)"},
+          {"slope", num(slope)}, {"slope_err", 0.0},
+          {"slope_verdict", slip::verdict(slope, ref.dem_slope_err, ref.dem_slope, ref.opts.slope_tol)},
+          {"lambda_verdicts", {{"agrees", 0}, {"differs", n}, {"inconclusive", 0}}},
+          {"failure_verdicts", nullptr}, {"lambda_rms_relative", nullptr}, {"failure_rms_d", nullptr},
+          {"alpha_rms_deg", num(n ? std::sqrt(rms / n) : NAN)}, {"points", n}};
+}
+
+}  // namespace
+
+nlohmann::json ablation(const std::vector<EnsemblePoint>& dem, const Grains& gr, const PredictOptions& base) {
+  nlohmann::json rows = nlohmann::json::array();
+  const auto ref = predict(dem, gr, base);
+  rows.push_back(summary(ref, "prediction", "as run: A = " + fmt(base.A) + ", kappa(z) from the DEM, tilt from the flux balance"));
+  for (double A : {0.3, 0.9, 1.5}) {
+    auto o = base;
+    o.A = A;
+    rows.push_back(summary(predict(dem, gr, o), "A = " + fmt(A), "another nonlocal amplitude, recalibrated at R = 0"));
+  }
+  {
+    auto o = base;
+    o.depth_resolved_kappa = !base.depth_resolved_kappa;
+    rows.push_back(summary(predict(dem, gr, o), o.depth_resolved_kappa ? "kappa(z)" : "constant kappa",
+                           o.depth_resolved_kappa ? "kappa(z) from the DEM's F_net(z)" : "kappa(z) replaced by its bulk mean"));
+  }
+  {
+    auto o = base;
+    o.flux_balance = false;
+    rows.push_back(summary(predict(dem, gr, o), "DEM's tilt", "lambda and failure depth at the DEM's alpha_r (no alpha predicted)"));
+  }
+  rows.push_back(static_row(ref, gr));
+  return rows;
+}
+
+nlohmann::json to_json(const Prediction& p) {
+  nlohmann::json pts = nlohmann::json::array();
+  for (std::size_t i = 0; i < p.points.size(); ++i) {
+    const auto& q = p.points[i];
+    const auto& d = p.dem[i];
+    pts.push_back({{"R", q.R}, {"realisations", d.n},
+                   {"dem", {{"alpha_r_deg", num(d.alpha_deg)}, {"alpha_r_err", num(d.alpha_err)}, {"lambda_d", num(d.lambda_d)},
+                            {"lambda_err", num(d.lambda_err)}, {"failure_depth_d", num(d.failure_d)},
+                            {"failure_depth_err", num(d.failure_err)}, {"H_d", d.H_d}, {"phi", d.phi}}},
+                   {"continuum", {{"alpha_r_deg", num(q.alpha_deg)}, {"alpha_r_err", num(q.alpha_err)}, {"lambda_d", num(q.lambda_d)},
+                                  {"lambda_err", num(q.lambda_err)}, {"lambda_note", q.lambda_note},
+                                  {"failure_depth_d", num(q.failure_d)}, {"failure_depth_err", num(q.failure_err)}}},
+                   {"lambda_verdict", q.lambda_verdict}, {"failure_verdict", q.failure_verdict}});
+  }
+  const auto& c = p.cal;
+  return {{"model", "nonlocal creep column beneath an agitated surface (continuum/creep_column.hpp)"},
+          {"options", {{"A", p.opts.A}, {"b", p.opts.b}, {"depth_resolved_kappa", p.opts.depth_resolved_kappa},
+                       {"flux_balance", p.opts.flux_balance}, {"lambda_tol_rel", p.opts.lambda_tol_rel},
+                       {"failure_tol_d", p.opts.failure_tol_d}, {"slope_tol", p.opts.slope_tol},
+                       {"slope_R_min", p.opts.slope_R_min}, {"cells", p.opts.cells}}},
+          {"calibration", {{"alpha0_deg", c.alpha0_deg}, {"H0_d", c.H0_d}, {"mu_s", c.mu_s}, {"mu_s_err", c.mu_s_err},
+                           {"surface_fluidity_per_s", c.g_s}, {"ln_surface_fluidity_err", c.ln_g_s_err}, {"xi0_d", c.xi0_d},
+                           {"reduced_chi2", c.reduced_chi2}, {"points", c.points}, {"flux0_m2_per_s", c.flux0}}},
+          {"points", pts},
+          {"dalpha_dR", {{"continuum", num(p.slope)}, {"continuum_err", num(p.slope_err)}, {"dem", num(p.dem_slope)},
+                         {"dem_err", num(p.dem_slope_err)}, {"dem_reduced_chi2", num(p.dem_slope_chi2)},
+                         {"verdict", p.slope_verdict}}}};
+}
+
+std::string prediction_markdown(const Prediction& p) {
+  std::ostringstream md;
+  const auto& c = p.cal;
+  md << "Calibration at R = 0 (alpha_r(0) = " << fmt(c.alpha0_deg) << " deg, H = " << fmt(c.H0_d, 1) << " d, " << c.points
+     << " depths): mu_s = " << fmt(c.mu_s, 4) << " ± " << fmt(c.mu_s_err, 4) << " at A = " << fmt(p.opts.A)
+     << " (xi_0 = " << fmt(c.xi0_d) << " d), surface fluidity g_s = " << fmt(c.g_s, 2) << " /s (ln error "
+     << fmt(c.ln_g_s_err, 3) << "), chi^2/dof = " << fmt(c.reduced_chi2) << ".\n\n";
+  md << "| R | n | alpha_r DEM [deg] | alpha_r continuum [deg] | lambda DEM [d] | lambda continuum [d] | verdict (30 %) "
+        "| failure depth DEM [d] | failure depth continuum [d] | verdict (3 d) |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  for (std::size_t i = 0; i < p.points.size(); ++i) {
+    const auto& q = p.points[i];
+    const auto& d = p.dem[i];
+    const bool cal = d.R == 0;
+    md << "| " << fmt(d.R, 0) << " | " << d.n << " | " << fmt(d.alpha_deg) << " ± " << fmt(d.alpha_err) << " | "
+       << (cal ? "(calibrated)" : fmt(q.alpha_deg) + " ± " + fmt(q.alpha_err)) << " | " << fmt(d.lambda_d) << " ± "
+       << fmt(d.lambda_err) << " | " << fmt(q.lambda_d) << " ± " << fmt(q.lambda_err) << (cal ? " (fitted)" : "") << " | "
+       << q.lambda_verdict << " | " << fmt(d.failure_d, 1) << " ± " << fmt(d.failure_err, 1) << " | " << fmt(q.failure_d, 1)
+       << " ± " << fmt(q.failure_err, 1) << " | " << q.failure_verdict << " |\n";
+  }
+  md << "\nd alpha_r/dR over R >= " << fmt(p.opts.slope_R_min, 0) << ": continuum " << fmt(p.slope, 3) << " ± "
+     << fmt(p.slope_err, 3) << ", DEM " << fmt(p.dem_slope, 3) << " ± " << fmt(p.dem_slope_err, 3) << " (chi^2/dof "
+     << fmt(p.dem_slope_chi2) << "): **" << p.slope_verdict << "** (tolerance " << fmt(p.opts.slope_tol) << " deg per unit R).\n";
+  return md.str();
+}
+
+std::string ablation_markdown(const nlohmann::json& rows) {
+  std::ostringstream md;
+  md << "| row | what changes | mu_s | xi_0 [d] | d alpha/dR [deg] | verdict | lambda: agrees / differs / inconclusive | "
+        "rms lambda error | rms failure-depth error [d] | rms alpha_r error [deg] |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  auto f = [](const nlohmann::json& v, int dg) { return v.is_number() ? fmt(v.get<double>(), dg) : std::string("-"); };
+  for (const auto& r : rows) {
+    const auto& lv = r["lambda_verdicts"];
+    md << "| " << r["name"].get<std::string>() << " | " << r["what"].get<std::string>() << " | " << f(r.value("mu_s", nlohmann::json()), 4)
+       << " | " << f(r.value("xi0_d", nlohmann::json()), 2) << " | " << f(r["slope"], 3) << " ± " << f(r["slope_err"], 3) << " | "
+       << r["slope_verdict"].get<std::string>() << " | " << lv["agrees"] << " / " << lv["differs"] << " / " << lv["inconclusive"]
+       << " | " << (r["lambda_rms_relative"].is_number() ? fmt(100 * r["lambda_rms_relative"].get<double>(), 0) + " %" : "-")
+       << " | " << f(r["failure_rms_d"], 1) << " | " << f(r["alpha_rms_deg"], 2) << " |\n";
+  }
+  return md.str();
+}
+
+}  // namespace magpile::coupling
