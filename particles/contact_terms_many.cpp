@@ -17,8 +17,11 @@
 
 HWY_BEFORE_NAMESPACE();
 namespace magpile::dem::HWY_NAMESPACE {
+// flatten: the kernel and the laws it calls must be inlined into the loop, or the loop calls their one
+// out-of-line copy (compiled for the baseline ISA, outside Highway's per-target region) once per contact
+// and nothing is vectorised.
 template <class N, class D, class T>
-void Many2D(const ContactArrays2D& a, const std::uint32_t* row, const std::uint32_t* entry, std::size_t count,
+[[gnu::flatten]] void Many2D(const ContactArrays2D& a, const std::uint32_t* row, const std::uint32_t* entry, std::size_t count,
             const ContactTerms2D& out) {
 #pragma omp simd
   for (std::size_t q = 0; q < count; ++q)
@@ -26,7 +29,7 @@ void Many2D(const ContactArrays2D& a, const std::uint32_t* row, const std::uint3
 }
 
 template <class N, class D, class T>
-void Many3D(const ContactArrays3D& a, const std::uint32_t* row, const std::uint32_t* entry, std::size_t count,
+[[gnu::flatten]] void Many3D(const ContactArrays3D& a, const std::uint32_t* row, const std::uint32_t* entry, std::size_t count,
             const ContactTerms3D& out) {
 #pragma omp simd
   for (std::size_t q = 0; q < count; ++q) {

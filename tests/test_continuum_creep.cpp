@@ -1,0 +1,168 @@
+// The creep column beneath an agitated surface (continuum/creep_column.hpp) and the prediction built on it
+// (coupling/predict.hpp). Closed form without cohesion, below yield at every depth:
+//   g = g_s cosh((H - z)/xi) / cosh(H/xi),  v = mu g_s xi sinh((H - z)/xi) / cosh(H/xi),
+//   q = mu g_s xi^2 (1 - 1/cosh(H/xi)),  xi = A d / sqrt(mu_s - mu).
+// The finite-volume solution is second order in dz. The calibration recovers the parameters of profiles made
+// by the column itself: mu_s and A together from two zero-field tilts, mu_s alone (A fixed) from one, and one
+// tilt cannot tell A from mu_s (the same xi_0 and chi^2 for two A).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+
+#include "continuum/creep_column.hpp"
+#include "core/errors.hpp"
+#include "coupling/predict.hpp"
+
+using namespace magpile;
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+continuum::CreepColumn column(double alpha_deg, double mu_s, double A, int cells) {
+  continuum::CreepColumn c;
+  c.phi = 0.55;
+  c.rho = 7500;
+  c.g = 9.81;
+  c.d = 0.8e-3;
+  c.H = 18 * c.d;
+  c.alpha = alpha_deg * kDeg;
+  c.k.mu_s = mu_s;
+  c.k.A = A;
+  c.surface_fluidity = 15.0;
+  c.cells = cells;
+  return c;
+}
+
+struct Closed {
+  double xi, mu;
+  double v(const continuum::CreepColumn& c, double z) const {
+    return mu * c.surface_fluidity * xi * std::sinh((c.H - z) / xi) / std::cosh(c.H / xi);
+  }
+  double q(const continuum::CreepColumn& c) const {
+    return mu * c.surface_fluidity * xi * xi * (1 - 1 / std::cosh(c.H / xi));
+  }
+};
+
+Closed closed_form(const continuum::CreepColumn& c) {
+  const double mu = std::tan(c.alpha);
+  return {c.k.A * c.d / std::sqrt(slip::yield_distance(c.k, mu)), mu};
+}
+
+double max_rel_error(const continuum::CreepColumn& c) {
+  const auto p = continuum::creep_profile(c);
+  const auto cf = closed_form(c);
+  double e = 0;
+  for (std::size_t i = 0; i < p.z.size(); ++i) e = std::max(e, std::fabs(p.v[i] - cf.v(c, p.z[i])) / cf.v(c, 0));
+  return e;
+}
+
+// A DEM-like ensemble point made by the column itself: speed in 1 d bins with 2 % errors.
+coupling::EnsemblePoint synthetic(double alpha_deg, double mu_s, double A) {
+  const auto c = column(alpha_deg, mu_s, A, 400);
+  const auto p = continuum::creep_profile(c);
+  coupling::EnsemblePoint e;
+  e.R = 0;
+  e.n = 4;
+  e.alpha_deg = alpha_deg;
+  e.alpha_err = 0.2;
+  e.H_d = c.H / c.d;
+  e.phi = c.phi;
+  for (int k = 0; k < 16; ++k) {
+    const double z = (k + 0.5) * c.d;
+    double v = 0;
+    for (std::size_t i = 1; i < p.z.size(); ++i)
+      if (p.z[i] >= z) {
+        v = p.v[i - 1] + (z - p.z[i - 1]) / (p.z[i] - p.z[i - 1]) * (p.v[i] - p.v[i - 1]);
+        break;
+      }
+    e.depth_d.push_back(k + 0.5);
+    e.speed.push_back(v);
+    e.speed_err.push_back(0.02 * v);
+  }
+  e.lambda_d = closed_form(c).xi / c.d;
+  e.lambda_err = 0.1;
+  e.failure_d = 2.3 * e.lambda_d;
+  e.failure_err = 0.5;
+  return e;
+}
+
+}  // namespace
+
+TEST_CASE("creep column without cohesion is the closed-form cosh profile, second order in dz", "[continuum][creep]") {
+  auto c = column(18.0, 0.36, 0.8, 100);
+  const double e100 = max_rel_error(c);
+  c.cells = 200;
+  const double e200 = max_rel_error(c);
+  CHECK(e200 < 2e-4);
+  CHECK(e100 / e200 == Approx(4.0).margin(0.6));
+  const auto p = continuum::creep_profile(c);
+  CHECK(p.flux == Approx(closed_form(c).q(c)).epsilon(1e-3));
+}
+
+TEST_CASE("cohesion slows the creep at a fixed tilt, and a steeper tilt speeds it", "[continuum][creep]") {
+  auto c = column(20.0, 0.37, 1.0, 200);
+  const double q0 = continuum::creep_profile(c).flux;
+  c.cohesion_depth = {0.0, c.H};
+  c.cohesion_stress = {0.5 * 5 * c.phi * c.rho * c.g * c.d, 0.5 * 5 * c.phi * c.rho * c.g * c.d};  // kappa 0.5, R = 5
+  const double q5 = continuum::creep_profile(c).flux;
+  CHECK(q5 < 0.5 * q0);
+  c.alpha = 21.0 * kDeg;
+  CHECK(continuum::creep_profile(c).flux > q5);
+}
+
+TEST_CASE("creep column rejects non-physical inputs, naming the field", "[continuum][creep]") {
+  auto c = column(18.0, 0.36, 0.8, 100);
+  c.H = 0;
+  CHECK_THROWS_WITH(continuum::creep_profile(c), Catch::Contains("H = 0"));
+  c = column(18.0, 0.36, 0.8, 100);
+  c.cohesion_depth = {0.0, 1e-3};
+  c.cohesion_stress = {1.0};
+  CHECK_THROWS_AS(continuum::creep_profile(c), InputError);
+}
+
+TEST_CASE("two zero-field tilts determine mu_s and A; one tilt determines xi_0 only", "[coupling][predict]") {
+  const double mu_s = 0.38, A = 1.0;
+  const auto a = synthetic(18.0, mu_s, A), b = synthetic(19.5, mu_s, A);
+  const coupling::Grains gr;
+  coupling::PredictOptions o;
+  o.A = 0.6;  // the fit's start
+  const auto two = coupling::predict({a}, gr, o, {b}, {"steeper"});
+  REQUIRE(two.cal.A_fitted);
+  CHECK(two.cal.A == Approx(A).epsilon(2e-3));
+  CHECK(two.cal.mu_s == Approx(mu_s).margin(2e-4));
+  CHECK(two.cal.reduced_chi2 < 1e-2);
+
+  o.fit_A = false;
+  o.A = A;
+  const auto one = coupling::predict({a}, gr, o);
+  CHECK(one.cal.mu_s == Approx(mu_s).margin(2e-4));
+  o.A = 0.5;
+  const auto other = coupling::predict({a}, gr, o);
+  CHECK(other.cal.xi0_d == Approx(one.cal.xi0_d).epsilon(2e-3));
+  CHECK(other.cal.mu_s < one.cal.mu_s - 0.01);
+  CHECK(other.cal.reduced_chi2 < 1e-2);
+}
+
+TEST_CASE("the flux balance steepens a cohesive heap, more with larger R", "[coupling][predict]") {
+  auto z = synthetic(18.0, 0.38, 1.0);
+  std::vector<coupling::EnsemblePoint> sweep{z};
+  for (double R : {2.0, 5.0, 10.0}) {
+    auto p = z;
+    p.R = R;
+    p.height_norm = {0.1, 0.5, 0.9};
+    p.kappa = {0.4, 0.5, 0.6};
+    sweep.push_back(p);
+  }
+  coupling::PredictOptions o;
+  o.A = 1.0;
+  o.fit_A = false;
+  const auto pr = coupling::predict(sweep, coupling::Grains{}, o);
+  REQUIRE(pr.points.size() == 4);
+  CHECK(pr.points[1].alpha_deg > 18.0);
+  CHECK(pr.points[2].alpha_deg > pr.points[1].alpha_deg);
+  CHECK(pr.points[3].alpha_deg > pr.points[2].alpha_deg);
+  CHECK(pr.slope > 0);
+  CHECK_THROWS_AS(coupling::predict({sweep[1]}, coupling::Grains{}, o), InputError);  // no R = 0 point
+}
