@@ -150,7 +150,13 @@ void predict(const Opts& o) {
   const auto spec = named_study(o, o.study);
   const auto recs = studies::current_records(spec, runner_options(o));
   if (recs.empty()) throw InputError("results predict: the ledger '" + o.ledger + "' has no records of study " + spec.name);
-  const auto rep = studies::prediction_report(spec, recs, o.predict);
+  std::vector<nlohmann::json> zero;
+  if (!o.other.empty()) {
+    const auto zspec = named_study(o, o.other);
+    zero = studies::current_records(zspec, runner_options(o));
+    if (zero.empty()) throw InputError("results predict: --zero-field " + o.other + " has no records in the ledger '" + o.ledger + "'");
+  }
+  const auto rep = studies::prediction_report(spec, recs, o.predict, zero.empty() ? "" : o.other, zero);
   if (!o.output.empty()) {
     if (fs::exists(o.output)) throw InputError("results predict: -o " + o.output + " exists (remove it first)");
     std::ofstream(o.output + ".tmp") << rep.dump(1) << "\n";
@@ -207,8 +213,9 @@ const RegisterCommand reg("results", [](CLI::App& root) {
   pl->callback([o] { plot(*o); });
   auto* pr = cmd->add_subcommand("predict", "the continuum calibrated at R = 0 predicting alpha_r, lambda and failure depth at every R");
   pr->add_option("study", o->study, "study name or file (a 2D sweep of magnet.R with an R = 0 point)")->required();
-  pr->add_option("--A", o->predict.A, "nonlocal amplitude A (not identified at R = 0; Henann & Kamrin: 0.48)")
-      ->capture_default_str()->check(CLI::Range(0.01, 10.0));
+  pr->add_option("--zero-field", o->other, "a study of R = 0 piles at other feed rates (e.g. feed_r0): A is fitted with mu_s");
+  pr->add_option("--A", o->predict.A, "nonlocal amplitude A: fixed (not identified by one zero-field condition; Henann & Kamrin: 0.48)")
+      ->capture_default_str()->check(CLI::Range(0.01, 10.0))->each([o](const std::string&) { o->predict.fit_A = false; });
   pr->add_option("--cells", o->predict.cells, "cells of the creep column")->capture_default_str()->check(CLI::Range(20, 20000));
   pr->add_flag("--constant-kappa", [o](std::int64_t) { o->predict.depth_resolved_kappa = false; },
                "replace kappa(z) by its bulk mean");

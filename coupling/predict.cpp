@@ -34,7 +34,7 @@ double bulk_kappa(const EnsemblePoint& pt) {
 
 // The creep column of one sweep point at tilt alpha [rad], with mu_s and g_s.
 continuum::CreepColumn column_of(const EnsemblePoint& pt, const Grains& gr, const PredictOptions& o, double mu_s,
-                                 double g_s, double alpha) {
+                                 double A, double g_s, double alpha) {
   continuum::CreepColumn c;
   c.phi = pt.phi;
   c.rho = gr.rho;
@@ -43,7 +43,7 @@ continuum::CreepColumn column_of(const EnsemblePoint& pt, const Grains& gr, cons
   c.H = pt.H_d * gr.d;
   c.alpha = alpha;
   c.k.mu_s = mu_s;
-  c.k.A = o.A;
+  c.k.A = A;
   c.k.b = o.b;
   c.surface_fluidity = g_s;
   c.cells = o.cells;
@@ -67,14 +67,10 @@ double interp(const std::vector<double>& x, const std::vector<double>& y, double
   return y[hi - 1] + t * (y[hi] - y[hi - 1]);
 }
 
-// Calibration parameters: q[0] = ln(mu_s - tan alpha0), q[1] = ln(g_s / sqrt(g / d)).
+// The creep column's parameters, from the fit's vector q (calibrate_at_zero says its layout).
 struct Params2 {
-  double mu_s, g_s;
+  double mu_s, A, g_s;
 };
-Params2 unpack(const double* q, double tan0, const Grains& gr) {
-  return {tan0 + std::exp(q[0]), std::exp(q[1]) * std::sqrt(gr.g / gr.d)};
-}
-
 struct Outputs {
   std::vector<double> alpha_deg, lambda_d, failure_d;
   std::vector<std::string> note;
@@ -83,7 +79,7 @@ struct Outputs {
 };
 
 double flux_at(const EnsemblePoint& pt, const Grains& gr, const PredictOptions& o, Params2 p, double a) {
-  return continuum::creep_profile(column_of(pt, gr, o, p.mu_s, p.g_s, a)).flux;
+  return continuum::creep_profile(column_of(pt, gr, o, p.mu_s, p.A, p.g_s, a)).flux;
 }
 
 // The tilt [rad] at which the column of pt carries flux q0; NaN if none below 60 deg.
@@ -112,7 +108,7 @@ Outputs outputs(const std::vector<EnsemblePoint>& dem, const Grains& gr, const P
     std::string note;
     std::vector<double> zd, v;
     if (std::isfinite(a)) {
-      const auto prof = continuum::creep_profile(column_of(pt, gr, o, p.mu_s, p.g_s, a));
+      const auto prof = continuum::creep_profile(column_of(pt, gr, o, p.mu_s, p.A, p.g_s, a));
       for (std::size_t i = 0; i < prof.z.size(); ++i) {
         zd.push_back(prof.z[i] / gr.d);
         v.push_back(prof.v[i]);
@@ -143,6 +139,30 @@ Outputs outputs(const std::vector<EnsemblePoint>& dem, const Grains& gr, const P
   return out;
 }
 
+// A continuum profile without an exponential in the window is a plug (its lambda exceeds the column):
+// against a DEM lambda whose band ends below the column height it differs; otherwise the verdict is the
+// three-valued one of the two numbers.
+std::string lambda_verdict(const PredictedPoint& p, const EnsemblePoint& d, const PredictOptions& o) {
+  if (!std::isfinite(p.lambda_d) && !p.depth_d.empty() && std::isfinite(d.lambda_d)) {
+    const double band_top = d.lambda_d * (1 + o.lambda_tol_rel) + 2 * (std::isfinite(d.lambda_err) ? d.lambda_err : 0);
+    return band_top < d.H_d ? "differs" : "inconclusive";
+  }
+  return slip::verdict(p.lambda_d, std::hypot(p.lambda_err, d.lambda_err), d.lambda_d, o.lambda_tol_rel * d.lambda_d);
+}
+
+// A continuum flow that keeps more than a tenth of its surface speed over the whole window reaches deeper
+// than 0.8 H: against a DEM failure depth whose band ends above that it differs.
+std::string failure_verdict(const PredictedPoint& p, const EnsemblePoint& d, const PredictOptions& o) {
+  const double window = slip::kDecayWindowFraction * d.H_d;
+  const double derr = std::isfinite(d.failure_err) ? d.failure_err : 0;
+  if (!std::isfinite(p.failure_d) && !p.depth_d.empty() && std::isfinite(d.failure_d))
+    return d.failure_d + o.failure_tol_d + 2 * derr < window ? "differs" : "inconclusive";
+  if (!std::isfinite(p.failure_d) && !p.depth_d.empty() && !std::isfinite(d.failure_d)) return "inconclusive";
+  if (std::isfinite(p.failure_d) && !std::isfinite(d.failure_d))
+    return p.failure_d + o.failure_tol_d + 2 * p.failure_err < window ? "differs" : "inconclusive";
+  return slip::verdict(p.failure_d, std::hypot(p.failure_err, derr), d.failure_d, o.failure_tol_d);
+}
+
 void check_inputs(const std::vector<EnsemblePoint>& dem, const PredictOptions& o) {
   if (!(o.A > 0 && std::isfinite(o.A))) throw InputError("predict: A = " + std::to_string(o.A) + " must be positive");
   if (!(o.b > 0)) throw InputError("predict: b = " + std::to_string(o.b) + " must be positive");
@@ -161,116 +181,216 @@ void check_inputs(const std::vector<EnsemblePoint>& dem, const PredictOptions& o
 
 namespace {
 
-CreepCalibration calibrate_at_zero(const EnsemblePoint& z0, const Grains& gr, const PredictOptions& o,
-                                   std::vector<double>& q_out, std::vector<double>& cov_out) {
-  const double a0 = z0.alpha_deg * kDeg, tan0 = std::tan(a0);
+// The fit's parameter vector: q[0] = ln(mu_s - tan of the steepest calibration heap); q[1] = ln A when A is
+// fitted; then ln(g_s / sqrt(g / d)) per zero-field condition (the sweep's own first).
+struct Layout {
+  bool fit_A = false;
+  double t_max = 0;  // tan alpha0 of the steepest condition
+  std::size_t gs0 = 1;
+  Params2 of(const std::vector<double>& q, const PredictOptions& o, const Grains& gr, std::size_t cond) const {
+    return {t_max + std::exp(q[0]), fit_A ? std::exp(q[1]) : o.A, std::exp(q[gs0 + cond]) * std::sqrt(gr.g / gr.d)};
+  }
+};
+
+struct Datum {
+  std::size_t cond;
+  double depth_d, speed, sem;
+};
+
+CreepCalibration calibrate_at_zero(const std::vector<const EnsemblePoint*>& conds, const std::vector<std::string>& labels,
+                                   const Grains& gr, const PredictOptions& o, Layout& lay, std::vector<double>& q_out,
+                                   std::vector<double>& cov_out) {
+  lay.fit_A = o.fit_A && conds.size() > 1;
+  lay.gs0 = lay.fit_A ? 2 : 1;
+  lay.t_max = 0;
+  for (const auto* c : conds) lay.t_max = std::max(lay.t_max, std::tan(c->alpha_deg * kDeg));
+  std::vector<Datum> data;
+  for (std::size_t j = 0; j < conds.size(); ++j) {
+    const auto& z0 = *conds[j];
+    std::size_t used = 0;
+    for (std::size_t i = 0; i < z0.depth_d.size(); ++i)
+      if (z0.depth_d[i] <= slip::kDecayWindowFraction * z0.H_d && std::isfinite(z0.speed[i]) && z0.speed_err[i] > 0) {
+        data.push_back({j, z0.depth_d[i], z0.speed[i], z0.speed_err[i]});
+        ++used;
+      }
+    if (used < 4)
+      throw InputError("predict: the zero-field profile '" + labels[j] + "' has " + std::to_string(used) +
+                       " usable depths above 0.8 H (need 4)");
+  }
   slip::LsqProblem prob;
-  for (std::size_t i = 0; i < z0.depth_d.size(); ++i)
-    if (z0.depth_d[i] <= slip::kDecayWindowFraction * z0.H_d && std::isfinite(z0.speed[i]) && z0.speed_err[i] > 0) {
-      prob.x.push_back(z0.depth_d[i]);
-      prob.y.push_back(z0.speed[i]);
-      prob.sigma.push_back(z0.speed_err[i]);
-    }
-  if (prob.x.size() < 4)
-    throw InputError("predict: the R = 0 profile has " + std::to_string(prob.x.size()) + " usable depths above 0.8 H (need 4)");
-  prob.n_params = 2;
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    prob.x.push_back(static_cast<double>(i));
+    prob.y.push_back(data[i].speed);
+    prob.sigma.push_back(data[i].sem);
+  }
+  const std::size_t np = lay.gs0 + conds.size();
+  prob.n_params = static_cast<int>(np);
   prob.absolute_sigma = true;
-  // One column solve per parameter vector: the model is evaluated at every depth for the same q.
-  std::map<std::pair<double, double>, continuum::CreepProfile> cache;
-  auto profile = [&](const double* q) -> const continuum::CreepProfile& {
-    const auto key = std::make_pair(q[0], q[1]);
+  // One column solve per condition and parameter vector: the model is evaluated at every depth for the same q.
+  std::map<std::vector<double>, std::vector<continuum::CreepProfile>> cache;
+  auto profile = [&](const double* qp, std::size_t cond) -> const continuum::CreepProfile& {
+    std::vector<double> key(qp, qp + np);
     auto it = cache.find(key);
     if (it == cache.end()) {
       if (cache.size() > 64) cache.clear();
-      const auto p = unpack(q, tan0, gr);
-      it = cache.emplace(key, continuum::creep_profile(column_of(z0, gr, o, p.mu_s, p.g_s, a0))).first;
+      std::vector<continuum::CreepProfile> all;
+      for (std::size_t j = 0; j < conds.size(); ++j) {
+        const auto p = lay.of(key, o, gr, j);
+        all.push_back(continuum::creep_profile(column_of(*conds[j], gr, o, p.mu_s, p.A, p.g_s, conds[j]->alpha_deg * kDeg)));
+      }
+      it = cache.emplace(std::move(key), std::move(all)).first;
     }
-    return it->second;
+    return it->second[cond];
   };
-  auto model = [&](const double* q, double x) {
-    const auto& pr = profile(q);
-    return interp(pr.z, pr.v, x * gr.d);
+  auto model = [&](const double* qp, double x) {
+    const auto& d = data[static_cast<std::size_t>(x)];
+    const auto& pr = profile(qp, d.cond);
+    return interp(pr.z, pr.v, d.depth_d * gr.d);
   };
   prob.f = model;
-  prob.df = [&](const double* q, double x, double* grad) {
-    for (int k = 0; k < 2; ++k) {
-      double qp[2] = {q[0], q[1]}, qm[2] = {q[0], q[1]};
-      qp[k] += 1e-5;
-      qm[k] -= 1e-5;
-      grad[k] = (model(qp, x) - model(qm, x)) / 2e-5;
+  prob.df = [&](const double* qp, double x, double* grad) {
+    std::vector<double> a(qp, qp + np), b(qp, qp + np);
+    for (std::size_t k = 0; k < np; ++k) {
+      a[k] += 1e-5;
+      b[k] -= 1e-5;
+      grad[k] = (model(a.data(), x) - model(b.data(), x)) / 2e-5;
+      a[k] = b[k] = qp[k];
     }
   };
-  // Start from the closed form: xi0 = the DEM's lambda, v(0) = mu g_s xi0.
-  const double lam = std::isfinite(z0.lambda_d) && z0.lambda_d > 0 ? z0.lambda_d : 4.0;
-  const double excess = std::pow(o.A / lam, 2);
-  const double g_s = prob.y.front() / (tan0 * lam * gr.d);
-  const auto fit = slip::least_squares(prob, {std::log(excess), std::log(g_s / std::sqrt(gr.g / gr.d))});
-  if (!fit.converged) throw RunError("predict: the R = 0 calibration did not converge (" + fit.status_text + ")");
+  // Start from the closed form: xi_0 = the DEM's lambda of the sweep's own R = 0 point, v(0) = mu g_s xi_0.
+  std::vector<double> q0(np);
+  const auto lam_of = [](const EnsemblePoint& p) { return std::isfinite(p.lambda_d) && p.lambda_d > 0 ? p.lambda_d : 4.0; };
+  const double t0 = std::tan(conds[0]->alpha_deg * kDeg);
+  const double excess0 = std::pow(o.A / lam_of(*conds[0]), 2);  // mu_s - tan alpha0 of the sweep's point
+  q0[0] = std::log(std::max(excess0 - (lay.t_max - t0), 1e-3));
+  if (lay.fit_A) q0[1] = std::log(o.A);
+  for (std::size_t j = 0; j < conds.size(); ++j) {
+    const double first = conds[j]->speed.empty() ? 0.0 : conds[j]->speed.front();
+    const double g_s = std::max(first, 1e-6) / (std::tan(conds[j]->alpha_deg * kDeg) * lam_of(*conds[j]) * gr.d);
+    q0[lay.gs0 + j] = std::log(g_s / std::sqrt(gr.g / gr.d));
+  }
+  const auto fit = slip::least_squares(prob, q0);
+  if (!fit.converged) throw RunError("predict: the zero-field calibration did not converge (" + fit.status_text + ")");
   q_out = fit.p;
   cov_out = fit.cov;
   CreepCalibration cal;
-  const auto p = unpack(fit.p.data(), tan0, gr);
-  cal.alpha0_deg = z0.alpha_deg;
-  cal.H0_d = z0.H_d;
-  cal.mu_s = p.mu_s;
-  cal.g_s = p.g_s;
+  const auto p = lay.of(fit.p, o, gr, 0);
   const double ex = std::exp(fit.p[0]);
+  cal.alpha0_deg = conds[0]->alpha_deg;
+  cal.H0_d = conds[0]->H_d;
+  cal.mu_s = p.mu_s;
   cal.mu_s_err = ex * std::sqrt(fit.cov_at(0, 0));
-  cal.ln_g_s_err = std::sqrt(fit.cov_at(1, 1));
-  cal.cov_mu_lng = ex * fit.cov_at(0, 1);
-  cal.xi0_d = o.A / std::sqrt(ex);
+  cal.A = p.A;
+  cal.A_fitted = lay.fit_A;
+  cal.A_err = lay.fit_A ? p.A * std::sqrt(fit.cov_at(1, 1)) : 0.0;
+  cal.g_s = p.g_s;
+  const int g0 = static_cast<int>(lay.gs0);
+  cal.ln_g_s_err = std::sqrt(fit.cov_at(g0, g0));
+  cal.xi0_d = p.A / std::sqrt(p.mu_s - t0);
   cal.reduced_chi2 = fit.reduced_chi2;
-  cal.points = static_cast<int>(prob.x.size());
-  cal.flux0 = continuum::creep_profile(column_of(z0, gr, o, p.mu_s, p.g_s, a0)).flux;
+  cal.points = static_cast<int>(data.size());
+  for (std::size_t j = 0; j < conds.size(); ++j) {
+    const auto pj = lay.of(fit.p, o, gr, j);
+    const auto& c = *conds[j];
+    ZeroFieldFit z;
+    z.label = labels[j];
+    z.alpha0_deg = c.alpha_deg;
+    z.H0_d = c.H_d;
+    z.dem_lambda_d = c.lambda_d;
+    z.dem_lambda_err = c.lambda_err;
+    z.g_s = pj.g_s;
+    z.ln_g_s_err = std::sqrt(fit.cov_at(g0 + static_cast<int>(j), g0 + static_cast<int>(j)));
+    z.xi0_d = pj.A / std::sqrt(pj.mu_s - std::tan(c.alpha_deg * kDeg));
+    const auto prof = continuum::creep_profile(column_of(c, gr, o, pj.mu_s, pj.A, pj.g_s, c.alpha_deg * kDeg));
+    std::vector<double> zd;
+    for (double zz : prof.z) zd.push_back(zz / gr.d);
+    const auto dl = slip::decay_length(slip::Profile{zd, prof.v, {}}, c.H_d);
+    z.lambda_d = dl.found ? dl.lambda : NAN;
+    if (j == 0) cal.flux0 = prof.flux;
+    cal.conditions.push_back(z);
+  }
   return cal;
-}
-
-// sqrt(J C J^T) for one output, J by central differences in the calibration parameters.
-double propagated(double plus0, double minus0, double plus1, double minus1, const std::vector<double>& cov, double h) {
-  const double j0 = (plus0 - minus0) / (2 * h), j1 = (plus1 - minus1) / (2 * h);
-  const double v = j0 * j0 * cov[0] + 2 * j0 * j1 * cov[1] + j1 * j1 * cov[3];
-  return std::sqrt(std::max(v, 0.0));
 }
 
 }  // namespace
 
-Prediction predict(const std::vector<EnsemblePoint>& dem_in, const Grains& gr, const PredictOptions& o) {
+Prediction predict(const std::vector<EnsemblePoint>& dem_in, const Grains& gr, const PredictOptions& o,
+                   const std::vector<EnsemblePoint>& zero_field, const std::vector<std::string>& zero_labels) {
   check_inputs(dem_in, o);
+  for (const auto& z : zero_field)
+    if (z.R != 0) throw InputError("predict: a zero-field calibration point has R = " + std::to_string(z.R));
   Prediction res;
   res.opts = o;
   res.dem = dem_in;
   std::sort(res.dem.begin(), res.dem.end(), [](const auto& a, const auto& b) { return a.R < b.R; });
   const auto& z0 = *std::find_if(res.dem.begin(), res.dem.end(), [](const auto& p) { return p.R == 0; });
+  std::vector<const EnsemblePoint*> conds{&z0};
+  std::vector<std::string> labels{"sweep R = 0"};
+  for (std::size_t j = 0; j < zero_field.size(); ++j) {
+    conds.push_back(&zero_field[j]);
+    labels.push_back(j < zero_labels.size() ? zero_labels[j] : "zero field " + std::to_string(j + 1));
+  }
+  Layout lay;
   std::vector<double> q, cov;
-  res.cal = calibrate_at_zero(z0, gr, o, q, cov);
-  const double a0 = z0.alpha_deg * kDeg, tan0 = std::tan(a0);
+  res.cal = calibrate_at_zero(conds, labels, gr, o, lay, q, cov);
+  if (res.cal.A_fitted && !(res.cal.A_err < kMaxRelativeAError * res.cal.A)) {
+    std::ostringstream note;
+    note << "the " << conds.size() << " zero-field conditions leave A unidentified (fit: A = " << res.cal.A << " +- "
+         << res.cal.A_err << "; their tan alpha_r(0) differ too little); A fixed at " << o.A;
+    auto fixed = o;
+    fixed.fit_A = false;
+    res.cal = calibrate_at_zero(conds, labels, gr, fixed, lay, q, cov);
+    res.cal.A_note = note.str();
+  }
+  const double a0 = z0.alpha_deg * kDeg;
   auto run = [&](const std::vector<double>& qq) {
-    const auto p = unpack(qq.data(), tan0, gr);
-    const double q0 = continuum::creep_profile(column_of(z0, gr, o, p.mu_s, p.g_s, a0)).flux;
+    const auto p = lay.of(qq, o, gr, 0);
+    const double q0 = continuum::creep_profile(column_of(z0, gr, o, p.mu_s, p.A, p.g_s, a0)).flux;
     return outputs(res.dem, gr, o, p, q0, a0);
   };
   const Outputs mid = run(q);
+  // Error propagation: J C J^T over the parameters the prediction depends on (mu_s, A if fitted, the sweep's g_s).
+  std::vector<std::size_t> ks{0};
+  if (lay.fit_A) ks.push_back(1);
+  ks.push_back(lay.gs0);
   const double h = 1e-3;
-  const Outputs p0 = run({q[0] + h, q[1]}), m0 = run({q[0] - h, q[1]}), p1 = run({q[0], q[1] + h}), m1 = run({q[0], q[1] - h});
+  std::vector<Outputs> plus, minus;
+  for (auto k : ks) {
+    auto a = q, b = q;
+    a[k] += h;
+    b[k] -= h;
+    plus.push_back(run(a));
+    minus.push_back(run(b));
+  }
+  const std::size_t np = q.size();
+  auto err = [&](auto get) {
+    double v = 0;
+    for (std::size_t i = 0; i < ks.size(); ++i)
+      for (std::size_t j = 0; j < ks.size(); ++j) {
+        const double ji = (get(plus[i]) - get(minus[i])) / (2 * h), jj = (get(plus[j]) - get(minus[j])) / (2 * h);
+        v += ji * jj * cov[ks[i] * np + ks[j]];
+      }
+    return std::sqrt(std::max(v, 0.0));
+  };
   for (std::size_t i = 0; i < res.dem.size(); ++i) {
     const auto& d = res.dem[i];
     PredictedPoint pp;
     pp.R = d.R;
     pp.alpha_deg = mid.alpha_deg[i];
-    pp.alpha_err = propagated(p0.alpha_deg[i], m0.alpha_deg[i], p1.alpha_deg[i], m1.alpha_deg[i], cov, h);
+    pp.alpha_err = err([i](const Outputs& x) { return x.alpha_deg[i]; });
     pp.lambda_d = mid.lambda_d[i];
-    pp.lambda_err = propagated(p0.lambda_d[i], m0.lambda_d[i], p1.lambda_d[i], m1.lambda_d[i], cov, h);
+    pp.lambda_err = err([i](const Outputs& x) { return x.lambda_d[i]; });
     pp.failure_d = mid.failure_d[i];
-    pp.failure_err = propagated(p0.failure_d[i], m0.failure_d[i], p1.failure_d[i], m1.failure_d[i], cov, h);
+    pp.failure_err = err([i](const Outputs& x) { return x.failure_d[i]; });
     pp.lambda_note = mid.note[i];
     pp.depth_d = mid.depth_d[i];
     pp.speed = mid.speed[i];
-    pp.lambda_verdict = slip::verdict(pp.lambda_d, std::hypot(pp.lambda_err, d.lambda_err), d.lambda_d, o.lambda_tol_rel * d.lambda_d);
-    pp.failure_verdict = slip::verdict(pp.failure_d, std::hypot(pp.failure_err, d.failure_err), d.failure_d, o.failure_tol_d);
+    pp.lambda_verdict = lambda_verdict(pp, d, o);
+    pp.failure_verdict = failure_verdict(pp, d, o);
     res.points.push_back(std::move(pp));
   }
   res.slope = mid.slope;
-  res.slope_err = propagated(p0.slope, m0.slope, p1.slope, m1.slope, cov, h);
+  res.slope_err = err([](const Outputs& x) { return x.slope; });
   std::vector<double> x, y, s;
   for (const auto& d : res.dem)
     if (d.R >= o.slope_R_min && std::isfinite(d.alpha_deg) && d.alpha_err > 0) {

@@ -5,13 +5,18 @@
 // Inputs measured by the DEM, per R: the cohesive stress profile sigma_c(z) = kappa(z) R phi rho g d with
 // kappa(z) = |F_net(z)| / F_v of that R's piles (§4.2.6, Fig 4.12: the surface layer and the base are not the
 // bulk), the solid fraction phi and the pile height H at x = L/4.
-// Calibration at R = 0 only: mu_s and g_s of the creep column are fitted by weighted least squares
+// Calibration at R = 0 only: the creep column's parameters are fitted by weighted least squares
 // (slip::least_squares, Levenberg-Marquardt, finite-difference Jacobian over column solves) to the R = 0
-// piles' time-averaged speed v(z) over 0 <= z <= 0.8 H, at the DEM's alpha_r(0). The nonlocal amplitude A is
-// NOT identified there: with no cohesion mu is the same at every depth, and the profile depends on A and
-// mu_s only through xi_0 = A d / sqrt(mu_s - tan alpha_r(0)) (continuum/creep_column.hpp's closed form), so a
-// fit of both is degenerate. A is a run-time choice (default Henann & Kamrin's 0.48) and the ablation shows
-// what each A predicts. b does not enter while mu < mu_s everywhere.
+// piles' time-averaged speed v(z) over 0 <= z <= 0.8 H, each at its own alpha_r(0) and H. One zero-field
+// condition does NOT identify the nonlocal amplitude A: with no cohesion mu is the same at every depth, and
+// the profile depends on A and mu_s only through xi_0 = A d / sqrt(mu_s - tan alpha_r(0))
+// (continuum/creep_column.hpp's closed form). With one condition A is therefore a run-time choice (default
+// Henann & Kamrin's 0.48) and mu_s and g_s are fitted; with zero-field piles at other feed rates as well
+// (studies/feed_r0.toml: a faster feed steepens the heap, so tan alpha_r(0) differs) A and mu_s are fitted
+// together, with one surface fluidity g_s per feed rate. Only where their angles differ enough does that fit
+// identify A: when it leaves A with a relative error above kMaxRelativeAError (or a singular covariance),
+// the calibration falls back to the fixed A and says so (CreepCalibration::A_note).
+// b does not enter while mu < mu_s everywhere.
 // Prediction at R > 0:
 //   alpha_r(R)  the tilt at which the column carries the R = 0 column's flux q_0: every pile is fed at the same
 //               rate (one grain per insert.interval steps), so in steady state the same flux passes x = L/4
@@ -49,8 +54,11 @@ struct Grains {
   double d = 0.8e-3, rho = 7500, g = 9.81;  // diameter [m], density [kg/m^3], gravity [m/s^2]
 };
 
+inline constexpr double kMaxRelativeAError = 0.5;
+
 struct PredictOptions {
-  double A = 0.48;              // nonlocal amplitude (not identified at R = 0; Henann & Kamrin's glass beads)
+  double A = 0.48;              // nonlocal amplitude: fixed, or the fit's start when zero-field piles at other feeds are given
+  bool fit_A = true;            // fit A when the calibration has more than one zero-field condition
   double b = 0.9377;            // rate coefficient of g_loc (enters only where mu > mu_s)
   bool depth_resolved_kappa = true;  // false: kappa(z) replaced by its bulk mean over 0.2-0.8 of the height
   bool flux_balance = true;          // false: alpha_r(R) taken from the DEM (lambda and failure at the DEM's tilt)
@@ -59,15 +67,27 @@ struct PredictOptions {
   int cells = 200;
 };
 
-struct CreepCalibration {
-  double alpha0_deg = 0, H0_d = 0;
-  double mu_s = 0, mu_s_err = 0;
+// One zero-field condition of the calibration: the DEM's angle, height and lambda, the fitted column's.
+struct ZeroFieldFit {
+  std::string label;               // "sweep" (the predicted sweep's own R = 0 point) or the other study's point
+  double alpha0_deg = 0, H0_d = 0, dem_lambda_d = 0, dem_lambda_err = 0;
   double g_s = 0, ln_g_s_err = 0;  // surface fluidity [1/s] and the error of its logarithm
-  double cov_mu_lng = 0;
-  double xi0_d = 0;                // A / sqrt(mu_s - tan alpha0): the one length the R = 0 profile fixes
+  double xi0_d = 0;                // A / sqrt(mu_s - tan alpha0)
+  double lambda_d = 0;             // the fitted column's lambda (the one definition)
+};
+
+struct CreepCalibration {
+  double alpha0_deg = 0, H0_d = 0;  // the sweep's own R = 0 point
+  double mu_s = 0, mu_s_err = 0;
+  double A = 0, A_err = 0;          // A_err = 0: A was fixed
+  bool A_fitted = false;
+  std::string A_note;               // why A was fixed although zero-field conditions were given
+  double g_s = 0, ln_g_s_err = 0;   // of the sweep's own R = 0 point
+  double xi0_d = 0;                 // its A / sqrt(mu_s - tan alpha0)
   double reduced_chi2 = 0;
-  int points = 0;
-  double flux0 = 0;                // q_0 [m^2/s] of the calibrated column
+  int points = 0;                   // depths fitted, all conditions
+  double flux0 = 0;                 // q_0 [m^2/s] of the calibrated column at the sweep's feed
+  std::vector<ZeroFieldFit> conditions;  // the sweep's own first
 };
 
 struct PredictedPoint {
@@ -90,13 +110,17 @@ struct Prediction {
   std::string slope_verdict;
 };
 
-// InputError (naming the field) without an R = 0 point, with a profile too short to fit, or with options
-// out of range.
-Prediction predict(const std::vector<EnsemblePoint>& dem, const Grains& grains, const PredictOptions& opts);
+// dem: the sweep (it must hold R = 0). zero_field: R = 0 piles at other feed rates (may be empty; their
+// labels name them). InputError (naming the field) without an R = 0 point, with a profile too short to fit,
+// with a zero_field point at R != 0, or with options out of range.
+Prediction predict(const std::vector<EnsemblePoint>& dem, const Grains& grains, const PredictOptions& opts,
+                   const std::vector<EnsemblePoint>& zero_field = {}, const std::vector<std::string>& zero_field_labels = {});
 
-// The ablation: the prediction with one ingredient changed per row (A, kappa(z) or constant kappa, the flux
-// balance or the DEM's tilt), each recalibrated at R = 0; the summary numbers of each row.
-nlohmann::json ablation(const std::vector<EnsemblePoint>& dem, const Grains& grains, const PredictOptions& base);
+// The ablation: the prediction with one ingredient changed per row (A fixed at other values, one zero-field
+// condition only, kappa(z) or constant kappa, the flux balance or the DEM's tilt), each recalibrated at R = 0;
+// the summary numbers of each row.
+nlohmann::json ablation(const std::vector<EnsemblePoint>& dem, const Grains& grains, const PredictOptions& base,
+                        const std::vector<EnsemblePoint>& zero_field = {}, const std::vector<std::string>& zero_field_labels = {});
 
 nlohmann::json to_json(const Prediction& p);
 std::string prediction_markdown(const Prediction& p);

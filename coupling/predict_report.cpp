@@ -46,7 +46,7 @@ nlohmann::json summary(const Prediction& p, const std::string& name, const std::
     if (std::isfinite(q.failure_d) && std::isfinite(d.failure_d)) { fail += std::pow(q.failure_d - d.failure_d, 2); ++nf; }
     alpha += std::pow(q.alpha_deg - d.alpha_deg, 2);
   }
-  return {{"name", name}, {"what", what}, {"A", p.opts.A}, {"mu_s", num(p.cal.mu_s)}, {"xi0_d", num(p.cal.xi0_d)},
+  return {{"name", name}, {"what", what}, {"A", p.cal.A}, {"mu_s", num(p.cal.mu_s)}, {"xi0_d", num(p.cal.xi0_d)},
           {"slope", num(p.slope)}, {"slope_err", num(p.slope_err)}, {"slope_verdict", p.slope_verdict},
           {"lambda_verdicts", {{"agrees", la}, {"differs", ld}, {"inconclusive", li}}},
           {"failure_verdicts", {{"agrees", fa}, {"differs", fd}, {"inconclusive", fi}}},
@@ -97,25 +97,30 @@ nlohmann::json static_row(const Prediction& ref, const Grains& gr) {
 
 }  // namespace
 
-nlohmann::json ablation(const std::vector<EnsemblePoint>& dem, const Grains& gr, const PredictOptions& base) {
+nlohmann::json ablation(const std::vector<EnsemblePoint>& dem, const Grains& gr, const PredictOptions& base,
+                        const std::vector<EnsemblePoint>& zf, const std::vector<std::string>& zl) {
   nlohmann::json rows = nlohmann::json::array();
-  const auto ref = predict(dem, gr, base);
-  rows.push_back(summary(ref, "prediction", "as run: A = " + fmt(base.A) + ", kappa(z) from the DEM, tilt from the flux balance"));
-  for (double A : {0.3, 0.9, 1.5}) {
+  const auto ref = predict(dem, gr, base, zf, zl);
+  const std::string how = ref.cal.A_fitted ? "A fitted to " + std::to_string(ref.cal.conditions.size()) + " zero-field conditions"
+                                           : "A = " + fmt(base.A) + " fixed";
+  rows.push_back(summary(ref, "prediction", "as run: " + how + ", kappa(z) from the DEM, tilt from the flux balance"));
+  for (double A : {0.3, 0.48, 0.9, 1.5}) {
     auto o = base;
     o.A = A;
-    rows.push_back(summary(predict(dem, gr, o), "A = " + fmt(A), "another nonlocal amplitude, recalibrated at R = 0"));
+    o.fit_A = false;
+    rows.push_back(summary(predict(dem, gr, o), "A = " + fmt(A), "A fixed, one zero-field condition (the sweep's R = 0)" +
+                                                                    std::string(A == 0.48 ? ": Henann & Kamrin's glass beads" : "")));
   }
   {
     auto o = base;
     o.depth_resolved_kappa = !base.depth_resolved_kappa;
-    rows.push_back(summary(predict(dem, gr, o), o.depth_resolved_kappa ? "kappa(z)" : "constant kappa",
+    rows.push_back(summary(predict(dem, gr, o, zf, zl), o.depth_resolved_kappa ? "kappa(z)" : "constant kappa",
                            o.depth_resolved_kappa ? "kappa(z) from the DEM's F_net(z)" : "kappa(z) replaced by its bulk mean"));
   }
   {
     auto o = base;
     o.flux_balance = false;
-    rows.push_back(summary(predict(dem, gr, o), "DEM's tilt", "lambda and failure depth at the DEM's alpha_r (no alpha predicted)"));
+    rows.push_back(summary(predict(dem, gr, o, zf, zl), "DEM's tilt", "lambda and failure depth at the DEM's alpha_r (no alpha predicted)"));
   }
   rows.push_back(static_row(ref, gr));
   return rows;
@@ -136,12 +141,18 @@ nlohmann::json to_json(const Prediction& p) {
                    {"lambda_verdict", q.lambda_verdict}, {"failure_verdict", q.failure_verdict}});
   }
   const auto& c = p.cal;
+  nlohmann::json conds = nlohmann::json::array();
+  for (const auto& z : c.conditions)
+    conds.push_back({{"label", z.label}, {"alpha0_deg", z.alpha0_deg}, {"H0_d", z.H0_d}, {"dem_lambda_d", num(z.dem_lambda_d)},
+                     {"dem_lambda_err", num(z.dem_lambda_err)}, {"surface_fluidity_per_s", z.g_s},
+                     {"ln_surface_fluidity_err", num(z.ln_g_s_err)}, {"xi0_d", num(z.xi0_d)}, {"lambda_d", num(z.lambda_d)}});
   return {{"model", "nonlocal creep column beneath an agitated surface (continuum/creep_column.hpp)"},
           {"options", {{"A", p.opts.A}, {"b", p.opts.b}, {"depth_resolved_kappa", p.opts.depth_resolved_kappa},
                        {"flux_balance", p.opts.flux_balance}, {"lambda_tol_rel", p.opts.lambda_tol_rel},
                        {"failure_tol_d", p.opts.failure_tol_d}, {"slope_tol", p.opts.slope_tol},
                        {"slope_R_min", p.opts.slope_R_min}, {"cells", p.opts.cells}}},
           {"calibration", {{"alpha0_deg", c.alpha0_deg}, {"H0_d", c.H0_d}, {"mu_s", c.mu_s}, {"mu_s_err", c.mu_s_err},
+                           {"A", c.A}, {"A_err", c.A_err}, {"A_fitted", c.A_fitted}, {"A_note", c.A_note}, {"conditions", conds},
                            {"surface_fluidity_per_s", c.g_s}, {"ln_surface_fluidity_err", c.ln_g_s_err}, {"xi0_d", c.xi0_d},
                            {"reduced_chi2", c.reduced_chi2}, {"points", c.points}, {"flux0_m2_per_s", c.flux0}}},
           {"points", pts},
@@ -153,10 +164,16 @@ nlohmann::json to_json(const Prediction& p) {
 std::string prediction_markdown(const Prediction& p) {
   std::ostringstream md;
   const auto& c = p.cal;
-  md << "Calibration at R = 0 (alpha_r(0) = " << fmt(c.alpha0_deg) << " deg, H = " << fmt(c.H0_d, 1) << " d, " << c.points
-     << " depths): mu_s = " << fmt(c.mu_s, 4) << " ± " << fmt(c.mu_s_err, 4) << " at A = " << fmt(p.opts.A)
-     << " (xi_0 = " << fmt(c.xi0_d) << " d), surface fluidity g_s = " << fmt(c.g_s, 2) << " /s (ln error "
-     << fmt(c.ln_g_s_err, 3) << "), chi^2/dof = " << fmt(c.reduced_chi2) << ".\n\n";
+  md << "Calibration at R = 0 (" << c.conditions.size() << " zero-field condition" << (c.conditions.size() > 1 ? "s" : "") << ", "
+     << c.points << " depths): mu_s = " << fmt(c.mu_s, 4) << " ± " << fmt(c.mu_s_err, 4) << ", A = " << fmt(c.A, 3)
+     << (c.A_fitted ? " ± " + fmt(c.A_err, 3) + " (fitted)" : " (fixed)") << ", chi^2/dof = " << fmt(c.reduced_chi2) << "."
+     << (c.A_note.empty() ? "" : " Note: " + c.A_note + ".") << "\n\n";
+  md << "| zero-field condition | alpha_r(0) [deg] | H [d] | lambda DEM [d] | lambda fitted column [d] | xi_0 [d] | g_s [1/s] |\n"
+        "|---|---|---|---|---|---|---|\n";
+  for (const auto& z : c.conditions)
+    md << "| " << z.label << " | " << fmt(z.alpha0_deg) << " | " << fmt(z.H0_d, 1) << " | " << fmt(z.dem_lambda_d) << " ± "
+       << fmt(z.dem_lambda_err) << " | " << fmt(z.lambda_d) << " | " << fmt(z.xi0_d) << " | " << fmt(z.g_s, 2) << " |\n";
+  md << "\n";
   md << "| R | n | alpha_r DEM [deg] | alpha_r continuum [deg] | lambda DEM [d] | lambda continuum [d] | verdict (30 %) "
         "| failure depth DEM [d] | failure depth continuum [d] | verdict (3 d) |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < p.points.size(); ++i) {

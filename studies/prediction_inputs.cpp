@@ -56,26 +56,27 @@ slip::EnsembleStat observable(const std::vector<nlohmann::json>& rs, const char*
 
 }  // namespace
 
-std::vector<coupling::EnsemblePoint> prediction_points(const std::vector<nlohmann::json>& records, coupling::Grains& grains) {
-  std::map<double, std::vector<nlohmann::json>> by_R;
+std::vector<coupling::EnsemblePoint> prediction_points(const std::vector<nlohmann::json>& records, coupling::Grains& grains,
+                                                       std::vector<std::string>* labels) {
+  std::map<std::string, std::vector<nlohmann::json>> by_point;
   bool first = true;
   for (const auto& r : records) {
-    if (r.value("point", std::string()) == "base") continue;
-    const auto& sw = r["swept"];
-    if (!sw.contains("magnet.R")) continue;
+    const std::string point = r.value("point", std::string());
+    if (point == "base" || point.empty()) continue;
     const auto& par = r["parameters"];
     const coupling::Grains g{number(par, "grain.diameter"), number(par, "grain.density"), number(par, "gravity.g")};
     if (first) grains = g;
     else if (g.d != grains.d || g.rho != grains.rho || g.g != grains.g)
       throw InputError("prediction: record " + r.value("run_id", std::string("?")) + " has other grains than the study's first record");
     first = false;
-    by_R[sw["magnet.R"].get<double>()].push_back(r);
+    by_point[point].push_back(r);
   }
-  if (by_R.empty()) throw InputError("prediction: no record of the study sweeps magnet.R");
-  std::vector<coupling::EnsemblePoint> pts;
-  for (const auto& [R, rs] : by_R) {
+  if (by_point.empty()) throw InputError("prediction: the study has no records of sweep points");
+  std::vector<std::pair<std::string, coupling::EnsemblePoint>> pts;
+  for (const auto& [point, rs] : by_point) {
     coupling::EnsemblePoint p;
-    p.R = R;
+    p.R = number(rs.front()["parameters"], "magnet.R");
+    if (!std::isfinite(p.R)) throw InputError("prediction: record " + rs.front().value("run_id", std::string("?")) + " has no magnet.R");
     p.n = static_cast<int>(rs.size());
     const auto a = observable(rs, "alpha_r_deg", "alpha_r_sem_deg");
     const auto l = observable(rs, "lambda_d", "lambda_err_d");
@@ -91,26 +92,43 @@ std::vector<coupling::EnsemblePoint> prediction_points(const std::vector<nlohman
     p.phi = observable(rs, "solid_fraction", nullptr).mean;
     p.depth_d = profile(rs.front(), "depth_d");
     mean_profile(rs, "speed_m_s", "speed_sem_m_s", p.speed, &p.speed_err);
-    if (R > 0) {
+    if (p.R > 0) {
       p.height_norm = profile(rs.front(), "height_norm");
       std::vector<double> fnet;
       mean_profile(rs, "F_net_Fv", nullptr, fnet, nullptr);
       for (double v : fnet) p.kappa.push_back(std::fabs(v));
       if (p.kappa.size() != p.height_norm.size()) { p.kappa.clear(); p.height_norm.clear(); }
     }
-    pts.push_back(std::move(p));
+    pts.emplace_back(point, std::move(p));
   }
-  return pts;
+  std::stable_sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.second.R < b.second.R; });
+  std::vector<coupling::EnsemblePoint> out;
+  for (auto& [label, p] : pts) {
+    if (labels) labels->push_back(label);
+    out.push_back(std::move(p));
+  }
+  return out;
 }
 
 nlohmann::json prediction_report(const StudySpec& spec, const std::vector<nlohmann::json>& records,
-                                 const coupling::PredictOptions& opts) {
+                                 const coupling::PredictOptions& opts, const std::string& zero_field_study,
+                                 const std::vector<nlohmann::json>& zero_field_records) {
   coupling::Grains grains;
   const auto pts = prediction_points(records, grains);
-  const auto pred = coupling::predict(pts, grains, opts);
+  std::vector<coupling::EnsemblePoint> zf;
+  std::vector<std::string> zl;
+  if (!zero_field_records.empty()) {
+    coupling::Grains zg;
+    zf = prediction_points(zero_field_records, zg, &zl);
+    if (zg.d != grains.d || zg.rho != grains.rho || zg.g != grains.g)
+      throw InputError("prediction: study " + zero_field_study + " has other grains than " + spec.name);
+    for (auto& l : zl) l = zero_field_study + " " + l;
+  }
+  const auto pred = coupling::predict(pts, grains, opts, zf, zl);
   nlohmann::json out = coupling::to_json(pred);
   out["study"] = spec.name;
-  out["ablation"] = coupling::ablation(pts, grains, opts);
+  out["zero_field_study"] = zero_field_study;
+  out["ablation"] = coupling::ablation(pts, grains, opts, zf, zl);
   out["markdown"] = coupling::prediction_markdown(pred);
   out["ablation_markdown"] = coupling::ablation_markdown(out["ablation"]);
   return out;

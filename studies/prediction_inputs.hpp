@@ -13,13 +13,17 @@
 
 namespace magpile::studies {
 
-// records: a study's current ledger records. The base piles (point "base") are left out: the sweep's own
-// R = 0 point is the calibration. InputError if no record sweeps magnet.R or the grains differ between records.
-std::vector<coupling::EnsemblePoint> prediction_points(const std::vector<nlohmann::json>& records, coupling::Grains& grains);
+// records: a study's current ledger records, one ensemble point per sweep point, sorted by R (labels: the
+// points' names). The base piles (point "base") are left out: the sweep's own R = 0 point is the
+// calibration. InputError if there is no sweep point, a record lacks magnet.R, or the grains differ.
+std::vector<coupling::EnsemblePoint> prediction_points(const std::vector<nlohmann::json>& records, coupling::Grains& grains,
+                                                       std::vector<std::string>* labels = nullptr);
 
 // predict + ablation + the markdown of both, for the results document and `magpile results predict`.
+// zero_field_records: the records of a study of R = 0 piles at other feed rates (e.g. feed_r0), or empty.
 nlohmann::json prediction_report(const StudySpec& spec, const std::vector<nlohmann::json>& records,
-                                 const coupling::PredictOptions& opts);
+                                 const coupling::PredictOptions& opts, const std::string& zero_field_study = "",
+                                 const std::vector<nlohmann::json>& zero_field_records = {});
 std::string prediction_report_markdown(const nlohmann::json& report);
 
 }  // namespace magpile::studies

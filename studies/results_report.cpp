@@ -257,12 +257,14 @@ std::string results_document(const std::string& tmpl, const std::string& ledger_
     } else if (what == "predict") {
       const auto spec = study_named(studies_dir, a);
       const auto recs = current_records(spec, opts);
+      std::vector<nlohmann::json> zero;
+      if (!b.empty()) zero = current_records(study_named(studies_dir, b), opts);
       if (recs.empty()) out << "*No records of `" << a << "` in the ledger yet.*\n";
-      else out << prediction_report_markdown(prediction_report(spec, recs, coupling::PredictOptions{}));
+      else out << prediction_report_markdown(prediction_report(spec, recs, coupling::PredictOptions{}, zero.empty() ? "" : b, zero));
     } else if (what == "ledger") {
       out << inventory(ledger);
     } else {
-      throw InputError("results document template: unknown directive '" + line + "' (valid: @@study NAME@@, @@protocol CONTINUED GROWN@@, @@predict NAME@@, @@ledger@@)");
+      throw InputError("results document template: unknown directive '" + line + "' (valid: @@study NAME@@, @@protocol CONTINUED GROWN@@, @@predict NAME [ZERO_FIELD_STUDY]@@, @@ledger@@)");
     }
   }
   return out.str();

@@ -166,3 +166,13 @@ TEST_CASE("the flux balance steepens a cohesive heap, more with larger R", "[cou
   CHECK(pr.slope > 0);
   CHECK_THROWS_AS(coupling::predict({sweep[1]}, coupling::Grains{}, o), InputError);  // no R = 0 point
 }
+
+TEST_CASE("zero-field conditions at one angle leave A unidentified: the calibration fixes it and says why", "[coupling][predict]") {
+  const auto a = synthetic(18.0, 0.38, 1.0), b = synthetic(18.0, 0.38, 1.0);
+  coupling::PredictOptions o;
+  o.A = 0.7;
+  const auto p = coupling::predict({a}, coupling::Grains{}, o, {b}, {"same angle"});
+  CHECK_FALSE(p.cal.A_fitted);
+  CHECK(p.cal.A == 0.7);
+  CHECK_THAT(p.cal.A_note, Catch::Contains("unidentified"));
+}
