@@ -337,10 +337,32 @@ Prediction predict(const std::vector<EnsemblePoint>& dem_in, const Grains& gr, c
     std::ostringstream note;
     note << "the " << conds.size() << " zero-field conditions leave A unidentified (fit: A = " << res.cal.A << " +- "
          << res.cal.A_err << "; their tan alpha_r(0) differ too little); A fixed at " << o.A;
+    // Calibrate on the sweep's own zero-field point alone; the others stay as a test of the column: at
+    // fixed A its lambda at their angles, against theirs.
     auto fixed = o;
     fixed.fit_A = false;
-    res.cal = calibrate_at_zero(conds, labels, gr, fixed, lay, q, cov);
-    res.cal.A_note = note.str();
+    res.cal = calibrate_at_zero({&z0}, {labels[0]}, gr, fixed, lay, q, cov);
+    res.cal.A_note = note.str() + "; calibrated on the sweep's own R = 0 point, the other conditions are not fitted";
+    const auto p = lay.of(q, fixed, gr, 0);
+    for (std::size_t j = 1; j < conds.size(); ++j) {
+      const auto& c = *conds[j];
+      ZeroFieldFit z;
+      z.label = labels[j] + " (not fitted)";
+      z.alpha0_deg = c.alpha_deg;
+      z.H0_d = c.H_d;
+      z.dem_lambda_d = c.lambda_d;
+      z.dem_lambda_err = c.lambda_err;
+      z.g_s = NAN;
+      z.ln_g_s_err = NAN;
+      const double excess = p.mu_s - std::tan(c.alpha_deg * kDeg);
+      z.xi0_d = excess > 0 ? p.A / std::sqrt(excess) : NAN;
+      const auto prof = continuum::creep_profile(column_of(c, gr, fixed, p.mu_s, p.A, p.g_s, c.alpha_deg * kDeg));
+      std::vector<double> zd;
+      for (double zz : prof.z) zd.push_back(zz / gr.d);
+      const auto dl = slip::decay_length(slip::Profile{zd, prof.v, {}}, c.H_d);
+      z.lambda_d = dl.found ? dl.lambda : NAN;
+      res.cal.conditions.push_back(z);
+    }
   }
   const double a0 = z0.alpha_deg * kDeg;
   auto run = [&](const std::vector<double>& qq) {

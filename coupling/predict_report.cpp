@@ -104,7 +104,8 @@ nlohmann::json ablation(const std::vector<EnsemblePoint>& dem, const Grains& gr,
   const std::string how = ref.cal.A_fitted ? "A fitted to " + std::to_string(ref.cal.conditions.size()) + " zero-field conditions"
                                            : "A = " + fmt(base.A) + " fixed";
   rows.push_back(summary(ref, "prediction", "as run: " + how + ", kappa(z) from the DEM, tilt from the flux balance"));
-  for (double A : {0.3, 0.48, 0.9, 1.5}) {
+  for (double A : {0.3, 0.48, 0.9, 1.2, 1.5}) {
+    if (!ref.cal.A_fitted && A == ref.cal.A) continue;  // that row is the prediction itself
     auto o = base;
     o.A = A;
     o.fit_A = false;
@@ -120,7 +121,11 @@ nlohmann::json ablation(const std::vector<EnsemblePoint>& dem, const Grains& gr,
   {
     auto o = base;
     o.flux_balance = false;
-    rows.push_back(summary(predict(dem, gr, o, zf, zl), "DEM's tilt", "lambda and failure depth at the DEM's alpha_r (no alpha predicted)"));
+    auto row = summary(predict(dem, gr, o, zf, zl), "DEM's tilt", "lambda and failure depth at the DEM's alpha_r (no alpha predicted)");
+    row["slope"] = row["slope_err"] = nullptr;  // the DEM's own angles: nothing predicted
+    row["slope_verdict"] = "-";
+    row["alpha_rms_deg"] = nullptr;
+    rows.push_back(row);
   }
   rows.push_back(static_row(ref, gr));
   return rows;
