@@ -167,8 +167,13 @@ void check_inputs(const std::vector<EnsemblePoint>& dem, const PredictOptions& o
   if (!(o.A > 0 && std::isfinite(o.A))) throw InputError("predict: A = " + std::to_string(o.A) + " must be positive");
   if (!(o.b > 0)) throw InputError("predict: b = " + std::to_string(o.b) + " must be positive");
   if (o.cells < 20) throw InputError("predict: cells = " + std::to_string(o.cells) + " must be at least 20");
-  if (std::none_of(dem.begin(), dem.end(), [](const EnsemblePoint& p) { return p.R == 0; }))
-    throw InputError("predict: no R = 0 point to calibrate at (magnet.R = 0)");
+  const auto zeros = std::count_if(dem.begin(), dem.end(), [](const EnsemblePoint& p) { return p.R == 0; });
+  if (zeros == 0) throw InputError("predict: no R = 0 point to calibrate at (magnet.R = 0)");
+  if (zeros > 1)
+    throw InputError("predict: " + std::to_string(zeros) + " points at R = 0: the sweep must be one R sweep (zero-field piles "
+                     "of other conditions go in as zero-field points, --zero-field)");
+  if (std::none_of(dem.begin(), dem.end(), [](const EnsemblePoint& p) { return p.R > 0; }))
+    throw InputError("predict: no point with magnet.R > 0 to predict");
   for (const auto& p : dem) {
     if (!(p.H_d > 0)) throw InputError("predict: pile height H_d = " + std::to_string(p.H_d) + " at R = " + std::to_string(p.R));
     if (!(p.phi > 0 && p.phi <= 1)) throw InputError("predict: phi = " + std::to_string(p.phi) + " at R = " + std::to_string(p.R));

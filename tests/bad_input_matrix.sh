@@ -120,6 +120,19 @@ expect 2 "--chi must be a finite, non-zero susceptibility, got 0" cohesion --mat
 # ---- continuum
 expect 2 "continuum.modulus" slip --set continuum.modulus=1e12
 
+# ---- the continuum's prediction from the results ledger (the repository's)
+repo=$(cd "$(dirname "$0")/.." && pwd)
+mkdir emptyledger
+touch exists.json
+led=(--ledger "$repo/results" --studies "$repo/studies")
+expect 2 "no study file" results predict nosuch "${led[@]}"
+expect 2 "\-\-A: Value 0 not in range" results predict fig4_5 "${led[@]}" --A 0
+expect 2 "the ledger 'emptyledger' has no records of study fig4_5" results predict fig4_5 --ledger emptyledger --studies "$repo/studies"
+expect 2 "-o exists.json exists" results predict fig4_5 "${led[@]}" -o exists.json
+expect 2 "3 points at R = 0" results predict feed_r0 "${led[@]}"
+rmdir emptyledger
+rm exists.json
+
 # ---- a run that fails is exit 3, with the step and the grain, and leaves no result
 expect 3 "blow-up at step" pile -q --set contact.E=2e3 --set container.length=8e-3 --set time.duration=0.5 --set insert.interval=600 --out soft.h5
 expect 3 "raise contact.E if the contacts are too soft" pile -q --set contact.E=2e3 --set container.length=8e-3 --set time.duration=0.5 --set insert.interval=600 --out soft.h5
