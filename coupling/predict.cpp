@@ -19,11 +19,6 @@
 
 namespace magpile::coupling {
 
-namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
-
-// The bulk of kappa(z): its mean over 0.2-0.8 of the height (Fig 4.12's bulk, as coupling/calibration.hpp).
 double bulk_kappa(const EnsemblePoint& pt) {
   double s = 0;
   int n = 0;
@@ -31,6 +26,10 @@ double bulk_kappa(const EnsemblePoint& pt) {
     if (pt.height_norm[i] >= 0.2 && pt.height_norm[i] <= 0.8 && std::isfinite(pt.kappa[i])) { s += pt.kappa[i]; ++n; }
   return n ? s / n : 0.0;
 }
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
 
 // The creep column of one sweep point at tilt alpha [rad], with mu_s and g_s.
 continuum::CreepColumn column_of(const EnsemblePoint& pt, const Grains& gr, const PredictOptions& o, double mu_s,

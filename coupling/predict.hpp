@@ -110,6 +110,10 @@ struct Prediction {
   std::string slope_verdict;
 };
 
+// The bulk of kappa(z): its mean over 0.2-0.8 of the height (Fig 4.12's bulk, as coupling/calibration.hpp);
+// 0 without magnetic data.
+double bulk_kappa(const EnsemblePoint& pt);
+
 // dem: the sweep (it must hold R = 0). zero_field: R = 0 piles at other feed rates (may be empty; their
 // labels name them). InputError (naming the field) without an R = 0 point, with a profile too short to fit,
 // with a zero_field point at R != 0, or with options out of range.

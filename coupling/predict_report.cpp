@@ -63,14 +63,10 @@ nlohmann::json static_row(const Prediction& ref, const Grains& gr) {
   for (const auto& d : ref.dem)
     if (d.R == 0) a0 = d.alpha_deg * kDeg;
   double rms = 0;
-  int n = 0;
+  int n = 0, base = 0;
   for (const auto& d : ref.dem) {
     if (d.R <= 0) continue;
-    double kb = 0;
-    int nk = 0;
-    for (std::size_t i = 0; i < d.kappa.size(); ++i)
-      if (d.height_norm[i] >= 0.2 && d.height_norm[i] <= 0.8) { kb += d.kappa[i]; ++nk; }
-    kb = nk ? kb / nk : 0.0;
+    const double kb = bulk_kappa(d);
     continuum::ColumnSpec c;
     c.phi = d.phi;
     c.rho = gr.rho;
@@ -80,17 +76,20 @@ nlohmann::json static_row(const Prediction& ref, const Grains& gr) {
     c.mu = std::tan(a0);
     c.min_depth = gr.d;
     c.cohesion = slip::magnetic_law(c.mu, d.R, kb, d.phi, gr.rho, gr.g, gr.d);
-    const double a = continuum::max_stable_angle(c).alpha_max / kDeg;
+    const auto lim = continuum::max_stable_angle(c);
+    const double a = lim.alpha_max / kDeg;
     rms += std::pow(a - d.alpha_deg, 2);
     ++n;
+    base += lim.failure_depth >= 0.99 * c.H;  // fails at its base: its flow is a plug
     if (d.R >= ref.opts.slope_R_min) { x.push_back(d.R); y.push_back(a); }
   }
   const double slope = x.size() >= 2 ? slip::fit_line(x, y).slope : NAN;
   return {{"name", "static Mohr-Coulomb column"},
-          {"what", "couple paired's column: mu = tan alpha_r(0), bulk kappa, fails at its base (its flow is a plug: no lambda)"},
+          {"what", "couple paired's column: mu = tan alpha_r(0), bulk kappa; " + std::to_string(base) + " of " + std::to_string(n) +
+                       " points fail at the base, whose flow is a plug (no lambda: differs), the others are not compared"},
           {"slope", num(slope)}, {"slope_err", 0.0},
           {"slope_verdict", slip::verdict(slope, ref.dem_slope_err, ref.dem_slope, ref.opts.slope_tol)},
-          {"lambda_verdicts", {{"agrees", 0}, {"differs", n}, {"inconclusive", 0}}},
+          {"lambda_verdicts", {{"agrees", 0}, {"differs", base}, {"inconclusive", n - base}}},
           {"failure_verdicts", nullptr}, {"lambda_rms_relative", nullptr}, {"failure_rms_d", nullptr},
           {"alpha_rms_deg", num(n ? std::sqrt(rms / n) : NAN)}, {"points", n}};
 }
