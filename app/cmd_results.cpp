@@ -29,7 +29,7 @@ namespace {
 
 struct Opts {
   std::string study, other, candidate, tmpl = "docs/results.md.in", output, out_dir = "out/studies";
-  std::string studies_dir = "studies", ledger = "results";
+  std::string studies_dir = "studies", ledger = "results", figure;
   double family_alpha = 0.05, margin = 1.0;
   std::vector<std::string> observables;
   bool json = false, check = false, fast = false;
@@ -162,9 +162,20 @@ void predict(const Opts& o) {
     std::ofstream(o.output + ".tmp") << rep.dump(1) << "\n";
     fs::rename(o.output + ".tmp", o.output);
   }
+  if (!o.figure.empty()) {
+    if (fs::exists(o.figure)) throw InputError("results predict: --figure " + o.figure + " exists (remove it first)");
+    const std::string js = o.figure + ".json.tmp";
+    std::ofstream(js) << rep.dump();
+    const fs::path script = fs::path(spec.path).parent_path() / "plot_predict.py";
+    const std::string cmd = std::string(MAGPILE_PYTHON) + " '" + script.string() + "' '" + js + "' '" + o.figure + "'";
+    const int rc = std::system(cmd.c_str());
+    fs::remove(js);
+    if (rc != 0) throw RunError("plotting failed: " + cmd);
+  }
   if (o.json) return print_json(rep);
   std::cout << "# " << spec.name << ": the continuum calibrated at R = 0, predicting every R\n\n"
             << studies::prediction_report_markdown(rep);
+  if (!o.figure.empty()) std::cout << "\nwrote " << o.figure << "\n";
 }
 
 const RegisterCommand reg("results", [](CLI::App& root) {
@@ -222,6 +233,7 @@ const RegisterCommand reg("results", [](CLI::App& root) {
   pr->add_flag("--dem-tilt", [o](std::int64_t) { o->predict.flux_balance = false; },
                "take alpha_r(R) from the DEM (lambda and failure depth at the DEM's tilt)");
   pr->add_option("-o,--output", o->output, "also write the JSON report to this file (refused if it exists)");
+  pr->add_option("--figure", o->figure, "also draw the prediction against the DEM into this PNG (refused if it exists)");
   common(pr);
   pr->callback([o] { predict(*o); });
 });

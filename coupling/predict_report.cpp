@@ -26,6 +26,18 @@ std::string fmt(double v, int digits = 2) {
   return s.str();
 }
 
+// The predicted alpha_r, lambda and failure depth per R, for figures.
+nlohmann::json curves(const Prediction& p) {
+  nlohmann::json R = nlohmann::json::array(), a = R, l = R, f = R;
+  for (const auto& q : p.points) {
+    R.push_back(q.R);
+    a.push_back(num(q.alpha_deg));
+    l.push_back(num(q.lambda_d));
+    f.push_back(num(q.failure_d));
+  }
+  return {{"R", R}, {"alpha_r_deg", a}, {"lambda_d", l}, {"failure_depth_d", f}};
+}
+
 // The summary of one prediction: verdict counts and errors over R > 0.
 nlohmann::json summary(const Prediction& p, const std::string& name, const std::string& what) {
   int la = 0, ld = 0, li = 0, fa = 0, fd = 0, fi = 0, n = 0;
@@ -52,7 +64,7 @@ nlohmann::json summary(const Prediction& p, const std::string& name, const std::
           {"failure_verdicts", {{"agrees", fa}, {"differs", fd}, {"inconclusive", fi}}},
           {"lambda_rms_relative", num(nl ? std::sqrt(lam_rel / nl) : NAN)},
           {"failure_rms_d", num(nf ? std::sqrt(fail / nf) : NAN)},
-          {"alpha_rms_deg", num(n ? std::sqrt(alpha / n) : NAN)}, {"points", n}};
+          {"alpha_rms_deg", num(n ? std::sqrt(alpha / n) : NAN)}, {"points", n}, {"curves", curves(p)}};
 }
 
 // The static Mohr-Coulomb column of `couple paired` (continuum/column_static.hpp) on the same inputs:

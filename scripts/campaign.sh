@@ -58,6 +58,9 @@ commit() {
   "$bin" results docs --template "$repo/docs/results.md.in" --ledger "$repo/results" --studies "$repo/studies" > /dev/null
   mkdir -p "$repo/docs/figures/results"
   "$bin" results plot fig4_5 --ledger "$repo/results" --studies "$repo/studies" -o "$repo/docs/figures/results/fig4_5.png" > /dev/null
+  rm -f "$repo/docs/figures/results/predict_fig4_5.png"
+  "$bin" results predict fig4_5 --zero-field feed_r0 --ledger "$repo/results" --studies "$repo/studies" \
+    --figure "$repo/docs/figures/results/predict_fig4_5.png" > /dev/null
   git -C "$repo" add results docs/results.md docs/figures/results
   if git -C "$repo" diff --cached --quiet; then echo "nothing new"; return; fi
   git -C "$repo" commit -q -m "results: campaign records so far; docs/results.md and its figure regenerated" && echo committed

@@ -34,6 +34,10 @@ set_tests_properties(study_fig4_5_quick_fast PROPERTIES TIMEOUT 600 PROCESSORS 2
 add_test(NAME results_docs_generated COMMAND $<TARGET_FILE:magpile> results docs --check --template docs/results.md.in
   --ledger results --studies studies WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
+# The continuum's prediction from the ledger: report, JSON, figure, no overwriting.
+add_test(NAME results_predict_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/results_predict_cli.sh $<TARGET_FILE:magpile> ${PROJECT_SOURCE_DIR})
+set_tests_properties(results_predict_cli PROPERTIES TIMEOUT 120 ENVIRONMENT MAGPILE_PYTHON=${MAGPILE_PYTHON})
+
 # The study runner under signals and a second runner on the same folder.
 add_test(NAME study_signals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_signals.sh $<TARGET_FILE:magpile>)
 set_tests_properties(study_signals PROPERTIES TIMEOUT 300 PROCESSORS 2)

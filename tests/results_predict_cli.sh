@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# `magpile results predict` on the repository's ledger: the report (markdown and --json with the
+# calibration, the points and the ablation), the JSON file and the figure it writes, and the refusal to
+# overwrite either. The physics of the prediction is tested in tests/test_continuum_creep.cpp.
+set -u
+bin=$(realpath "$1")
+repo=$(realpath "$2")
+py=${MAGPILE_PYTHON:-/usr/bin/python3}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+led=(--ledger "$repo/results" --studies "$repo/studies")
+fail() { echo "FAIL: $*"; exit 1; }
+
+"$bin" results predict fig4_5 "${led[@]}" > report.md 2> err.txt || fail "predict: $(cat err.txt)"
+grep -q "Calibration at R = 0" report.md || fail "no calibration line in the report"
+grep -q "^| static Mohr-Coulomb column" report.md || fail "no ablation table in the report"
+
+"$bin" results predict fig4_5 "${led[@]}" --zero-field feed_r0 --json -o report.json --figure pred.png > stdout.json 2> err.txt ||
+  fail "predict --json -o --figure: $(cat err.txt)"
+# stdout carries the report plus what every --json adds (the SIMD target): the file's keys all agree with it.
+"$py" -c 'import json,sys; o=json.load(open(sys.argv[1])); f=json.load(open(sys.argv[2])); sys.exit(any(o.get(k) != v for k, v in f.items()))' \
+  stdout.json report.json || fail "the -o file differs from --json's stdout"
+"$py" - report.json <<'PY' || fail "report content"
+import json, sys
+r = json.load(open(sys.argv[1]))
+cal = r["calibration"]
+assert cal["mu_s"] > 0 and cal["points"] >= 4, cal
+assert len(cal["conditions"]) >= 2, "the feed_r0 zero-field conditions are listed"
+Rs = [p["R"] for p in r["points"]]
+assert Rs == sorted(Rs) and Rs[0] == 0 and Rs[-1] > 0, Rs
+for p in r["points"]:
+    assert p["lambda_verdict"] in ("agrees", "differs", "inconclusive", "no data"), p
+assert r["dalpha_dR"]["verdict"] in ("agrees", "differs", "inconclusive", "no data")
+names = [row["name"] for row in r["ablation"]]
+assert names[0] == "prediction" and "static Mohr-Coulomb column" in names, names
+PY
+[ "$(head -c 8 pred.png | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] || fail "pred.png is not a PNG"
+
+# Neither output is overwritten: exit 2, the files as they were.
+before=$(md5sum report.json pred.png)
+"$bin" results predict fig4_5 "${led[@]}" -o report.json > /dev/null 2> err.txt; rc=$?
+[ "$rc" -eq 2 ] && grep -q "exists" err.txt || fail "-o onto an existing file: rc=$rc $(cat err.txt)"
+"$bin" results predict fig4_5 "${led[@]}" --figure pred.png > /dev/null 2> err.txt; rc=$?
+[ "$rc" -eq 2 ] && grep -q "exists" err.txt || fail "--figure onto an existing file: rc=$rc $(cat err.txt)"
+[ "$before" = "$(md5sum report.json pred.png)" ] || fail "an existing output was changed"
+echo "results predict: report, JSON, figure and refusals as specified"
