@@ -47,6 +47,8 @@ struct ContactLaws {
   double lambda = 10;       // viscous friction coefficient (kg/s), Table 2.1
   bool viscous_implicit = true;
   double damping_coef = 0;  // calibrated zeta (linear) or c (non-linear)
+  double mu_roll = 0;       // rolling friction coefficient (3D; 0: none), contact_models.hpp
+  double eta_roll = 0;      // its viscous low-speed coefficient [N m s]
   double Estar() const { return E / (2.0 * (1.0 - nu * nu)); }
   // Whether evaluator M is the one selected in its slot.
   template <class M>
@@ -57,7 +59,7 @@ struct ContactLaws {
   }
   // The numbers the kernels read (dt: the run's step; density: the grains', for the Rayleigh time).
   ContactParams params(double dt, double density) const {
-    return {k, Estar(), damping_coef, mu, kt, dt, nu, E, density};
+    return {k, Estar(), damping_coef, mu, kt, dt, nu, E, density, mu_roll, eta_roll};
   }
 };
 

@@ -52,6 +52,8 @@ struct ContactParams {
   double nu;    // Poisson's ratio (the Rayleigh time)
   double E;     // Young's modulus (the Rayleigh time)
   double density;  // grain density (the Rayleigh time)
+  double mu_roll = 0;   // rolling friction coefficient (3D; 0: no rolling resistance)
+  double eta_roll = 0;  // rolling viscous coefficient [N m s] of the rolling law's low-speed branch
 };
 
 // The stability scale of dt and the words that say what it is.
@@ -202,6 +204,34 @@ struct StaticFriction {
         xi[a] = -f[a] / p.kt;
       }
     }
+  }
+};
+
+// ---- rolling resistance (3D): a fourth slot, off unless contact.mu_roll > 0 ----
+//
+// A sphere rolling on others dissipates nothing through the laws above (its contact point does not slide),
+// so a bed whose surface grains are nudged by the non-central dipole forces never comes to rest: they roll.
+// Rolling resistance models the contact's finite size (Ai, Chen, Rotter & Ooi, Powder Technol. 206, 269
+// (2011), their model A with a viscous low-speed branch; Zhou et al., Physica A 269, 536 (1999)): a torque
+// against the relative angular velocity w_r = w_i - w_j,
+//   M_r = -min(eta_r |w_r|, mu_r r* |F_n|) w_r / |w_r|   on i, and -M_r on j,
+// capped at the rolling friction mu_r r* |F_n| as Coulomb friction caps F_t, and viscous below
+// |w_r| = mu_r r* |F_n| / eta_r so that it relaxes to rest instead of chattering. It resists the twist
+// about n as well as the rolling (one law for both, where LAMMPS's granular pair style has a rolling and a
+// twisting slot): without the twist part a surface grain on one support keeps spinning about the vertical
+// (a W = 3 d bed at R = 2 kept one grain at 79 rad/s, the rest of it at rest).
+struct NoRolling {
+  static constexpr bool enabled = false;
+};
+struct RollingResistance {
+  static constexpr bool enabled = true;
+  // wr: w_i - w_j; M: the torque on i.
+  static void torque(const double wr[3], double rstar, double fn_abs, const ContactParams& p, double M[3]) {
+    const double w = std::sqrt(wr[0] * wr[0] + wr[1] * wr[1] + wr[2] * wr[2]);
+    const double cap = p.mu_roll * rstar * fn_abs;
+    // min(eta |w|, cap) / |w| without dividing by zero: eta where eta |w| <= cap.
+    const double s = p.eta_roll * w <= cap ? p.eta_roll : cap / w;
+    for (int k = 0; k < 3; ++k) M[k] = -s * wr[k];
   }
 };
 

@@ -28,8 +28,9 @@ struct PairTerms {
   double fz, tix, tiy, tjx, tjy;
 };
 
-// N, D, T: the normal, damping and tangential evaluators (contact_models.hpp).
-template <class N, class D, class T>
+// N, D, T: the normal, damping and tangential evaluators (contact_models.hpp); Rl: NoRolling or
+// RollingResistance.
+template <class N, class D, class T, class Rl = NoRolling>
 inline void contact_terms_3d(const ContactArrays3D& a, std::size_t i, std::uint32_t c, PairTerms& o) {
   const std::uint32_t j = a.j[c];
   const double d[3] = {a.x[j] - a.x[i], a.y[j] - a.y[i], a.z[j] - a.z[i]};
@@ -55,6 +56,13 @@ inline void contact_terms_3d(const ContactArrays3D& a, std::size_t i, std::uint3
   const double nxf[3] = {nv[1] * ft[2] - nv[2] * ft[1], nv[2] * ft[0] - nv[0] * ft[2], nv[0] * ft[1] - nv[1] * ft[0]};
   o = {fn * nv[0] + ft[0], fn * nv[1] + ft[1], -li * nxf[2], -lj * nxf[2], fna, delta,
        fn * nv[2] + ft[2], -li * nxf[0], -li * nxf[1], -lj * nxf[0], -lj * nxf[1]};
+  if constexpr (Rl::enabled) {
+    const double wr[3] = {a.wx[i] - a.wx[j], a.wy[i] - a.wy[j], a.wz[i] - a.wz[j]};
+    double M[3];
+    Rl::torque(wr, rstar, fna, a.p, M);
+    o.tix += M[0]; o.tiy += M[1]; o.ti += M[2];
+    o.tjx -= M[0]; o.tjy -= M[1]; o.tj -= M[2];
+  }
 }
 
 // Many touching entries at once (entry[q] of grain row[q], q < count), each one's terms into the

@@ -28,13 +28,13 @@ template <class N, class D, class T>
     contact_terms_2d<N, D, T>(a, row[q], entry[q], out.fx[q], out.fy[q], out.ti[q], out.tj[q], out.fn[q], out.delta[q]);
 }
 
-template <class N, class D, class T>
+template <class N, class D, class T, class Rl>
 [[gnu::flatten]] void Many3D(const ContactArrays3D& a, const std::uint32_t* row, const std::uint32_t* entry, std::size_t count,
             const ContactTerms3D& out) {
 #pragma omp simd
   for (std::size_t q = 0; q < count; ++q) {
     PairTerms o;
-    contact_terms_3d<N, D, T>(a, row[q], entry[q], o);
+    contact_terms_3d<N, D, T, Rl>(a, row[q], entry[q], o);
     out.fx[q] = o.fx; out.fy[q] = o.fy; out.ti[q] = o.ti; out.tj[q] = o.tj; out.fn[q] = o.fn; out.delta[q] = o.delta;
     out.fz[q] = o.fz; out.tix[q] = o.tix; out.tiy[q] = o.tiy; out.tjx[q] = o.tjx; out.tjy[q] = o.tjy;
   }
@@ -45,8 +45,12 @@ template <class Arrays, class Out>
 void TermsMany(const ContactLaws& laws, const Arrays& a, const std::uint32_t* row, const std::uint32_t* entry,
                std::size_t count, const Out& out) {
   visit_laws(laws, [&]<class N, class D, class T>() {
-    if constexpr (std::is_same_v<Arrays, ContactArrays3D>) Many3D<N, D, T>(a, row, entry, count, out);
-    else Many2D<N, D, T>(a, row, entry, count, out);
+    if constexpr (std::is_same_v<Arrays, ContactArrays3D>) {
+      if (a.p.mu_roll > 0) Many3D<N, D, T, RollingResistance>(a, row, entry, count, out);
+      else Many3D<N, D, T, NoRolling>(a, row, entry, count, out);
+    } else {
+      Many2D<N, D, T>(a, row, entry, count, out);
+    }
   });
 }
 void TermsMany2D(const ContactLaws& laws, const ContactArrays2D& a, const std::uint32_t* row, const std::uint32_t* entry,

@@ -24,6 +24,13 @@ void declare_dem_parameters(ParamSchema& s) {
       .boolean("contact.viscous_implicit", true,
                "treat the viscous friction backward-Euler (lambda/(1 + lambda dt/m_t)); Table 2.1's lambda is stiff at dt = 5 us",
                "eq. 2.7")
+      .real("contact.mu_roll", 0, "1", 0, 1,
+            "rolling friction coefficient mu_r of the 3D contacts' rolling resistance (torque mu_r r* |F_n| against "
+            "the relative rolling; 0: none, as in the thesis); it lets the surface grains of a magnetic bed come to rest",
+            "Ai et al. 2011 (model A); contact_models.hpp")
+      .real("contact.eta_roll", 0, "N m s", 0, inf,
+            "viscous coefficient of the rolling resistance below its cap (0: 0.2 I/dt of the mean grain, which "
+            "relaxes a relative rolling in a few steps and is stable)", "contact_models.hpp")
       .real("time.dt", 5e-6, "s", 0, 1, "integration time step", "Table 2.1", true)
       .real("time.duration", 180, "s", 0, 1e6, "simulated time of `dem run`", "§4.2.4", true)
       .real("time.max_overlap", 0.1, "1", 0, 1, "blow-up threshold: largest allowed overlap, fraction of d", "", true)
@@ -157,6 +164,14 @@ DemConfig DemConfig::from(const Params& p) {
   L.mu_wall = p.real("walls.mu");
   L.lambda = p.real("contact.lambda");
   L.viscous_implicit = p.boolean("contact.viscous_implicit");
+  L.mu_roll = p.real("contact.mu_roll");
+  if (L.mu_roll > 0 && p.integer("sim.dimension") != 3)
+    throw InputError("contact.mu_roll = " + p.value_string("contact.mu_roll") +
+                     ": rolling resistance is a 3D law (sim.dimension = 3); a disc's rolling is not resisted in 2D");
+  // I = m d^2 / 10 of the mean sphere; 0.2 I / dt damps a relative rolling over ~5 steps (the pair's
+  // reduced inertia is I / 2, so eta dt / (I / 2) = 0.4 < 2: stable as an explicit step).
+  L.eta_roll = p.real("contact.eta_roll") > 0 ? p.real("contact.eta_roll")
+                                               : 0.2 * 0.1 * c.mass_of(c.d_mean) * c.d_mean * c.d_mean / p.real("time.dt");
   // Calibrated on a pair of mean grains (m* = m/2, r* = d/4).
   L.damping_coef = calibrate_damping(L, 0.5 * c.mass_of(c.d_mean), 0.25 * c.d_mean);
 

@@ -14,6 +14,7 @@
 #include "particles/contact_pair_2d.hpp"
 #include "particles/contact_pair_3d.hpp"
 #include "particles/dem.hpp"
+#include "particles/static_bed.hpp"
 #include "test_dem_util.hpp"
 
 using namespace magpile;
@@ -328,8 +329,9 @@ void many_matches_single(std::size_t count) {
 }  // namespace
 
 namespace {
-// The same for the 3D kernel: a chain of grains along a tilted line, spinning about all three axes.
-template <class N, class D, class T>
+// The same for the 3D kernel: a chain of grains along a tilted line, spinning about all three axes
+// (Rl: with or without the rolling resistance).
+template <class N, class D, class T, class Rl = NoRolling>
 void many_matches_single_3d(std::size_t count) {
   std::mt19937_64 rng(23);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -356,7 +358,8 @@ void many_matches_single_3d(std::size_t count) {
   std::vector<double> xi_many = xi;
   const ContactArrays3D one{x.data(), y.data(), z.data(), vx.data(), vy.data(), vz.data(), wx.data(), wy.data(),
                             wz.data(), rad.data(), j.data(), rstar.data(), damp.data(), lambda.data(), xi.data(),
-                            ContactParams{9425, 8e6, 0.02, 0.5, 9425, 5e-6, 0.25, 1.5e7, 2500}};
+                            ContactParams{9425, 8e6, 0.02, 0.5, 9425, 5e-6, 0.25, 1.5e7, 2500,
+                                          Rl::enabled ? 0.1 : 0.0, Rl::enabled ? 5e-9 : 0.0}};
   ContactArrays3D many = one;
   many.xi = xi_many.data();
   std::vector<double> f[11];
@@ -365,12 +368,13 @@ void many_matches_single_3d(std::size_t count) {
   laws.normal = index_in<N, NormalModels>;
   laws.damping = index_in<D, DampingModels>;
   laws.tangential = index_in<T, TangentialModels>;
+  laws.mu_roll = one.p.mu_roll;
   contact_terms_3d_many(laws, many, row.data(), entry.data(), count,
                         {f[0].data(), f[1].data(), f[2].data(), f[3].data(), f[4].data(), f[5].data(), f[6].data(),
                          f[7].data(), f[8].data(), f[9].data(), f[10].data()});
   for (std::size_t q = 0; q < count; ++q) {
     PairTerms o;
-    contact_terms_3d<N, D, T>(one, row[q], entry[q], o);
+    contact_terms_3d<N, D, T, Rl>(one, row[q], entry[q], o);
     REQUIRE(o.delta > 0);  // touching
     const double g[11] = {o.fx, o.fy, o.ti, o.tj, o.fn, o.delta, o.fz, o.tix, o.tiy, o.tjx, o.tjy};
     // A term is a difference of larger products: 1e-13 of the pair's largest term of its kind.
@@ -398,9 +402,45 @@ TEST_CASE("the vectorised contact kernels give the per-pair kernels' numbers for
       for_each_law_combination([&]<class N, class D, class T>() {
         many_matches_single<N, D, T>(count);
         many_matches_single_3d<N, D, T>(count);
+        many_matches_single_3d<N, D, T, RollingResistance>(count);
         ++combinations;
       });
       CHECK(combinations == 8);
     }
   }
+}
+
+TEST_CASE("rolling resistance: capped at mu_r r* |F_n| against the relative rotation, viscous below, equal and opposite", "[dem]") {
+  ContactParams p{9425, 8e6, 0.02, 0.5, 9425, 5e-6, 0.25, 1.5e7, 2500, 0.1, 1e-8};
+  const double rstar = 2e-4, fn = 1e-4, cap = 0.1 * rstar * fn;  // 2e-9 N m
+  double M[3];
+  // Fast relative rotation: the cap, against w_r.
+  const double fast[3] = {30.0, -40.0, 0.0};  // |w_r| = 50 rad/s: eta |w_r| = 5e-7 > cap
+  RollingResistance::torque(fast, rstar, fn, p, M);
+  CHECK(std::hypot(M[0], M[1], M[2]) == Approx(cap).epsilon(1e-12));
+  CHECK(M[0] == Approx(-cap * 0.6).epsilon(1e-12));
+  CHECK(M[1] == Approx(cap * 0.8).epsilon(1e-12));
+  // Slow: viscous, -eta w_r (|w_r| = 0.05 rad/s: eta |w_r| = 5e-10 < cap).
+  const double slow[3] = {0.0, 0.03, 0.04};
+  RollingResistance::torque(slow, rstar, fn, p, M);
+  CHECK(M[1] == Approx(-1e-8 * 0.03).epsilon(1e-12));
+  CHECK(M[2] == Approx(-1e-8 * 0.04).epsilon(1e-12));
+  // At rest: no torque (and no division by zero).
+  const double rest[3] = {0, 0, 0};
+  RollingResistance::torque(rest, rstar, fn, p, M);
+  CHECK((M[0] == 0 && M[1] == 0 && M[2] == 0));
+}
+
+TEST_CASE("a magnetic 3D bed comes to rest with rolling resistance (its surface grains would roll on without)", "[dem][bed]") {
+  // W = 3 d, 4 layers, R = 2: without rolling resistance the surface grains of such a bed roll (v = w r) for
+  // seconds; with mu_r = 0.1 the whole bed rests below bed.ke_threshold well within a second.
+  const auto p = dem::testing::params({"magnet.R=2", "contact.mu_roll=0.1", "bed.layers=4", "bed.max_time=1.0",
+                                       "container.length=8e-3"}, "3d");
+  const auto j = run_static_bed(p, "", false);
+  CHECK(j["settled"].get<bool>());
+  CHECK(j["ke_per_grain_mgd"].get<double>() < 1e-6);
+}
+
+TEST_CASE("rolling resistance is refused in 2D, naming the key", "[dem]") {
+  CHECK_THROWS_WITH(config({"contact.mu_roll=0.1"}), Catch::Contains("contact.mu_roll = 0.1"));
 }
