@@ -87,7 +87,8 @@ void require_command(const StudySpec& spec, const std::string& exe) {
   throw InputError("study file '" + spec.path + "': [study] command = '" + words + "' is not a magpile command (see magpile --help)");
 }
 
-// --only key=value...: a base pile always, a point if each key it names has one of the values.
+// --only key=value...: a point if each key it names has one of the values; a base pile always here (plan()
+// then leaves out the base piles that no selected point continues).
 bool selected(const RunnerOptions& opts, const RunPoint& r) {
   if (r.is_base) return true;
   for (const auto& [key, values] : opts.only) {
@@ -235,16 +236,20 @@ class StudyLaunch {
             return !r.is_base && std::any_of(r.overrides.begin(), r.overrides.end(), [&](const auto& kv) { return kv.first == key; });
           }))
         throw InputError("--only " + key + ": no run of study " + spec_.name + " sets " + key);
-    // A base pile is needed as a file while a point of its realisation has still to run.
-    std::set<std::string> bases_needed;
-    for (const auto& r : runs_)
-      if (!r.base_id.empty() && !(use_ledger_ && ledger_->find(spec_.name, r.id)) && !fs::exists(dir_ / (r.id + ".h5")))
-        bases_needed.insert(r.base_id);
+    // A base pile is needed as a file while a selected point of its realisation has still to run; under
+    // --only, a base pile that no selected point continues is not run at all (fig4_6_9 --only friction.mu=0
+    // grows the two mu = 0 bases, not all 28).
+    std::set<std::string> bases_needed, bases_selected;
+    for (const auto& r : runs_) {
+      if (r.base_id.empty() || !selected(opts_, r)) continue;
+      bases_selected.insert(r.base_id);
+      if (!(use_ledger_ && ledger_->find(spec_.name, r.id)) && !fs::exists(dir_ / (r.id + ".h5"))) bases_needed.insert(r.base_id);
+    }
     // Piles others start from run first; with MPI, base piles and points are dealt out to the ranks in turn
     // and the study's own initial pile is grown on rank 0.
     for (std::size_t i = 0, k = 0, kb = 0; i < runs_.size(); ++i) {
       const RunPoint& r = runs_[i];
-      if (!selected(opts_, r)) {
+      if (!selected(opts_, r) || (r.is_base && !opts_.only.empty() && !bases_selected.count(r.id))) {
         ++not_selected_;
         continue;
       }

@@ -32,5 +32,11 @@ ok '[ $? -eq 0 ]' "study run (changed law) exited 0"
 rc=$?
 ok '[ $rc -eq 1 ]' "results check fails on the changed law (exit $rc): $(cat "$work/check_changed.txt")"
 ok 'grep -q FAIL "$work/check_changed.txt"' "the failing rows are marked FAIL"
+# --only grows only the base piles its selected points continue (fig4_6_9 has one base per contact law).
+"$bin" study run "$src/studies/fig4_6_9.toml" --fast --only contact.normal=linear --no-plot --out "$work/only" --json \
+  > "$work/only.json" 2> "$work/only.err"
+ok '[ $? -eq 0 ]' "study run --only exited 0: $(tail -3 "$work/only.err")"
+ok '[ "$(ls "$work/only/fig4_6_9-fast" | grep -c "^base_.*\.h5$")" -eq 2 ]' "--only contact.normal=linear grew 2 base piles: $(ls "$work/only/fig4_6_9-fast" | grep '^base_.*h5$' | tr '\n' ' ')"
+ok '[ ! -e "$work/only/fig4_6_9-fast/base_contact.normal_hertz.r0.h5" ]' "no base pile of the unselected law"
 echo "$passed passed, $failed failed"
 [ $failed -eq 0 ]
