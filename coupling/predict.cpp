@@ -339,6 +339,7 @@ Prediction predict(const std::vector<EnsemblePoint>& dem_in, const Grains& gr, c
   res.cal = calibrate_at_zero(conds, labels, gr, o, lay, q, cov);
   if (res.cal.A_fitted && !(res.cal.A_err < kMaxRelativeAError * res.cal.A)) {
     std::ostringstream note;
+    note.precision(3);
     note << "the " << conds.size() << " zero-field conditions leave A unidentified (fit: A = " << res.cal.A << " +- "
          << res.cal.A_err << "; their tan alpha_r(0) differ too little); A fixed at " << o.A;
     // Calibrate on the sweep's own zero-field point alone; the others stay as a test of the column: at

@@ -7,6 +7,9 @@ target_compile_definitions(magpile_tests PRIVATE MAGPILE_SOURCE_DIR="${PROJECT_S
   MAGPILE_BINARY="$<TARGET_FILE:magpile>")
 add_dependencies(magpile_tests magpile)
 catch_discover_tests(magpile_tests PROPERTIES TIMEOUT 600)
+# A ';' in a test case's name is a CMake list separator: catch_discover_tests then registers the pieces,
+# whose filters match nothing, and they "pass" without running. No test name may hold one.
+add_test(NAME test_names_without_semicolons COMMAND bash -c "! grep -n 'TEST_CASE(\"[^\"]*;' ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 
 # CLI behaviour (exit codes, JSON) is tested by a shell script against the built binary.
 add_test(NAME cli_contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_contract.sh $<TARGET_FILE:magpile>)

@@ -122,13 +122,17 @@ TEST_CASE("creep column rejects non-physical inputs, naming the field", "[contin
   CHECK_THROWS_AS(continuum::creep_profile(c), InputError);
 }
 
-TEST_CASE("two zero-field tilts determine mu_s and A; one tilt determines xi_0 only", "[coupling][predict]") {
+TEST_CASE("two zero-field tilts determine mu_s and A, one tilt determines xi_0 only", "[coupling][predict]") {
   const double mu_s = 0.38, A = 1.0;
   const auto a = synthetic(18.0, mu_s, A), b = synthetic(19.5, mu_s, A);
+  auto cohesive = a;  // a sweep needs a point to predict; the calibration does not see it
+  cohesive.R = 2;
+  cohesive.height_norm = {0.5};
+  cohesive.kappa = {0.5};
   const coupling::Grains gr;
   coupling::PredictOptions o;
   o.A = 0.6;  // the fit's start
-  const auto two = coupling::predict({a}, gr, o, {b}, {"steeper"});
+  const auto two = coupling::predict({a, cohesive}, gr, o, {b}, {"steeper"});
   REQUIRE(two.cal.A_fitted);
   CHECK(two.cal.A == Approx(A).epsilon(2e-3));
   CHECK(two.cal.mu_s == Approx(mu_s).margin(2e-4));
@@ -136,10 +140,10 @@ TEST_CASE("two zero-field tilts determine mu_s and A; one tilt determines xi_0 o
 
   o.fit_A = false;
   o.A = A;
-  const auto one = coupling::predict({a}, gr, o);
+  const auto one = coupling::predict({a, cohesive}, gr, o);
   CHECK(one.cal.mu_s == Approx(mu_s).margin(2e-4));
   o.A = 0.5;
-  const auto other = coupling::predict({a}, gr, o);
+  const auto other = coupling::predict({a, cohesive}, gr, o);
   CHECK(other.cal.xi0_d == Approx(one.cal.xi0_d).epsilon(2e-3));
   CHECK(other.cal.mu_s < one.cal.mu_s - 0.01);
   CHECK(other.cal.reduced_chi2 < 1e-2);
@@ -169,9 +173,13 @@ TEST_CASE("the flux balance steepens a cohesive heap, more with larger R", "[cou
 
 TEST_CASE("zero-field conditions at one angle leave A unidentified: the calibration fixes it and says why", "[coupling][predict]") {
   const auto a = synthetic(18.0, 0.38, 1.0), b = synthetic(18.0, 0.38, 1.0);
+  auto cohesive = a;
+  cohesive.R = 2;
+  cohesive.height_norm = {0.5};
+  cohesive.kappa = {0.5};
   coupling::PredictOptions o;
   o.A = 0.7;
-  const auto p = coupling::predict({a}, coupling::Grains{}, o, {b}, {"same angle"});
+  const auto p = coupling::predict({a, cohesive}, coupling::Grains{}, o, {b}, {"same angle"});
   CHECK_FALSE(p.cal.A_fitted);
   CHECK(p.cal.A == 0.7);
   CHECK_THAT(p.cal.A_note, Catch::Contains("unidentified"));

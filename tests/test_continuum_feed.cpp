@@ -42,7 +42,7 @@ SolverOptions options(double t_end) {
 }
 }  // namespace
 
-TEST_CASE("feed geometry: the column stands H0 / tan a0 from the foot; upstream area per unit height", "[continuum]") {
+TEST_CASE("feed geometry: the column stands H0 / tan a0 from the foot, upstream area per unit height", "[continuum]") {
   const auto g = feed_geometry(10e-3, 20 * std::numbers::pi / 180, 40e-3);
   CHECK(g.lever == Approx(10e-3 / std::tan(20 * std::numbers::pi / 180)).epsilon(1e-14));
   const double xc = 40e-3 - g.lever;  // area tan a (L xc - xc^2/2) over H = lever tan a

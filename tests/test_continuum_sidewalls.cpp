@@ -220,7 +220,7 @@ TEST_CASE("wall attraction: the dip of alpha_max(R) exists iff a_w > a_c, its mi
   }
 }
 
-TEST_CASE("wall attraction with Janssen: d sigma_n/dz = s - w(z), continuous at z_0; mobilisation", "[continuum][walls3d]") {
+TEST_CASE("wall attraction with Janssen: d sigma_n/dz = s - w(z), continuous at z_0, mobilisation", "[continuum][walls3d]") {
   const auto c = box(3, 0.8, 4, {"continuum.janssen=true"});
   const double a = 0.4, s = c.unit_stress() * std::cos(a), z0 = c.wall_clear_depth(a);
   REQUIRE(z0 == Approx(0.8 * 4 * c.d / std::cos(a)).epsilon(1e-12));  // region 1 is hydrostatic (no fraction walls)

@@ -73,7 +73,7 @@ TEST_CASE("block bootstrap: the sd of lambda is the sem of the blocks' decay len
   CHECK(bootstrap_decay_length(b, H, 400, 3).sd == e.sd);
 }
 
-TEST_CASE("resampled profile: sample-weighted means; a bin needs two blocks", "[fit]") {
+TEST_CASE("resampled profile: sample-weighted means, a bin needs two blocks", "[fit]") {
   ProfileBlocks b{{0.5, 1.5}, {{1.0, 2.0}, {3.0, NAN}}, {{1, 4}, {3, 0}}};
   std::vector<double> v, s;
   resampled_profile(b, {0, 1}, v, s);

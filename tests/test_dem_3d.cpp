@@ -273,7 +273,7 @@ TEST_CASE("3D magnetic column (§4.2.3): stands below R grains above the fixed o
   CHECK(column(R, int(R) + 1, 0.6));
 }
 
-TEST_CASE("3D parameters: the box must be wider than a grain; the 2D wall models are refused", "[dem][3d]") {
+TEST_CASE("3D parameters: the box must be wider than a grain, the 2D wall models are refused", "[dem][3d]") {
   CHECK_THROWS_WITH(config3({"container.width=0.5e-3"}), Catch::Contains("container.width"));
   CHECK_THROWS_WITH(config3({"walls.model=drag"}), Catch::Contains("walls.model"));
   CHECK_THROWS_WITH(DemConfig::from(params({"container.width=1e-3"}, "2d")), Catch::Contains("container.width"));

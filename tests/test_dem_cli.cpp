@@ -75,7 +75,7 @@ TEST_CASE("dem run: a small pile by insertion has a sensible angle and the docum
   std::remove(h5.c_str());
 }
 
-TEST_CASE("dem run: snapshots with an XDMF index; R > 0 writes the magnetic profile", "[dem]") {
+TEST_CASE("dem run: snapshots with an XDMF index, R > 0 writes the magnetic profile", "[dem]") {
   const std::string h5 = tmp("snap.h5"), snap = tmp("snap.snap/000002.h5"), xmf = tmp("snap.snap.xmf");
   std::string out;
   REQUIRE(run("dem run -q --json -o " + h5 +

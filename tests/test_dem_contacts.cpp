@@ -188,7 +188,7 @@ TEST_CASE("two touching dipoles: attraction F_v = R m g along the field, F_v/2 r
   CHECK(sim.grains().fy[1] + mg == Approx(0.5 * 2 * mg).epsilon(1e-9));
 }
 
-TEST_CASE("a grain touching the base sticks; one resting on it settles at the static overlap", "[dem]") {
+TEST_CASE("a grain touching the base sticks, one resting on it settles at the static overlap", "[dem]") {
   for (const char* law : {"linear", "hertz"}) {
     const bool lin = std::string(law) == "linear";
     const auto cfg = config({"grain.diameter_sigma=0", std::string("contact.normal=") + law,
@@ -213,7 +213,7 @@ TEST_CASE("a grain touching the base sticks; one resting on it settles at the st
   }
 }
 
-TEST_CASE("front/back wall drag beta m g slows a falling grain to g (1 - beta); it cannot reverse motion", "[dem]") {
+TEST_CASE("front/back wall drag beta m g slows a falling grain to g (1 - beta), it cannot reverse motion", "[dem]") {
   auto cfg = config({"walls.model=drag", "walls.beta=0.3", "grain.diameter_sigma=0"});
   Simulation sim(cfg, free_space());
   sim.add_grain(0, 0, d);

@@ -48,7 +48,7 @@ TEST_CASE("HDF5 files round-trip data, units and the full parameter set", "[h5]"
   std::remove(path.c_str());
 }
 
-TEST_CASE("an uncommitted writer leaves nothing behind; unreadable files are input errors", "[h5]") {
+TEST_CASE("an uncommitted writer leaves nothing behind, unreadable files are input errors", "[h5]") {
   const std::string path = "test_h5_abandoned.h5";
   {
     H5Writer w(path, "test", nullptr);

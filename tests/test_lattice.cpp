@@ -66,7 +66,7 @@ TEST_CASE("radial sums: F_6 = 1.5 F_v and F_18 = 1.76 F_v for any hexagon orient
   }
 }
 
-TEST_CASE("rod: F_z = -m_s chi B A / (pi h^3); the thesis's -9/32 drops a power of cos (eq. 3.60)", "[lattice]") {
+TEST_CASE("rod: F_z = -m_s chi B A / (pi h^3), the thesis's -9/32 drops a power of cos (eq. 3.60)", "[lattice]") {
   const auto rod = lattice::rod_vertical_force();
   CHECK(rod.value == Approx(-1.0 / std::numbers::pi).epsilon(1e-10));
   CHECK(rod.error < 1e-9);
