@@ -277,6 +277,35 @@ TEST_CASE("a grain bouncing off the left wall keeps the requested restitution", 
 }
 
 namespace {
+// The contact list of a chain of grains, each touching the next (entry c: grain c with c + 1), with the
+// per-entry constants of damping law D.
+struct ChainList {
+  std::vector<std::uint32_t> j, row, entry;
+  std::vector<double> rstar, damp, lambda;
+};
+template <class D>
+ChainList chain_list(const std::vector<double>& rad, std::size_t count) {
+  ChainList l{std::vector<std::uint32_t>(count), std::vector<std::uint32_t>(count), std::vector<std::uint32_t>(count),
+              std::vector<double>(count), std::vector<double>(count), std::vector<double>(count, 5.0)};
+  for (std::size_t c = 0; c < count; ++c) {
+    l.j[c] = std::uint32_t(c + 1);
+    l.row[c] = l.entry[c] = std::uint32_t(c);
+    l.rstar[c] = rad[c] * rad[c + 1] / (rad[c] + rad[c + 1]);
+    l.damp[c] = std::is_same_v<D, LinearDamping> ? 2.0 * 0.2 * std::sqrt(2e-7 * 9425) : 6.0 * 2e-7 * 8e6;
+  }
+  return l;
+}
+
+// The run-time selection of the evaluators N, D, T.
+template <class N, class D, class T>
+ContactLaws laws_of() {
+  ContactLaws l;
+  l.normal = index_in<N, NormalModels>;
+  l.damping = index_in<D, DampingModels>;
+  l.tangential = index_in<T, TangentialModels>;
+  return l;
+}
+
 // The contact kernel over many touching pairs (vectorised) against one call per pair, for one law
 // combination: the same numbers to rounding. They differ in the last bit where GCC fused a
 // multiply and an add differently in the two loops, nowhere more.
@@ -294,16 +323,9 @@ void many_matches_single(std::size_t count) {
     vy[i] = 0.1 * u(rng);
     w[i] = 50 * u(rng);
   }
-  std::vector<std::uint32_t> j(count), row(count), entry(count);
-  std::vector<double> rstar(count), damp(count), lambda(count), xi(count);
-  for (std::size_t c = 0; c < count; ++c) {
-    j[c] = std::uint32_t(c + 1);
-    row[c] = entry[c] = std::uint32_t(c);
-    rstar[c] = rad[c] * rad[c + 1] / (rad[c] + rad[c + 1]);
-    damp[c] = std::is_same_v<D, LinearDamping> ? 2.0 * 0.2 * std::sqrt(2e-7 * 9425) : 6.0 * 2e-7 * 8e6;
-    lambda[c] = 5.0;
-    xi[c] = 2e-6 * u(rng);
-  }
+  auto [j, row, entry, rstar, damp, lambda] = chain_list<D>(rad, count);
+  std::vector<double> xi(count);
+  for (auto& v : xi) v = 2e-6 * u(rng);
   std::vector<double> xi_many = xi;
   const ContactArrays2D one{x.data(), y.data(), vx.data(), vy.data(), w.data(), rad.data(), j.data(),
                             rstar.data(), damp.data(), lambda.data(), xi.data(),
@@ -312,10 +334,7 @@ void many_matches_single(std::size_t count) {
   many.xi = xi_many.data();
   std::vector<double> f[6];
   for (auto& v : f) v.assign(count, 0.0);
-  ContactLaws laws;
-  laws.normal = index_in<N, NormalModels>;
-  laws.damping = index_in<D, DampingModels>;
-  laws.tangential = index_in<T, TangentialModels>;
+  ContactLaws laws = laws_of<N, D, T>();
   contact_terms_2d_many(laws, many, row.data(), entry.data(), count,
                         {f[0].data(), f[1].data(), f[2].data(), f[3].data(), f[4].data(), f[5].data()});
   for (std::size_t q = 0; q < count; ++q) {
@@ -345,15 +364,8 @@ void many_matches_single_3d(std::size_t count) {
     vx[i] = 0.1 * u(rng); vy[i] = 0.1 * u(rng); vz[i] = 0.1 * u(rng);
     wx[i] = 50 * u(rng); wy[i] = 50 * u(rng); wz[i] = 50 * u(rng);
   }
-  std::vector<std::uint32_t> j(count), row(count), entry(count);
-  std::vector<double> rstar(count), damp(count), lambda(count), xi(3 * count);
-  for (std::size_t c = 0; c < count; ++c) {
-    j[c] = std::uint32_t(c + 1);
-    row[c] = entry[c] = std::uint32_t(c);
-    rstar[c] = rad[c] * rad[c + 1] / (rad[c] + rad[c + 1]);
-    damp[c] = std::is_same_v<D, LinearDamping> ? 2.0 * 0.2 * std::sqrt(2e-7 * 9425) : 6.0 * 2e-7 * 8e6;
-    lambda[c] = 5.0;
-  }
+  auto [j, row, entry, rstar, damp, lambda] = chain_list<D>(rad, count);
+  std::vector<double> xi(3 * count);
   for (auto& v : xi) v = 2e-6 * u(rng);
   std::vector<double> xi_many = xi;
   const ContactArrays3D one{x.data(), y.data(), z.data(), vx.data(), vy.data(), vz.data(), wx.data(), wy.data(),
@@ -364,10 +376,7 @@ void many_matches_single_3d(std::size_t count) {
   many.xi = xi_many.data();
   std::vector<double> f[11];
   for (auto& v : f) v.assign(count, 0.0);
-  ContactLaws laws;
-  laws.normal = index_in<N, NormalModels>;
-  laws.damping = index_in<D, DampingModels>;
-  laws.tangential = index_in<T, TangentialModels>;
+  ContactLaws laws = laws_of<N, D, T>();
   laws.mu_roll = one.p.mu_roll;
   contact_terms_3d_many(laws, many, row.data(), entry.data(), count,
                         {f[0].data(), f[1].data(), f[2].data(), f[3].data(), f[4].data(), f[5].data(), f[6].data(),

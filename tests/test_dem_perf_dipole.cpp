@@ -21,24 +21,9 @@ using namespace magpile::dem;
 namespace {
 constexpr double d = 0.8e-3;
 
-struct Cloud { std::vector<double> x, y, m; double bx, by, bz; };
-
-// A random 2D cloud (uniform in a 40 d x 25 d box, so many pairs cross the cutoff), moments
-// scattered around one value with some of either sign, and a random 3D field direction.
-Cloud cloud(unsigned seed, int n) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  Cloud c;
-  for (int k = 0; k < n; ++k) {
-    c.x.push_back(40 * d * u(rng));
-    c.y.push_back(25 * d * u(rng));
-    c.m.push_back((u(rng) < 0.1 ? -1.0 : 1.0) * 1e-6 * (0.5 + u(rng)));
-  }
-  std::normal_distribution<double> g(0.0, 1.0);
-  const double a = g(rng), b = g(rng), z = g(rng), s = std::sqrt(a * a + b * b + z * z);
-  c.bx = a / s; c.by = b / s; c.bz = z / s;
-  return c;
-}
+using Cloud = testing::DipoleCloud;
+// A random 2D cloud with a random 3D field direction (test_dem_util.hpp).
+Cloud cloud(unsigned seed, int n) { return testing::random_cloud(seed, n, false, true, d); }
 
 struct Sum { std::vector<double> fx, fy; };
 
@@ -49,7 +34,7 @@ Sum fast(const Cloud& c, double rc, int threads) {
   s.prepare(l, c.x.size());
   Sum f{std::vector<double>(c.x.size(), 0.0), std::vector<double>(c.x.size(), 0.0)};
   set_threads(threads);
-  s.add_forces(c.x.data(), c.y.data(), c.m.data(), dipole::prefactor(1.0, 1.0), c.bx, c.by, rc * rc, f.fx.data(),
+  s.add_forces(c.x.data(), c.y.data(), c.m.data(), dipole::prefactor(1.0, 1.0), c.b[0], c.b[1], rc * rc, f.fx.data(),
                f.fy.data());
   set_threads(0);
   return f;
@@ -69,7 +54,7 @@ TEST_CASE("fast dipole sum equals the reference pair kernel over all pairs (1e-1
         const double dx = c.x[j] - c.x[i], dy = c.y[j] - c.y[i];
         if (dx * dx + dy * dy >= rc * rc) continue;
         ++inside;
-        const auto F = dipole::pair_force(dx, dy, 0.0, c.bx, c.by, c.bz, dipole::prefactor(c.m[i], c.m[j]));
+        const auto F = dipole::pair_force(dx, dy, 0.0, c.b[0], c.b[1], c.b[2], dipole::prefactor(c.m[i], c.m[j]));
         rx[j] += F.x; ry[j] += F.y; rx[i] -= F.x; ry[i] -= F.y;
         const double a = std::hypot(F.x, F.y);
         scale[i] += a; scale[j] += a;

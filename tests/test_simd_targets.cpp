@@ -16,6 +16,7 @@
 #include "particles/dipole_sum.hpp"
 #include "particles/neighbour_list.hpp"
 #include "particles/threads.hpp"
+#include "test_dem_util.hpp"
 
 using namespace magpile;
 using namespace magpile::dem;
@@ -23,26 +24,9 @@ using namespace magpile::dem;
 namespace {
 constexpr double d = 0.8e-3;
 
-// A random cloud in a 40 d x 25 d box (and 6 d deep in 3D), some moments negative, a random field.
-struct Cloud {
-  std::vector<double> x, y, z, m;
-  double b[3];
-};
-Cloud cloud(unsigned seed, int n, bool d3) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  Cloud c;
-  for (int k = 0; k < n; ++k) {
-    c.x.push_back(40 * d * u(rng));
-    c.y.push_back(25 * d * u(rng));
-    if (d3) c.z.push_back(6 * d * u(rng));
-    c.m.push_back((u(rng) < 0.1 ? -1.0 : 1.0) * 1e-6 * (0.5 + u(rng)));
-  }
-  std::normal_distribution<double> g(0.0, 1.0);
-  const double a = g(rng), b = g(rng), z = d3 ? g(rng) : 0.0, s = std::sqrt(a * a + b * b + z * z);
-  c.b[0] = a / s; c.b[1] = b / s; c.b[2] = z / s;
-  return c;
-}
+// A random cloud (test_dem_util.hpp), its field in the plane in 2D.
+using Cloud = testing::DipoleCloud;
+Cloud cloud(unsigned seed, int n, bool d3) { return testing::random_cloud(seed, n, d3, false, d); }
 
 using Forces = std::vector<std::vector<double>>;
 
