@@ -73,6 +73,16 @@ nlohmann::json summarize_dem_run(const std::string& path) {
     if (std::isfinite(tail_rough[k])) ro.push_back(tail_rough[k]);
   }
   const auto am = dem::mean_sem(a), rm = dem::mean_sem(ro);
+  // The thesis's literal surface fit (the whole container, /series/alpha_full_deg), over the same samples.
+  if (r.exists("/series/alpha_full_deg")) {
+    const auto full = r.doubles("/series/alpha_full_deg");
+    std::vector<double> af;
+    for (std::size_t k = from + first; k < t.size() && k < full.size(); ++k)
+      if (std::isfinite(full[k])) af.push_back(full[k]);
+    const auto fm = dem::mean_sem(af);
+    obs["alpha_r_full_deg"] = num(fm.mean);
+    obs["alpha_r_full_sem_deg"] = num(fm.sem);
+  }
   obs["alpha_r_deg"] = num(am.mean);
   obs["alpha_r_sem_deg"] = num(am.sem);
   obs["alpha_tau_samples"] = num(am.tau_int);

@@ -137,6 +137,7 @@ RunCost read_checkpoint(const std::string& path, Simulation& sim, Observer& obs)
   h.xi = r.doubles("/state/history/xi");
   for (auto& [name, v] : obs.fields()) {
     if (name == "pd_n" && !r.exists("/observer/pd_n")) continue;  // older checkpoints: after_restore rebuilds it
+    if (name == "alpha_full" && !r.exists("/observer/alpha_full")) continue;  // older checkpoints: padded with NaN
     *v = r.doubles("/observer/" + name);
   }
   obs.after_restore();

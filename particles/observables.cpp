@@ -54,9 +54,13 @@ const char* event_name(int kind) {
 }
 
 SurfaceFit fit_surface(const std::vector<double>& x, const std::vector<double>& y, const DemConfig& c) {
+  return fit_surface_span(x, y, c, c.observe.skip_left * c.d_mean, c.length - c.observe.skip_right * c.d_mean);
+}
+
+SurfaceFit fit_surface_span(const std::vector<double>& x, const std::vector<double>& y, const DemConfig& c, double x0,
+                            double x1) {
   SurfaceFit s;
   const double d = c.d_mean, w = c.observe.bin_width * d;
-  const double x0 = c.observe.skip_left * d, x1 = c.length - c.observe.skip_right * d;
   const std::size_t nb = std::size_t(std::max(0.0, std::floor((x1 - x0) / w)));
   std::vector<long> best(nb, -1);
   for (std::size_t i = 0; i < x.size(); ++i) {
@@ -86,7 +90,7 @@ std::vector<std::pair<std::string, std::vector<double>*>> Observer::fields() {
   aval_store_ = {double(aval_.phase), aval_.t_start, aval_.alpha_before_deg, aval_.line_a, aval_.line_b,
                  aval_.t_crossing, aval_.peak_signal, 0.0};
   std::vector<std::pair<std::string, std::vector<double>*>> f{
-          {"t", &t}, {"alpha", &alpha}, {"rough", &rough}, {"ke", &ke}, {"n_grains", &n_grains}, {"n_ins", &n_ins},
+          {"t", &t}, {"alpha", &alpha}, {"alpha_full", &alpha_full}, {"rough", &rough}, {"ke", &ke}, {"n_grains", &n_grains}, {"n_ins", &n_ins},
           {"n_rem", &n_rem}, {"z_mean", &z_mean}, {"speed", &speed}, {"aval_signal", &aval_signal}, {"aval_count", &aval_count}, {"ev_t", &ev_t_}, {"ev_kind", &ev_kind_},
           {"ev_data", &ev_data_}, {"pd_bin", &pd_bin_}, {"pd_speed", &pd_speed_}, {"pd_vx", &pd_vx_}, {"pd_n", &pd_n_},
           {"ph_bin", &ph_bin_}, {"ph_speed", &ph_speed_}, {"ph_vx", &ph_vx_}, {"pm_bin", &pm_bin_},
@@ -104,6 +108,7 @@ void Observer::after_restore() {
   if (ev_data_.size() != 4 * ev_t_.size() || ev_kind_.size() != ev_t_.size())
     throw RunError("checkpoint: the event table's columns have different lengths");
   for (std::size_t k = 0; k < ev_t_.size(); ++k) events_.push_back(unpack(ev_t_[k], int(ev_kind_[k]), &ev_data_[4 * k]));
+  alpha_full.resize(t.size(), kNaN);  // a checkpoint written before the series existed
   aval_store_.resize(8, 0.0);
   const auto& a = aval_store_;
   aval_ = {AvalancheState::Phase(int(a[0])), a[1], a[2], a[3], a[4], a[5], a[6]};
@@ -139,6 +144,7 @@ void Observer::sample(Simulation& sim) {
   const double mean_speed = mobile ? v_sum / double(mobile) : 0.0;
   t.push_back(now);
   alpha.push_back(s.alpha_deg);
+  alpha_full.push_back(fit_surface_span(g.x, g.y, c_, 0.0, c_.length).alpha_deg);
   rough.push_back(s.roughness_d);
   ke.push_back(sim.kinetic_energy());
   n_grains.push_back(double(g.size()));
@@ -397,6 +403,9 @@ nlohmann::json Observer::summary() const {
 void Observer::write(H5Writer& w) const {
   w.dataset("/series/time", t, "s", "sample times");
   w.dataset("/series/alpha_deg", alpha, "deg", "angle of the surface line (NaN: fewer than 3 surface bins)");
+  w.dataset("/series/alpha_full_deg", alpha_full, "deg",
+            "angle of the surface line fitted over the whole container (every bin, the insertion zone and the foot "
+            "included: the thesis's literal definition, §2.5.4); NaN before a checkpoint that lacked it");
   w.dataset("/series/roughness_d", rough, "d", "rms perpendicular distance of surface grains from the line");
   w.dataset("/series/kinetic_energy", ke, "J", "translational + rotational kinetic energy of mobile grains");
   w.dataset("/series/n_grains", n_grains, "1", "grains present (fixed included)");

@@ -51,6 +51,11 @@ struct SurfaceFit {
 // Surface grains: in each bin of width bin_width between skip_left and L - skip_right, the grain
 // with the highest centre, if higher than min_height. alpha = -atan(slope) (the pile descends to +x).
 SurfaceFit fit_surface(const std::vector<double>& x, const std::vector<double>& y, const DemConfig& c);
+// The same over [x0, x1): fit_surface is fit_surface_span(x, y, c, skip_left d, L - skip_right d). Over the
+// whole container (0, L) it is the thesis's literal definition (§2.5.4: "the length of the container was
+// divided into bins, and the highest particle in each bin identified"), insertion zone and foot included.
+SurfaceFit fit_surface_span(const std::vector<double>& x, const std::vector<double>& y, const DemConfig& c, double x0,
+                            double x1);
 
 // The events a run records (thesis §2.5.4 insertions, §4.2.7 avalanches), one type per kind.
 // An insertion is the engine's InsertEvent (dem.hpp).
@@ -96,6 +101,7 @@ class Observer {
 
   // Time series (one entry per sample).
   std::vector<double> t, alpha, rough, ke, n_grains, n_ins, n_rem, z_mean, speed;
+  std::vector<double> alpha_full;  // the surface line over the whole container (fit_surface_span over 0..L)
   std::vector<double> aval_signal, aval_count;  // moving-grain kinetic energy (m g d) and number
   // The events recorded so far, in the order recorded (an avalanche start once confirmed, so it may
   // follow insertions of later time).

@@ -14,6 +14,8 @@ namespace magpile::studies {
 const std::vector<ObservableColumn>& ensemble_columns() {
   static const std::vector<ObservableColumn> c = {
       {"alpha_r_deg", "alpha_r_sem_deg", "deg", "angle of repose (MSER-truncated mean of alpha(t))"},
+      {"alpha_r_full_deg", "alpha_r_full_sem_deg", "deg",
+       "angle of repose by the surface fit over the whole container (the thesis's literal definition), same samples"},
       {"roughness_d", "roughness_sem_d", "d", "rms distance of the surface grains from the surface line"},
       // lambda's within-run error: the block bootstrap over time where the run wrote time blocks, else the fit's
       {"lambda_d", "lambda_boot_err_d|lambda_err_d", "d", "decay length of v(z) at L/4 (exp fit over 0-0.8 H)"},
@@ -175,13 +177,14 @@ std::string ensemble_markdown(const nlohmann::json& t) {
     return std::string(b);
   };
   std::ostringstream md;
-  md << "| point | n | alpha_r [deg] | sd | within-run | dominant | roughness [d] | lambda [d] | lambda of v_x [d] | failure depth [d] | F_net bulk [F_v] | CPU per run [s] |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  md << "| point | n | alpha_r [deg] | sd | within-run | dominant | alpha_r, whole container [deg] | roughness [d] | lambda [d] | lambda of v_x [d] | failure depth [d] | F_net bulk [F_v] | CPU per run [s] |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& p : t["points"]) {
     const auto& o = p["observables"];
     const auto& a = o["alpha_r_deg"];
     md << "| " << p["point"].get<std::string>() << " | " << a["n"] << " | " << fmt(a["mean"], 2) << " ± " << fmt(a["sem"], 2) << " | "
        << fmt(a["sd"], 2) << " | " << fmt(a["within_sem"], 2) << " | " << a["dominant"].get<std::string>() << " | "
+       << fmt(o["alpha_r_full_deg"]["mean"], 2) << " ± " << fmt(o["alpha_r_full_deg"]["sem"], 2) << " | "
        << fmt(o["roughness_d"]["mean"], 2) << " ± " << fmt(o["roughness_d"]["sem"], 2) << " | " << fmt(o["lambda_d"]["mean"], 2) << " ± "
        << fmt(o["lambda_d"]["sem"], 2) << " | " << fmt(o["lambda_vx_d"]["mean"], 2) << " ± " << fmt(o["lambda_vx_d"]["sem"], 2) << " | "
        << fmt(o["failure_depth_d"]["mean"], 1) << " ± " << fmt(o["failure_depth_d"]["sem"], 1) << " | "
