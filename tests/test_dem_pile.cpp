@@ -60,6 +60,26 @@ TEST_CASE("angle-of-repose fit recovers the angle of a synthetic surface", "[dem
   }
 }
 
+TEST_CASE("the thesis's whole-container fit includes the insertion zone: a tower under the release point steepens it", "[dem]") {
+  const auto cfg = config({});  // L = 50 d, skip_left 5 d, skip_right 2 d
+  const double a = 20.0, tn = std::tan(a * std::numbers::pi / 180);
+  std::vector<double> x, y;
+  for (int i = 0; i < 50; ++i) {
+    const double xi = (i + 0.5) * d;
+    x.push_back(xi);
+    y.push_back(40 * d - tn * xi + (i < 3 ? 6.0 * d : 0.0));  // a 6 d tower over the first 3 bins
+  }
+  const auto ours = fit_surface(x, y, cfg);
+  const auto full = fit_surface_span(x, y, cfg, 0.0, cfg.length);
+  CHECK(ours.alpha_deg == Approx(a).margin(1e-9));  // the tower lies in the insertion zone, left out
+  CHECK(full.xs.size() == 50);
+  // Least squares over x_i = i + 1/2 (i < 50) with 6 d added to the first 3 bins: slope change
+  // 6 sum_{i<3} (x_i - xbar) / sum (x_i - xbar)^2 = 6 (-70.5) / 10412.5 = -0.0406 (steeper).
+  const double slope = -tn + 6.0 * (-70.5) / 10412.5;
+  CHECK(full.alpha_deg == Approx(-std::atan(slope) * 180 / std::numbers::pi).margin(1e-9));
+  CHECK(full.alpha_deg > a + 1.5);
+}
+
 TEST_CASE("fast heap: a released block settles to a sensible angle, reproducibly", "[dem]") {
   const std::vector<std::string> sets{"container.length=16e-3", "settle.n=150", "settle.width=6", "settle.time=0.8",
                                       "observables.skip_left=1", "observables.skip_right=1", "observables.min_height=1"};
