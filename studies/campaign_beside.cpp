@@ -56,7 +56,7 @@ nlohmann::json campaign_beside(const StudySpec& quick, const nlohmann::json& qui
     const double x = number(p["x"]);
     if (!std::isfinite(x)) continue;  // the base piles
     const auto* cp = point_at(campaign_et, x);
-    for (const char* obs : {"alpha_r_deg", "lambda_d", "lambda_vx_d"}) {
+    for (const char* obs : {"alpha_r_deg", "alpha_r_full_deg", "lambda_d", "lambda_vx_d"}) {
       const auto& q = p["observables"][obs];
       const nlohmann::json none{{"mean", nullptr}, {"sem", nullptr}, {"n", 0}};
       const auto& c = cp ? (*cp)["observables"][obs] : none;

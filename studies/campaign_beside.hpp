@@ -22,7 +22,7 @@ struct CampaignMargin {
 };
 // alpha_r: 0.5 deg (half the pile-to-pile sd of a thesis-length pile); decay lengths: 0.5 d (the band of
 // the thesis comparison of lambda(0)); the slope d alpha/dR: 0.1 deg per unit R.
-inline constexpr CampaignMargin kCampaignMargins[] = {{"alpha_r_deg", 0.5}, {"lambda_d", 0.5}, {"lambda_vx_d", 0.5}, {"slope", 0.1}};
+inline constexpr CampaignMargin kCampaignMargins[] = {{"alpha_r_deg", 0.5}, {"alpha_r_full_deg", 0.5}, {"lambda_d", 0.5}, {"lambda_vx_d", 0.5}, {"slope", 0.1}};
 
 // quick_et, campaign_et: ensemble_table()s of the two studies.
 nlohmann::json campaign_beside(const StudySpec& quick, const nlohmann::json& quick_et, const StudySpec& campaign,

@@ -1,4 +1,5 @@
 #include "studies/results_report.hpp"
+#include "studies/definition_report.hpp"
 #include "studies/prediction_inputs.hpp"
 
 #include <cmath>
@@ -261,10 +262,15 @@ std::string results_document(const std::string& tmpl, const std::string& ledger_
       if (!b.empty()) zero = current_records(study_named(studies_dir, b), opts);
       if (recs.empty()) out << "*No records of `" << a << "` in the ledger yet.*\n";
       else out << prediction_report_markdown(prediction_report(spec, recs, coupling::PredictOptions{}, zero.empty() ? "" : b, zero));
+    } else if (what == "definition") {
+      const auto c = study_named(studies_dir, a), p = study_named(studies_dir, b);
+      const auto prec = current_records(p, opts);
+      if (prec.empty()) out << "*No records of `" << b << "` in the ledger yet.*\n";
+      else out << definition_markdown(definition_comparison(c, current_records(c, opts), prec));
     } else if (what == "ledger") {
       out << inventory(ledger);
     } else {
-      throw InputError("results document template: unknown directive '" + line + "' (valid: @@study NAME@@, @@protocol CONTINUED GROWN@@, @@predict NAME [ZERO_FIELD_STUDY]@@, @@ledger@@)");
+      throw InputError("results document template: unknown directive '" + line + "' (valid: @@study NAME@@, @@protocol CONTINUED GROWN@@, @@predict NAME [ZERO_FIELD_STUDY]@@, @@definition CAMPAIGN PAIRED@@, @@ledger@@)");
     }
   }
   return out.str();
