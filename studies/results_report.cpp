@@ -195,7 +195,7 @@ namespace {
 
 std::string inventory(const Ledger& ledger) {
   std::ostringstream md;
-  md << "| study | records | realisations | commits | vector ISA | CPU time [h] |\n|---|---|---|---|---|---|\n";
+  md << "| study | records | realisations | commits | vector ISA (build / dispatched) | CPU time [h] |\n|---|---|---|---|---|---|\n";
   for (const auto& s : ledger.studies()) {
     const auto recs = ledger.records(s);
     std::map<std::string, int> commits, isas;
@@ -203,7 +203,11 @@ std::string inventory(const Ledger& ledger) {
     double cpu = 0;
     for (const auto& r : recs) {
       ++commits[r["provenance"].value("git_commit", std::string("?")).substr(0, 7)];
-      ++isas[r["provenance"]["vector_isa"].is_string() ? r["provenance"]["vector_isa"].get<std::string>() : "?"];
+      // The baseline the binary was built for, and the SIMD target its kernels dispatched to (portable builds).
+      const auto& pv = r["provenance"];
+      std::string isa = pv["vector_isa"].is_string() ? pv["vector_isa"].get<std::string>() : "?";
+      if (pv.contains("simd_target") && pv["simd_target"].is_string()) isa += " / " + pv["simd_target"].get<std::string>();
+      ++isas[isa];
       ++reals[r.value("realisation", -1)];
       const double c = get(r["cost"], "cpu_s");
       if (std::isfinite(c)) cpu += c;
