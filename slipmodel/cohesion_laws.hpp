@@ -8,8 +8,8 @@
 //                 overburden exactly as F_c does in the sliding block, eq. 4.5: mu (sigma_n + sigma_c). It is
 //                 independent of sigma_n and of dimension (phi is the solid volume fraction; a 2D monolayer
 //                 of spheres of area fraction phi_A has phi = 2 phi_A / 3). kappa is the net cohesive
-//                 force per grain across the plane in units of F_v; the default F_net/F_v = 0.4 is the issue's
-//                 choice. Counting instead the ~2 contacts per grain that cross a plane of a hexagonal packing,
+//                 force per grain across the plane in units of F_v; the default 0.4 is the bulk F_net/F_v of
+//                 §4.2.6 (the 2D piles of the results ledger measure ~0.49). Counting instead the ~2 contacts per grain that cross a plane of a hexagonal packing,
 //                 each at 60 degrees with F_net = 0.4 F_v, would give kappa ~ 0.7.
 //  liquid bridge: c = k sigma_n  (cohesion proportional to the normal load, Restagno et al.).
 //  affine:        c = c0 + k sigma_n.
