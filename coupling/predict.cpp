@@ -35,11 +35,7 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 continuum::CreepColumn column_of(const EnsemblePoint& pt, const Grains& gr, const PredictOptions& o, double mu_s,
                                  double A, double g_s, double alpha) {
   continuum::CreepColumn c;
-  c.phi = pt.phi;
-  c.rho = gr.rho;
-  c.g = gr.g;
-  c.d = gr.d;
-  c.H = pt.H_d * gr.d;
+  set_column_of_point(c, pt, gr);
   c.alpha = alpha;
   c.k.mu_s = mu_s;
   c.k.A = A;

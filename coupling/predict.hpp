@@ -110,6 +110,17 @@ struct Prediction {
   std::string slope_verdict;
 };
 
+// A column's packing, grains and height from one sweep point: the fields a continuum column (CreepColumn,
+// ColumnSpec) shares with the DEM.
+template <class Column>
+void set_column_of_point(Column& c, const EnsemblePoint& pt, const Grains& gr) {
+  c.phi = pt.phi;
+  c.rho = gr.rho;
+  c.g = gr.g;
+  c.d = gr.d;
+  c.H = pt.H_d * gr.d;
+}
+
 // The bulk of kappa(z): its mean over 0.2-0.8 of the height (Fig 4.12's bulk, as coupling/calibration.hpp);
 // 0 without magnetic data.
 double bulk_kappa(const EnsemblePoint& pt);

@@ -80,11 +80,7 @@ nlohmann::json static_row(const Prediction& ref, const Grains& gr) {
     if (d.R <= 0) continue;
     const double kb = bulk_kappa(d);
     continuum::ColumnSpec c;
-    c.phi = d.phi;
-    c.rho = gr.rho;
-    c.g = gr.g;
-    c.d = gr.d;
-    c.H = d.H_d * gr.d;
+    set_column_of_point(c, d, gr);
     c.mu = std::tan(a0);
     c.min_depth = gr.d;
     c.cohesion = slip::magnetic_law(c.mu, d.R, kb, d.phi, gr.rho, gr.g, gr.d);
