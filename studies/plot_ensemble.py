@@ -27,6 +27,33 @@ PANELS = [
 ]
 
 
+def full_panel(ax, pts, t):
+    """The thesis's own surface line (the whole container, alpha_r_full_deg) beside magpile's, with its fit."""
+    xs, ms, es = [], [], []
+    for p in pts:
+        o = p["observables"].get("alpha_r_full_deg", {})
+        if o.get("mean") is None:
+            continue
+        xs.append(p["x"] - 0.15)  # beside magpile's point, not on it
+        ms.append(o["mean"])
+        es.append(o["sem"] if o.get("sem") is not None else 0.0)
+    if not xs:
+        return
+    ax.errorbar(xs, ms, yerr=es, fmt="^", mfc="none", color="C3", capsize=3,
+                label="thesis's surface line (whole container)")
+    for fit in t.get("fits", []):
+        if fit["observable"] != "alpha_r_full_deg" or fit.get("kind") != "slope" or fit.get("value") is None:
+            continue
+        sel = [(x + 0.15, m) for x, m in zip(xs, ms) if x + 0.15 >= fit["x_min"]]
+        if len(sel) < 2:
+            continue
+        x0 = sum(x for x, _ in sel) / len(sel)
+        y0 = sum(m for _, m in sel) / len(sel)
+        lo, hi = min(x for x, _ in sel), max(x for x, _ in sel)
+        ax.plot([lo, hi], [y0 + fit["value"] * (lo - x0), y0 + fit["value"] * (hi - x0)], ":", color="C3",
+                label="its fit: %.3f $\\pm$ %.3f per unit x (%s)" % (fit["value"], fit["error"] or 0, fit["verdict"]))
+
+
 def main(table_path, png):
     with open(table_path) as f:
         t = json.load(f)
@@ -86,10 +113,17 @@ def main(table_path, png):
             ax.plot([lo, hi], [y0 + fit["thesis"] * (lo - x0), y0 + fit["thesis"] * (hi - x0)], "--", color="k",
                     label="thesis slope %.2f (through the same centre)" % fit["thesis"])
             ax.set_title("slope over x >= %g: %s" % (fit["x_min"], fit["verdict"]), fontsize=9)
+        if key == "alpha_r_deg":
+            full_panel(ax, pts, t)
         ax.set_xlabel(t.get("x") or "x")
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
-        if xs:
+        if xs and key == "alpha_r_deg":
+            # Its legend is long: room above the data for it, so that it covers none.
+            y0, y1 = ax.get_ylim()
+            ax.set_ylim(y0, y1 + 1.1 * (y1 - y0))
+            ax.legend(fontsize=7, loc="upper left")
+        elif xs:
             ax.legend(fontsize=7, loc="best")
     n = max((p["realisations"] for p in pts), default=0)
     title = "%s: %s (%d realisations per point at most)" % (t["study"], t.get("title", ""), n)
