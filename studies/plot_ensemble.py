@@ -27,6 +27,18 @@ PANELS = [
 ]
 
 
+def through_centre(xs, ms, x_min):
+    """A function of a slope giving the line through the centre of the points with x >= x_min, over their
+    range, as ([lo, hi], [y_lo, y_hi]); None with fewer than two such points."""
+    sel = [(x, m) for x, m in zip(xs, ms) if x >= x_min]
+    if len(sel) < 2:
+        return None
+    x0 = sum(x for x, _ in sel) / len(sel)
+    y0 = sum(m for _, m in sel) / len(sel)
+    lo, hi = min(x for x, _ in sel), max(x for x, _ in sel)
+    return lambda slope: ([lo, hi], [y0 + slope * (lo - x0), y0 + slope * (hi - x0)])
+
+
 def full_panel(ax, pts, t):
     """The thesis's own surface line (the whole container, alpha_r_full_deg) beside magpile's, with its fit."""
     xs, ms, es = [], [], []
@@ -44,14 +56,10 @@ def full_panel(ax, pts, t):
     for fit in t.get("fits", []):
         if fit["observable"] != "alpha_r_full_deg" or fit.get("kind") != "slope" or fit.get("value") is None:
             continue
-        sel = [(x + 0.15, m) for x, m in zip(xs, ms) if x + 0.15 >= fit["x_min"]]
-        if len(sel) < 2:
-            continue
-        x0 = sum(x for x, _ in sel) / len(sel)
-        y0 = sum(m for _, m in sel) / len(sel)
-        lo, hi = min(x for x, _ in sel), max(x for x, _ in sel)
-        ax.plot([lo, hi], [y0 + fit["value"] * (lo - x0), y0 + fit["value"] * (hi - x0)], ":", color="C3",
-                label="its fit: %.3f $\\pm$ %.3f per unit x (%s)" % (fit["value"], fit["error"] or 0, fit["verdict"]))
+        line = through_centre([x + 0.15 for x in xs], ms, fit["x_min"])
+        if line:
+            ax.plot(*line(fit["value"]), ":", color="C3",
+                    label="its fit: %.3f $\\pm$ %.3f per unit x (%s)" % (fit["value"], fit["error"] or 0, fit["verdict"]))
 
 
 def main(table_path, png):
@@ -102,16 +110,12 @@ def main(table_path, png):
                             capsize=3, label="thesis %.2f $\\pm$ %.2f at %g: %s" % (fit["thesis"], fit["tolerance"], fit["x_min"],
                                                                              fit["verdict"]))
                 continue
-            sel = [(x, m) for x, m in zip(xs, ms) if x >= fit["x_min"]]
-            if len(sel) < 2:
+            line = through_centre(xs, ms, fit["x_min"])
+            if not line:
                 continue
-            x0 = sum(x for x, _ in sel) / len(sel)
-            y0 = sum(m for _, m in sel) / len(sel)
-            lo, hi = min(x for x, _ in sel), max(x for x, _ in sel)
-            ax.plot([lo, hi], [y0 + fit["value"] * (lo - x0), y0 + fit["value"] * (hi - x0)], "-", color="C1",
+            ax.plot(*line(fit["value"]), "-", color="C1",
                     label="fit: %.3f $\\pm$ %.3f per unit x" % (fit["value"], fit["error"] or 0))
-            ax.plot([lo, hi], [y0 + fit["thesis"] * (lo - x0), y0 + fit["thesis"] * (hi - x0)], "--", color="k",
-                    label="thesis slope %.2f (through the same centre)" % fit["thesis"])
+            ax.plot(*line(fit["thesis"]), "--", color="k", label="thesis slope %.2f (through the same centre)" % fit["thesis"])
             ax.set_title("slope over x >= %g: %s" % (fit["x_min"], fit["verdict"]), fontsize=9)
         if key == "alpha_r_deg":
             full_panel(ax, pts, t)
