@@ -59,9 +59,12 @@ Params resumed_params(const RunOpts& o) {
                        recorded.value_string(key) + "); a resumed run may change only " + allowed);
   }
   // A run cut shorter than its checkpoint would record a duration it went past.
+  // Compared in steps, as the run counts them (llround(duration / dt), dem_params.cpp): a checkpoint written at
+  // the run's last step has step dt = duration up to rounding, and resuming it only writes the output.
   if (checkpoint.has_attr("/state", "step")) {
-    const double reached = double(checkpoint.attr_int("/state", "step")) * p.real("time.dt");
-    if (p.real("time.duration") < reached)
+    const auto step = checkpoint.attr_int("/state", "step");
+    const double reached = double(step) * p.real("time.dt");
+    if (std::llround(p.real("time.duration") / p.real("time.dt")) < step)
       throw InputError("--resume " + *o.resume + ": time.duration = " + p.value_string("time.duration") +
                        " s ends before the checkpoint's t = " + std::to_string(reached) + " s");
   }

@@ -106,5 +106,15 @@ err=$("$bin" "${pile[@]}" --set time.duration=0.01 --out same.h5 2>&1 >/dev/null
 check "after a killed run, the next one runs (rc $rc: $err)" [ "$rc" -eq 0 ]
 check "... and leaves only its result (the killed run's lock and temporaries are gone)" only_files same.h5
 
+# A run killed after its last checkpoint (written at its final step) resumes: it only writes its output, the same
+# pile. Its step times dt is the duration only up to rounding (60000 x 5e-6 s = 0.30000000000000004 s).
+mkdir last && cd last
+"$bin" dem run -q --set container.length=10e-3 --set time.duration=0.3 --set insert.interval=1000 \
+  --set checkpoint.every=20000 --out a.h5 > /dev/null 2>&1
+rc=0; err=$("$bin" dem run -q --resume a.h5.ckpt.h5 --output b.h5 2>&1 > /dev/null) || rc=$?
+check "a checkpoint of the final step resumes (rc $rc: $err)" [ "$rc" -eq 0 ]
+check "... to the same pile" h5diff -q -d 0 a.h5 b.h5 /final/x
+cd ..
+
 echo "$pass passed, $fails failed"
 [ "$fails" -eq 0 ]
