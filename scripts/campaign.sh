@@ -8,7 +8,8 @@
 # Runs and checkpoints live in $CAMPAIGN (default /work/campaign, outside the work tree); every completed run's
 # record goes straight into the repository's results/, which is what survives: commit it as it grows.
 # The order: fig4_5's validation points (R = 0, 5, 10), the thesis's protocol (protocol_check), the rest of
-# fig4_5, then the other §4.2 figures (STUDIES overrides the list after the first two).
+# fig4_5, then the other §4.2 figures (STUDIES overrides the list after the first two; an entry
+# study:key=v1,v2 runs only those points first, e.g. STUDIES="fig4_5 fig4_6_9:contact.normal=hertz,linear fig4_6_9").
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 camp=${CAMPAIGN:-/work/campaign}
@@ -33,8 +34,10 @@ S=$camp/studies-$c
 L=$repo/results
 \$B study run \$S/fig4_5.toml --jobs $jobs --out out --ledger \$L --only magnet.R=0,5,10 --no-plot --json > log-fig4_5-first.json 2> log-fig4_5-first.err
 \$B study run \$S/protocol_check.toml --jobs $jobs --out out --ledger \$L --no-plot --json > log-protocol_check.json 2> log-protocol_check.err
-for s in $rest; do
-  \$B study run \$S/\$s.toml --jobs $jobs --out out --ledger \$L --no-plot --json > log-\$s.json 2> log-\$s.err
+for e in $rest; do
+  s=\${e%%:*}; only=(); log=\$s
+  if [ "\$e" != "\$s" ]; then only=(--only "\${e#*:}"); log=\$s-\$(echo "\${e#*:}" | tr -c 'A-Za-z0-9._\n-' '_'); fi
+  \$B study run \$S/\$s.toml --jobs $jobs --out out --ledger \$L "\${only[@]}" --no-plot --json > log-\$log.json 2> log-\$log.err
 done
 RUN
   chmod +x "$camp/run.sh"

@@ -129,13 +129,15 @@ nlohmann::json value_of(const std::string& text) {
   if (text == "true" || text == "false") return text == "true";
   return text;
 }
-}  // namespace
 
-nlohmann::json make_record(const StudySpec& spec, const RunPoint& run, const std::string& run_file, const std::string& hash,
-                           const std::string& base_run, const std::string& base_hash) {
-  const H5Reader r(run_file);
-  nlohmann::json rec{{"schema", kRecordSchema}, {"study", spec.name}, {"run_id", run.id}, {"point", run.point},
-                     {"realisation", run.realisation}, {"param_hash", hash}};
+// What names the run within its study: the study, run, point, realisation, swept values, overrides and protocol.
+void set_identity(nlohmann::json& rec, const StudySpec& spec, const RunPoint& run, const std::string& base_run,
+                  const std::string& base_hash) {
+  rec["schema"] = kRecordSchema;
+  rec["study"] = spec.name;
+  rec["run_id"] = run.id;
+  rec["point"] = run.point;
+  rec["realisation"] = run.realisation;
   nlohmann::json swept = nlohmann::json::object(), over = nlohmann::json::object();
   for (const auto& [k, v] : run.overrides) over[k] = value_of(v);
   for (const auto& [k, vals] : spec.sweep) swept[k] = over.contains(k) ? over[k] : nullptr;
@@ -143,10 +145,27 @@ nlohmann::json make_record(const StudySpec& spec, const RunPoint& run, const std
     for (const auto& [k, vals] : sw) swept[k] = over.contains(k) ? over[k] : nullptr;
   rec["swept"] = swept;
   rec["overrides"] = over;
-  rec["seed"] = r.attr_int("/parameters", "sim.seed");
   rec["protocol"] = base_run.empty() ? nlohmann::json{{"kind", "grown"}}
                                      : nlohmann::json{{"kind", "continued"}, {"base_run", base_run}, {"base_hash", base_hash}};
   if (run.is_base) rec["protocol"]["base_of_realisation"] = run.realisation;
+}
+}  // namespace
+
+nlohmann::json shared_record(const StudySpec& spec, const RunPoint& run, const nlohmann::json& other, const std::string& base_run,
+                             const std::string& base_hash) {
+  nlohmann::json rec = other;
+  set_identity(rec, spec, run, base_run, base_hash);
+  rec["shared_from"] = other.value("study", std::string("?")) + "/" + other.value("run_id", std::string("?"));
+  return rec;
+}
+
+nlohmann::json make_record(const StudySpec& spec, const RunPoint& run, const std::string& run_file, const std::string& hash,
+                           const std::string& base_run, const std::string& base_hash) {
+  const H5Reader r(run_file);
+  nlohmann::json rec;
+  set_identity(rec, spec, run, base_run, base_hash);
+  rec["param_hash"] = hash;
+  rec["seed"] = r.attr_int("/parameters", "sim.seed");
   nlohmann::json prov;
   for (const char* k : {"git_commit", "build_type", "build_flags", "compiler", "vector_isa", "simd_target", "command_line", "cpu_model", "magpile_version", "created_utc"})
     prov[k] = r.has_attr("/", k) ? nlohmann::json(r.attr_string("/", k)) : nlohmann::json(nullptr);

@@ -54,6 +54,11 @@ class Ledger {
 nlohmann::json make_record(const StudySpec& spec, const RunPoint& run, const std::string& run_file, const std::string& hash,
                            const std::string& base_run, const std::string& base_hash);
 
+// This study's record of a run that is another study's (`[study] reuse`): the other's record under this
+// study's identity (run id, point, swept values, protocol), with shared_from = "<study>/<run id>".
+nlohmann::json shared_record(const StudySpec& spec, const RunPoint& run, const nlohmann::json& other, const std::string& base_run,
+                             const std::string& base_hash);
+
 // The parameter hash a run file records (its /parameters@json), with base_hash for a continued run.
 std::string file_hash(const std::string& run_file, const std::string& base_hash = "");
 

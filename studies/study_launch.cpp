@@ -231,6 +231,7 @@ class StudyLaunch {
   }
 
   void plan() {
+    find_shared_bases();
     for (const auto& [key, values] : opts_.only)
       if (std::none_of(runs_.begin(), runs_.end(), [&](const RunPoint& r) {
             return !r.is_base && std::any_of(r.overrides.begin(), r.overrides.end(), [&](const auto& kv) { return kv.first == key; });
@@ -260,10 +261,66 @@ class StudyLaunch {
       if (!mine) continue;
       if (fs::exists(dir_ / (r.id + ".h5"))) ++skipped_;
       else if (use_ledger_ && ledger_->find(spec_.name, r.id) && !bases_needed.count(r.id)) in_ledger_.push_back(r.id);
-      else if (const auto src = reusable_run(spec_, r, opts_.fast, opts_.out_dir)) {
-        link_run(*src, (dir_ / (r.id + ".h5")).string());
-        reused_.push_back(r.id + " <- " + *src);
-      } else (grows ? first_ : todo_).push_back(i);
+      else if (const auto src = reusable_run(spec_, r, opts_.fast, opts_.out_dir, values_, shared_bases_)) link_shared(r, *src);
+      else if (!bases_needed.count(r.id) && share_record(r)) continue;
+      else (grows ? first_ : todo_).push_back(i);
+    }
+  }
+
+  // The base piles that are another study's (named in [study] reuse): their points may be that study's too.
+  void find_shared_bases() {
+    if (spec_.reuse.empty()) return;
+    if (opts_.resolve)
+      values_ = [this](const std::string& preset, const std::vector<std::pair<std::string, std::string>>& sets) {
+        std::string key = preset;
+        for (const auto& [k, v] : sets) key += "\n" + k + "=" + v;
+        auto it = values_cache_.find(key);
+        if (it == values_cache_.end()) it = values_cache_.emplace(key, parameter_values(opts_.resolve(preset, sets))).first;
+        return it->second;
+      };
+    for (const auto& r : runs_) {
+      if (!r.is_base) continue;
+      const auto src = reusable_run(spec_, r, opts_.fast, opts_.out_dir, values_, {});
+      const fs::path own = dir_ / (r.id + ".h5");
+      // A base pile this study grew itself is its own, even where another study grew the same one.
+      if (src && (!fs::exists(own) || fs::equivalent(own, src->file))) shared_bases_[r.id] = *src;
+    }
+  }
+
+  // A shared run whose file is not here (made on another machine) but whose record is: the record is this
+  // study's too, when it holds the same parameters (same_parameters: it may predate a parameter added since)
+  // and continues the same pile. Only for a run no other run here continues (a base pile is needed as a file).
+  bool share_record(const RunPoint& r) {
+    if (!use_ledger_ || !values_) return false;
+    const auto same = same_run_in(spec_, r, opts_.fast, values_, shared_bases_, opts_.out_dir);
+    if (!same) return false;
+    const auto other = ledger_->find(same->study, same->run_id);
+    if (!other || !other->contains("parameters") || !same_parameters((*other)["parameters"], values_(spec_.preset, r.overrides), r.overrides))
+      return false;
+    const auto [bid, bh] = base_of(r);
+    const auto& protocol = other->value("protocol", nlohmann::json::object());
+    if (protocol.value("base_hash", std::string()) != bh) return false;
+    if (ledger_->append(shared_record(spec_, r, *other, bid, bh))) recorded_.push_back(r.id);
+    reused_.push_back(r.id + " <- " + same->study + "/" + same->run_id + " (its record)");
+    return true;
+  }
+
+  // A shared run appears here as a link to the other study's file, and in the ledger as this study's record
+  // of that run, saying whose it is (shared_from).
+  void link_shared(const RunPoint& r, const SharedRun& src) {
+    const fs::path f = dir_ / (r.id + ".h5");
+    link_run(src.file, f.string());
+    reused_.push_back(r.id + " <- " + src.study + "/" + src.run_id);
+    if (!use_ledger_ || ledger_->find(spec_.name, r.id)) return;
+    const auto [bid, bh] = base_of(r);
+    try {
+      // The other study's record where it has one (the ledger's hash of that run, which the runs continuing it carry).
+      const auto other = ledger_->find(src.study, src.run_id);
+      auto rec = other ? shared_record(spec_, r, *other, bid, bh) : make_record(spec_, r, f.string(), file_hash(f.string(), bh), bid, bh);
+      rec["shared_from"] = src.study + "/" + src.run_id;
+      if (ledger_->append(rec)) recorded_.push_back(r.id);
+    } catch (const InputError& e) {  // a file without what a record needs (made by an older magpile): said, not fatal
+      not_recorded_.push_back(r.id + ": " + e.what());
     }
   }
 
@@ -364,6 +421,7 @@ class StudyLaunch {
                        {"not_selected", not_selected_}, {"in_ledger", in_ledger_}, {"recorded", recorded_},
                        {"ledger", use_ledger_ ? ledger_->dir().string() : std::string()}, {"reused", reused_},
                        {"resumed", resumed_}, {"failed", failed_}};
+    if (!not_recorded_.empty()) out["not_recorded"] = not_recorded_;
     if (mpi_.active) out["mpi"] = {{"rank", mpi_.rank}, {"size", mpi_.size}};
     if (mpi_.rank == 0) {
       try {
@@ -398,12 +456,15 @@ class StudyLaunch {
   std::optional<InitialPile> initial_;
   std::string initial_hash_;
   std::map<std::string, std::string> hashes_;
+  ParameterValues values_;
+  std::map<std::string, nlohmann::json> values_cache_;
+  std::map<std::string, SharedRun> shared_bases_;
   bool use_ledger_ = false;
   std::optional<Ledger> ledger_;
   // The plan: runs to make first (piles others continue), then the rest; what is left alone and why.
   std::vector<std::size_t> first_, todo_;
   std::size_t skipped_ = 0, not_selected_ = 0, done_ = 0;
-  std::vector<std::string> in_ledger_, recorded_, reused_, resumed_, failed_;
+  std::vector<std::string> in_ledger_, recorded_, reused_, resumed_, failed_, not_recorded_;
   Progress* progress_ = nullptr;
 };
 

@@ -413,28 +413,47 @@ bool records_run(const std::string& file, const RunPoint& run, const std::string
   }
 }
 
-std::optional<std::string> reusable_run(const StudySpec& s, const RunPoint& run, bool fast, const std::string& out_dir) {
-  // A continued run also depends on the pile it starts from: only runs grown from empty are shared.
-  auto continues = [fast](const StudySpec& x) { return x.has_base || !(fast && x.fast_initial_given ? x.fast_initial : x.initial).empty(); };
-  if (continues(s) && !run.is_base) return std::nullopt;
+std::optional<SharedRun> same_run_in(const StudySpec& s, const RunPoint& run, bool fast, const ParameterValues& values,
+                                     const std::map<std::string, SharedRun>& shared_bases, const std::string& out_dir) {
+  // A run that starts from a named initial pile or a shipped pile file is not shared; a point continuing a
+  // base pile is, when its base pile is shared with the other study's and the other run continues that one.
+  auto has_initial = [fast](const StudySpec& x) { return !(fast && x.fast_initial_given ? x.fast_initial : x.initial).empty(); };
+  if (has_initial(s) || !run.initial_file.empty()) return std::nullopt;
+  const SharedRun* base = nullptr;
+  if (!run.base_id.empty()) {
+    const auto it = shared_bases.find(run.base_id);
+    if (it == shared_bases.end()) return std::nullopt;
+    base = &it->second;
+  }
+  const nlohmann::json want = values ? values(s.preset, run.overrides) : nlohmann::json();
+  auto same_overrides = [&](const RunPoint& r) {
+    return r.overrides.size() == run.overrides.size() &&
+           std::all_of(run.overrides.begin(), run.overrides.end(), [&](const auto& kv) {
+             return std::any_of(r.overrides.begin(), r.overrides.end(),
+                                [&](const auto& ov) { return ov.first == kv.first && same_value(ov.second, kv.second); });
+           });
+  };
   for (const auto& name : s.reuse) {
     const auto other_path = std::filesystem::path(s.path).parent_path() / (name + ".toml");
     if (!std::filesystem::exists(other_path))
       throw InputError("study file '" + s.path + "': [study] reuse = '" + name + "': no study file " + other_path.string());
     const StudySpec o = load_study(other_path.string());
-    if (o.command != s.command || o.preset != s.preset || (continues(o) && !run.is_base)) continue;
+    if (o.command != s.command || o.preset != s.preset || has_initial(o) || (base && base->study != o.name)) continue;
     for (const auto& r : expand(o, fast)) {
-      if (r.id != run.id || r.overrides.size() != run.overrides.size()) continue;
-      const bool same = std::all_of(run.overrides.begin(), run.overrides.end(), [&](const auto& kv) {
-        return std::any_of(r.overrides.begin(), r.overrides.end(),
-                           [&](const auto& ov) { return ov.first == kv.first && same_value(ov.second, kv.second); });
-      });
-      if (!same) continue;
+      if (!r.initial_file.empty() || (base ? r.base_id != base->run_id : !r.base_id.empty())) continue;
+      if (values ? values(o.preset, r.overrides) != want : !same_overrides(r)) continue;
       const auto f = std::filesystem::path(out_dir) / (o.name + (fast ? "-fast" : "")) / (r.id + ".h5");
-      if (std::filesystem::is_regular_file(f) && records_run(f.string(), run, "dem.run")) return f.string();
+      return SharedRun{o.name, r.id, f.string()};
     }
   }
   return std::nullopt;
+}
+
+std::optional<SharedRun> reusable_run(const StudySpec& s, const RunPoint& run, bool fast, const std::string& out_dir,
+                                      const ParameterValues& values, const std::map<std::string, SharedRun>& shared_bases) {
+  auto same = same_run_in(s, run, fast, values, shared_bases, out_dir);
+  if (!same || !std::filesystem::is_regular_file(same->file) || !records_run(same->file, run, "dem.run")) return std::nullopt;
+  return same;
 }
 
 }  // namespace magpile::studies

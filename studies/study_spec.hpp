@@ -11,10 +11,12 @@
 //               With it the R > 0 runs continue from one grown R = 0 pile instead of each growing from
 //               empty, which saves the growth time of every run. Needs command = ["dem", "run"].
 //             reuse = ["<study>", ...]: other studies (files beside this one) whose completed runs this one
-//               shares: a run with the same id, command, preset and overrides (same [set] and sweep point),
-//               whose file exists in that study's output folder and records those overrides in /parameters,
-//               is hard-linked into this study's folder instead of being run again (fig4_13's runs are
-//               fig4_5's at R = 0, 1, 2, 5, 10).
+//               shares: a run with the same command, preset and resolved parameters (the ids may differ),
+//               that starts from the same pile (grown from empty, or continuing a base pile that is itself
+//               shared with that study's), whose file exists in that study's output folder and records the
+//               run's overrides in /parameters, is hard-linked into this study's folder instead of being run
+//               again (fig4_13's runs are fig4_5's at R = 0, 1, 2, 5, 10; fig4_6_9's Hertz, viscous,
+//               e = 0.95, mu = 0.5 column is fig4_5's realisations 0 and 1).
 //   [set]     "key" = value              parameters for every run
 //   [sweep]   "key" = [v1, v2, ...]      one run per combination
 //   [[sweeps]] several such tables: the runs are the union of their products (e.g. Figs 4.6-4.9)
@@ -38,11 +40,14 @@
 //   [compare] "<column>" = {slope = 0.5, tolerance = 0.2, x_min = 2}  thesis numbers and tolerances
 //   [plot]    x_label, y_label, reference_x = [...], reference_y = [...] (the thesis's points to overlay)
 #pragma once
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 namespace magpile::studies {
 
@@ -113,8 +118,24 @@ bool same_value(const std::string& a, const std::string& b);
 
 bool records_run(const std::string& file, const RunPoint& run, const std::string& kind);
 
-// The completed run of a study named in [study] reuse that is this run (same id, command, preset and
-// overrides; its file records the overrides), or nothing. InputError if a named study has no file.
-std::optional<std::string> reusable_run(const StudySpec& s, const RunPoint& run, bool fast, const std::string& out_dir);
+// A run of another study that is the same run as one of this study's.
+struct SharedRun {
+  std::string study, run_id, file;
+};
+// Resolves a run's overrides to its full parameter values ({key: value}); empty: runs are the same when
+// their override sets are.
+using ParameterValues = std::function<nlohmann::json(const std::string& preset, const std::vector<std::pair<std::string, std::string>>& sets)>;
+// The completed run of a study named in [study] reuse that is this run, or nothing: the same command and
+// preset, the same parameters (resolved by `values`, else the same overrides), the same start (grown from
+// empty, or continuing the other study's pile that this run's base pile is shared with: shared_bases maps
+// this study's base ids to those runs), and a file that records the run's overrides. InputError if a named
+// study has no file.
+// The run of a study named in [study] reuse that is this run by the rule above, made or not (file: where
+// its file would be). Several matching runs: the first.
+std::optional<SharedRun> same_run_in(const StudySpec& s, const RunPoint& run, bool fast, const ParameterValues& values,
+                                     const std::map<std::string, SharedRun>& shared_bases, const std::string& out_dir);
+std::optional<SharedRun> reusable_run(const StudySpec& s, const RunPoint& run, bool fast, const std::string& out_dir,
+                                      const ParameterValues& values = {},
+                                      const std::map<std::string, SharedRun>& shared_bases = {});
 
 }  // namespace magpile::studies

@@ -7,11 +7,13 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <csignal>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "core/errors.hpp"
@@ -184,7 +186,7 @@ TEST_CASE("study reuse: a run completed by another study with the same parameter
   REQUIRE(runs.size() == 2);
   CHECK_FALSE(studies::reusable_run(b, runs[0], false, out.string()));  // a has not run yet
   const std::string made = pile("a", "magnet.R_0", 0.0, 0.5);
-  CHECK(studies::reusable_run(b, runs[0], false, out.string()) == made);  // 0.5 and 5e-1 are the same number
+  CHECK(studies::reusable_run(b, runs[0], false, out.string())->file == made);  // 0.5 and 5e-1 are the same number
   CHECK_FALSE(studies::reusable_run(b, runs[1], false, out.string()));   // R = 2 is not a run of a
   CHECK_FALSE(studies::reusable_run(b, runs[0], true, out.string()));    // the fast mode looks in a-fast
 
@@ -213,6 +215,69 @@ TEST_CASE("study reuse: a run completed by another study with the same parameter
   INFO(err);
   REQUIRE(rc == 0);
   CHECK(fs::equivalent(out / "b" / "magnet.R_0.h5", out / "a" / "magnet.R_0.h5"));
+  fs::remove_all(dir);
+}
+
+// The parameters a run resolves to, as `magpile` resolves them: the preset's defaults under the overrides.
+nlohmann::json resolved(const std::string& /*preset*/, const std::vector<std::pair<std::string, std::string>>& sets) {
+  nlohmann::json v{{"contact.normal", "hertz"}, {"magnet.R", 0.0}, {"time.duration", 1.0}, {"sim.seed", 1.0}};
+  for (const auto& [k, x] : sets) v[k] = k == "contact.normal" ? nlohmann::json(x) : nlohmann::json(std::stod(x));
+  return v;
+}
+
+TEST_CASE("study reuse: a base pile and the points continuing it are shared by their parameters, not their ids", "[study]") {
+  const fs::path dir = scratch();
+  const fs::path out = dir / "out";
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / (name + ".toml")) << "[study]\nname = \"" << name << "\"\ncommand = [\"dem\", \"run\"]\nrealisations = 1\n" << text;
+    return studies::load_study((dir / (name + ".toml")).string());
+  };
+  // p: one base pile grown at R = 0, continued at R = 0 and 2 (fig4_5's shape). q: a base pile per contact law
+  // (fig4_6_9's shape): its Hertz base pile and points are p's under other ids.
+  const auto p = write("p", "[base]\nset = { \"time.duration\" = 3.0 }\n[sweep]\n\"magnet.R\" = [0, 2]\n");
+  const auto q = write("q", "reuse = [\"p\"]\n[base]\nper = [\"contact.normal\"]\nset = { \"time.duration\" = 3.0 }\n"
+                            "[sweep]\n\"contact.normal\" = [\"hertz\", \"linear\"]\n\"magnet.R\" = [2]\n");
+  auto pile = [&](const std::string& id, const nlohmann::json& values) {
+    fs::create_directories(out / "p");
+    const fs::path f = out / "p" / (id + ".h5");
+    H5Writer w(f.string(), "dem.run", nullptr);
+    w.group("/parameters");
+    for (const auto& [k, v] : values.items())
+      if (v.is_string()) w.attr("/parameters", k, v.get<std::string>());
+      else w.attr("/parameters", k, v.get<double>());
+    w.dataset("/final/x", {1e-3}, "m", "x");
+    w.commit();
+    return f.string();
+  };
+  const auto prun = studies::expand(p, false), qrun = studies::expand(q, false);
+  auto find = [](const std::vector<studies::RunPoint>& rs, const std::string& id) {
+    return *std::find_if(rs.begin(), rs.end(), [&](const auto& r) { return r.id == id; });
+  };
+  const auto pbase = find(prun, "base.r0"), p2 = find(prun, "magnet.R_2.r0");
+  const auto qhertz = find(qrun, "base_contact.normal_hertz.r0"), qlinear = find(qrun, "base_contact.normal_linear.r0");
+  const auto q2 = find(qrun, "contact.normal_hertz_magnet.R_2.r0"), q2lin = find(qrun, "contact.normal_linear_magnet.R_2.r0");
+  const std::string base_file = pile("base.r0", resolved("", pbase.overrides)), point_file = pile("magnet.R_2.r0", resolved("", p2.overrides));
+
+  // The Hertz base pile is p's (Hertz is the default p leaves unset); the linear one is no run of p.
+  const auto shared = studies::reusable_run(q, qhertz, false, out.string(), resolved);
+  REQUIRE(shared);
+  CHECK(shared->study == "p");
+  CHECK(shared->run_id == "base.r0");
+  CHECK(shared->file == base_file);
+  CHECK_FALSE(studies::reusable_run(q, qlinear, false, out.string(), resolved));
+  // Without the resolved parameters only equal override sets are the same run: q names contact.normal, p does not.
+  CHECK_FALSE(studies::reusable_run(q, qhertz, false, out.string()));
+  // A point is shared only where its base pile is: it continues that pile.
+  CHECK_FALSE(studies::reusable_run(q, q2, false, out.string(), resolved));
+  const std::map<std::string, studies::SharedRun> bases{{qhertz.id, studies::SharedRun(*shared)}};
+  const auto point = studies::reusable_run(q, q2, false, out.string(), resolved, bases);
+  REQUIRE(point);
+  CHECK(point->file == point_file);
+  CHECK_FALSE(studies::reusable_run(q, q2lin, false, out.string(), resolved, bases));
+  // A base pile shared with another of p's runs (here its R = 2 point, which is no base) does not make q's
+  // point p's.
+  const std::map<std::string, studies::SharedRun> wrong{{qhertz.id, studies::SharedRun{"p", "magnet.R_0.r0", base_file}}};
+  CHECK_FALSE(studies::reusable_run(q, q2, false, out.string(), resolved, wrong));
   fs::remove_all(dir);
 }
 
