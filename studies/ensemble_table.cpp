@@ -166,7 +166,7 @@ nlohmann::json ensemble_table(const StudySpec& spec, const std::vector<nlohmann:
     fits.push_back(f);
   }
   return {{"study", spec.name}, {"title", spec.title}, {"reproduces", spec.reproduces}, {"x", xkey},
-          {"records", records.size()}, {"points", points}, {"fits", fits}};
+          {"records", records.size()}, {"points", points}, {"fits", fits}, {"contrasts", contrast_results(spec.contrasts, records)}};
 }
 
 std::string ensemble_markdown(const nlohmann::json& t) {
@@ -206,6 +206,7 @@ std::string ensemble_markdown(const nlohmann::json& t) {
          << f["verdict"].get<std::string>() << " |\n";
     }
   }
+  if (t.contains("contrasts") && !t["contrasts"].empty()) md << "\n" << contrast_markdown(t["contrasts"]);
   return md.str();
 }
 

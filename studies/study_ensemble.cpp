@@ -26,6 +26,7 @@ void ensemble_part(const StudySpec& spec, const RunnerOptions& opts, const fs::p
   out["ensemble"] = et;
   out["ensemble_table"] = ensemble_markdown(et);
   for (const auto& f : et["fits"]) verdicts.push_back(f);
+  for (const auto& c : et["contrasts"]) verdicts.push_back(c);
   out["comparisons"] = verdicts;
   if (!spec.campaign.empty()) {
     StudySpec campaign;

@@ -102,11 +102,11 @@ StudySpec load_study(const std::string& path) {
     os << "study file '" << path << "' line " << e.source().begin.line << ": " << e.description();
     throw InputError(os.str());
   }
-  static const std::vector<std::string> known = {"study", "set", "sweep", "sweeps", "fast", "base", "aggregate", "compare", "plot"};
+  static const std::vector<std::string> known = {"study", "set", "sweep", "sweeps", "fast", "base", "aggregate", "compare", "contrast", "plot"};
   for (const auto& [k, v] : t)
     if (std::find(known.begin(), known.end(), std::string(k.str())) == known.end())
       throw InputError("study file '" + path + "': unknown section '" + std::string(k.str()) +
-                       "'; valid: study, set, sweep, sweeps, fast, base, aggregate, compare, plot");
+                       "'; valid: study, set, sweep, sweeps, fast, base, aggregate, compare, contrast, plot");
   StudySpec s;
   s.path = path;
   const auto* st = t["study"].as_table();
@@ -226,6 +226,7 @@ StudySpec load_study(const std::string& path) {
     }
   if (const auto* p = t["plot"].as_table())
     for (const auto& [k, v] : *p) s.plot[std::string(k.str())] = node_text(v, path + ": plot");
+  s.contrasts = read_contrasts(path);
   return s;
 }
 

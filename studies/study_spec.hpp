@@ -38,6 +38,7 @@
 //   [aggregate] x = "magnet.R", columns = ["/repose@alpha_mean_deg", "/series/roughness_d:mean", ...]
 //             (group@attribute, a dataset's first element, or dataset:mean, the mean of its finite values)
 //   [compare] "<column>" = {slope = 0.5, tolerance = 0.2, x_min = 2}  thesis numbers and tolerances
+//   [contrast.<name>] one model choice against another across the sweeps (studies/contrast.hpp)
 //   [plot]    x_label, y_label, reference_x = [...], reference_y = [...] (the thesis's points to overlay)
 #pragma once
 #include <functional>
@@ -48,6 +49,8 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "studies/contrast.hpp"
 
 namespace magpile::studies {
 
@@ -82,6 +85,7 @@ struct StudySpec {
   std::string x;                      // parameter key on the x axis of the summary
   std::vector<std::string> columns;   // values read from each run file
   std::vector<Comparison> compare;
+  std::vector<Contrast> contrasts;  // [contrast.*]: studies/contrast.hpp
   std::map<std::string, std::string> plot;  // labels and reference series, passed to the plotter as text
 };
 

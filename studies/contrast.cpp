@@ -1,0 +1,227 @@
+#include "studies/contrast.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+#include "core/errors.hpp"
+#include "slipmodel/ensemble.hpp"
+#include "studies/ensemble_table.hpp"
+
+namespace magpile::studies {
+
+namespace {
+
+nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+std::string text_of(const toml::node& n) {
+  if (auto s = n.value<std::string>()) return *s;
+  if (auto d = n.value<double>()) {  // the shortest text that reads back as the same number: 0.1, not 0.10000000000000001
+    char b[32];
+    const auto r = std::to_chars(b, b + sizeof b, *d);
+    return std::string(b, r.ptr);
+  }
+  if (auto b = n.value<bool>()) return *b ? "true" : "false";
+  return "";
+}
+
+// A swept value in a record (a number or a text) is the selector's value.
+bool matches(const nlohmann::json& swept, const std::vector<std::pair<std::string, std::string>>& sel) {
+  for (const auto& [k, v] : sel) {
+    if (!swept.contains(k)) return false;
+    const auto& x = swept[k];
+    if (x.is_number()) {
+      char* end = nullptr;
+      const double want = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || std::abs(x.get<double>() - want) > 1e-12 * std::max(1.0, std::abs(want))) return false;
+    } else if (!x.is_string() || x.get<std::string>() != v) {
+      return false;
+    }
+  }
+  return true;
+}
+
+double number(const nlohmann::json& o, const std::string& key) {
+  return o.contains(key) && o[key].is_number() ? o[key].get<double>() : NAN;
+}
+
+// per value -> (values, within-run errors) of the runs one side selects.
+using Side = std::map<double, std::pair<std::vector<double>, std::vector<double>>>;
+
+Side side_of(const Contrast& c, const std::vector<std::pair<std::string, std::string>>& sel, const std::vector<nlohmann::json>& records) {
+  Side s;
+  // The record's within-run error of the observable: "a|b" is a where the record has it, else b.
+  std::string within;
+  for (const auto& col : ensemble_columns())
+    if (c.observable == col.name) within = col.within_err;
+  auto within_of = [&](const nlohmann::json& o) {
+    for (std::size_t i = 0; i <= within.size() && !within.empty();) {
+      const std::size_t j = std::min(within.find('|', i), within.size());
+      const double e = number(o, within.substr(i, j - i));
+      if (std::isfinite(e)) return e;
+      i = j + 1;
+    }
+    return double(NAN);
+  };
+  for (const auto& r : records) {
+    const std::string point = r.value("point", std::string());
+    if (point == "base" || point.starts_with("base_") || !r.contains("swept") || !matches(r["swept"], sel)) continue;
+    double at = 0;
+    if (!c.per.empty()) {
+      if (!r["swept"].contains(c.per) || !r["swept"][c.per].is_number()) continue;
+      at = r["swept"][c.per].get<double>();
+    }
+    const auto& o = r["observables"];
+    s[at].first.push_back(number(o, c.observable));
+    s[at].second.push_back(within_of(o));
+  }
+  return s;
+}
+
+std::string label(const std::vector<std::pair<std::string, std::string>>& sel) {
+  std::string t;
+  for (const auto& [k, v] : sel) t += (t.empty() ? "" : ", ") + k + " = " + v;
+  return t;
+}
+
+}  // namespace
+
+std::vector<Contrast> read_contrasts(const std::string& study_path) {
+  toml::table t;
+  try {
+    t = toml::parse_file(study_path);
+  } catch (const toml::parse_error&) {
+    return {};  // load_study reports the file's syntax errors
+  }
+  std::vector<Contrast> out;
+  const auto* all = t["contrast"].as_table();
+  if (!all) return out;
+  for (const auto& [name, node] : *all) {
+    const std::string where = "study file '" + study_path + "': [contrast." + std::string(name.str()) + "]";
+    const auto* e = node.as_table();
+    if (!e) throw InputError(where + " must be a table");
+    static const std::vector<std::string> valid{"figure", "claim", "observable", "a", "b", "per", "thesis", "tolerance"};
+    for (const auto& [k, v] : *e)
+      if (std::find(valid.begin(), valid.end(), std::string(k.str())) == valid.end())
+        throw InputError(where + ": unknown key '" + std::string(k.str()) + "'; valid: figure, claim, observable, a, b, per, thesis, tolerance");
+    Contrast c;
+    c.name = std::string(name.str());
+    c.figure = (*e)["figure"].value_or(std::string());
+    c.claim = (*e)["claim"].value_or(std::string());
+    c.observable = (*e)["observable"].value_or(std::string("alpha_r_deg"));
+    c.per = (*e)["per"].value_or(std::string());
+    if (std::none_of(ensemble_columns().begin(), ensemble_columns().end(), [&](const auto& col) { return c.observable == col.name; })) {
+      std::string list;
+      for (const auto& col : ensemble_columns()) list += (list.empty() ? "" : ", ") + std::string(col.name);
+      throw InputError(where + ": observable = '" + c.observable + "' is not a ledger observable; valid: " + list);
+    }
+    auto selector = [&](const char* key) {
+      std::vector<std::pair<std::string, std::string>> sel;
+      if (const auto* s = (*e)[key].as_table())
+        for (const auto& [k, v] : *s) sel.emplace_back(std::string(k.str()), text_of(v));
+      else if (e->contains(key))
+        throw InputError(where + ": " + key + " must be a table of swept values, e.g. { \"contact.normal\" = \"hertz\" }");
+      return sel;
+    };
+    c.a = selector("a");
+    c.b = selector("b");
+    if (c.a.empty()) throw InputError(where + ": a = { ... } (the swept values of the runs it is about) is required");
+    if (!e->contains("thesis") || !e->contains("tolerance")) throw InputError(where + ": thesis = ... and tolerance = ... are required");
+    c.thesis = (*e)["thesis"].value_or(0.0);
+    c.tolerance = (*e)["tolerance"].value_or(-1.0);
+    if (!(c.tolerance >= 0)) throw InputError(where + ": tolerance must be >= 0, got " + std::to_string(c.tolerance));
+    out.push_back(c);
+  }
+  // In the order of the thesis's figures (a TOML table has no order of its own).
+  std::stable_sort(out.begin(), out.end(), [](const Contrast& x, const Contrast& y) { return x.figure < y.figure; });
+  return out;
+}
+
+nlohmann::json contrast_results(const std::vector<Contrast>& contrasts, const std::vector<nlohmann::json>& records) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& c : contrasts) {
+    const Side a = side_of(c, c.a, records), b = side_of(c, c.b, records);
+    nlohmann::json groups = nlohmann::json::array();
+    double sw = 0, swd = 0;
+    std::vector<std::pair<double, double>> d;  // difference, error
+    std::size_t n_min = 0;
+    bool first = true;
+    for (const auto& [at, va] : a) {
+      const auto sa = slip::ensemble(va.first, va.second);
+      slip::EnsembleStat sb;
+      if (!c.b.empty()) {
+        const auto it = b.find(at);
+        if (it == b.end()) continue;
+        sb = slip::ensemble(it->second.first, it->second.second);
+      }
+      const double diff = c.b.empty() ? sa.mean : sa.mean - sb.mean;
+      const double err = c.b.empty() ? sa.sem : std::hypot(sa.sem, sb.sem);
+      nlohmann::json g{{"n_a", sa.n}, {"a", num(sa.mean)}, {"a_err", num(sa.sem)}, {"difference", num(diff)}, {"error", num(err)}};
+      if (!c.per.empty()) g["at"] = at;
+      if (!c.b.empty()) g.update({{"n_b", sb.n}, {"b", num(sb.mean)}, {"b_err", num(sb.sem)}});
+      groups.push_back(g);
+      if (!std::isfinite(diff) || !(err > 0)) continue;
+      const std::size_t n = c.b.empty() ? sa.n : std::min(sa.n, sb.n);
+      n_min = first ? n : std::min(n_min, n);
+      first = false;
+      d.emplace_back(diff, err);
+      sw += 1 / (err * err);
+      swd += diff / (err * err);
+    }
+    double value = NAN, error = NAN, chi2 = NAN;
+    if (sw > 0) {
+      value = swd / sw;
+      error = 1 / std::sqrt(sw);
+      if (d.size() >= 2) {
+        double s = 0;
+        for (const auto& [x, e] : d) s += (x - value) * (x - value) / (e * e);
+        chi2 = s / double(d.size() - 1);
+        error *= std::sqrt(std::max(1.0, chi2));
+      }
+    }
+    std::string verdict = slip::verdict(value, error, c.thesis, c.tolerance);
+    if (!d.empty() && n_min < 2) verdict = "inconclusive (one realisation: no pile-to-pile scatter)";
+    out.push_back({{"name", c.name}, {"figure", c.figure}, {"claim", c.claim}, {"observable", c.observable}, {"per", c.per},
+                   {"a", label(c.a)}, {"b", label(c.b)}, {"groups", groups}, {"value", num(value)}, {"error", num(error)},
+                   {"reduced_chi2", num(chi2)}, {"thesis", c.thesis}, {"tolerance", c.tolerance}, {"verdict", verdict}});
+  }
+  return out;
+}
+
+std::string contrast_markdown(const nlohmann::json& results) {
+  if (results.empty()) return "";
+  auto fmt = [](const nlohmann::json& v, int digits) {
+    if (!v.is_number()) return std::string("-");
+    char b[32];
+    std::snprintf(b, sizeof b, "%.*f", digits, v.get<double>());
+    return std::string(b);
+  };
+  std::ostringstream md;
+  md << "| figure | contrast | thesis says | at each point (n) | magpile | chi^2/dof | thesis | tolerance | verdict |\n"
+     << "|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& c : results) {
+    const std::string what = c["b"].get<std::string>().empty() ? c["observable"].get<std::string>() + " at " + c["a"].get<std::string>()
+                                                                : c["observable"].get<std::string>() + ": (" + c["a"].get<std::string>() +
+                                                                      ") - (" + c["b"].get<std::string>() + ")";
+    std::string each;
+    for (const auto& g : c["groups"]) {
+      std::string n = std::to_string(g["n_a"].get<std::size_t>());
+      if (g.contains("n_b")) n += "/" + std::to_string(g["n_b"].get<std::size_t>());
+      each += std::string(each.empty() ? "" : "; ") + (g.contains("at") ? c["per"].get<std::string>() + " = " + fmt(g["at"], 0) + ": " : "") +
+              fmt(g["difference"], 2) + " ± " + fmt(g["error"], 2) + " (" + n + ")";
+    }
+    md << "| " << c["figure"].get<std::string>() << " | " << what << " | " << c["claim"].get<std::string>() << " | "
+       << (each.empty() ? "no runs yet" : each) << " | " << fmt(c["value"], 2) << " ± " << fmt(c["error"], 2) << " | "
+       << fmt(c["reduced_chi2"], 2) << " | " << fmt(c["thesis"], 2) << " | " << fmt(c["tolerance"], 2) << " | "
+       << c["verdict"].get<std::string>() << " |\n";
+  }
+  return md.str();
+}
+
+}  // namespace magpile::studies

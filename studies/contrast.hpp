@@ -1,0 +1,45 @@
+// Contrasts between the sweeps of one study: how one model choice moves an observable, with the
+// realisations' errors and a three-valued verdict against what the thesis says of it (§4.2.5, Figs 4.6-4.9:
+// "Hertz above linear by a degree or two", "the friction model had no effect", "e had little effect",
+// "13 deg in the absence of friction").
+//
+//   [contrast.<name>]
+//   figure = "Fig 4.6"                          where the thesis shows it
+//   claim = "Hertz above linear by 1-2 deg"     the thesis's words, shown beside the verdict
+//   observable = "alpha_r_deg"                  a ledger observable (default alpha_r_deg)
+//   a = { "contact.normal" = "hertz" }          the swept values that select one side's runs
+//   b = { "contact.normal" = "linear" }         the other side (left out: the contrast is a against the thesis)
+//   per = "magnet.R"                            one difference per value of this swept key (optional)
+//   thesis = 1.5, tolerance = 1.0               the thesis's value of a - b (or of a) and the band
+//
+// At each value of `per` present on both sides the difference of the realisation means, with the error
+// sqrt(sem_a^2 + sem_b^2) (sems from the realisations' scatter, never below the within-run errors:
+// slipmodel/ensemble.hpp); the contrast is their weighted mean, its error scaled by sqrt(chi^2/dof) where
+// the points scatter more than their errors. The two sides are separate piles (a model change regrows the
+// base pile), so the difference is unpaired.
+#pragma once
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace magpile::studies {
+
+struct Contrast {
+  std::string name, figure, claim, observable = "alpha_r_deg", per;
+  std::vector<std::pair<std::string, std::string>> a, b;  // b empty: a level, not a difference
+  double thesis = 0, tolerance = 0;
+};
+
+// The [contrast.*] tables of a study file (none: empty). InputError naming the table and key for an
+// unknown key, a missing a, thesis or tolerance, or a negative tolerance.
+std::vector<Contrast> read_contrasts(const std::string& study_path);
+
+// Each contrast over the study's current records (base piles left out), in the order given.
+nlohmann::json contrast_results(const std::vector<Contrast>& contrasts, const std::vector<nlohmann::json>& records);
+
+// One markdown table row per contrast; empty text for none.
+std::string contrast_markdown(const nlohmann::json& results);
+
+}  // namespace magpile::studies

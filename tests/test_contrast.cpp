@@ -1,0 +1,114 @@
+// Contrasts between a study's sweeps (studies/contrast.hpp): the difference of realisation means per point,
+// their weighted mean with the scatter-scaled error, the level form, and the errors that name the table.
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "core/errors.hpp"
+#include "studies/contrast.hpp"
+
+using namespace magpile;
+namespace fs = std::filesystem;
+
+namespace {
+
+nlohmann::json record(const std::string& law, double R, double alpha, double within = 0.01, int realisation = 0) {
+  return {{"point", "contact.normal_" + law + "_magnet.R_" + std::to_string(int(R))},
+          {"realisation", realisation},
+          {"swept", {{"contact.normal", law}, {"magnet.R", R}}},
+          {"observables", {{"alpha_r_deg", alpha}, {"alpha_r_sem_deg", within}}}};
+}
+
+studies::Contrast hertz_linear(double thesis, double tolerance) {
+  studies::Contrast c;
+  c.name = "hertz_linear";
+  c.figure = "Fig 4.6";
+  c.a = {{"contact.normal", "hertz"}};
+  c.b = {{"contact.normal", "linear"}};
+  c.per = "magnet.R";
+  c.thesis = thesis;
+  c.tolerance = tolerance;
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("contrast: the difference of realisation means at each point and their weighted mean", "[contrast]") {
+  // Hertz 20 +- 0.1 and 22 +- 0.1 (two piles each) against linear 18.5 +- 0.1 and 20.5 +- 0.1: 1.5 at both R.
+  std::vector<nlohmann::json> recs{record("hertz", 0, 19.9, 0.01, 0), record("hertz", 0, 20.1, 0.01, 1),
+                                   record("linear", 0, 18.4, 0.01, 0), record("linear", 0, 18.6, 0.01, 1),
+                                   record("hertz", 5, 21.9, 0.01, 0), record("hertz", 5, 22.1, 0.01, 1),
+                                   record("linear", 5, 20.4, 0.01, 0), record("linear", 5, 20.6, 0.01, 1)};
+  // A base pile is no point of the sweep.
+  auto base = record("hertz", 0, 40.0);
+  base["point"] = "base_contact.normal_hertz";
+  recs.push_back(base);
+  const auto r = studies::contrast_results({hertz_linear(1.5, 1.0)}, recs)[0];
+  REQUIRE(r["groups"].size() == 2);
+  // Each side: mean of two, sem = sd / sqrt(2) = 0.1; the difference's error sqrt(2) * 0.1.
+  CHECK(r["groups"][0]["difference"].get<double>() == Approx(1.5).epsilon(1e-12));
+  CHECK(r["groups"][0]["error"].get<double>() == Approx(0.1 * std::sqrt(2.0)).epsilon(1e-9));
+  // Two equal differences with equal errors: the same value, the error over sqrt(2), chi^2 = 0 (no scaling).
+  CHECK(r["value"].get<double>() == Approx(1.5).epsilon(1e-12));
+  CHECK(r["error"].get<double>() == Approx(0.1).epsilon(1e-9));
+  CHECK(r["reduced_chi2"].get<double>() == Approx(0.0).margin(1e-12));
+  CHECK(r["verdict"] == "agrees");  // 1.5 +- 0.2 inside [0.5, 2.5]
+  CHECK(studies::contrast_results({hertz_linear(4.0, 1.0)}, recs)[0]["verdict"] == "differs");
+  CHECK(studies::contrast_results({hertz_linear(2.4, 1.0)}, recs)[0]["verdict"] == "inconclusive");  // 1.3-1.7 straddles 1.4
+
+  // Differences that scatter more than their errors: the error grows by sqrt(chi^2/dof).
+  recs[4] = record("hertz", 5, 22.9, 0.01, 0);
+  recs[5] = record("hertz", 5, 23.1, 0.01, 1);  // 2.5 at R = 5
+  const auto s = studies::contrast_results({hertz_linear(1.5, 1.0)}, recs)[0];
+  const double e = 0.1 * std::sqrt(2.0);
+  const double chi2 = 2 * (0.5 / e) * (0.5 / e);  // two points 0.5 either side of the mean 2.0, one dof
+  CHECK(s["value"].get<double>() == Approx(2.0).epsilon(1e-12));
+  CHECK(s["reduced_chi2"].get<double>() == Approx(chi2).epsilon(1e-9));
+  CHECK(s["error"].get<double>() == Approx(0.1 * std::sqrt(chi2)).epsilon(1e-9));
+}
+
+TEST_CASE("contrast: a level against the thesis, one realisation, and no runs", "[contrast]") {
+  studies::Contrast level;
+  level.a = {{"contact.normal", "linear"}};
+  level.thesis = 13.0;
+  level.tolerance = 1.0;
+  std::vector<nlohmann::json> recs{record("linear", 0, 12.9, 0.01, 0), record("linear", 0, 13.1, 0.01, 1)};
+  auto r = studies::contrast_results({level}, recs)[0];
+  CHECK(r["value"].get<double>() == Approx(13.0).epsilon(1e-12));
+  CHECK(r["verdict"] == "agrees");
+  // One pile: its within-run error alone says nothing of the scatter between piles.
+  r = studies::contrast_results({level}, {recs[0]})[0];
+  CHECK(r["verdict"].get<std::string>().starts_with("inconclusive (one realisation"));
+  r = studies::contrast_results({hertz_linear(1.5, 1.0)}, {})[0];
+  CHECK(r["groups"].empty());
+  CHECK(r["verdict"] == "no data");
+  CHECK(studies::contrast_markdown(studies::contrast_results({hertz_linear(1.5, 1.0)}, {})).find("no runs yet") != std::string::npos);
+}
+
+TEST_CASE("contrast: the study file's tables, and errors that name the table and key", "[contrast]") {
+  const fs::path f = fs::temp_directory_path() / ("magpile-test-contrast-" + std::to_string(::getpid()) + ".toml");
+  auto write = [&](const std::string& text) {
+    std::ofstream(f) << "[study]\nname = \"x\"\n" << text;
+    return f.string();
+  };
+  const auto cs = studies::read_contrasts(write("[contrast.b]\nfigure = \"Fig 4.9\"\na = { \"friction.mu\" = 0.0 }\nthesis = 13\ntolerance = 1\n"
+                                                "[contrast.a]\nfigure = \"Fig 4.8\"\na = { \"contact.e\" = 0.1 }\nb = { \"contact.e\" = 0.95 }\n"
+                                                "thesis = 0\ntolerance = 1\n"));
+  REQUIRE(cs.size() == 2);
+  CHECK(cs[0].figure == "Fig 4.8");  // in figure order
+  CHECK(cs[0].a[0].second == "0.1");  // the shortest text of the number
+  CHECK(cs[1].b.empty());
+  CHECK(cs[1].observable == "alpha_r_deg");
+  CHECK_THROWS_WITH(studies::read_contrasts(write("[contrast.c]\na = { \"x\" = 1 }\nthesis = 1\ntolerance = 1\nslope = 2\n")),
+                    Catch::Contains("[contrast.c]") && Catch::Contains("unknown key 'slope'"));
+  CHECK_THROWS_WITH(studies::read_contrasts(write("[contrast.c]\nthesis = 1\ntolerance = 1\n")), Catch::Contains("a = { ... }"));
+  CHECK_THROWS_WITH(studies::read_contrasts(write("[contrast.c]\na = { \"x\" = 1 }\nthesis = 1\ntolerance = -1\n")),
+                    Catch::Contains("tolerance must be >= 0"));
+  CHECK_THROWS_WITH(studies::read_contrasts(write("[contrast.c]\na = { \"x\" = 1 }\nobservable = \"alpha\"\nthesis = 1\ntolerance = 1\n")),
+                    Catch::Contains("observable = 'alpha'") && Catch::Contains("alpha_r_deg"));
+  fs::remove(f);
+}
