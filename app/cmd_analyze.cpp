@@ -12,6 +12,7 @@
 #include "app/decay_report.hpp"
 #include "core/errors.hpp"
 #include "core/h5.hpp"
+#include "coupling/avalanche_stats.hpp"
 #include "coupling/dem_run.hpp"
 #include "slipmodel/fit_profile.hpp"
 
@@ -129,46 +130,23 @@ void run(const Opts& o) {
   if (dem.kappa > 0) j["F_net_bulk_over_F_v"] = -dem.kappa;
   if (r.exists("/magnetic/F_total")) j["F_total_mean_over_F_v"] = finite_mean(r.doubles("/magnetic/F_total"));
   decay_lengths(dem, o, j);
-  // Events. The kinds are told apart by their numeric columns (docs/dem.md): a stop has a finite
-  // /events/depth, a start has no fourth data column (NaN), an insertion has the grain diameter there.
+  // Events over the whole run (coupling/avalanche_stats.hpp; the ledger's record takes alpha_r's window).
   const H5Reader& rr = r;
-  if (rr.exists("/events/time")) {
-    const auto t = rr.doubles("/events/time");
-    const auto data = rr.doubles("/events/data");
-    const auto depth = rr.doubles("/events/depth");
-    const auto dur = rr.doubles("/events/duration");
-    if (data.size() != 4 * t.size() || depth.size() != t.size() || dur.size() != t.size())
-      throw InputError(o.file + ": /events datasets of inconsistent length");
-    std::size_t n_ins = 0, n_start = 0;
-    std::vector<double> drop, reach, mass, length;
-    for (std::size_t k = 0; k < t.size(); ++k) {
-      const double* row = &data[4 * k];
-      if (std::isfinite(depth[k])) {
-        if (std::isfinite(row[0]) && std::isfinite(row[1])) drop.push_back(row[0] - row[1]);
-        reach.push_back(row[2]);
-        mass.push_back(row[3]);
-        length.push_back(dur[k]);
-      } else if (std::isnan(row[3])) {
-        ++n_start;
-      } else {
-        ++n_ins;
-      }
-    }
-    const double span = rr.exists("/series/time") ? [&] {
-      const auto ts = rr.doubles("/series/time");
-      return ts.size() > 1 ? ts.back() - ts.front() : 0.0;
-    }() : 0.0;
-    j["events"] = t.size();
-    j["insertions"] = n_ins;
-    j["avalanche_starts"] = n_start;
-    j["avalanches"] = reach.size();  // completed: start and stop
-    j["avalanches_per_s"] = span > 0 ? double(reach.size()) / span : NAN;
-    j["avalanche_alpha_drop_mean_deg"] = finite_mean(drop);
-    j["avalanche_alpha_drop_positive_fraction"] =
-        drop.empty() ? NAN : double(std::count_if(drop.begin(), drop.end(), [](double x) { return x > 0; })) / double(drop.size());
-    j["avalanche_depth_mean_d"] = finite_mean(reach);
-    j["avalanche_mass_mean_kg"] = finite_mean(mass);
-    j["avalanche_duration_mean_s"] = finite_mean(length);
+  if (rr.exists("/events/kind") && rr.exists("/series/time")) {
+    const auto ts = rr.doubles("/series/time");
+    const double grain_mass = dem.physics.density * M_PI * std::pow(dem.physics.d_mean, 3) / 6.0;
+    const auto a = ts.size() > 1 ? coupling::avalanche_stats_of_run(o.file, ts.front(), ts.back() + 1e-12, grain_mass)
+                                 : coupling::AvalancheStats{};
+    j["events"] = a.events;
+    j["insertions"] = a.insertions;
+    j["avalanche_starts"] = a.n;
+    j["avalanches"] = a.completed;  // completed: start and stop
+    j["avalanches_per_s"] = a.rate_hz;
+    j["avalanche_alpha_drop_mean_deg"] = a.drop_deg;
+    j["avalanche_alpha_drop_positive_fraction"] = a.drop_positive_fraction;
+    j["avalanche_depth_mean_d"] = a.depth_d;
+    j["avalanche_mass_mean_kg"] = a.mass_kg;
+    j["avalanche_duration_mean_s"] = a.duration_s;
   }
   j["steps"] = rr.attr_int("/summary", "steps");
   j["time_s"] = rr.attr_double("/summary", "time_s");

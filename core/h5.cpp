@@ -323,6 +323,26 @@ std::vector<std::int64_t> H5Reader::ints(const std::string& path, std::vector<st
   return read_all<std::int64_t>(*this, static_cast<hid_t>(file_), path, H5T_NATIVE_INT64, dims);
 }
 
+std::vector<std::string> H5Reader::strings(const std::string& path) const {
+  if (!exists(path)) throw InputError("file '" + path_ + "' has no dataset '" + path + "'");
+  Id ds(rcheck(H5Dopen2(static_cast<hid_t>(file_), path.c_str(), H5P_DEFAULT), path_, "cannot open dataset '" + path + "'"), H5Dclose);
+  Id space(rcheck(H5Dget_space(ds), path_, "no dataspace for '" + path + "'"), H5Sclose);
+  const hssize_t n = rcheck(H5Sget_simple_extent_npoints(space), path_, "no size for '" + path + "'");
+  // Variable-length strings, as dataset_strings writes them; the library allocates each, H5Dvlen_reclaim frees them.
+  Id type(rcheck(H5Tcopy(H5T_C_S1), path_, "H5Tcopy"), H5Tclose);
+  rcheck(H5Tset_size(type, H5T_VARIABLE), path_, "H5Tset_size");
+  {  // the file's character set (UTF-8 from dataset_strings): HDF5 converts no strings between sets
+    Id ftype(rcheck(H5Dget_type(ds), path_, "no type for '" + path + "'"), H5Tclose);
+    rcheck(H5Tset_cset(type, H5Tget_cset(ftype)), path_, "H5Tset_cset");
+  }
+  std::vector<char*> ptrs(static_cast<std::size_t>(n), nullptr);
+  if (n) rcheck(H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()), path_, "cannot read '" + path + "' as strings");
+  std::vector<std::string> out;
+  for (const char* p : ptrs) out.emplace_back(p ? p : "");
+  if (n) H5Dvlen_reclaim(type, space, H5P_DEFAULT, ptrs.data());
+  return out;
+}
+
 bool H5Reader::has_attr(const std::string& object, const std::string& name) const {
   if (object != "/" && !exists(object)) return false;
   Id o(rcheck(H5Oopen(static_cast<hid_t>(file_), object.c_str(), H5P_DEFAULT), path_, "cannot open '" + object + "'"), H5Oclose);

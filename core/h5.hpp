@@ -72,6 +72,7 @@ class H5Reader {
   bool exists(const std::string& path) const;
   std::vector<double> doubles(const std::string& path, std::vector<std::size_t>* dims = nullptr) const;
   std::vector<std::int64_t> ints(const std::string& path, std::vector<std::size_t>* dims = nullptr) const;
+  std::vector<std::string> strings(const std::string& path) const;  // a dataset written by dataset_strings
   std::string attr_string(const std::string& object, const std::string& name) const;
   double attr_double(const std::string& object, const std::string& name) const;
   std::int64_t attr_int(const std::string& object, const std::string& name) const;

@@ -6,6 +6,7 @@
 #include <cstdlib>
 
 #include "core/h5.hpp"
+#include "coupling/avalanche_stats.hpp"
 #include "coupling/dem_run.hpp"
 #include "particles/statistics.hpp"
 #include "slipmodel/decay_length.hpp"
@@ -137,6 +138,11 @@ nlohmann::json summarize_dem_run(const std::string& path) {
   }
   if (run.physics.dim == 3) obs["wall_attraction_Fa_Fv"] = num(run.wall_attraction);
   obs["grains"] = r.doubles("/final/x").size();
+  // Avalanches over the window alpha_r averages (§4.2.7: two or three a second at R = 0).
+  if (r.exists("/events/kind") && first < tail_t.size()) {
+    const double grain_mass = run.physics.density * M_PI * std::pow(run.physics.d_mean, 3) / 6.0;
+    obs.update(avalanche_observables(avalanche_stats_of_run(path, tail_t[first], t.back(), grain_mass)));
+  }
   // The thesis's Fig 4.13 plots the horizontal velocity against the normalised height at L/4: the
   // horizontal component and its decay length are kept beside the speed's (a named variant).
   if (r.exists("/profile/vx")) {

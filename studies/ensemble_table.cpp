@@ -26,6 +26,10 @@ const std::vector<ObservableColumn>& ensemble_columns() {
       {"pile_height_d", "", "d", "pile height at L/4"},
       {"solid_fraction", "", "1", "solid fraction at L/4"},
       {"grains", "", "1", "grains in the final pile"},
+      {"avalanche_rate_hz", "avalanche_rate_err_hz", "1/s", "avalanches started per second over alpha_r's window"},
+      {"avalanche_duration_s", "avalanche_duration_err_s", "s", "mean avalanche duration"},
+      {"avalanche_mass_grains", "avalanche_mass_err_grains", "grains", "mean mass moved per avalanche, in mean grains"},
+      {"avalanche_depth_d", "avalanche_depth_err_d", "d", "mean depth reached by the moved grains"},
   };
   return c;
 }
@@ -204,6 +208,21 @@ std::string ensemble_markdown(const nlohmann::json& t) {
          << fmt(f["value"], 3) << " ± " << fmt(f["error"], 3) << " | " << fmt(f["reduced_chi2"], 2) << " | " << fmt(rs["mean"], 3) << " ± "
          << fmt(rs["sem"], 3) << " (n = " << rs["n"] << ") | " << fmt(f["thesis"], 2) << " | " << fmt(f["tolerance"], 2) << " | "
          << f["verdict"].get<std::string>() << " |\n";
+    }
+  }
+  // The avalanches (coupling/avalanche_stats.hpp), where the records carry them.
+  bool avalanches = false;
+  for (const auto& p : t["points"]) avalanches = avalanches || p["observables"]["avalanche_rate_hz"]["n"].get<std::size_t>() > 0;
+  if (avalanches) {
+    md << "\n| point | n | avalanches per s | duration [s] | mass moved [grains] | depth reached [d] |\n|---|---|---|---|---|---|\n";
+    for (const auto& p : t["points"]) {
+      const auto& o = p["observables"];
+      if (o["avalanche_rate_hz"]["n"].get<std::size_t>() == 0) continue;
+      md << "| " << p["point"].get<std::string>() << " | " << o["avalanche_rate_hz"]["n"] << " | " << fmt(o["avalanche_rate_hz"]["mean"], 2)
+         << " ± " << fmt(o["avalanche_rate_hz"]["sem"], 2) << " | " << fmt(o["avalanche_duration_s"]["mean"], 3) << " ± "
+         << fmt(o["avalanche_duration_s"]["sem"], 3) << " | " << fmt(o["avalanche_mass_grains"]["mean"], 0) << " ± "
+         << fmt(o["avalanche_mass_grains"]["sem"], 0) << " | " << fmt(o["avalanche_depth_d"]["mean"], 1) << " ± "
+         << fmt(o["avalanche_depth_d"]["sem"], 1) << " |\n";
     }
   }
   if (t.contains("contrasts") && !t["contrasts"].empty()) md << "\n" << contrast_markdown(t["contrasts"]);
