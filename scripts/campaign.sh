@@ -41,7 +41,7 @@ for e in $rest; do
 done
 RUN
   chmod +x "$camp/run.sh"
-  (cd "$camp" && setsid nohup ./run.sh > /dev/null 2>&1 &)
+  (cd "$camp" && setsid nohup "$camp/run.sh" > /dev/null 2>&1 &)
   echo "campaign started with magpile-$c ($jobs jobs); logs in $camp"
 }
 
