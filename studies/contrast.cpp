@@ -20,13 +20,16 @@ namespace {
 
 nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
+// The shortest text that reads back as the same number: 0.1, not 0.10000000000000001; 1.5, not 2.
+std::string shortest(double x) {
+  char b[32];
+  const auto r = std::to_chars(b, b + sizeof b, x);
+  return std::string(b, r.ptr);
+}
+
 std::string text_of(const toml::node& n) {
   if (auto s = n.value<std::string>()) return *s;
-  if (auto d = n.value<double>()) {  // the shortest text that reads back as the same number: 0.1, not 0.10000000000000001
-    char b[32];
-    const auto r = std::to_chars(b, b + sizeof b, *d);
-    return std::string(b, r.ptr);
-  }
+  if (auto d = n.value<double>()) return shortest(*d);
   if (auto b = n.value<bool>()) return *b ? "true" : "false";
   return "";
 }
@@ -213,7 +216,7 @@ std::string contrast_markdown(const nlohmann::json& results) {
     for (const auto& g : c["groups"]) {
       std::string n = std::to_string(g["n_a"].get<std::size_t>());
       if (g.contains("n_b")) n += "/" + std::to_string(g["n_b"].get<std::size_t>());
-      each += std::string(each.empty() ? "" : "; ") + (g.contains("at") ? c["per"].get<std::string>() + " = " + fmt(g["at"], 0) + ": " : "") +
+      each += std::string(each.empty() ? "" : "; ") + (g.contains("at") ? c["per"].get<std::string>() + " = " + shortest(g["at"].get<double>()) + ": " : "") +
               fmt(g["difference"], 2) + " ± " + fmt(g["error"], 2) + " (" + n + ")";
     }
     md << "| " << c["figure"].get<std::string>() << " | " << what << " | " << c["claim"].get<std::string>() << " | "
