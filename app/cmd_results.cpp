@@ -136,7 +136,8 @@ void plot(const Opts& o) {
   const std::string png = o.output.empty() ? spec.name + "_ensemble.png" : o.output;
   const std::string js = png + ".json.tmp";
   std::ofstream(js) << t.dump();
-  const fs::path script = fs::path(spec.path).parent_path() / "plot_ensemble.py";
+  // A study of contrasts between sweeps (Figs 4.6-4.9) is drawn contrast by contrast: its sweeps share no x axis.
+  const fs::path script = fs::path(spec.path).parent_path() / (spec.contrasts.empty() ? "plot_ensemble.py" : "plot_contrasts.py");
   const std::string cmd = std::string(MAGPILE_PYTHON) + " '" + script.string() + "' '" + js + "' '" + png + "'";
   const int rc = std::system(cmd.c_str());
   fs::remove(js);
@@ -217,7 +218,7 @@ const RegisterCommand reg("results", [](CLI::App& root) {
   i->add_option("--out,--output,-o", o->out_dir, "the output folder the runs are in")->capture_default_str();
   common(i);
   i->callback([o] { ingest(*o); });
-  auto* pl = cmd->add_subcommand("plot", "the ensemble figure of a study");
+  auto* pl = cmd->add_subcommand("plot", "the ensemble figure of a study (a study with [contrast] tables: one panel per contrast)");
   pl->add_option("study", o->study, "study name or file")->required();
   pl->add_option("-o,--output", o->output, "PNG file");
   common(pl);

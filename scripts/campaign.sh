@@ -60,7 +60,10 @@ commit() {
   local bin=$repo/build/magpile
   "$bin" results docs --template "$repo/docs/results.md.in" --ledger "$repo/results" --studies "$repo/studies" > /dev/null
   mkdir -p "$repo/docs/figures/results"
-  "$bin" results plot fig4_5 --ledger "$repo/results" --studies "$repo/studies" -o "$repo/docs/figures/results/fig4_5.png" > /dev/null
+  for s in fig4_5 fig4_6_9 horizontal_field; do
+    "$bin" results plot $s --ledger "$repo/results" --studies "$repo/studies" -o "$repo/docs/figures/results/$s.png" > /dev/null 2>&1 ||
+      echo "no figure of $s (no records yet?)"
+  done
   rm -f "$repo/docs/figures/results/predict_fig4_5.png"
   "$bin" results predict fig4_5 --zero-field feed_r0 --ledger "$repo/results" --studies "$repo/studies" \
     --figure "$repo/docs/figures/results/predict_fig4_5.png" > /dev/null

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include <toml++/toml.h>
@@ -155,14 +156,14 @@ nlohmann::json contrast_results(const std::vector<Contrast>& contrasts, const st
     std::vector<std::pair<double, double>> d;  // difference, error
     std::size_t n_min = 0;
     bool first = true;
-    for (const auto& [at, va] : a) {
-      const auto sa = slip::ensemble(va.first, va.second);
-      slip::EnsembleStat sb;
-      if (!c.b.empty()) {
-        const auto it = b.find(at);
-        if (it == b.end()) continue;
-        sb = slip::ensemble(it->second.first, it->second.second);
-      }
+    // Every point either side has (a figure shows what there is); a difference where both have it.
+    std::set<double> points;
+    for (const auto& side : {&a, &b})
+      for (const auto& kv : *side) points.insert(kv.first);
+    for (const double at : points) {
+      const auto ia = a.find(at), ib = b.find(at);
+      const auto sa = ia != a.end() ? slip::ensemble(ia->second.first, ia->second.second) : slip::EnsembleStat{};
+      const auto sb = ib != b.end() ? slip::ensemble(ib->second.first, ib->second.second) : slip::EnsembleStat{};
       const double diff = c.b.empty() ? sa.mean : sa.mean - sb.mean;
       const double err = c.b.empty() ? sa.sem : std::hypot(sa.sem, sb.sem);
       nlohmann::json g{{"n_a", sa.n}, {"a", num(sa.mean)}, {"a_err", num(sa.sem)}, {"difference", num(diff)}, {"error", num(err)}};

@@ -83,6 +83,13 @@ TEST_CASE("contrast: a level against the thesis, one realisation, and no runs", 
   // One pile: its within-run error alone says nothing of the scatter between piles.
   r = studies::contrast_results({level}, {recs[0]})[0];
   CHECK(r["verdict"].get<std::string>().starts_with("inconclusive (one realisation"));
+  // Runs of one side only: shown at their point, no difference, no verdict.
+  r = studies::contrast_results({hertz_linear(1.5, 1.0)}, {record("hertz", 2, 20.0, 0.1, 0), record("hertz", 2, 20.2, 0.1, 1)})[0];
+  REQUIRE(r["groups"].size() == 1);
+  CHECK(r["groups"][0]["n_a"] == 2);
+  CHECK(r["groups"][0]["n_b"] == 0);
+  CHECK(r["groups"][0]["difference"].is_null());
+  CHECK(r["verdict"] == "no data");
   r = studies::contrast_results({hertz_linear(1.5, 1.0)}, {})[0];
   CHECK(r["groups"].empty());
   CHECK(r["verdict"] == "no data");

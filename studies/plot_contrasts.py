@@ -1,0 +1,86 @@
+#!/usr/bin/env python3
+"""Draw a study's contrasts ([contrast.*], studies/contrast.hpp) from its ensemble table (`magpile results
+table --json`, or ensemble.json written by `magpile study run`).
+
+Usage: plot_contrasts.py table.json figure.png
+
+One panel per contrast. Both sides' realisation means with their sems against the contrast's `per` key (or
+side by side where it has none); a level (no second side) against the thesis's value and band. The panel's
+title is the thesis's figure and the verdict; its foot gives magpile's difference against the thesis's.
+"""
+import json
+import math
+import sys
+import textwrap
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def short(text, width=48):
+    return "\n".join(textwrap.wrap(text, width))
+
+
+def panel(ax, c):
+    groups = c["groups"]
+    level = not c["b"]
+    per = c.get("per") or ""
+    if per and groups:
+        xs = [g["at"] for g in groups]
+        span = (max(xs) - min(xs)) or 1.0
+        off = 0.012 * span
+    else:
+        xs = list(range(len(groups)))
+        off = 0.08
+    def draw(key, err, x_shift, fmt, colour, label):
+        pts = [(x + x_shift, g[key], g[err] or 0.0) for x, g in zip(xs, groups) if g.get(key) is not None]
+        if pts:
+            ax.errorbar([p[0] for p in pts], [p[1] for p in pts], yerr=[p[2] for p in pts], fmt=fmt, color=colour,
+                        capsize=3, label=short(label, 40))
+    draw("a", "a_err", -off if not level else 0.0, "o", "C0", c["a"])
+    if not level:
+        draw("b", "b_err", off, "s", "C1", c["b"])
+    else:
+        t, tol = c["thesis"], c["tolerance"]
+        ax.axhspan(t - tol, t + tol, color="0.85", zorder=0, label="thesis %.2f $\\pm$ %.2f" % (t, tol))
+        ax.axhline(t, color="k", lw=0.8, ls="--")
+    if not groups:
+        ax.text(0.5, 0.5, "no runs yet", transform=ax.transAxes, ha="center", va="center")
+    if per:
+        ax.set_xlabel(per)
+    else:
+        ax.set_xticks([])
+    ax.set_ylabel(c["observable"])
+    ax.grid(alpha=0.3)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=7, loc="best")
+    value, error = c.get("value"), c.get("error")
+    mag = "-" if value is None else "%.2f $\\pm$ %.2f" % (value, error if error is not None else math.nan)
+    what = "value" if level else "difference"
+    ax.set_title("%s: %s" % (c.get("figure") or c["name"], c["verdict"]), fontsize=9)
+    ax.text(0.0, -0.2, short("%s: magpile %s, thesis %.2f $\\pm$ %.2f. Thesis: %s" % (what, mag, c["thesis"], c["tolerance"],
+                                                                                    c.get("claim", "")), 70),
+            transform=ax.transAxes, fontsize=7, va="top")
+
+
+def main(table_path, png):
+    with open(table_path) as f:
+        t = json.load(f)
+    cs = t.get("contrasts", [])
+    if not cs:
+        sys.exit("plot_contrasts.py: the table has no contrasts")
+    cols = 2 if len(cs) > 1 else 1
+    rows = (len(cs) + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(5.2 * cols, 4.3 * rows), constrained_layout=True, squeeze=False)
+    for ax, c in zip(axes.flat, cs):
+        panel(ax, c)
+    for ax in list(axes.flat)[len(cs):]:
+        ax.axis("off")
+    fig.suptitle("\n".join(textwrap.wrap("%s: %s" % (t["study"], t.get("title", "")), 55 * cols)), fontsize=10)
+    fig.savefig(png, dpi=120)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1], sys.argv[2])
