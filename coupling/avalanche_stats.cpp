@@ -4,27 +4,11 @@
 
 #include "core/errors.hpp"
 #include "core/h5.hpp"
+#include "slipmodel/ensemble.hpp"
 
 namespace magpile::coupling {
 
 namespace {
-
-struct MeanSem {
-  double mean = NAN, sem = NAN;
-};
-
-MeanSem mean_sem(const std::vector<double>& v) {
-  MeanSem m;
-  if (v.empty()) return m;
-  double s = 0;
-  for (double x : v) s += x;
-  m.mean = s / double(v.size());
-  if (v.size() < 2) return m;
-  double q = 0;
-  for (double x : v) q += (x - m.mean) * (x - m.mean);
-  m.sem = std::sqrt(q / double(v.size() - 1) / double(v.size()));
-  return m;
-}
 
 nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
@@ -49,7 +33,8 @@ AvalancheStats avalanche_stats(const std::vector<AvalancheEvent>& completed, std
   std::size_t positive = 0;
   for (double x : drop) positive += x > 0;
   s.drop_positive_fraction = drop.empty() ? NAN : double(positive) / double(drop.size());
-  const auto a = mean_sem(dur), b = mean_sem(mass), c = mean_sem(depth), d = mean_sem(drop);
+  // Mean and sem over the avalanches (the sd / sqrt(n) of slip::ensemble, which needs no within-run errors).
+  const auto a = slip::ensemble(dur), b = slip::ensemble(mass), c = slip::ensemble(depth), d = slip::ensemble(drop);
   s.mass_kg = b.mean * grain_mass;
   s.duration_s = a.mean, s.duration_err_s = a.sem;
   s.mass_grains = b.mean, s.mass_err_grains = b.sem;

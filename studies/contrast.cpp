@@ -14,6 +14,7 @@
 #include "core/errors.hpp"
 #include "slipmodel/ensemble.hpp"
 #include "studies/ensemble_table.hpp"
+#include "studies/table_text.hpp"
 
 namespace magpile::studies {
 
@@ -200,12 +201,6 @@ nlohmann::json contrast_results(const std::vector<Contrast>& contrasts, const st
 
 std::string contrast_markdown(const nlohmann::json& results) {
   if (results.empty()) return "";
-  auto fmt = [](const nlohmann::json& v, int digits) {
-    if (!v.is_number()) return std::string("-");
-    char b[32];
-    std::snprintf(b, sizeof b, "%.*f", digits, v.get<double>());
-    return std::string(b);
-  };
   std::ostringstream md;
   md << "| figure | contrast | thesis says | at each point (n) | magpile | chi^2/dof | thesis | tolerance | verdict |\n"
      << "|---|---|---|---|---|---|---|---|---|\n";

@@ -9,6 +9,7 @@
 #include "slipmodel/ensemble.hpp"
 #include "slipmodel/fit_line.hpp"
 #include "studies/ensemble_table.hpp"
+#include "studies/table_text.hpp"
 
 namespace magpile::studies {
 
@@ -17,12 +18,6 @@ namespace {
 nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 double number(const nlohmann::json& v) { return v.is_number() ? v.get<double>() : NAN; }
 
-std::string fmt(const nlohmann::json& v, int digits) {
-  if (!v.is_number()) return "-";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.*f", digits, v.get<double>());
-  return b;
-}
 
 }  // namespace
 

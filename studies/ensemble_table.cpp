@@ -8,6 +8,7 @@
 #include "core/errors.hpp"
 #include "slipmodel/ensemble.hpp"
 #include "slipmodel/fit_line.hpp"
+#include "studies/table_text.hpp"
 
 namespace magpile::studies {
 
@@ -174,12 +175,6 @@ nlohmann::json ensemble_table(const StudySpec& spec, const std::vector<nlohmann:
 }
 
 std::string ensemble_markdown(const nlohmann::json& t) {
-  auto fmt = [](const nlohmann::json& v, int prec) {
-    if (!v.is_number()) return std::string("-");
-    char b[32];
-    std::snprintf(b, sizeof b, "%.*f", prec, v.get<double>());
-    return std::string(b);
-  };
   std::ostringstream md;
   md << "| point | n | alpha_r [deg] | sd | within-run | dominant | alpha_r, whole container [deg] | roughness [d] | lambda [d] | lambda of v_x [d] | failure depth [d] | F_net bulk [F_v] | CPU per run [s] |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";

@@ -11,6 +11,7 @@
 #include "core/errors.hpp"
 #include "slipmodel/ensemble.hpp"
 #include "studies/ensemble_table.hpp"
+#include "studies/table_text.hpp"
 
 namespace fs = std::filesystem;
 
@@ -24,12 +25,6 @@ double get(const nlohmann::json& obj, const std::string& key) {
   return obj[key].get<double>();
 }
 
-std::string fmt(const nlohmann::json& v, int prec) {
-  if (!v.is_number()) return "-";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.*f", prec, v.get<double>());
-  return b;
-}
 
 // The records at R (magnet.R) of a study, or its base piles when base is true.
 std::vector<const nlohmann::json*> at_R(const std::vector<nlohmann::json>& recs, double R, bool base) {
