@@ -19,6 +19,13 @@ cmd=${1:-status}
 start() {
   local build=${1:-$repo/build}
   [ -x "$build/magpile" ] || { echo "no magpile in $build: build it first" >&2; exit 2; }
+  # Every record names the commit its binary was built from: the tree committed, and the binary rebuilt
+  # from it (the build reads the commit at every build), so that no record says "dirty".
+  if [ -n "$(git -C "$repo" status --porcelain --untracked-files=no)" ]; then
+    echo "uncommitted changes in $repo: commit them first (the campaign's records name the commit they ran)" >&2
+    exit 2
+  fi
+  cmake --build "$build" --target magpile > /dev/null || { echo "rebuilding $build failed" >&2; exit 2; }
   if pgrep -f "$camp/bin/" > /dev/null; then echo "the campaign is already running (bash $0 status)" >&2; exit 2; fi
   local c
   c=$(git -C "$repo" rev-parse --short HEAD)
