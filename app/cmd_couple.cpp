@@ -21,6 +21,7 @@
 #include "coupling/paired_groups.hpp"
 #include "particles/dem_params.hpp"
 #include "particles/driver.hpp"
+#include "studies/prediction_inputs.hpp"
 
 namespace magpile::app {
 namespace {
@@ -150,13 +151,22 @@ void run(const Opts& o) {
   check_outputs({o.output, table + ".md", table + ".csv"}, o.runs, o.force);
   const auto res = coupling::compare(runs, base, o.c);
   coupling::write_paired(res, base, o.output);
+  // Beside the comparison with the continuum calibrated on each run, its forecast: calibrated at R = 0 only
+  // (coupling/predict.hpp), each file one realisation of its R.
+  const auto forecast = studies::forecast_of_runs(o.runs);
+  const std::string forecast_md = forecast.contains("error") ? "Not possible: " + forecast["error"].get<std::string>() + "\n"
+                                                             : forecast["markdown"].get<std::string>();
+  write_file_atomically(table + ".md", "# Paired DEM / continuum comparison\n\n" + coupling::markdown_table(res) +
+                                           "\n## The continuum's forecast, calibrated at R = 0\n\n" + forecast_md);
   if (o.json) {
     auto j = coupling::to_json(res);
     j["output"] = o.output;
+    j["prediction"] = forecast;
     print_json(j);
     return;
   }
-  std::cout << coupling::markdown_table(res) << "\nwrote " << o.output << " (+ .md, .csv)\n";
+  std::cout << coupling::markdown_table(res) << "\nThe continuum's forecast, calibrated at R = 0 (coupling/predict.hpp):\n\n"
+            << forecast_md << "\nwrote " << o.output << " (+ .md, .csv)\n";
 }
 
 struct AlongOpts {

@@ -1,9 +1,13 @@
 #include "studies/prediction_inputs.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 #include "core/errors.hpp"
+#include "core/h5.hpp"
+#include "coupling/run_summary.hpp"
+#include "studies/ledger.hpp"
 #include "slipmodel/ensemble.hpp"
 
 namespace magpile::studies {
@@ -136,6 +140,37 @@ nlohmann::json prediction_report(const StudySpec& spec, const std::vector<nlohma
 
 std::string prediction_report_markdown(const nlohmann::json& r) {
   return r["markdown"].get<std::string>() + "\nAblation (each row recalibrated at R = 0):\n\n" + r["ablation_markdown"].get<std::string>();
+}
+
+std::vector<nlohmann::json> records_of_runs(const std::vector<std::string>& files) {
+  std::vector<nlohmann::json> out;
+  for (const auto& f : files) {
+    nlohmann::json rec = coupling::summarize_dem_run(f);  // InputError for a file that is not a dem.run
+    rec["parameters"] = parameter_values(nlohmann::json::parse(H5Reader(f).attr_string("/parameters", "json")));
+    const double R = number(rec["parameters"], "magnet.R");
+    char b[32];
+    std::snprintf(b, sizeof b, "R=%.17g", R);
+    rec["point"] = b;
+    rec["run_id"] = f;
+    out.push_back(std::move(rec));
+  }
+  return out;
+}
+
+nlohmann::json forecast_of_runs(const std::vector<std::string>& files, const coupling::PredictOptions& opts) {
+  const auto recs = records_of_runs(files);
+  for (const auto& r : recs)
+    if (number(r["parameters"], "sim.dimension") != 2)
+      return {{"error", "the continuum's forecast is of 2D sweeps; " + r["run_id"].get<std::string>() + " is a 3D run"}};
+  try {
+    coupling::Grains grains;
+    const auto pred = coupling::predict(prediction_points(recs, grains), grains, opts);
+    auto j = coupling::to_json(pred);
+    j["markdown"] = coupling::prediction_markdown(pred);
+    return j;
+  } catch (const InputError& e) {
+    return {{"error", e.what()}};
+  }
 }
 
 }  // namespace magpile::studies

@@ -4,6 +4,7 @@
 // normalised height) and is calibrated against (the speed at x = L/4). A profile bin's error is the
 // realisations' sem, never below what the runs' own sems give (slip::ensemble).
 #pragma once
+#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -25,5 +26,15 @@ nlohmann::json prediction_report(const StudySpec& spec, const std::vector<nlohma
                                  const coupling::PredictOptions& opts, const std::string& zero_field_study = "",
                                  const std::vector<nlohmann::json>& zero_field_records = {});
 std::string prediction_report_markdown(const nlohmann::json& report);
+
+// Run files that are not in a ledger (`couple paired`, a study's paired part) in the ledger's form: each
+// file's summary (coupling::summarize_dem_run), its parameters, and the point "R=<R>", so that each file is
+// one realisation of its R. InputError for a file that is not a DEM pile run.
+std::vector<nlohmann::json> records_of_runs(const std::vector<std::string>& files);
+
+// The continuum's forecast from run files: coupling::to_json(predict(...)) with "markdown"; where the runs
+// cannot be predicted (no R = 0 run, a 3D run, a profile too short) {"error": why}, which is not a failure of
+// the comparison the caller makes.
+nlohmann::json forecast_of_runs(const std::vector<std::string>& files, const coupling::PredictOptions& opts = {});
 
 }  // namespace magpile::studies

@@ -6,6 +6,7 @@
 
 #include "core/h5.hpp"
 #include "coupling/paired.hpp"
+#include "studies/prediction_inputs.hpp"
 
 namespace fs = std::filesystem;
 
@@ -55,6 +56,8 @@ PairedPart paired_part(const StudySpec& spec, const RunnerOptions& opts, const f
     out.json["paired"] = coupling::to_json(res);
     out.json["paired_h5"] = h5;
     out.json["paired_table"] = coupling::markdown_table(res);
+    // The continuum's forecast from the same runs, calibrated at R = 0 only (coupling/predict.hpp).
+    out.json["prediction"] = forecast_of_runs(files);
     const auto png = plot_paired(spec, opts, h5, (dir / (spec.name + "_paired.png")).string());
     if (!png.empty()) out.json["paired_figure"] = png;
     return out;

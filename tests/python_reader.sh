@@ -21,6 +21,11 @@ pile=(pile -q --set container.length=8e-3 --set insert.interval=600 --set time.d
 produce run0.h5 "${pile[@]}" --out run0.h5
 produce run5.h5 "${pile[@]}" --set magnet.R=5 --out run5.h5
 produce paired.h5 couple paired run0.h5 run5.h5 -o paired.h5
+# Beside the comparison, the continuum's forecast calibrated at R = 0 (or why these runs allow none).
+grep -q "^## The continuum's forecast, calibrated at R = 0" paired.md || fail "couple paired wrote no forecast section in paired.md"
+"$bin" couple paired run0.h5 run5.h5 -o paired2.h5 --json > paired2.json || fail "couple paired --json exited non-zero"
+"$py" -c "import json, sys; p = json.load(open('paired2.json'))['prediction']; sys.exit(0 if ('error' in p or 'calibration' in p) else 1)" \
+  || fail "couple paired --json has no prediction (calibration or error)"
 produce slip.h5 slip -q --set continuum.t_end=0.01 --out slip.h5
 produce sweep.h5 lattice --geometry hexagon --rings-sweep 0,1,2,3 --heights 1,1.5,2 -o sweep.h5
 produce rod.h5 lattice --geometry rod -o rod.h5
