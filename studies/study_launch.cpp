@@ -432,8 +432,8 @@ class StudyLaunch {
         out["aggregate"] = nlohmann::json{{"error", std::string("aggregation of the --only subset: ") + e.what()}};
       }
       // The paired comparison is part of the aggregation; its keys are lifted to the top level.
-      for (const char* k : {"paired", "paired_h5", "paired_table", "paired_figure", "paired_groups", "paired_groups_csv", "figure",
-                            "figure_error"})
+      for (const char* k : {"paired", "paired_h5", "paired_table", "paired_figure", "paired_groups", "paired_groups_csv", "prediction",
+                            "figure", "figure_error"})
         if (out["aggregate"].contains(k)) {
           out[k] = std::move(out["aggregate"][k]);
           out["aggregate"].erase(k);

@@ -269,6 +269,11 @@ nlohmann::json aggregate_study(const StudySpec& spec, const RunnerOptions& opts)
            << v["verdict"].get<std::string>() << " |\n";
     }
     if (!paired.groups.empty()) md << coupling::groups_markdown(paired.group_key, paired.groups);
+    if (paired.json.contains("prediction")) {
+      const auto& f = paired.json["prediction"];
+      md << "\n## The continuum's forecast, calibrated at R = 0 (coupling/predict.hpp)\n\n"
+         << (f.contains("markdown") ? f["markdown"].get<std::string>() : "Not possible: " + f.value("error", std::string("?")) + "\n");
+    }
   }
   if (!paired.groups.empty()) {
     coupling::write_groups_csv((dir / "paired_groups.csv").string(), paired.group_key, paired.groups);
