@@ -190,12 +190,14 @@ namespace {
 
 std::string inventory(const Ledger& ledger) {
   std::ostringstream md;
-  md << "| study | records | realisations | commits | vector ISA (build / dispatched) | CPU time [h] |\n|---|---|---|---|---|---|\n";
+  md << "| study | records | of them shared | realisations | commits | vector ISA (build / dispatched) | CPU time of its own runs [h] |\n"
+        "|---|---|---|---|---|---|---|\n";
   for (const auto& s : ledger.studies()) {
     const auto recs = ledger.records(s);
     std::map<std::string, int> commits, isas;
     std::map<int, int> reals;
     double cpu = 0;
+    std::size_t shared = 0;
     for (const auto& r : recs) {
       ++commits[r["provenance"].value("git_commit", std::string("?")).substr(0, 7)];
       // The baseline the binary was built for, and the SIMD target its kernels dispatched to (portable builds).
@@ -204,6 +206,11 @@ std::string inventory(const Ledger& ledger) {
       if (pv.contains("simd_target") && pv["simd_target"].is_string()) isa += " / " + pv["simd_target"].get<std::string>();
       ++isas[isa];
       ++reals[r.value("realisation", -1)];
+      // A shared run (`[study] reuse`) is another study's: its CPU time is counted there.
+      if (r.contains("shared_from")) {
+        ++shared;
+        continue;
+      }
       const double c = get(r["cost"], "cpu_s");
       if (std::isfinite(c)) cpu += c;
     }
@@ -212,7 +219,7 @@ std::string inventory(const Ledger& ledger) {
       for (const auto& [k, n] : m) o += (o.empty() ? "" : ", ") + k;
       return o;
     };
-    md << "| " << s << " | " << recs.size() << " | " << reals.size() << " | " << join(commits) << " | " << join(isas) << " | "
+    md << "| " << s << " | " << recs.size() << " | " << shared << " | " << reals.size() << " | " << join(commits) << " | " << join(isas) << " | "
        << fmt(nlohmann::json(cpu / 3600.0), 1) << " |\n";
   }
   return md.str();
