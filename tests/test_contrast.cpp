@@ -10,6 +10,7 @@
 
 #include "core/errors.hpp"
 #include "studies/contrast.hpp"
+#include "studies/study_spec.hpp"
 
 using namespace magpile;
 namespace fs = std::filesystem;
@@ -99,7 +100,7 @@ TEST_CASE("contrast: a level against the thesis, one realisation, and no runs", 
 TEST_CASE("contrast: the study file's tables, and errors that name the table and key", "[contrast]") {
   const fs::path f = fs::temp_directory_path() / ("magpile-test-contrast-" + std::to_string(::getpid()) + ".toml");
   auto write = [&](const std::string& text) {
-    std::ofstream(f) << "[study]\nname = \"x\"\n" << text;
+    std::ofstream(f) << "[study]\nname = \"x\"\ncommand = [\"dem\", \"run\"]\n" << text;
     return f.string();
   };
   const auto cs = studies::read_contrasts(write("[contrast.b]\nfigure = \"Fig 4.9\"\na = { \"friction.mu\" = 0.0 }\nthesis = 13\ntolerance = 1\n"
@@ -117,5 +118,13 @@ TEST_CASE("contrast: the study file's tables, and errors that name the table and
                     Catch::Contains("tolerance must be >= 0"));
   CHECK_THROWS_WITH(studies::read_contrasts(write("[contrast.c]\na = { \"x\" = 1 }\nobservable = \"alpha\"\nthesis = 1\ntolerance = 1\n")),
                     Catch::Contains("observable = 'alpha'") && Catch::Contains("alpha_r_deg"));
+  // Through the study file: a contrast may only name keys the study sweeps.
+  const std::string study = write("[sweep]\n\"magnet.R\" = [0, 2]\n\"contact.normal\" = [\"hertz\", \"linear\"]\n"
+                                  "[contrast.c]\na = { \"contact.normal\" = \"hertz\" }\nb = { \"contact.normal\" = \"linear\" }\n"
+                                  "per = \"magnet.R\"\nthesis = 1.5\ntolerance = 1\n");
+  CHECK(studies::load_study(study).contrasts.size() == 1);
+  CHECK_THROWS_WITH(studies::load_study(write("[sweep]\n\"magnet.R\" = [0, 2]\n[contrast.c]\na = { \"contact.normall\" = \"hertz\" }\n"
+                                              "thesis = 1\ntolerance = 1\n")),
+                    Catch::Contains("[contrast.c] names 'contact.normall'"));
   fs::remove(f);
 }
