@@ -36,12 +36,18 @@ std::string text_of(const toml::node& n) {
   return "";
 }
 
-// A swept value in a record (a number or a text) is the selector's value.
-bool matches(const nlohmann::json& swept, const std::vector<std::pair<std::string, std::string>>& sel) {
+// The run's resolved value of each selected parameter (a number, a text or a boolean) is the selector's.
+bool matches(const nlohmann::json& params, const std::vector<std::pair<std::string, std::string>>& sel) {
   for (const auto& [k, v] : sel) {
-    if (!swept.contains(k)) return false;
-    const auto& x = swept[k];
-    if (x.is_number()) {
+    if (!params.contains(k)) return false;
+    const auto& x = params[k];
+    if (x.is_array()) {  // a vector (magnet.field_direction): its components as the study file writes them, "0,0,1"
+      std::string t;
+      for (const auto& e : x) t += (t.empty() ? "" : ",") + (e.is_number() ? shortest(e.get<double>()) : e.dump());
+      if (t != v) return false;
+    } else if (x.is_boolean()) {
+      if ((x.get<bool>() ? "true" : "false") != v) return false;
+    } else if (x.is_number()) {
       char* end = nullptr;
       const double want = std::strtod(v.c_str(), &end);
       if (v.empty() || *end != '\0' || std::abs(x.get<double>() - want) > 1e-12 * std::max(1.0, std::abs(want))) return false;
@@ -74,13 +80,19 @@ Side side_of(const Contrast& c, const std::vector<std::pair<std::string, std::st
     }
     return double(NAN);
   };
+  // The same run may be a record of several sweep points (fig4_6_9's default model is in four sweeps): the
+  // parameter hash, which names the run and the pile it continues, counts it once.
+  std::set<std::string> seen;
   for (const auto& r : records) {
     const std::string point = r.value("point", std::string());
-    if (point == "base" || point.starts_with("base_") || !r.contains("swept") || !matches(r["swept"], sel)) continue;
+    if (point == "base" || point.starts_with("base_") || !r.contains("parameters") || !matches(r["parameters"], sel)) continue;
+    const std::string hash = r.value("param_hash", std::string());
+    if (!hash.empty() && !seen.insert(hash).second) continue;
     double at = 0;
     if (!c.per.empty()) {
-      if (!r["swept"].contains(c.per) || !r["swept"][c.per].is_number()) continue;
-      at = r["swept"][c.per].get<double>();
+      const double x = number(r["parameters"], c.per);
+      if (!std::isfinite(x)) continue;
+      at = x;
     }
     const auto& o = r["observables"];
     s[at].first.push_back(number(o, c.observable));
@@ -131,16 +143,18 @@ std::vector<Contrast> read_contrasts(const std::string& study_path) {
       if (const auto* s = (*e)[key].as_table())
         for (const auto& [k, v] : *s) sel.emplace_back(std::string(k.str()), text_of(v));
       else if (e->contains(key))
-        throw InputError(where + ": " + key + " must be a table of swept values, e.g. { \"contact.normal\" = \"hertz\" }");
+        throw InputError(where + ": " + key + " must be a table of parameter values, e.g. { \"contact.normal\" = \"hertz\" }");
       return sel;
     };
     c.a = selector("a");
     c.b = selector("b");
-    if (c.a.empty()) throw InputError(where + ": a = { ... } (the swept values of the runs it is about) is required");
-    if (!e->contains("thesis") || !e->contains("tolerance")) throw InputError(where + ": thesis = ... and tolerance = ... are required");
-    c.thesis = (*e)["thesis"].value_or(0.0);
-    c.tolerance = (*e)["tolerance"].value_or(-1.0);
-    if (!(c.tolerance >= 0)) throw InputError(where + ": tolerance must be >= 0, got " + std::to_string(c.tolerance));
+    if (c.a.empty()) throw InputError(where + ": a = { ... } (the parameter values of the runs it is about) is required");
+    // No thesis value: a measurement beside the thesis's (an ablation), reported without a verdict.
+    if (e->contains("thesis") != e->contains("tolerance")) throw InputError(where + ": thesis = ... and tolerance = ... go together");
+    c.thesis = (*e)["thesis"].value_or(double(NAN));
+    c.tolerance = (*e)["tolerance"].value_or(double(NAN));
+    if (e->contains("tolerance") && !(c.tolerance >= 0))
+      throw InputError(where + ": tolerance must be >= 0, got " + std::to_string(c.tolerance));
     out.push_back(c);
   }
   // In the order of the thesis's figures (a TOML table has no order of its own).
@@ -151,7 +165,7 @@ std::vector<Contrast> read_contrasts(const std::string& study_path) {
 nlohmann::json contrast_results(const std::vector<Contrast>& contrasts, const std::vector<nlohmann::json>& records) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& c : contrasts) {
-    const Side a = side_of(c, c.a, records), b = side_of(c, c.b, records);
+    const Side a = side_of(c, c.a, records), b = c.b.empty() ? Side{} : side_of(c, c.b, records);
     nlohmann::json groups = nlohmann::json::array();
     double sw = 0, swd = 0;
     std::vector<std::pair<double, double>> d;  // difference, error
@@ -190,11 +204,26 @@ nlohmann::json contrast_results(const std::vector<Contrast>& contrasts, const st
         error *= std::sqrt(std::max(1.0, chi2));
       }
     }
+    // A selector key no record has (a misspelt parameter) selects nothing: said, not silent.
+    std::string unknown;
+    for (const auto& side : {&c.a, &c.b})
+      for (const auto& [k, v] : *side)
+        if (!records.empty() && std::none_of(records.begin(), records.end(), [&](const auto& r) {
+              return r.contains("parameters") && r["parameters"].contains(k);
+            }))
+          unknown = k;
     std::string verdict = slip::verdict(value, error, c.thesis, c.tolerance);
     if (!d.empty() && n_min < 2) verdict = "inconclusive (one realisation: no pile-to-pile scatter)";
+    if (!std::isfinite(c.thesis)) verdict = d.empty() ? "no data" : "no thesis value (a measurement beside the thesis's)";
+    if (!unknown.empty()) verdict = "no data: no run has a parameter '" + unknown + "'";
+    // The labels name what tells the sides apart; what both fix is said once ("both").
+    std::vector<std::pair<std::string, std::string>> a_own, b_own, both;
+    for (const auto& kv : c.a) (std::find(c.b.begin(), c.b.end(), kv) != c.b.end() ? both : a_own).push_back(kv);
+    for (const auto& kv : c.b)
+      if (std::find(c.a.begin(), c.a.end(), kv) == c.a.end()) b_own.push_back(kv);
     out.push_back({{"name", c.name}, {"figure", c.figure}, {"claim", c.claim}, {"observable", c.observable}, {"per", c.per},
-                   {"a", label(c.a)}, {"b", label(c.b)}, {"groups", groups}, {"value", num(value)}, {"error", num(error)},
-                   {"reduced_chi2", num(chi2)}, {"thesis", c.thesis}, {"tolerance", c.tolerance}, {"verdict", verdict}});
+                   {"a", label(c.b.empty() ? c.a : a_own)}, {"b", label(b_own)}, {"both", label(both)}, {"groups", groups}, {"value", num(value)}, {"error", num(error)},
+                   {"reduced_chi2", num(chi2)}, {"thesis", num(c.thesis)}, {"tolerance", num(c.tolerance)}, {"verdict", verdict}});
   }
   return out;
 }
@@ -205,9 +234,11 @@ std::string contrast_markdown(const nlohmann::json& results) {
   md << "| figure | contrast | thesis says | at each point (n) | magpile | chi^2/dof | thesis | tolerance | verdict |\n"
      << "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : results) {
+    const std::string both = c.value("both", std::string());
     const std::string what = c["b"].get<std::string>().empty() ? c["observable"].get<std::string>() + " at " + c["a"].get<std::string>()
                                                                 : c["observable"].get<std::string>() + ": (" + c["a"].get<std::string>() +
-                                                                      ") - (" + c["b"].get<std::string>() + ")";
+                                                                      ") - (" + c["b"].get<std::string>() + ")" +
+                                                                      (both.empty() ? "" : "; both " + both);
     std::string each;
     for (const auto& g : c["groups"]) {
       std::string n = std::to_string(g["n_a"].get<std::size_t>());

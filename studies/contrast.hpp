@@ -7,16 +7,22 @@
 //   figure = "Fig 4.6"                          where the thesis shows it
 //   claim = "Hertz above linear by 1-2 deg"     the thesis's words, shown beside the verdict
 //   observable = "alpha_r_deg"                  a ledger observable (default alpha_r_deg)
-//   a = { "contact.normal" = "hertz" }          the swept values that select one side's runs
-//   b = { "contact.normal" = "linear" }         the other side (left out: the contrast is a against the thesis)
-//   per = "magnet.R"                            one difference per value of this swept key (optional)
-//   thesis = 1.5, tolerance = 1.0               the thesis's value of a - b (or of a) and the band
+//   a = { "contact.normal" = "hertz", "contact.damping" = "nonlinear" }   the runs of one side: every run
+//                                               whose resolved parameters have these values
+//   b = { "contact.normal" = "linear", "contact.damping" = "linear" }     the other side (left out: the
+//                                               contrast is a against the thesis)
+//   per = "magnet.R"                            one difference per value of this parameter (optional)
+//   thesis = 1.5, tolerance = 1.0               the thesis's value of a - b (or of a) and the band; both
+//                                               left out: a measurement beside the thesis's, no verdict
 //
-// At each value of `per` present on both sides the difference of the realisation means, with the error
-// sqrt(sem_a^2 + sem_b^2) (sems from the realisations' scatter, never below the within-run errors:
-// slipmodel/ensemble.hpp); the contrast is their weighted mean, its error scaled by sqrt(chi^2/dof) where
-// the points scatter more than their errors. The two sides are separate piles (a model change regrows the
-// base pile), so the difference is unpaired.
+// Sides select by the runs' resolved parameters, not by the sweep that made them, so a side names the whole
+// model it means (the selector of one sweep's runs must exclude the other sweeps' by a value that differs).
+// The same run recorded under several sweep points (one parameter hash) counts once. At each value of `per`
+// present on both sides the difference of the realisation means, with the error sqrt(sem_a^2 + sem_b^2) (sems
+// from the realisations' scatter, never below the within-run errors: slipmodel/ensemble.hpp); the contrast
+// is their weighted mean, its error scaled by sqrt(chi^2/dof) where the points scatter more than their
+// errors. The two sides are separate piles (a model change regrows the base pile), so the difference is
+// unpaired.
 #pragma once
 #include <string>
 #include <utility>
@@ -33,7 +39,7 @@ struct Contrast {
 };
 
 // The [contrast.*] tables of a study file (none: empty). InputError naming the table and key for an
-// unknown key, a missing a, thesis or tolerance, or a negative tolerance.
+// unknown key, a missing a, a thesis without a tolerance (or the reverse), or a negative tolerance.
 std::vector<Contrast> read_contrasts(const std::string& study_path);
 
 // Each contrast over the study's current records (base piles left out), in the order given.

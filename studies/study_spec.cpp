@@ -227,20 +227,6 @@ StudySpec load_study(const std::string& path) {
   if (const auto* p = t["plot"].as_table())
     for (const auto& [k, v] : *p) s.plot[std::string(k.str())] = node_text(v, path + ": plot");
   s.contrasts = read_contrasts(path);
-  // A contrast selects runs by their swept values: a key no sweep sets would select nothing, silently.
-  auto swept = [&](const std::string& key) {
-    auto in = [&](const auto& sw) { return std::any_of(sw.begin(), sw.end(), [&](const auto& kv) { return kv.first == key; }); };
-    return in(s.sweep) || std::any_of(s.sweeps.begin(), s.sweeps.end(), in);
-  };
-  for (const auto& c : s.contrasts) {
-    std::vector<std::string> keys;
-    for (const auto& side : {&c.a, &c.b})
-      for (const auto& kv : *side) keys.push_back(kv.first);
-    if (!c.per.empty()) keys.push_back(c.per);
-    for (const auto& k : keys)
-      if (!swept(k))
-        throw InputError("study file '" + path + "': [contrast." + c.name + "] names '" + k + "', which no [sweep] or [[sweeps]] of the study varies");
-  }
   return s;
 }
 

@@ -20,7 +20,8 @@ namespace {
 nlohmann::json record(const std::string& law, double R, double alpha, double within = 0.01, int realisation = 0) {
   return {{"point", "contact.normal_" + law + "_magnet.R_" + std::to_string(int(R))},
           {"realisation", realisation},
-          {"swept", {{"contact.normal", law}, {"magnet.R", R}}},
+          {"param_hash", law + std::to_string(R) + "r" + std::to_string(realisation)},
+          {"parameters", {{"contact.normal", law}, {"magnet.R", R}, {"contact.damping", "nonlinear"}}},
           {"observables", {{"alpha_r_deg", alpha}, {"alpha_r_sem_deg", within}}}};
 }
 
@@ -91,6 +92,21 @@ TEST_CASE("contrast: a level against the thesis, one realisation, and no runs", 
   CHECK(r["groups"][0]["n_b"] == 0);
   CHECK(r["groups"][0]["difference"].is_null());
   CHECK(r["verdict"] == "no data");
+  // A selector key no run has: said in the verdict.
+  auto typo = hertz_linear(1.5, 1.0);
+  typo.b = {{"contact.normall", "linear"}};
+  CHECK(studies::contrast_results({typo}, {record("hertz", 2, 20.0)})[0]["verdict"].get<std::string>().find("'contact.normall'") !=
+        std::string::npos);
+  // Without a thesis value: the measurement, no verdict.
+  auto ablation = hertz_linear(NAN, NAN);
+  CHECK(studies::contrast_results({ablation}, {record("hertz", 2, 20.0, 0.01, 0), record("hertz", 2, 20.2, 0.01, 1),
+                                               record("linear", 2, 19.0, 0.01, 0), record("linear", 2, 19.2, 0.01, 1)})[0]["verdict"]
+            .get<std::string>()
+            .starts_with("no thesis value"));
+  // The same run under two sweep points (one parameter hash) counts once.
+  const auto twice = studies::contrast_results({hertz_linear(1.5, 1.0)}, {record("hertz", 2, 20.0, 0.01, 0), record("hertz", 2, 20.0, 0.01, 0),
+                                                                          record("hertz", 2, 20.2, 0.01, 1)})[0];
+  CHECK(twice["groups"][0]["n_a"] == 2);
   r = studies::contrast_results({hertz_linear(1.5, 1.0)}, {})[0];
   CHECK(r["groups"].empty());
   CHECK(r["verdict"] == "no data");
@@ -118,13 +134,13 @@ TEST_CASE("contrast: the study file's tables, and errors that name the table and
                     Catch::Contains("tolerance must be >= 0"));
   CHECK_THROWS_WITH(studies::read_contrasts(write("[contrast.c]\na = { \"x\" = 1 }\nobservable = \"alpha\"\nthesis = 1\ntolerance = 1\n")),
                     Catch::Contains("observable = 'alpha'") && Catch::Contains("alpha_r_deg"));
-  // Through the study file: a contrast may only name keys the study sweeps.
+  // Through the study file; a thesis value is optional (an ablation beside the thesis's), never half given.
   const std::string study = write("[sweep]\n\"magnet.R\" = [0, 2]\n\"contact.normal\" = [\"hertz\", \"linear\"]\n"
                                   "[contrast.c]\na = { \"contact.normal\" = \"hertz\" }\nb = { \"contact.normal\" = \"linear\" }\n"
-                                  "per = \"magnet.R\"\nthesis = 1.5\ntolerance = 1\n");
-  CHECK(studies::load_study(study).contrasts.size() == 1);
-  CHECK_THROWS_WITH(studies::load_study(write("[sweep]\n\"magnet.R\" = [0, 2]\n[contrast.c]\na = { \"contact.normall\" = \"hertz\" }\n"
-                                              "thesis = 1\ntolerance = 1\n")),
-                    Catch::Contains("[contrast.c] names 'contact.normall'"));
+                                  "per = \"magnet.R\"\n");
+  const auto spec = studies::load_study(study);
+  REQUIRE(spec.contrasts.size() == 1);
+  CHECK(std::isnan(spec.contrasts[0].thesis));
+  CHECK_THROWS_WITH(studies::read_contrasts(write("[contrast.c]\na = { \"x\" = 1 }\nthesis = 1\n")), Catch::Contains("go together"));
   fs::remove(f);
 }
