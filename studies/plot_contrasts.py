@@ -42,7 +42,7 @@ def panel(ax, c):
     draw("a", "a_err", -off if not level else 0.0, "o", "C0", c["a"])
     if not level:
         draw("b", "b_err", off, "s", "C1", c["b"])
-    else:
+    elif c.get("thesis") is not None:
         t, tol = c["thesis"], c["tolerance"]
         ax.axhspan(t - tol, t + tol, color="0.85", zorder=0, label="thesis %.2f $\\pm$ %.2f" % (t, tol))
         ax.axhline(t, color="k", lw=0.8, ls="--")
@@ -60,8 +60,8 @@ def panel(ax, c):
     mag = "-" if value is None else "%.2f $\\pm$ %.2f" % (value, error if error is not None else math.nan)
     what = "value" if level else "difference"
     ax.set_title("%s: %s" % (c.get("figure") or c["name"], c["verdict"]), fontsize=9)
-    ax.text(0.0, -0.2, short("%s: magpile %s, thesis %.2f $\\pm$ %.2f. Thesis: %s" % (what, mag, c["thesis"], c["tolerance"],
-                                                                                    c.get("claim", "")), 70),
+    thesis = ("thesis %.2f $\\pm$ %.2f" % (c["thesis"], c["tolerance"])) if c.get("thesis") is not None else "no thesis value"
+    ax.text(0.0, -0.2, short("%s: magpile %s, %s. Thesis: %s" % (what, mag, thesis, c.get("claim", "")), 70),
             transform=ax.transAxes, fontsize=7, va="top")
 
 
