@@ -32,7 +32,7 @@ start() {
   mkdir -p "$camp/bin" "$camp/out"
   cp "$build/magpile" "$camp/bin/magpile-$c"
   rm -rf "$camp/studies-$c" && cp -r "$repo/studies" "$camp/studies-$c"
-  local rest=${STUDIES:-"fig4_5 fig4_6_9 fig4_15_16 fig4_18_21 horizontal_field:container.width=2.4e-3 dip3d:container.width=2.4e-3 horizontal_field dip3d"}
+  local rest=${STUDIES:-"fig4_5 mu0_angle fig4_6_9 fig4_15_16 fig4_18_21 horizontal_field:container.width=2.4e-3 dip3d:container.width=2.4e-3 horizontal_field dip3d"}
   cat > "$camp/run.sh" <<RUN
 #!/usr/bin/env bash
 cd "$camp"
