@@ -392,11 +392,26 @@ template <class T>
 T read_scalar_attr(const H5Reader& r, hid_t file, const std::string& object, const std::string& name, hid_t memtype) {
   std::unique_ptr<Id> o;
   Id a(open_attr(r, file, object, name, &o), H5Aclose);
+  // A vector attribute (magnet.field_direction) read into one number would overrun it.
+  Id space(rcheck(H5Aget_space(a), r.path(), "no dataspace for attribute '" + name + "'"), H5Sclose);
+  const hssize_t n = rcheck(H5Sget_simple_extent_npoints(space), r.path(), "no size for attribute '" + name + "'");
+  if (n != 1)
+    throw InputError("file '" + r.path() + "': attribute '" + name + "' of " + object + " holds " + std::to_string(n) + " values, not one");
   T v{};
   rcheck(H5Aread(a, memtype, &v), r.path(), "cannot read attribute '" + name + "' of " + object + " as a number");
   return v;
 }
 }  // namespace
+
+std::vector<double> H5Reader::attr_doubles(const std::string& object, const std::string& name) const {
+  std::unique_ptr<Id> o;
+  Id a(open_attr(*this, static_cast<hid_t>(file_), object, name, &o), H5Aclose);
+  Id space(rcheck(H5Aget_space(a), path_, "no dataspace for attribute '" + name + "'"), H5Sclose);
+  const hssize_t n = rcheck(H5Sget_simple_extent_npoints(space), path_, "no size for attribute '" + name + "'");
+  std::vector<double> v(static_cast<std::size_t>(n));
+  if (n) rcheck(H5Aread(a, H5T_NATIVE_DOUBLE, v.data()), path_, "cannot read attribute '" + name + "' of " + object + " as numbers");
+  return v;
+}
 
 double H5Reader::attr_double(const std::string& object, const std::string& name) const {
   return read_scalar_attr<double>(*this, static_cast<hid_t>(file_), object, name, H5T_NATIVE_DOUBLE);

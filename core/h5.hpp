@@ -74,7 +74,8 @@ class H5Reader {
   std::vector<std::int64_t> ints(const std::string& path, std::vector<std::size_t>* dims = nullptr) const;
   std::vector<std::string> strings(const std::string& path) const;  // a dataset written by dataset_strings
   std::string attr_string(const std::string& object, const std::string& name) const;
-  double attr_double(const std::string& object, const std::string& name) const;
+  double attr_double(const std::string& object, const std::string& name) const;  // InputError for a vector attribute
+  std::vector<double> attr_doubles(const std::string& object, const std::string& name) const;  // any length
   std::int64_t attr_int(const std::string& object, const std::string& name) const;
   bool has_attr(const std::string& object, const std::string& name) const;
   bool attr_is_string(const std::string& object, const std::string& name) const;

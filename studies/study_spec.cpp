@@ -395,6 +395,19 @@ bool records_run(const std::string& file, const RunPoint& run, const std::string
         if (r.attr_string("/parameters", k) != v) return false;
         continue;
       }
+      if (v.find(',') != std::string::npos) {  // a vector (magnet.field_direction = "1,0,0"), stored as numbers
+        std::vector<double> want;
+        for (std::size_t i = 0; i <= v.size();) {
+          const std::size_t j = std::min(v.find(',', i), v.size());
+          want.push_back(std::strtod(v.substr(i, j - i).c_str(), nullptr));
+          i = j + 1;
+        }
+        const auto got = r.attr_doubles("/parameters", k);
+        if (got.size() != want.size()) return false;
+        for (std::size_t i = 0; i < got.size(); ++i)
+          if (std::abs(got[i] - want[i]) > 1e-12 * std::max(std::abs(want[i]), 1e-300)) return false;
+        continue;
+      }
       char* end = nullptr;
       const double want = std::strtod(v.c_str(), &end);
       if (v.empty() || *end != '\0') {

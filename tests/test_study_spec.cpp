@@ -17,7 +17,10 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "core/common_params.hpp"
 #include "core/h5.hpp"
+#include "core/params.hpp"
+#include "particles/dem_params.hpp"
 #include "studies/study_spec.hpp"
 
 using namespace magpile;
@@ -279,6 +282,27 @@ TEST_CASE("study reuse: a base pile and the points continuing it are shared by t
   const std::map<std::string, studies::SharedRun> wrong{{qhertz.id, studies::SharedRun{"p", "magnet.R_0.r0", base_file}}};
   CHECK_FALSE(studies::reusable_run(q, q2, false, out.string(), resolved, wrong));
   fs::remove_all(dir);
+}
+
+TEST_CASE("study files: a vector parameter (the field direction) of a run or checkpoint is its sweep value", "[study]") {
+  ParamSchema schema;
+  declare_common_parameters(schema);
+  dem::declare_dem_parameters(schema);
+  const Params p = Params::resolve(schema, std::string("3d"), std::nullopt, {"magnet.field_direction=1,0,0", "magnet.R=1.5"});
+  const std::string f = (scratch() / "field.h5").string();
+  {
+    H5Writer w(f, "dem.checkpoint", &p);
+    w.commit();
+  }
+  studies::RunPoint run;
+  run.overrides = {{"magnet.field_direction", "1,0,0"}, {"magnet.R", "1.5"}};
+  CHECK(studies::records_run(f, run, "dem.checkpoint"));
+  run.overrides[0].second = "0,0,1";
+  CHECK_FALSE(studies::records_run(f, run, "dem.checkpoint"));
+  // Read as one number, a vector attribute is refused (it would overrun the number).
+  CHECK_THROWS_AS(H5Reader(f).attr_double("/parameters", "magnet.field_direction"), InputError);
+  CHECK(H5Reader(f).attr_doubles("/parameters", "magnet.field_direction") == std::vector<double>{1, 0, 0});
+  fs::remove_all(scratch());
 }
 
 TEST_CASE("study resume: a run killed with its study continues from its checkpoint", "[study]") {
