@@ -3,7 +3,8 @@
 #   bash scripts/campaign.sh start [build-dir]   start it in the background (a frozen copy of the binary and
 #                                                 the study files, so rebuilding does not disturb it)
 #   bash scripts/campaign.sh status               what runs now, how far each run is, records so far
-#   bash scripts/campaign.sh commit               regenerate docs/results.md and its figure, commit the records
+#   bash scripts/campaign.sh commit               regenerate docs/results.md and its figures, commit the records (safe
+#                                                 while the campaign runs: what lands meanwhile waits for the next)
 #   bash scripts/campaign.sh stop                 stop it (its runs write checkpoints; start resumes them)
 # Runs and checkpoints live in $CAMPAIGN (default /work/campaign, outside the work tree); every completed run's
 # record goes straight into the repository's results/, which is what survives: commit it as it grows.
@@ -65,16 +66,24 @@ status() {
 
 commit() {
   local bin=$repo/build/magpile
-  "$bin" results docs --template "$repo/docs/results.md.in" --ledger "$repo/results" --studies "$repo/studies" > /dev/null
+  # The docs are generated from a copy of the ledger taken now, and exactly that copy's records are committed:
+  # a record the campaign appends meanwhile waits for the next commit instead of leaving docs/results.md out of
+  # step with the committed ledger (records are renamed into place whole, so the copy holds whole records).
+  local snap
+  snap=$(mktemp -d)
+  trap 'rm -rf "$snap"' RETURN
+  cp -a "$repo/results/." "$snap/"
+  "$bin" results docs --template "$repo/docs/results.md.in" --ledger "$snap" --studies "$repo/studies" > /dev/null
   mkdir -p "$repo/docs/figures/results"
-  for s in fig4_5 fig4_6_9 horizontal_field; do
-    "$bin" results plot $s --ledger "$repo/results" --studies "$repo/studies" -o "$repo/docs/figures/results/$s.png" > /dev/null 2>&1 ||
+  for s in fig4_5 fig4_6_9 fig4_10_12 horizontal_field; do
+    "$bin" results plot $s --ledger "$snap" --studies "$repo/studies" -o "$repo/docs/figures/results/$s.png" > /dev/null 2>&1 ||
       echo "no figure of $s (no records yet?)"
   done
   rm -f "$repo/docs/figures/results/predict_fig4_5.png"
-  "$bin" results predict fig4_5 --zero-field feed_r0 --ledger "$repo/results" --studies "$repo/studies" \
+  "$bin" results predict fig4_5 --zero-field feed_r0 --ledger "$snap" --studies "$repo/studies" \
     --figure "$repo/docs/figures/results/predict_fig4_5.png" > /dev/null
-  git -C "$repo" add results docs/results.md docs/figures/results
+  (cd "$snap" && find . -type f -name '*.json' -printf 'results/%P\0') | git -C "$repo" add --pathspec-from-file=- --pathspec-file-nul
+  git -C "$repo" add docs/results.md docs/figures/results
   if git -C "$repo" diff --cached --quiet; then echo "nothing new"; return; fi
   git -C "$repo" commit -q -m "results: campaign records so far; docs/results.md and its figure regenerated" && echo committed
 }

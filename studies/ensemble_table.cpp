@@ -53,6 +53,34 @@ nlohmann::json stat_json(const slip::EnsembleStat& e) {
           {"dominant", e.dominant}};
 }
 
+// The realisations' mean profiles of a point, bin by bin, with the sem over realisations (the figures of
+// profiles against height, Figs 4.10 and 4.12, draw them). A profile whose bins differ between records (another
+// binning) is left out rather than averaged across unlike bins.
+nlohmann::json mean_profiles(const std::vector<const nlohmann::json*>& recs) {
+  nlohmann::json out = nlohmann::json::object();
+  if (recs.empty() || !recs.front()->contains("profiles")) return out;
+  for (const auto& [key, first] : (*recs.front())["profiles"].items()) {
+    if (!first.is_array() || first.empty()) continue;
+    bool same = true;
+    for (const auto* r : recs) {
+      const auto& pr = r->value("profiles", nlohmann::json::object());
+      same = same && pr.contains(key) && pr[key].is_array() && pr[key].size() == first.size();
+    }
+    if (!same) continue;
+    nlohmann::json mean = nlohmann::json::array(), sem = nlohmann::json::array();
+    for (std::size_t i = 0; i < first.size(); ++i) {
+      std::vector<double> v;
+      for (const auto* r : recs)
+        if (const auto& x = (*r)["profiles"][key][i]; x.is_number()) v.push_back(x.get<double>());
+      const auto st = slip::ensemble(v);
+      mean.push_back(num(st.mean));
+      sem.push_back(num(st.sem));
+    }
+    out[key] = {{"mean", mean}, {"sem", sem}};
+  }
+  return out;
+}
+
 std::string x_key_of(const StudySpec& spec) {
   if (!spec.x.empty()) return spec.x;
   return spec.sweep.empty() ? std::string() : spec.sweep.front().first;
@@ -102,6 +130,7 @@ nlohmann::json ensemble_table(const StudySpec& spec, const std::vector<nlohmann:
       if (const double c = get((*r)["cost"], "cpu_s"); std::isfinite(c)) { cpu += c; ++ncpu; }
     pj["cpu_s_mean"] = ncpu ? num(cpu / ncpu) : nlohmann::json(nullptr);
     pj["observables"] = obs;
+    pj["profiles"] = mean_profiles(recs);
     points.push_back(pj);
     if (!is_base_point(point)) pts.emplace_back(point, pt);
   }

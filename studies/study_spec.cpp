@@ -126,7 +126,8 @@ StudySpec load_study(const std::string& path) {
   only_keys(t["fast"].as_table(), "fast", {"set", "sweep", "initial", "realisations", "base_set"});
   only_keys(t["base"].as_table(), "base", {"set", "per", "files"});
   only_keys(t["aggregate"].as_table(), "aggregate", {"x", "columns"});
-  only_keys(t["plot"].as_table(), "plot", {"x_label", "y_label", "reference_x", "reference_y", "reference_column", "reference_label"});
+  only_keys(t["plot"].as_table(), "plot", {"x_label", "y_label", "reference_x", "reference_y", "reference_column", "reference_label",
+                                          "script"});
   if (const auto* c = t["compare"].as_table())
     for (const auto& [k, v] : *c) only_keys(v.as_table(), "compare." + std::string(k.str()), {"slope", "mean", "tolerance", "x_min", "x_max"});
   s.name = (*st)["name"].value_or(std::string());
@@ -226,6 +227,14 @@ StudySpec load_study(const std::string& path) {
     }
   if (const auto* p = t["plot"].as_table())
     for (const auto& [k, v] : *p) s.plot[std::string(k.str())] = node_text(v, path + ": plot");
+  if (s.plot.contains("script")) {
+    // A figure of another kind than the ensemble panels (e.g. profiles against height): a plotting script
+    // beside the study file, reading the ensemble table as plot_ensemble.py does.
+    const std::string& script = s.plot["script"];
+    const bool plain = script.starts_with("plot_") && script.ends_with(".py") && script.find('/') == std::string::npos;
+    if (!plain || !std::filesystem::is_regular_file(std::filesystem::path(path).parent_path() / script))
+      throw InputError("study file '" + path + "': plot.script = '" + script + "' must name a plot_*.py file beside the study file");
+  }
   s.contrasts = read_contrasts(path);
   return s;
 }

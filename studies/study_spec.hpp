@@ -39,7 +39,8 @@
 //             (group@attribute, a dataset's first element, or dataset:mean, the mean of its finite values)
 //   [compare] "<column>" = {slope = 0.5, tolerance = 0.2, x_min = 2}  thesis numbers and tolerances
 //   [contrast.<name>] one model choice against another across the sweeps (studies/contrast.hpp)
-//   [plot]    x_label, y_label, reference_x = [...], reference_y = [...] (the thesis's points to overlay)
+//   [plot]    x_label, y_label, reference_x = [...], reference_y = [...] (the thesis's points to overlay);
+//             script = "plot_<kind>.py" (a figure of another kind, drawn by that script beside the study file)
 #pragma once
 #include <functional>
 #include <map>

@@ -10,6 +10,7 @@
 
 #include "core/errors.hpp"
 #include "studies/contrast.hpp"
+#include "studies/ensemble_table.hpp"
 #include "studies/study_spec.hpp"
 
 using namespace magpile;
@@ -143,4 +144,27 @@ TEST_CASE("contrast: the study file's tables, and errors that name the table and
   CHECK(std::isnan(spec.contrasts[0].thesis));
   CHECK_THROWS_WITH(studies::read_contrasts(write("[contrast.c]\na = { \"x\" = 1 }\nthesis = 1\n")), Catch::Contains("go together"));
   fs::remove(f);
+}
+
+TEST_CASE("ensemble table: a point's mean profiles bin by bin, with the sem over realisations", "[ensemble]") {
+  studies::StudySpec spec;
+  spec.name = "profiles";
+  spec.sweep = {{"magnet.R", {"5"}}};
+  auto rec = [](int realisation, std::vector<double> f_net, std::vector<double> f_total) {
+    auto r = record("hertz", 5, 20.0, 0.01, realisation);
+    r["swept"] = {{"magnet.R", 5.0}};
+    r["profiles"] = {{"height_norm", {0.25, 0.75}}, {"F_net_Fv", f_net}, {"F_total_Fv", f_total}, {"profile_x_m", 0.01}};
+    return r;
+  };
+  // Two realisations: F_net (-0.4, -0.6) and (-0.6, -0.4): means -0.5, -0.5 and sem |a - b| / 2 = 0.1 per bin.
+  // F_total has another binning in the second record (three bins): left out, not averaged across unlike bins.
+  const auto t = studies::ensemble_table(spec, {rec(0, {-0.4, -0.6}, {-1.7, -1.8}), rec(1, {-0.6, -0.4}, {-1.7, -1.8, -1.9})});
+  const auto& pr = t["points"][0]["profiles"];
+  REQUIRE(pr.contains("F_net_Fv"));
+  CHECK(pr["F_net_Fv"]["mean"][0].get<double>() == Approx(-0.5).epsilon(1e-12));
+  CHECK(pr["F_net_Fv"]["mean"][1].get<double>() == Approx(-0.5).epsilon(1e-12));
+  CHECK(pr["F_net_Fv"]["sem"][0].get<double>() == Approx(0.1).epsilon(1e-9));
+  CHECK(pr["height_norm"]["sem"][1].get<double>() == Approx(0.0).margin(1e-15));
+  CHECK_FALSE(pr.contains("F_total_Fv"));
+  CHECK_FALSE(pr.contains("profile_x_m"));  // a number, not a profile
 }

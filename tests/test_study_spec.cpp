@@ -136,6 +136,18 @@ TEST_CASE("study initial pile: one of the study's runs, a file in the output fol
   fs::remove_all(dir);
 }
 
+TEST_CASE("study plot script: a plot_*.py file beside the study file, or a refusal that names it", "[study]") {
+  const fs::path dir = scratch() / "plot";
+  fs::create_directories(dir);
+  std::ofstream(dir / "plot_mine.py") << "# draws nothing\n";
+  const auto s = studies::load_study(write_study(dir, "", "[plot]\nscript = \"plot_mine.py\""));
+  CHECK(s.plot.at("script") == "plot_mine.py");
+  for (const char* bad : {"plot_absent.py", "../plot_mine.py", "mine.py", "plot_mine.sh"})
+    CHECK_THROWS_WITH(studies::load_study(write_study(dir, "", std::string("[plot]\nscript = \"") + bad + "\"")),
+                      Catch::Contains(std::string("plot.script = '") + bad + "'"));
+  fs::remove_all(dir);
+}
+
 TEST_CASE("study initial pile end to end: the R = 0 run grows the pile, the R > 0 run continues from it", "[study]") {
   const fs::path dir = scratch();
   const fs::path f = dir / "grow.toml";
