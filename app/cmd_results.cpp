@@ -136,9 +136,7 @@ void plot(const Opts& o) {
   const std::string png = o.output.empty() ? spec.name + "_ensemble.png" : o.output;
   const std::string js = png + ".json.tmp";
   std::ofstream(js) << t.dump();
-  // A study of contrasts between sweeps (Figs 4.6-4.9) is drawn contrast by contrast: its sweeps share no x axis.
-  const std::string name = spec.plot.contains("script") ? spec.plot.at("script") : spec.contrasts.empty() ? "plot_ensemble.py" : "plot_contrasts.py";
-  const fs::path script = fs::path(spec.path).parent_path() / name;
+  const fs::path script = fs::path(spec.path).parent_path() / studies::ensemble_plot_script(spec);
   const std::string cmd = std::string(MAGPILE_PYTHON) + " '" + script.string() + "' '" + js + "' '" + png + "'";
   const int rc = std::system(cmd.c_str());
   fs::remove(js);

@@ -43,7 +43,7 @@ void ensemble_part(const StudySpec& spec, const RunnerOptions& opts, const fs::p
   if (opts.plot) {
     const fs::path js = dir / "ensemble_figure.json";
     std::ofstream(js) << et_figure.dump() << "\n";
-    draw_figure(spec, spec.contrasts.empty() ? "plot_ensemble.py" : "plot_contrasts.py", js.string(),
+    draw_figure(spec, ensemble_plot_script(spec), js.string(),
                 (dir / (spec.name + "_ensemble.png")).string(), "ensemble_figure", out);
   }
 }

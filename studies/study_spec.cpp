@@ -239,6 +239,11 @@ StudySpec load_study(const std::string& path) {
   return s;
 }
 
+std::string ensemble_plot_script(const StudySpec& spec) {
+  if (const auto it = spec.plot.find("script"); it != spec.plot.end()) return it->second;
+  return spec.contrasts.empty() ? "plot_ensemble.py" : "plot_contrasts.py";
+}
+
 namespace {
 void merge_set(std::vector<std::pair<std::string, std::string>>& set, const std::vector<std::pair<std::string, std::string>>& over) {
   for (const auto& [k, v] : over) {

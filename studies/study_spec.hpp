@@ -92,6 +92,10 @@ struct StudySpec {
 
 StudySpec load_study(const std::string& path);  // InputError naming the file and key on bad input
 
+// The script beside the study file that draws its ensemble figure: [plot] script where given, else one panel
+// per contrast for a study of contrasts (its sweeps share no x axis), else the ensemble panels against x.
+std::string ensemble_plot_script(const StudySpec& spec);
+
 // One run: its overrides (set + one sweep point) and a file name derived from the sweep point.
 struct RunPoint {
   std::vector<std::pair<std::string, std::string>> overrides;

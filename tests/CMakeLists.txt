@@ -33,6 +33,10 @@ set_tests_properties(study_fig4_5_fast PROPERTIES TIMEOUT 600 PROCESSORS 2)
 add_test(NAME study_fig4_5_quick_fast COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_fig4_5_quick_fast.sh $<TARGET_FILE:magpile> ${PROJECT_SOURCE_DIR})
 set_tests_properties(study_fig4_5_quick_fast PROPERTIES TIMEOUT 600 PROCESSORS 2 ENVIRONMENT MAGPILE_PYTHON=${MAGPILE_PYTHON})
 
+# Studies drawn as profiles ([plot] script): fig4_10_12 and fig4_13 in fast mode, their figures and mean profiles.
+add_test(NAME study_profiles_fast COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_profiles_fast.sh $<TARGET_FILE:magpile> ${PROJECT_SOURCE_DIR})
+set_tests_properties(study_profiles_fast PROPERTIES TIMEOUT 300 PROCESSORS 2 ENVIRONMENT MAGPILE_PYTHON=${MAGPILE_PYTHON})
+
 # docs/results.md is what the ledger generates (no result number typed by hand).
 add_test(NAME results_docs_generated COMMAND $<TARGET_FILE:magpile> results docs --check --template docs/results.md.in
   --ledger results --studies studies WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
