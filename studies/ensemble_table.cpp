@@ -210,7 +210,7 @@ std::string ensemble_markdown(const nlohmann::json& t) {
   for (const auto& p : t["points"]) {
     const auto& o = p["observables"];
     const auto& a = o["alpha_r_deg"];
-    md << "| " << p["point"].get<std::string>() << " | " << a["n"] << " | " << fmt(a["mean"], 2) << " ± " << fmt(a["sem"], 2) << " | "
+    md << "| " << display_point(p["point"].get<std::string>()) << " | " << a["n"] << " | " << fmt(a["mean"], 2) << " ± " << fmt(a["sem"], 2) << " | "
        << fmt(a["sd"], 2) << " | " << fmt(a["within_sem"], 2) << " | " << a["dominant"].get<std::string>() << " | "
        << fmt(o["alpha_r_full_deg"]["mean"], 2) << " ± " << fmt(o["alpha_r_full_deg"]["sem"], 2) << " | "
        << fmt(o["roughness_d"]["mean"], 2) << " ± " << fmt(o["roughness_d"]["sem"], 2) << " | " << fmt(o["lambda_d"]["mean"], 2) << " ± "
@@ -222,7 +222,7 @@ std::string ensemble_markdown(const nlohmann::json& t) {
     md << "\n| comparison | over | magpile | chi^2/dof | realisations' own slopes | thesis | tolerance | verdict |\n|---|---|---|---|---|---|---|---|\n";
     for (const auto& f : t["fits"]) {
       if (f.value("kind", std::string()) == "mean") {
-        md << "| " << f["observable"].get<std::string>() << " at " << f["point"].get<std::string>() << " | - | " << fmt(f["value"], 3) << " ± "
+        md << "| " << f["observable"].get<std::string>() << " at " << display_point(f["point"].get<std::string>()) << " | - | " << fmt(f["value"], 3) << " ± "
            << fmt(f["error"], 3) << " | - | (n = " << f["points"] << ") | " << fmt(f["thesis"], 2) << " | " << fmt(f["tolerance"], 2) << " | "
            << f["verdict"].get<std::string>() << " |\n";
         continue;
@@ -242,7 +242,7 @@ std::string ensemble_markdown(const nlohmann::json& t) {
     for (const auto& p : t["points"]) {
       const auto& o = p["observables"];
       if (o["avalanche_rate_hz"]["n"].get<std::size_t>() == 0) continue;
-      md << "| " << p["point"].get<std::string>() << " | " << o["avalanche_rate_hz"]["n"] << " | " << fmt(o["avalanche_rate_hz"]["mean"], 2)
+      md << "| " << display_point(p["point"].get<std::string>()) << " | " << o["avalanche_rate_hz"]["n"] << " | " << fmt(o["avalanche_rate_hz"]["mean"], 2)
          << " ± " << fmt(o["avalanche_rate_hz"]["sem"], 2) << " | " << fmt(o["avalanche_duration_s"]["mean"], 3) << " ± "
          << fmt(o["avalanche_duration_s"]["sem"], 3) << " | " << fmt(o["avalanche_mass_grains"]["mean"], 0) << " ± "
          << fmt(o["avalanche_mass_grains"]["sem"], 0) << " | " << fmt(o["avalanche_depth_d"]["mean"], 1) << " ± "

@@ -178,7 +178,7 @@ std::string regression_markdown(const nlohmann::json& chk) {
   std::ostringstream md;
   md << "| point | observable | candidate (n) | reference ± sd (n) | t | p | result |\n|---|---|---|---|---|---|---|\n";
   for (const auto& r : chk["rows"])
-    md << "| " << r["point"].get<std::string>() << " | " << r["observable"].get<std::string>() << " | " << fmt(r["candidate"], 3) << " ("
+    md << "| " << display_point(r["point"].get<std::string>()) << " | " << r["observable"].get<std::string>() << " | " << fmt(r["candidate"], 3) << " ("
        << r["candidate_n"] << ") | " << fmt(r["reference"], 3) << " ± " << fmt(r["reference_sd"], 3) << " (" << r["reference_n"] << ") | "
        << fmt(r["t"], 2) << " | " << fmt(r["p_value"], 4) << " | " << r["result"].get<std::string>() << " |\n";
   md << "\n" << (chk["pass"].get<bool>() ? "PASS" : "FAIL") << ": " << chk["compared"] << " comparisons, each at p >= "

@@ -1,7 +1,10 @@
 // The text of a number in the markdown tables the studies write (docs/results.md): fixed digits, "-" for a
-// value that is not a number (a JSON null: no data).
+// value that is not a number (a JSON null: no data); and a point's id as a reader wants it.
 #pragma once
+#include <cctype>
+#include <charconv>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -13,6 +16,35 @@ inline std::string fmt(const nlohmann::json& v, int digits) {
   char b[32];
   std::snprintf(b, sizeof b, "%.*f", digits, v.get<double>());
   return b;
+}
+
+// A point's id names its swept values as the study file's values were read, to 17 digits
+// ("contact.e_0.10000000000000001", which keeps ids distinct and stable in run files and the ledger); the
+// tables show each such number in its shortest form that reads back as the same double ("contact.e_0.1").
+// Only the text changes: records are still grouped by their ids.
+inline std::string display_point(const std::string& id) {
+  std::string out;
+  std::size_t i = 0;
+  while (i < id.size()) {
+    const bool starts = (id[i] >= '0' && id[i] <= '9') && (i == 0 || id[i - 1] == '_' || id[i - 1] == '-');
+    if (!starts) { out += id[i++]; continue; }
+    std::size_t j = i;
+    while (j < id.size() && (std::isdigit(static_cast<unsigned char>(id[j])) || id[j] == '.' || id[j] == 'e' || id[j] == '-' ||
+                             id[j] == '+'))
+      ++j;
+    // A number ends at the next '_' (the separator of "key_value_key_value"); anything else is left alone.
+    const std::string num = id.substr(i, j - i);
+    char* end = nullptr;
+    const double v = std::strtod(num.c_str(), &end);
+    char b[32];
+    const auto r = std::to_chars(b, b + sizeof b, v);
+    const bool whole = (j == id.size() || id[j] == '_') && end == num.c_str() + num.size();
+    const bool real = num.find_first_of(".e") != std::string::npos;  // long integers stay exact
+    if (whole && real && num.size() > 15 && r.ec == std::errc()) out.append(b, r.ptr);
+    else out += num;
+    i = j;
+  }
+  return out;
 }
 
 }  // namespace magpile::studies

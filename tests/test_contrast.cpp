@@ -11,6 +11,7 @@
 #include "core/errors.hpp"
 #include "studies/contrast.hpp"
 #include "studies/ensemble_table.hpp"
+#include "studies/table_text.hpp"
 #include "studies/study_spec.hpp"
 
 using namespace magpile;
@@ -167,4 +168,18 @@ TEST_CASE("ensemble table: a point's mean profiles bin by bin, with the sem over
   CHECK(pr["height_norm"]["sem"][1].get<double>() == Approx(0.0).margin(1e-15));
   CHECK_FALSE(pr.contains("F_total_Fv"));
   CHECK_FALSE(pr.contains("profile_x_m"));  // a number, not a profile
+}
+
+TEST_CASE("table text: a point id's 17-digit values in their shortest form that reads back the same", "[ensemble]") {
+  CHECK(studies::display_point("contact.e_0.10000000000000001") == "contact.e_0.1");
+  CHECK(studies::display_point("base_container.width_0.0023999999999999998") == "base_container.width_0.0024");
+  CHECK(studies::display_point("container.width_0.0023999999999999998_magnet.mts_every_20") ==
+        "container.width_0.0024_magnet.mts_every_20");
+  // Short values, keys with digits and ids without values are left as they are.
+  CHECK(studies::display_point("magnet.R_10") == "magnet.R_10");
+  CHECK(studies::display_point("fig4_5") == "fig4_5");
+  CHECK(studies::display_point("base") == "base");
+  // A long number that is not one double stays as written.
+  CHECK(studies::display_point("seed_12345678901234567x") == "seed_12345678901234567x");
+  CHECK(studies::display_point("sim.seed_12345678901234567") == "sim.seed_12345678901234567");
 }
