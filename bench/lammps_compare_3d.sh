@@ -16,6 +16,8 @@
 #      magpile thread): contacts only, dipoles R = 5 (k = 1), and magpile with multiple time
 #      stepping (MTS_K, split MTS_SPLIT d, switch 1 d): ms/step, ratio magpile / LAMMPS, ns per
 #      dipole pair inside the cutoff;
+#      With THREADS=n (n > 1) the MTS steps are timed on n magpile threads as well (wall clock: what a user
+#      with n cores waits; LAMMPS stays on one rank);
 #   5. (TWO_D=1) magpile's 2D ms/step on the 1040-grain heap of bench/lammps_compare.sh in the
 #      same run, next to the 3D figures.
 # Usage: bench/lammps_compare_3d.sh   (env: BUILD=build-bench OUT=bench/out/lammps3d N=2500
@@ -29,7 +31,7 @@ ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 BUILD="${BUILD:-$ROOT/build-bench}"
 OUT="${OUT:-$ROOT/bench/out/lammps3d}"
 N="${N:-2500}" SEED="${SEED:-4711}" R="${R:-5}" WIDTH="${WIDTH:-8e-3}" LENGTH="${LENGTH:-0.04}"
-SETTLE_WIDTH="${SETTLE_WIDTH:-20}" SETTLE_TIME="${SETTLE_TIME:-0.3}"
+SETTLE_WIDTH="${SETTLE_WIDTH:-20}" SETTLE_TIME="${SETTLE_TIME:-0.3}" THREADS="${THREADS:-1}"
 STEPS_CONTACT="${STEPS_CONTACT:-5000}" STEPS_DIPOLE="${STEPS_DIPOLE:-1000}"
 MTS_K="${MTS_K:-20}" MTS_SPLIT="${MTS_SPLIT:-2.5}" SIGMA="${SIGMA:-0.05}" TOL="${TOL:-1e-6}" TWO_D="${TWO_D:-1}"
 IN="$ROOT/bench/lammps/in.magpile3d"
@@ -120,6 +122,11 @@ row() { awk -v t="$1" -v a="$2" -v b="$3" -v c="$4" -v d="$5" 'BEGIN{printf "%-2
 row "contacts ($STEPS_CONTACT steps)" "$LCw" "$LCc" "$MCw" "$MCc"
 row "dipoles R=$R k=1 ($STEPS_DIPOLE st)" "$LDw" "$LDc" "$MDw" "$MDc"
 row "dipoles R=$R MTS k=$MTS_K" "$LDw" "$LDc" "$MKw" "$MKc"
+if [ "$THREADS" -gt 1 ]; then
+  # n threads: the wall clock per step (the CPU time of n threads is n times the wall's).
+  read -r MTw _ MTb <<< "$(OMP_NUM_THREADS=$THREADS magpile_ms frozen3d.h5 "$R" "$STEPS_DIPOLE" "${SETS[@]}" "${MTS[@]}")"
+  awk -v t="dipoles MTS, $THREADS threads" -v a="$LDw" -v c="$MTw" -v k="$MKw" 'BEGIN{printf "%-26s %10.4f %10s %10.4f %10s %14.4f %14s   (%.1fx faster than LAMMPS; %.2fx one thread)\n", t, a, "-", c, "-", c/a, "-", a/c, k/c}'
+fi
 echo "LAMMPS's own CPU figure (Loop time x CPU use): ${LCown} ms/step (contacts), ${LDown} ms/step (dipoles)"
 echo "LAMMPS time in Pair: ${LCpair}% (contacts), ${LDpair}% (dipoles); Neigh: ${LCneigh}%, ${LDneigh}%"
 echo "magpile list builds (contact/magnet): contacts run $MCb, dipole run $MDb, MTS run $MKb"
