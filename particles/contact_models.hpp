@@ -155,7 +155,11 @@ struct ViscousFriction {
     const double v = std::sqrt(vt[0] * vt[0] + vt[1] * vt[1] + vt[2] * vt[2]);
     const double cap = mu * fn_abs, visc = lambda_eff * v;
     const double mag = visc < cap ? visc : cap;
-    const double s = v > 0.0 ? -mag / v : 0.0;
+    // -mag / v, and 0 at v = 0 (where mag = 0 too), with no branch a division could sit in: the divisor is
+    // v, or 1 where v = 0, by arithmetic on the comparison. A select (of the quotient, or of the divisor,
+    // which GCC turns back into a conditional division) leaves a division that may trap in one branch, and
+    // GCC then keeps the 3D terms' loop scalar on every target without masked division (AVX2, SSE4).
+    const double s = -mag / (v + static_cast<double>(v == 0.0));
     for (int a = 0; a < 3; ++a) f[a] = s * vt[a];
   }
 };
