@@ -10,14 +10,14 @@ drawn over its x range with the thesis's slope beside it, and the verdict is wri
 table with a "campaign" entry (a quick study's full campaign, from the results ledger) draws the campaign's
 means as open squares beside the study's.
 """
-import json
 import sys
-import textwrap
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+from plot_common import finish, load_points  # noqa: E402
 
 PANELS = [
     ("alpha_r_deg", "angle of repose $\\alpha_r$ [deg]"),
@@ -63,10 +63,7 @@ def full_panel(ax, pts, t):
 
 
 def main(table_path, png):
-    with open(table_path) as f:
-        t = json.load(f)
-    pts = [p for p in t["points"] if p["point"] != "base" and p.get("x") is not None]
-    pts.sort(key=lambda p: p["x"])
+    t, pts = load_points(table_path)
     fig, axes = plt.subplots(2, 2, figsize=(10, 7.5), constrained_layout=True)
     for ax, (key, label) in zip(axes.flat, PANELS):
         xs, ms, es = [], [], []
@@ -129,10 +126,7 @@ def main(table_path, png):
             ax.legend(fontsize=7, loc="upper left")
         elif xs:
             ax.legend(fontsize=7, loc="best")
-    n = max((p["realisations"] for p in pts), default=0)
-    title = "%s: %s (%d realisations per point at most)" % (t["study"], t.get("title", ""), n)
-    fig.suptitle("\n".join(textwrap.wrap(title, 120)), fontsize=10)
-    fig.savefig(png, dpi=120)
+    finish(fig, t, pts, png)
 
 
 if __name__ == "__main__":

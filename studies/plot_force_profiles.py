@@ -9,14 +9,14 @@ h/H in the pile, one line per R (the realisations' mean, a band of +- their sem)
 (F_18 = -1.76 F_v; F_net ~ -0.4 F_v, bulk grains within -0.25 to -0.5 F_v); a third panel has the bulk means
 against R with each point's verdict. Attraction is negative (magpile's sign; the thesis quotes magnitudes).
 """
-import json
 import sys
-import textwrap
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+from plot_common import finish, load_points  # noqa: E402
 
 PROFILES = [
     ("F_total_Fv", "$F_{total}$ per grain [$F_v$] (Fig 4.10)", -1.76, None),
@@ -77,17 +77,12 @@ def bulk_panel(ax, pts, fits):
 
 
 def main(table_path, png):
-    with open(table_path) as f:
-        t = json.load(f)
-    pts = sorted((p for p in t["points"] if p["point"] != "base" and p.get("x") is not None), key=lambda p: p["x"])
+    t, pts = load_points(table_path)
     fig, axes = plt.subplots(1, 3, figsize=(14, 5), constrained_layout=True)
     for ax, (key, label, thesis, band) in zip(axes, PROFILES):
         profile_panel(ax, pts, key, label, thesis, band)
     bulk_panel(axes[2], pts, t.get("fits", []))
-    n = max((p["realisations"] for p in pts), default=0)
-    title = "%s: %s (%d realisations per point at most)" % (t["study"], t.get("title", ""), n)
-    fig.suptitle("\n".join(textwrap.wrap(title, 140)), fontsize=10)
-    fig.savefig(png, dpi=120)
+    finish(fig, t, pts, png, width=140)
 
 
 if __name__ == "__main__":

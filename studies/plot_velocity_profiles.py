@@ -9,15 +9,15 @@ dashed, the exponential with the mean decay length lambda_vx through the surface
 where a change of shape shows; and lambda(R) of v_x and of the speed, with the thesis's lambda(0) and each
 comparison's verdict.
 """
-import json
 import math
 import sys
-import textwrap
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+from plot_common import finish, load_points  # noqa: E402
 
 
 def profile(p, key):
@@ -31,9 +31,7 @@ def profile(p, key):
 
 
 def main(table_path, png):
-    with open(table_path) as f:
-        t = json.load(f)
-    pts = sorted((p for p in t["points"] if p["point"] != "base" and p.get("x") is not None), key=lambda p: p["x"])
+    t, pts = load_points(table_path)
     fig, (a_log, a_norm, a_lam) = plt.subplots(1, 3, figsize=(14, 5), constrained_layout=True)
     cmap = plt.get_cmap("viridis")
     xs = [p["x"] for p in pts]
@@ -77,10 +75,7 @@ def main(table_path, png):
     a_lam.set_ylabel("decay length $\\lambda$ [d] (exp fit over 0-0.8 H)")
     a_lam.grid(alpha=0.3)
     a_lam.legend(fontsize=7, loc="upper left")
-    n = max((p["realisations"] for p in pts), default=0)
-    title = "%s: %s (%d realisations per point at most)" % (t["study"], t.get("title", ""), n)
-    fig.suptitle("\n".join(textwrap.wrap(title, 140)), fontsize=10)
-    fig.savefig(png, dpi=120)
+    finish(fig, t, pts, png, width=140)
 
 
 if __name__ == "__main__":

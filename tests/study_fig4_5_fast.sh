@@ -13,7 +13,7 @@ ok() { if eval "$1"; then passed=$((passed+1)); else failed=$((failed+1)); echo 
 
 # New seeds: the same study with [set] sim.seed = 101 (the seeds are seed0 + k).
 sed 's/^\[set\]$/[set]\n"sim.seed" = 101/' "$src/studies/fig4_5.toml" > "$work/fig4_5.toml"
-cp "$src/studies/plot_ensemble.py" "$src/studies/plot_study.py" "$src/studies/plot_paired.py" "$work/" 2>/dev/null
+cp "$src/studies/plot_ensemble.py" "$src/studies/plot_common.py" "$src/studies/plot_study.py" "$src/studies/plot_paired.py" "$work/" 2>/dev/null
 "$bin" study run "$work/fig4_5.toml" --fast --jobs 2 --no-plot --out "$work/new" --json > "$work/new.json" 2> "$work/new.err"
 ok '[ $? -eq 0 ]' "study run (new seeds) exited 0: $(tail -3 "$work/new.err")"
 ok '[ $(ls "$work/new/fig4_5-fast/ledger/fig4_5" | wc -l) -eq 12 ]' "12 records (4 base piles + 2 points x 4 realisations)"
