@@ -76,6 +76,9 @@ SurfaceFit fit_surface_span(const std::vector<double>& x, const std::vector<doub
   if (s.xs.size() < 3) return s;
   s.line = fit_line(s.xs, s.ys);
   s.alpha_deg = -std::atan(s.line.b) * 180.0 / std::numbers::pi;
+  // Roughness as Fig 4.3's caption defines it: the rms perpendicular distance of the surface grains from
+  // the line, in d. (Slip: §4.2.3's text calls it the "mean distance"; the caption, "root mean square
+  // deviation", is the one used here.)
   s.roughness_d = s.line.rms_perp / d;
   return s;
 }
