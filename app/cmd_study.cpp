@@ -1,6 +1,7 @@
-// `magpile study run studies/X.toml [--fast] [--jobs N] [--out DIR] [--json]`: run a paired study
+// `magpile study run studies/X.toml [--fast] [--jobs N] [--out DIR] [--plan] [--json]`: run a paired study
 // (see studies/study_spec.hpp for the file format); `magpile study list` lists the studies in a folder.
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 
@@ -20,6 +21,32 @@ struct Opts {
   std::string dir = "studies";
   std::vector<std::string> only;
 };
+
+std::string duration_text(double s) {
+  char b[48];
+  if (s < 90) std::snprintf(b, sizeof b, "%.0f s", s);
+  else if (s < 5400) std::snprintf(b, sizeof b, "%.0f min", s / 60);
+  else std::snprintf(b, sizeof b, "%.1f h", s / 3600);
+  return b;
+}
+
+// study run --plan: one line per run, then what is left and its estimated cost.
+void print_plan(const studies::StudySpec& spec, const nlohmann::json& out) {
+  std::cout << "study " << spec.name << ": the plan (nothing run, nothing written)\n";
+  for (const auto& r : out["runs"]) {
+    std::cout << "  " << r["run"].get<std::string>() << ": " << r["status"].get<std::string>();
+    if (r.contains("estimate_kind")) {
+      std::cout << ", ~" << (r["estimated_cpu_s"].is_number() ? duration_text(r["estimated_cpu_s"].get<double>()) : std::string("? (no completed run of its kind)"))
+                << " CPU (" << r["estimate_kind"].get<std::string>() << ", from " << r["estimate_basis"] << " record(s))";
+      if (r["checkpoint"].get<bool>()) std::cout << "; resumes from its checkpoint (less)";
+    }
+    std::cout << "\n";
+  }
+  std::cout << out["pending"] << " run(s) to make: ~" << duration_text(out["estimated_cpu_s"].get<double>()) << " CPU, ~"
+            << duration_text(out["estimated_wall_s"].get<double>()) << " with --jobs " << out["jobs"];
+  if (out["unestimated"].get<std::size_t>() > 0) std::cout << " (" << out["unestimated"] << " of them not estimated)";
+  std::cout << "\n";
+}
 
 void run(const Opts& o) {
   const auto spec = studies::load_study(resolve_study_file(o.file));
@@ -59,6 +86,7 @@ void run(const Opts& o) {
     print_json(out);
     return;
   }
+  if (o.r.plan_only) return print_plan(spec, out);
   // A readable summary; --json gives everything.
   const auto& agg = out.contains("aggregate") ? out["aggregate"] : out;
   std::cout << "study " << spec.name << ": " << spec.title << "\n";
@@ -108,6 +136,9 @@ const RegisterCommand reg("study", [](CLI::App& root) {
   r->add_option("--ledger", o->r.ledger_dir, "results ledger folder (default: results/ beside studies/; fast mode: inside the output folder)");
   r->add_option("--only", o->only, "run only the points with these sweep values: --only magnet.R=0,5,10 (repeatable)");
   r->add_flag("--aggregate-only", o->aggregate_only, "do not run; aggregate the runs already there");
+  r->add_flag("--plan", o->r.plan_only,
+              "run and write nothing: which runs are complete, shared or still to make, and their CPU time estimated from the "
+              "ledger's completed runs of the same kind");
   r->add_flag("!--no-plot", o->r.plot, "skip the PNG figure");
   r->add_flag("--json", o->json, "one JSON object on stdout");
   r->callback([o] { run(*o); });

@@ -6,9 +6,12 @@
 //     from another study), the piles others start from first, and this MPI rank's share;
 //  4. run: a pool of --jobs children, each recorded in the ledger as it finishes, signals passed on;
 //  5. report: the summary JSON and, on rank 0, the study's aggregation.
+// With RunnerOptions::plan_only (study run --plan) it stops after 1 and 3, writing nothing: the plan, with
+// the CPU time of the runs still to make estimated from the ledger.
 #include <mpi.h>
 
 #include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -23,6 +26,7 @@
 #include "core/progress.hpp"
 #include "studies/process.hpp"
 #include "studies/run_command.hpp"
+#include "studies/run_cost.hpp"
 #include "studies/runner_internal.hpp"
 
 namespace fs = std::filesystem;
@@ -121,6 +125,7 @@ class StudyLaunch {
   nlohmann::json run_all() {
     require_command(spec_, exe_);
     resolve_hashes();
+    if (opts_.plan_only) return plan_report();
     std::error_code ec;
     fs::create_directories(dir_, ec);
     if (ec) throw InputError("cannot create the study folder '" + dir_.string() + "': " + ec.message());
@@ -175,6 +180,8 @@ class StudyLaunch {
     if (!r.base_id.empty()) {
       // The hash the base pile's record carries (it may predate a parameter added since, see same_parameters).
       const auto rec = use_ledger_ ? ledger_->find(spec_.name, r.base_id) : std::nullopt;
+      if (!rec)  // a plan (--plan) records nothing: a base pile it would share carries the other study's hash
+        if (const auto it = planned_base_hash_.find(r.base_id); it != planned_base_hash_.end()) return std::make_pair(r.base_id, it->second);
       return std::make_pair(r.base_id, rec ? rec->value("param_hash", hashes_.at(r.base_id)) : hashes_.at(r.base_id));
     }
     if (!r.initial_file.empty()) return std::make_pair(r.initial_given, file_hash(r.initial_file));
@@ -230,7 +237,9 @@ class StudyLaunch {
     }
   }
 
-  void plan() {
+  // What each run is to the plan: left out by --only, complete, in the ledger, shared (another study's file
+  // or record), or to run; with dry = true (study run --plan) nothing is linked or recorded, only decided.
+  void plan(bool dry = false) {
     find_shared_bases();
     for (const auto& [key, values] : opts_.only)
       if (std::none_of(runs_.begin(), runs_.end(), [&](const RunPoint& r) {
@@ -259,11 +268,26 @@ class StudyLaunch {
       const bool mine = grows ? (r.is_base ? static_cast<int>(kb++ % ranks) == mpi_.rank : mpi_.rank == 0)
                               : static_cast<int>(k++ % ranks) == mpi_.rank;
       if (!mine) continue;
-      if (fs::exists(dir_ / (r.id + ".h5"))) ++skipped_;
-      else if (use_ledger_ && ledger_->find(spec_.name, r.id) && !bases_needed.count(r.id)) in_ledger_.push_back(r.id);
-      else if (const auto src = reusable_run(spec_, r, opts_.fast, opts_.out_dir, values_, shared_bases_)) link_shared(r, *src);
-      else if (!bases_needed.count(r.id) && share_record(r)) continue;
-      else (grows ? first_ : todo_).push_back(i);
+      if (fs::exists(dir_ / (r.id + ".h5"))) {
+        ++skipped_;
+        decided_[r.id] = "complete (its file is here)";
+      } else if (use_ledger_ && ledger_->find(spec_.name, r.id) && !bases_needed.count(r.id)) {
+        in_ledger_.push_back(r.id);
+        decided_[r.id] = "in the ledger";
+      } else if (const auto src = reusable_run(spec_, r, opts_.fast, opts_.out_dir, values_, shared_bases_)) {
+        decided_[r.id] = "shared: " + src->study + "/" + src->run_id + "'s file";
+        if (!dry) link_shared(r, *src);
+        else if (const auto other = use_ledger_ ? ledger_->find(src->study, src->run_id) : std::nullopt; other && other->contains("param_hash"))
+          planned_base_hash_[r.id] = (*other)["param_hash"].get<std::string>();
+      } else if (const auto other = bases_needed.count(r.id) ? std::nullopt : record_to_share(r)) {
+        decided_[r.id] = "shared: " + other->first + "'s record";
+        if (dry && other->second.contains("param_hash")) planned_base_hash_[r.id] = other->second["param_hash"].get<std::string>();
+        if (!dry && ledger_->append(shared_record(spec_, r, other->second, base_of(r).first, base_of(r).second))) recorded_.push_back(r.id);
+        if (!dry) reused_.push_back(r.id + " <- " + other->first + " (its record)");
+      } else {
+        (grows ? first_ : todo_).push_back(i);
+        decided_[r.id] = "to run";
+      }
     }
   }
 
@@ -290,19 +314,17 @@ class StudyLaunch {
   // A shared run whose file is not here (made on another machine) but whose record is: the record is this
   // study's too, when it holds the same parameters (same_parameters: it may predate a parameter added since)
   // and continues the same pile. Only for a run no other run here continues (a base pile is needed as a file).
-  bool share_record(const RunPoint& r) {
-    if (!use_ledger_ || !values_) return false;
+  // Returns "<study>/<run id>" and that record, or nothing; decides only (plan() records it).
+  std::optional<std::pair<std::string, nlohmann::json>> record_to_share(const RunPoint& r) const {
+    if (!use_ledger_ || !values_) return std::nullopt;
     const auto same = same_run_in(spec_, r, opts_.fast, values_, shared_bases_, opts_.out_dir);
-    if (!same) return false;
+    if (!same) return std::nullopt;
     const auto other = ledger_->find(same->study, same->run_id);
     if (!other || !other->contains("parameters") || !same_parameters((*other)["parameters"], values_(spec_.preset, r.overrides), r.overrides))
-      return false;
-    const auto [bid, bh] = base_of(r);
+      return std::nullopt;
     const auto& protocol = other->value("protocol", nlohmann::json::object());
-    if (protocol.value("base_hash", std::string()) != bh) return false;
-    if (ledger_->append(shared_record(spec_, r, *other, bid, bh))) recorded_.push_back(r.id);
-    reused_.push_back(r.id + " <- " + same->study + "/" + same->run_id + " (its record)");
-    return true;
+    if (protocol.value("base_hash", std::string()) != base_of(r).second) return std::nullopt;
+    return std::make_pair(same->study + "/" + same->run_id, *other);
   }
 
   // A shared run appears here as a link to the other study's file, and in the ledger as this study's record
@@ -322,6 +344,42 @@ class StudyLaunch {
     } catch (const InputError& e) {  // a file without what a record needs (made by an older magpile): said, not fatal
       not_recorded_.push_back(r.id + ": " + e.what());
     }
+  }
+
+  // study run --plan: each run's place in the plan, and for the runs still to make their CPU time estimated
+  // from the ledger's completed runs of the same kind (studies/run_cost.hpp). Runs nothing, writes nothing.
+  nlohmann::json plan_report() {
+    use_ledger_ = is_pile_study(spec_) && !hashes_.empty();
+    ledger_.emplace(use_ledger_ ? ledger_dir_for(spec_, opts_) : std::string());
+    if (!hashes_.empty()) refuse_clashes();
+    plan(true);
+    std::vector<nlohmann::json> all;
+    if (use_ledger_)
+      for (const auto& study : ledger_->studies())
+        for (auto& r : ledger_->records(study)) all.push_back(std::move(r));
+    const RunCost cost(all);
+    nlohmann::json rows = nlohmann::json::array();
+    double total = 0;
+    std::size_t pending = 0, unestimated = 0;
+    for (const auto& r : runs_) {
+      const auto it = decided_.find(r.id);
+      nlohmann::json row{{"run", r.id}, {"base", r.is_base}, {"status", it == decided_.end() ? "not selected (--only)" : it->second}};
+      if (it != decided_.end() && it->second == "to run") {
+        ++pending;
+        const bool continued = !base_of(r).first.empty();
+        const auto e = opts_.resolve ? cost.estimate(parameter_values(opts_.resolve(spec_.preset, r.overrides)), continued) : CostEstimate{NAN, 0, ""};
+        row["estimated_cpu_s"] = std::isfinite(e.cpu_s) ? nlohmann::json(e.cpu_s) : nlohmann::json(nullptr);
+        row["estimate_kind"] = e.kind;
+        row["estimate_basis"] = e.basis;
+        row["checkpoint"] = resumable_checkpoint(spec_, r, dir_).has_value();
+        if (std::isfinite(e.cpu_s)) total += e.cpu_s;
+        else ++unestimated;
+      }
+      rows.push_back(row);
+    }
+    return {{"study", spec_.name}, {"plan", true}, {"dir", dir_.string()}, {"ledger", use_ledger_ ? ledger_->dir().string() : std::string()},
+            {"runs", rows}, {"pending", pending}, {"estimated_cpu_s", total}, {"unestimated", unestimated}, {"jobs", opts_.jobs},
+            {"estimated_wall_s", total / opts_.jobs}};
   }
 
   // A realisation whose base pile was not made cannot run its points: they are reported, the others run.
@@ -465,6 +523,8 @@ class StudyLaunch {
   std::vector<std::size_t> first_, todo_;
   std::size_t skipped_ = 0, not_selected_ = 0, done_ = 0;
   std::vector<std::string> in_ledger_, recorded_, reused_, resumed_, failed_, not_recorded_;
+  std::map<std::string, std::string> decided_;  // run id -> what the plan made of it
+  std::map<std::string, std::string> planned_base_hash_;  // --plan: the hash a shared base pile's record would carry
   Progress* progress_ = nullptr;
 };
 

@@ -30,6 +30,7 @@ struct RunnerOptions {
   // studies/ (full mode), else <out>/<study>[-fast]/ledger (fast mode never writes the repository's ledger).
   std::string ledger_dir;
   bool record_only = false;  // run nothing: only give complete run files their ledger records (`results ingest`)
+  bool plan_only = false;    // run and write nothing: what is done, shared, to run, and its estimated CPU time (--plan)
   // Resolves one run's parameters (preset, --set pairs) to Params::to_json: every run is resolved, and so
   // checked, before the first one starts; the ledger identifies runs by the hash of what it returns.
   std::function<nlohmann::json(const std::string& preset, const std::vector<std::pair<std::string, std::string>>& sets)> resolve;

@@ -37,6 +37,10 @@ set_tests_properties(study_fig4_5_quick_fast PROPERTIES TIMEOUT 600 PROCESSORS 2
 add_test(NAME study_profiles_fast COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_profiles_fast.sh $<TARGET_FILE:magpile> ${PROJECT_SOURCE_DIR})
 set_tests_properties(study_profiles_fast PROPERTIES TIMEOUT 300 PROCESSORS 2 ENVIRONMENT MAGPILE_PYTHON=${MAGPILE_PYTHON})
 
+# study run --plan: writes nothing, says what is left, estimates it from the ledger.
+add_test(NAME study_plan COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_plan.sh $<TARGET_FILE:magpile> ${PROJECT_SOURCE_DIR})
+set_tests_properties(study_plan PROPERTIES TIMEOUT 300 PROCESSORS 2 ENVIRONMENT MAGPILE_PYTHON=${MAGPILE_PYTHON})
+
 # docs/results.md is what the ledger generates (no result number typed by hand).
 add_test(NAME results_docs_generated COMMAND $<TARGET_FILE:magpile> results docs --check --template docs/results.md.in
   --ledger results --studies studies WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
