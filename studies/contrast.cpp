@@ -107,6 +107,13 @@ std::string label(const std::vector<std::pair<std::string, std::string>>& sel) {
   return t;
 }
 
+
+// A side's selection as {key: value text}, for the figures (the labels above are for reading).
+nlohmann::json selects(const std::vector<std::pair<std::string, std::string>>& side) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [k, v] : side) j[k] = v;
+  return j;
+}
 }  // namespace
 
 std::vector<Contrast> read_contrasts(const std::string& study_path) {
@@ -223,7 +230,8 @@ nlohmann::json contrast_results(const std::vector<Contrast>& contrasts, const st
       if (std::find(c.a.begin(), c.a.end(), kv) == c.a.end()) b_own.push_back(kv);
     out.push_back({{"name", c.name}, {"figure", c.figure}, {"claim", c.claim}, {"observable", c.observable}, {"per", c.per},
                    {"a", label(c.b.empty() ? c.a : a_own)}, {"b", label(b_own)}, {"both", label(both)}, {"groups", groups}, {"value", num(value)}, {"error", num(error)},
-                   {"reduced_chi2", num(chi2)}, {"thesis", num(c.thesis)}, {"tolerance", num(c.tolerance)}, {"verdict", verdict}});
+                   {"reduced_chi2", num(chi2)}, {"thesis", num(c.thesis)}, {"tolerance", num(c.tolerance)}, {"verdict", verdict},
+                   {"a_selects", selects(c.a)}, {"b_selects", selects(c.b)}});
   }
   return out;
 }

@@ -200,7 +200,8 @@ nlohmann::json ensemble_table(const StudySpec& spec, const std::vector<nlohmann:
     fits.push_back(f);
   }
   return {{"study", spec.name}, {"title", spec.title}, {"reproduces", spec.reproduces}, {"x", xkey},
-          {"records", records.size()}, {"points", points}, {"fits", fits}, {"contrasts", contrast_results(spec.contrasts, records)}};
+          {"records", records.size()}, {"points", points}, {"fits", fits}, {"contrasts", contrast_results(spec.contrasts, records)},
+          {"plot", spec.plot}};
 }
 
 std::string ensemble_markdown(const nlohmann::json& t) {

@@ -7,6 +7,9 @@ Usage: plot_contrasts.py table.json figure.png
 One panel per contrast. Both sides' realisation means with their sems against the contrast's `per` key (or
 side by side where it has none); a level (no second side) against the thesis's value and band. The panel's
 title is the thesis's figure and the verdict; its foot gives magpile's difference against the thesis's.
+With [plot] sweep_panels = ["contact.e:Fig 4.8", ...], one more panel per key: alpha_r at R = 0 against that
+key's swept values (the thesis's Figs 4.8 and 4.9 are such sweeps), each realisation a grey point, with the
+thesis's value of a level contrast of that figure (Fig 4.9: 13 deg at mu = 0).
 """
 import json
 import math
@@ -65,18 +68,54 @@ def panel(ax, c):
             transform=ax.transAxes, fontsize=7, va="top")
 
 
+def sweep_panel(ax, t, key, figure):
+    """alpha_r at R = 0 against the swept values of key (the points that sweep it), realisations in grey."""
+    rows = []
+    for p in t["points"]:
+        sw = p.get("swept") or {}
+        if p["point"].startswith("base") or not isinstance(sw.get(key), (int, float)) or sw.get("magnet.R", 0) != 0:
+            continue
+        o = p["observables"]["alpha_r_deg"]
+        if o.get("mean") is not None:
+            rows.append((sw[key], o["mean"], o.get("sem") or 0.0, [v for v in o.get("values", []) if v is not None]))
+    rows.sort()
+    for x, _, _, vals in rows:
+        ax.plot([x] * len(vals), vals, ".", color="0.6", ms=4)
+    if rows:
+        ax.errorbar([r[0] for r in rows], [r[1] for r in rows], yerr=[r[2] for r in rows], fmt="o-", color="C2", capsize=3,
+                    label="mean over realisations $\\pm$ sem (n = %s)" % ", ".join(str(len(r[3])) for r in rows))
+        ax.legend(fontsize=7, loc="best")
+    else:
+        ax.text(0.5, 0.5, "no runs yet", transform=ax.transAxes, ha="center", va="center")
+    for c in t.get("contrasts", []):  # a level the thesis gives on this sweep (Fig 4.9: 13 deg at mu = 0)
+        at = (c.get("a_selects") or {}).get(key)
+        if not c["b"] and at is not None and c.get("thesis") is not None and figure and c.get("figure") == figure:
+            ax.errorbar([float(at)], [c["thesis"]], yerr=[c["tolerance"]], fmt="*",
+                        color="k", ms=10, capsize=3, label="thesis (%s)" % (c.get("figure") or c["name"]))
+            ax.legend(fontsize=7, loc="best")
+    ax.set_xlabel(key)
+    ax.set_ylabel("alpha_r at R = 0 [deg]")
+    ax.set_title("%salpha_r(0) against %s" % (figure + ": " if figure else "", key), fontsize=9)
+    ax.grid(alpha=0.3)
+
+
 def main(table_path, png):
     with open(table_path) as f:
         t = json.load(f)
     cs = t.get("contrasts", [])
     if not cs:
         sys.exit("plot_contrasts.py: the table has no contrasts")
-    cols = 2 if len(cs) > 1 else 1
-    rows = (len(cs) + cols - 1) // cols
+    sweeps = [k for k in (t.get("plot") or {}).get("sweep_panels", "").split(",") if k]
+    n = len(cs) + len(sweeps)
+    cols = 2 if n > 1 else 1
+    rows = (n + cols - 1) // cols
     fig, axes = plt.subplots(rows, cols, figsize=(5.2 * cols, 4.3 * rows), constrained_layout=True, squeeze=False)
     for ax, c in zip(axes.flat, cs):
         panel(ax, c)
-    for ax in list(axes.flat)[len(cs):]:
+    for ax, spec in zip(list(axes.flat)[len(cs):], sweeps):
+        key, _, figure = spec.partition(":")
+        sweep_panel(ax, t, key.strip(), figure.strip())
+    for ax in list(axes.flat)[n:]:
         ax.axis("off")
     fig.suptitle("\n".join(textwrap.wrap("%s: %s" % (t["study"], t.get("title", "")), 55 * cols)), fontsize=10)
     fig.savefig(png, dpi=120)

@@ -127,7 +127,7 @@ StudySpec load_study(const std::string& path) {
   only_keys(t["base"].as_table(), "base", {"set", "per", "files"});
   only_keys(t["aggregate"].as_table(), "aggregate", {"x", "columns"});
   only_keys(t["plot"].as_table(), "plot", {"x_label", "y_label", "reference_x", "reference_y", "reference_column", "reference_label",
-                                          "script"});
+                                          "script", "sweep_panels"});
   if (const auto* c = t["compare"].as_table())
     for (const auto& [k, v] : *c) only_keys(v.as_table(), "compare." + std::string(k.str()), {"slope", "mean", "tolerance", "x_min", "x_max"});
   s.name = (*st)["name"].value_or(std::string());

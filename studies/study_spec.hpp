@@ -40,7 +40,8 @@
 //   [compare] "<column>" = {slope = 0.5, tolerance = 0.2, x_min = 2}  thesis numbers and tolerances
 //   [contrast.<name>] one model choice against another across the sweeps (studies/contrast.hpp)
 //   [plot]    x_label, y_label, reference_x = [...], reference_y = [...] (the thesis's points to overlay);
-//             script = "plot_<kind>.py" (a figure of another kind, drawn by that script beside the study file)
+//             script = "plot_<kind>.py" (a figure of another kind, drawn by that script beside the study file);
+//             sweep_panels = ["contact.e:Fig 4.8", ...] (a study of contrasts: also alpha_r at R = 0 against each key)
 #pragma once
 #include <functional>
 #include <map>

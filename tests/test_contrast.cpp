@@ -60,6 +60,9 @@ TEST_CASE("contrast: the difference of realisation means at each point and their
   CHECK(r["value"].get<double>() == Approx(1.5).epsilon(1e-12));
   CHECK(r["error"].get<double>() == Approx(0.1).epsilon(1e-9));
   CHECK(r["reduced_chi2"].get<double>() == Approx(0.0).margin(1e-12));
+  // Each side's selection as data, for the figures.
+  CHECK(r["a_selects"]["contact.normal"] == "hertz");
+  CHECK(r["b_selects"]["contact.normal"] == "linear");
   CHECK(r["verdict"] == "agrees");  // 1.5 +- 0.2 inside [0.5, 2.5]
   CHECK(studies::contrast_results({hertz_linear(4.0, 1.0)}, recs)[0]["verdict"] == "differs");
   CHECK(studies::contrast_results({hertz_linear(2.4, 1.0)}, recs)[0]["verdict"] == "inconclusive");  // 1.3-1.7 straddles 1.4
