@@ -191,6 +191,11 @@ nlohmann::json contrast_results(const std::vector<Contrast>& contrasts, const st
       nlohmann::json g{{"n_a", sa.n}, {"a", num(sa.mean)}, {"a_err", num(sa.sem)}, {"difference", num(diff)}, {"error", num(err)}};
       if (!c.per.empty()) g["at"] = at;
       if (!c.b.empty()) g.update({{"n_b", sb.n}, {"b", num(sb.mean)}, {"b_err", num(sb.sem)}});
+      // Each point's own verdict: where the difference varies with `per`, the weighted mean hides it.
+      if (std::isfinite(c.thesis) && std::isfinite(diff) && err > 0) {
+        const std::size_t n_here = c.b.empty() ? sa.n : std::min(sa.n, sb.n);
+        g["verdict"] = n_here < 2 ? std::string("inconclusive (one realisation)") : slip::verdict(diff, err, c.thesis, c.tolerance);
+      }
       groups.push_back(g);
       if (!std::isfinite(diff) || !(err > 0)) continue;
       const std::size_t n = c.b.empty() ? sa.n : std::min(sa.n, sb.n);
@@ -223,6 +228,9 @@ nlohmann::json contrast_results(const std::vector<Contrast>& contrasts, const st
     if (!d.empty() && n_min < 2) verdict = "inconclusive (one realisation: no pile-to-pile scatter)";
     if (!std::isfinite(c.thesis)) verdict = d.empty() ? "no data" : "no thesis value (a measurement beside the thesis's)";
     if (!unknown.empty()) verdict = "no data: no run has a parameter '" + unknown + "'";
+    // A difference that changes with `per` far beyond its errors is not one number: the weighted mean's
+    // verdict stands, with each point's beside it.
+    else if (d.size() >= 3 && chi2 > kVariesChi2) verdict += " (the difference varies with " + c.per + ": see each point)";
     // The labels name what tells the sides apart; what both fix is said once ("both").
     std::vector<std::pair<std::string, std::string>> a_own, b_own, both;
     for (const auto& kv : c.a) (std::find(c.b.begin(), c.b.end(), kv) != c.b.end() ? both : a_own).push_back(kv);
@@ -252,7 +260,7 @@ std::string contrast_markdown(const nlohmann::json& results) {
       std::string n = std::to_string(g["n_a"].get<std::size_t>());
       if (g.contains("n_b")) n += "/" + std::to_string(g["n_b"].get<std::size_t>());
       each += std::string(each.empty() ? "" : "; ") + (g.contains("at") ? c["per"].get<std::string>() + " = " + shortest(g["at"].get<double>()) + ": " : "") +
-              fmt(g["difference"], 2) + " ± " + fmt(g["error"], 2) + " (" + n + ")";
+              fmt(g["difference"], 2) + " ± " + fmt(g["error"], 2) + " (" + n + (g.contains("verdict") ? ", " + g["verdict"].get<std::string>() : "") + ")";
     }
     md << "| " << c["figure"].get<std::string>() << " | " << what << " | " << c["claim"].get<std::string>() << " | "
        << (each.empty() ? "no runs yet" : each) << " | " << fmt(c["value"], 2) << " ± " << fmt(c["error"], 2) << " | "

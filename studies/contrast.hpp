@@ -22,7 +22,9 @@
 // from the realisations' scatter, never below the within-run errors: slipmodel/ensemble.hpp); the contrast
 // is their weighted mean, its error scaled by sqrt(chi^2/dof) where the points scatter more than their
 // errors. The two sides are separate piles (a model change regrows the base pile), so the difference is
-// unpaired.
+// unpaired. Each point also gets its own verdict; where the differences scatter about their mean with
+// chi^2/dof > kVariesChi2 (three points or more), the contrast's verdict says that the difference varies with
+// `per` (a model change whose effect grows with R is not summed up by one number).
 #pragma once
 #include <string>
 #include <utility>
@@ -31,6 +33,10 @@
 #include <nlohmann/json.hpp>
 
 namespace magpile::studies {
+
+// chi^2/dof of the points about the weighted mean above which a contrast "varies with per": 4 is far beyond
+// what 3-4 points scatter by chance (p < 0.01 for 2-3 degrees of freedom).
+inline constexpr double kVariesChi2 = 4.0;
 
 struct Contrast {
   std::string name, figure, claim, observable = "alpha_r_deg", per;

@@ -186,3 +186,30 @@ TEST_CASE("table text: a point id's 17-digit values in their shortest form that 
   CHECK(studies::display_point("seed_12345678901234567x") == "seed_12345678901234567x");
   CHECK(studies::display_point("sim.seed_12345678901234567") == "sim.seed_12345678901234567");
 }
+
+TEST_CASE("contrast: each point's own verdict, and a difference that varies with per said so", "[contrast]") {
+  // Hertz - linear: 0 at R = 0, 2 at R = 2, 4 at R = 5 (each side two piles 0.2 apart: sem 0.1, difference
+  // error 0.14): the points scatter about their weighted mean far beyond their errors.
+  std::vector<nlohmann::json> recs;
+  for (const auto& [R, diff] : std::vector<std::pair<double, double>>{{0, 0.0}, {2, 2.0}, {5, 4.0}})
+    for (int k = 0; k < 2; ++k) {
+      recs.push_back(record("hertz", R, 20.0 + diff + (k ? 0.1 : -0.1), 0.01, k));
+      recs.push_back(record("linear", R, 20.0 + (k ? 0.1 : -0.1), 0.01, k));
+    }
+  const auto r = studies::contrast_results({hertz_linear(0.0, 1.0)}, recs)[0];
+  REQUIRE(r["groups"].size() == 3);
+  CHECK(r["groups"][0]["verdict"] == "agrees");   // 0 +- 0.14 inside 0 +- 1
+  CHECK(r["groups"][1]["verdict"] == "differs");  // 2 +- 0.14 outside
+  CHECK(r["groups"][2]["verdict"] == "differs");
+  CHECK(r["reduced_chi2"].get<double>() > studies::kVariesChi2);
+  CHECK(r["verdict"].get<std::string>().find("varies with magnet.R") != std::string::npos);
+  CHECK(studies::contrast_markdown(nlohmann::json::array({r})).find("(2/2, differs)") != std::string::npos);
+  // Equal differences (the first test's data) are one number: no such note.
+  std::vector<nlohmann::json> flat;
+  for (double R : {0.0, 2.0, 5.0})
+    for (int k = 0; k < 2; ++k) {
+      flat.push_back(record("hertz", R, 21.5 + (k ? 0.1 : -0.1), 0.01, k));
+      flat.push_back(record("linear", R, 20.0 + (k ? 0.1 : -0.1), 0.01, k));
+    }
+  CHECK(studies::contrast_results({hertz_linear(1.5, 1.0)}, flat)[0]["verdict"] == "agrees");
+}
