@@ -8,6 +8,7 @@
 #include "app/command.hpp"
 #include "app/install_paths.hpp"
 #include "core/errors.hpp"
+#include "core/progress.hpp"
 #include "studies/study_runner.hpp"
 
 namespace magpile::app {
@@ -22,28 +23,20 @@ struct Opts {
   std::vector<std::string> only;
 };
 
-std::string duration_text(double s) {
-  char b[48];
-  if (s < 90) std::snprintf(b, sizeof b, "%.0f s", s);
-  else if (s < 5400) std::snprintf(b, sizeof b, "%.0f min", s / 60);
-  else std::snprintf(b, sizeof b, "%.1f h", s / 3600);
-  return b;
-}
-
 // study run --plan: one line per run, then what is left and its estimated cost.
 void print_plan(const studies::StudySpec& spec, const nlohmann::json& out) {
   std::cout << "study " << spec.name << ": the plan (nothing run, nothing written)\n";
   for (const auto& r : out["runs"]) {
     std::cout << "  " << r["run"].get<std::string>() << ": " << r["status"].get<std::string>();
     if (r.contains("estimate_kind")) {
-      std::cout << ", ~" << (r["estimated_cpu_s"].is_number() ? duration_text(r["estimated_cpu_s"].get<double>()) : std::string("? (no completed run of its kind)"))
+      std::cout << ", ~" << (r["estimated_cpu_s"].is_number() ? Progress::hms(r["estimated_cpu_s"].get<double>()) : std::string("? (no completed run of its kind)"))
                 << " CPU (" << r["estimate_kind"].get<std::string>() << ", from " << r["estimate_basis"] << " record(s))";
       if (r["checkpoint"].get<bool>()) std::cout << "; resumes from its checkpoint (less)";
     }
     std::cout << "\n";
   }
-  std::cout << out["pending"] << " run(s) to make: ~" << duration_text(out["estimated_cpu_s"].get<double>()) << " CPU, ~"
-            << duration_text(out["estimated_wall_s"].get<double>()) << " with --jobs " << out["jobs"];
+  std::cout << out["pending"] << " run(s) to make (h:mm:ss): ~" << Progress::hms(out["estimated_cpu_s"].get<double>()) << " CPU, ~"
+            << Progress::hms(out["estimated_wall_s"].get<double>()) << " with --jobs " << out["jobs"];
   if (out["unestimated"].get<std::size_t>() > 0) std::cout << " (" << out["unestimated"] << " of them not estimated)";
   std::cout << "\n";
 }

@@ -388,13 +388,18 @@ std::string H5Reader::attr_string(const std::string& object, const std::string& 
 }
 
 namespace {
+// The number of values an open attribute holds.
+hssize_t attr_points(const std::string& path, hid_t attr, const std::string& name) {
+  Id space(rcheck(H5Aget_space(attr), path, "no dataspace for attribute '" + name + "'"), H5Sclose);
+  return rcheck(H5Sget_simple_extent_npoints(space), path, "no size for attribute '" + name + "'");
+}
+
 template <class T>
 T read_scalar_attr(const H5Reader& r, hid_t file, const std::string& object, const std::string& name, hid_t memtype) {
   std::unique_ptr<Id> o;
   Id a(open_attr(r, file, object, name, &o), H5Aclose);
   // A vector attribute (magnet.field_direction) read into one number would overrun it.
-  Id space(rcheck(H5Aget_space(a), r.path(), "no dataspace for attribute '" + name + "'"), H5Sclose);
-  const hssize_t n = rcheck(H5Sget_simple_extent_npoints(space), r.path(), "no size for attribute '" + name + "'");
+  const hssize_t n = attr_points(r.path(), a, name);
   if (n != 1)
     throw InputError("file '" + r.path() + "': attribute '" + name + "' of " + object + " holds " + std::to_string(n) + " values, not one");
   T v{};
@@ -406,8 +411,7 @@ T read_scalar_attr(const H5Reader& r, hid_t file, const std::string& object, con
 std::vector<double> H5Reader::attr_doubles(const std::string& object, const std::string& name) const {
   std::unique_ptr<Id> o;
   Id a(open_attr(*this, static_cast<hid_t>(file_), object, name, &o), H5Aclose);
-  Id space(rcheck(H5Aget_space(a), path_, "no dataspace for attribute '" + name + "'"), H5Sclose);
-  const hssize_t n = rcheck(H5Sget_simple_extent_npoints(space), path_, "no size for attribute '" + name + "'");
+  const hssize_t n = attr_points(path_, a, name);
   std::vector<double> v(static_cast<std::size_t>(n));
   if (n) rcheck(H5Aread(a, H5T_NATIVE_DOUBLE, v.data()), path_, "cannot read attribute '" + name + "' of " + object + " as numbers");
   return v;

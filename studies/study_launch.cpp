@@ -8,8 +8,6 @@
 //  5. report: the summary JSON and, on rank 0, the study's aggregation.
 // With RunnerOptions::plan_only (study run --plan) it stops after 1 and 3, writing nothing: the plan, with
 // the CPU time of the runs still to make estimated from the ledger.
-#include <mpi.h>
-
 #include <algorithm>
 #include <cmath>
 #include <csignal>
@@ -27,6 +25,8 @@
 #include "studies/process.hpp"
 #include "studies/run_command.hpp"
 #include "studies/run_cost.hpp"
+#include "studies/launch_helpers.hpp"
+#include "studies/mpi_world.hpp"
 #include "studies/runner_internal.hpp"
 
 namespace fs = std::filesystem;
@@ -37,71 +37,8 @@ using namespace detail;
 
 namespace {
 
-struct MpiWorld {
-  int rank = 0, size = 1;
-  bool active = false;
-  MpiWorld() {
-    // Only when launched by mpirun: a plain run stays a plain process.
-    if (!std::getenv("OMPI_COMM_WORLD_SIZE") && !std::getenv("PMI_SIZE")) return;
-    int init = 0;
-    MPI_Initialized(&init);
-    if (!init) MPI_Init(nullptr, nullptr);
-    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-    MPI_Comm_size(MPI_COMM_WORLD, &size);
-    active = true;
-  }
-  void barrier() const { if (active) MPI_Barrier(MPI_COMM_WORLD); }
-  int broadcast(int v) const {  // rank 0's v on every rank
-    if (active) MPI_Bcast(&v, 1, MPI_INT, 0, MPI_COMM_WORLD);
-    return v;
-  }
-  // A rank that fails ends the whole job: the others would wait for it at the next barrier forever.
-  void fail(const std::exception& e, int code) const {
-    if (!active || size < 2) return;
-    std::fprintf(stderr, "magpile: rank %d of %d: %s\n", rank, size, e.what());
-    std::fflush(stderr);
-    MPI_Abort(MPI_COMM_WORLD, code);
-  }
-  ~MpiWorld() {
-    int fin = 0;
-    if (active && (MPI_Finalized(&fin), !fin)) MPI_Finalize();
-  }
-};
-
-// A shared run appears in this study's folder as a hard link (same file, no copy); a copy where the
-// file system refuses links. Its JSON summary and log come along when they exist.
-void link_run(const std::string& src, const std::string& dst) {
-  auto one = [](const fs::path& a, const fs::path& b) {
-    if (!fs::exists(a)) return;
-    std::error_code ec;
-    fs::create_hard_link(a, b, ec);
-    if (ec) fs::copy_file(a, b, fs::copy_options::overwrite_existing);
-  };
-  const fs::path s(src), d(dst);
-  for (const char* ext : {".json", ".log"}) one(fs::path(s).replace_extension(ext), fs::path(d).replace_extension(ext));
-  one(s, d);  // last: the .h5 marks the run complete
-}
-
-void require_command(const StudySpec& spec, const std::string& exe) {
-  std::string cmd = "'" + exe + "'";
-  for (const auto& w : spec.command) cmd += " '" + w + "'";
-  if (std::system((cmd + " --help >/dev/null 2>&1").c_str()) == 0) return;
-  std::string words;
-  for (const auto& w : spec.command) words += (words.empty() ? "" : " ") + w;
-  throw InputError("study file '" + spec.path + "': [study] command = '" + words + "' is not a magpile command (see magpile --help)");
-}
-
-// --only key=value...: a point if each key it names has one of the values; a base pile always here (plan()
-// then leaves out the base piles that no selected point continues).
-bool selected(const RunnerOptions& opts, const RunPoint& r) {
-  if (r.is_base) return true;
-  for (const auto& [key, values] : opts.only) {
-    const auto it = std::find_if(r.overrides.begin(), r.overrides.end(), [&](const auto& kv) { return kv.first == key; });
-    if (it == r.overrides.end()) return false;
-    if (std::none_of(values.begin(), values.end(), [&](const std::string& v) { return same_value(v, it->second); })) return false;
-  }
-  return true;
-}
+// The plan's word for a run still to make (study run --plan lists it beside the others' reasons).
+constexpr const char* kToRun = "to run";
 
 class StudyLaunch {
  public:
@@ -286,7 +223,7 @@ class StudyLaunch {
         if (!dry) reused_.push_back(r.id + " <- " + other->first + " (its record)");
       } else {
         (grows ? first_ : todo_).push_back(i);
-        decided_[r.id] = "to run";
+        decided_[r.id] = kToRun;
       }
     }
   }
@@ -364,7 +301,7 @@ class StudyLaunch {
     for (const auto& r : runs_) {
       const auto it = decided_.find(r.id);
       nlohmann::json row{{"run", r.id}, {"base", r.is_base}, {"status", it == decided_.end() ? "not selected (--only)" : it->second}};
-      if (it != decided_.end() && it->second == "to run") {
+      if (it != decided_.end() && it->second == kToRun) {
         ++pending;
         const bool continued = !base_of(r).first.empty();
         const auto e = opts_.resolve ? cost.estimate(parameter_values(opts_.resolve(spec_.preset, r.overrides)), continued) : CostEstimate{NAN, 0, ""};
@@ -507,7 +444,7 @@ class StudyLaunch {
 
   const StudySpec& spec_;
   const RunnerOptions& opts_;
-  const MpiWorld mpi_;
+  const detail::MpiWorld mpi_;
   const fs::path dir_;
   const std::vector<RunPoint> runs_;
   const std::string exe_;

@@ -1,0 +1,44 @@
+#include "studies/launch_helpers.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+
+#include "core/errors.hpp"
+
+namespace fs = std::filesystem;
+
+namespace magpile::studies::detail {
+
+void link_run(const std::string& src, const std::string& dst) {
+  auto one = [](const fs::path& a, const fs::path& b) {
+    if (!fs::exists(a)) return;
+    std::error_code ec;
+    fs::create_hard_link(a, b, ec);
+    if (ec) fs::copy_file(a, b, fs::copy_options::overwrite_existing);
+  };
+  const fs::path s(src), d(dst);
+  for (const char* ext : {".json", ".log"}) one(fs::path(s).replace_extension(ext), fs::path(d).replace_extension(ext));
+  one(s, d);  // last: the .h5 marks the run complete
+}
+
+void require_command(const StudySpec& spec, const std::string& exe) {
+  std::string cmd = "'" + exe + "'";
+  for (const auto& w : spec.command) cmd += " '" + w + "'";
+  if (std::system((cmd + " --help >/dev/null 2>&1").c_str()) == 0) return;
+  std::string words;
+  for (const auto& w : spec.command) words += (words.empty() ? "" : " ") + w;
+  throw InputError("study file '" + spec.path + "': [study] command = '" + words + "' is not a magpile command (see magpile --help)");
+}
+
+bool selected(const RunnerOptions& opts, const RunPoint& r) {
+  if (r.is_base) return true;
+  for (const auto& [key, values] : opts.only) {
+    const auto it = std::find_if(r.overrides.begin(), r.overrides.end(), [&](const auto& kv) { return kv.first == key; });
+    if (it == r.overrides.end()) return false;
+    if (std::none_of(values.begin(), values.end(), [&](const std::string& v) { return same_value(v, it->second); })) return false;
+  }
+  return true;
+}
+
+}  // namespace magpile::studies::detail
