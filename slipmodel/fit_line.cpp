@@ -78,4 +78,30 @@ LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y, con
   return out;
 }
 
+ScaleFit fit_scale(const std::vector<double>& f, const std::vector<double>& y, const std::vector<double>& sigma) {
+  if (f.size() != y.size() || sigma.size() != y.size())
+    throw InputError("scale fit: f, y and sigma have " + std::to_string(f.size()) + ", " + std::to_string(y.size()) + " and " +
+                     std::to_string(sigma.size()) + " points");
+  if (y.size() < 2) throw InputError("scale fit: " + std::to_string(y.size()) + " point(s); need at least 2");
+  double sff = 0, sfy = 0;
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    if (!(sigma[i] > 0 && std::isfinite(sigma[i])))
+      throw InputError("scale fit: sigma " + std::to_string(i) + " is not positive (" + std::to_string(sigma[i]) + ")");
+    if (!std::isfinite(f[i]) || !std::isfinite(y[i])) throw InputError("scale fit: point " + std::to_string(i) + " is not finite");
+    const double w = 1.0 / (sigma[i] * sigma[i]);
+    sff += w * f[i] * f[i];
+    sfy += w * f[i] * y[i];
+  }
+  if (!(sff > 0)) throw InputError("scale fit: the law is zero at every point; its scale is undetermined");
+  ScaleFit out;
+  out.n = y.size();
+  out.scale = sfy / sff;
+  out.scale_err = 1.0 / std::sqrt(sff);
+  for (std::size_t i = 0; i < y.size(); ++i) out.chi2 += std::pow((y[i] - out.scale * f[i]) / sigma[i], 2);
+  out.dof = static_cast<double>(out.n) - 1;
+  out.reduced_chi2 = out.chi2 / out.dof;
+  out.p_value = boost::math::cdf(boost::math::complement(boost::math::chi_squared_distribution<double>(out.dof), out.chi2));
+  return out;
+}
+
 }  // namespace magpile::slip

@@ -46,4 +46,17 @@ inline double slope_err_with_scatter(const LineFit& f) {
 LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& sigma = {},
                  const LineFitOptions& opt = {});
 
+// One-parameter weighted fit y = A f(x) with absolute sigmas (a law's scale: f = 1 a constant, f = 1/x the
+// continuum's 1/H law of d alpha/dR against the pile's size, thesis Fig 4.16): A = sum(f y / s^2) /
+// sum(f^2 / s^2), its error 1 / sqrt(sum(f^2 / s^2)), chi^2 about the law with n - 1 dof and its p value
+// (the probability of a chi^2 this large were the law right). InputError for fewer than 2 points, a sigma
+// that is not positive or an f that is zero everywhere.
+struct ScaleFit {
+  double scale = 0, scale_err = 0;
+  std::size_t n = 0;
+  double dof = 0, chi2 = 0, reduced_chi2 = 0;
+  double p_value = std::numeric_limits<double>::quiet_NaN();
+};
+ScaleFit fit_scale(const std::vector<double>& f, const std::vector<double>& y, const std::vector<double>& sigma);
+
 }  // namespace magpile::slip

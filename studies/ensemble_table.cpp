@@ -7,7 +7,7 @@
 
 #include "core/errors.hpp"
 #include "slipmodel/ensemble.hpp"
-#include "slipmodel/fit_line.hpp"
+#include "studies/slope_fits.hpp"
 #include "studies/table_text.hpp"
 
 namespace magpile::studies {
@@ -97,15 +97,16 @@ nlohmann::json ensemble_table(const StudySpec& spec, const std::vector<nlohmann:
   struct Pt {
     double x;
     std::map<std::string, slip::EnsembleStat> s;
-    std::map<int, double> per_real;  // realisation -> alpha etc. filled per observable below
+    nlohmann::json swept = nlohmann::json::object();
   };
   std::vector<std::pair<std::string, Pt>> pts;
   for (const auto& [point, recs] : by_point) {
     nlohmann::json pj{{"point", point}, {"realisations", recs.size()}};
-    Pt pt{NAN, {}, {}};
+    Pt pt{NAN, {}, nlohmann::json::object()};
     if (!is_base_point(point) && !recs.empty() && recs.front()->contains("swept")) {
       const auto& sw = (*recs.front())["swept"];
       pj["swept"] = sw;
+      pt.swept = sw;
       if (!xkey.empty() && sw.contains(xkey) && sw[xkey].is_number()) pt.x = sw[xkey].get<double>();
     }
     pj["x"] = num(pt.x);
@@ -156,48 +157,9 @@ nlohmann::json ensemble_table(const StudySpec& spec, const std::vector<nlohmann:
       continue;
     }
     if (cmp.kind != "slope") continue;
-    nlohmann::json f{{"observable", obs}, {"kind", "slope"}, {"x", xkey}, {"x_min", std::max(cmp.x_min, -1e300)}, {"thesis", cmp.expected},
-                     {"tolerance", cmp.tolerance}};
-    std::vector<double> xs, ys, ss;
-    for (const auto& [id, p] : pts) {
-      const auto& st = p.s.at(obs);
-      if (!(p.x >= cmp.x_min && p.x <= cmp.x_max) || !std::isfinite(st.mean) || !(st.sem > 0)) continue;
-      xs.push_back(p.x);
-      ys.push_back(st.mean);
-      ss.push_back(st.sem);
-    }
-    f["points"] = xs.size();
-    double value = NAN, err = NAN;
-    if (xs.size() >= 3) {
-      const auto fit = slip::fit_line(xs, ys, ss);
-      value = fit.slope;
-      err = slip::slope_err_with_scatter(fit);
-      f["fit_error"] = num(fit.slope_err);
-      f["reduced_chi2"] = num(fit.reduced_chi2);
-      f["p_value"] = num(fit.p_value);
-    }
-    // Each realisation's own slope (its points share one base pile, so their errors are correlated; the
-    // spread of these slopes carries that correlation).
-    std::map<int, std::pair<std::vector<double>, std::vector<double>>> per;
-    for (const auto& r : records) {
-      if (is_base_point(r.value("point", std::string()))) continue;
-      const auto& sw = r["swept"];
-      if (!sw.contains(xkey) || !sw[xkey].is_number()) continue;
-      const double x = sw[xkey].get<double>();
-      const double y = get(r["observables"], obs);
-      if (!(x >= cmp.x_min && x <= cmp.x_max) || !std::isfinite(y)) continue;
-      per[r.value("realisation", -1)].first.push_back(x);
-      per[r.value("realisation", -1)].second.push_back(y);
-    }
-    std::vector<double> slopes;
-    for (const auto& [k, xy] : per)
-      if (xy.first.size() >= 3) slopes.push_back(slip::fit_line(xy.first, xy.second, {}, {.absolute_sigma = false}).slope);
-    const auto rs = slip::ensemble(slopes);
-    f["realisation_slopes"] = {{"n", rs.n}, {"mean", num(rs.mean)}, {"sd", num(rs.sd)}, {"sem", num(rs.sem)}};
-    f["value"] = num(value);
-    f["error"] = num(err);
-    f["verdict"] = slip::verdict(value, err, cmp.expected, cmp.tolerance);
-    fits.push_back(f);
+    std::vector<SlopePoint> sp;
+    for (const auto& [id, p] : pts) sp.push_back({p.x, p.swept, p.s.at(obs)});
+    fits.push_back(slope_comparison(cmp, obs, xkey, sp, records));
   }
   return {{"study", spec.name}, {"title", spec.title}, {"reproduces", spec.reproduces}, {"x", xkey},
           {"records", records.size()}, {"points", points}, {"fits", fits}, {"contrasts", contrast_results(spec.contrasts, records)},
@@ -219,9 +181,12 @@ std::string ensemble_markdown(const nlohmann::json& t) {
        << fmt(o["failure_depth_d"]["mean"], 1) << " ± " << fmt(o["failure_depth_d"]["sem"], 1) << " | "
        << fmt(o["F_net_bulk_Fv"]["mean"], 3) << " | " << fmt(p["cpu_s_mean"], 0) << " |\n";
   }
-  if (!t["fits"].empty()) {
+  bool ungrouped = false;
+  for (const auto& f : t["fits"]) ungrouped = ungrouped || f.value("kind", std::string()) != "group_slope";
+  if (ungrouped) {
     md << "\n| comparison | over | magpile | chi^2/dof | realisations' own slopes | thesis | tolerance | verdict |\n|---|---|---|---|---|---|---|---|\n";
     for (const auto& f : t["fits"]) {
+      if (f.value("kind", std::string()) == "group_slope") continue;  // a table of its own, below
       if (f.value("kind", std::string()) == "mean") {
         md << "| " << f["observable"].get<std::string>() << " at " << display_point(f["point"].get<std::string>()) << " | - | " << fmt(f["value"], 3) << " ± "
            << fmt(f["error"], 3) << " | - | (n = " << f["points"] << ") | " << fmt(f["thesis"], 2) << " | " << fmt(f["tolerance"], 2) << " | "
@@ -235,6 +200,8 @@ std::string ensemble_markdown(const nlohmann::json& t) {
          << f["verdict"].get<std::string>() << " |\n";
     }
   }
+  for (const auto& f : t["fits"])
+    if (f.value("kind", std::string()) == "group_slope") md << "\n" << group_slope_markdown(f);
   // The avalanches (coupling/avalanche_stats.hpp), where the records carry them.
   bool avalanches = false;
   for (const auto& p : t["points"]) avalanches = avalanches || p["observables"]["avalanche_rate_hz"]["n"].get<std::size_t>() > 0;

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include <toml++/toml.h>
@@ -129,7 +130,7 @@ StudySpec load_study(const std::string& path) {
   only_keys(t["plot"].as_table(), "plot", {"x_label", "y_label", "reference_x", "reference_y", "reference_column", "reference_label",
                                           "script", "sweep_panels"});
   if (const auto* c = t["compare"].as_table())
-    for (const auto& [k, v] : *c) only_keys(v.as_table(), "compare." + std::string(k.str()), {"slope", "mean", "tolerance", "x_min", "x_max"});
+    for (const auto& [k, v] : *c) only_keys(v.as_table(), "compare." + std::string(k.str()), {"slope", "mean", "tolerance", "x_min", "x_max", "group", "trend", "law"});
   s.name = (*st)["name"].value_or(std::string());
   if (s.name.empty()) throw InputError("study file '" + path + "': [study] name is required");
   s.title = (*st)["title"].value_or(std::string());
@@ -217,12 +218,30 @@ StudySpec load_study(const std::string& path) {
       if (!e) throw InputError(path + ": compare." + std::string(k.str()) + " must be a table");
       Comparison cmp;
       cmp.column = std::string(k.str());
+      const std::string field = path + ": compare." + cmp.column;
+      cmp.group = (*e)["group"].value_or(std::string());
+      cmp.trend = (*e)["trend"].value_or(std::string());
+      cmp.law = (*e)["law"].value_or(std::string());
       if (e->contains("slope")) { cmp.kind = "slope"; cmp.expected = (*e)["slope"].value_or(0.0); }
       else if (e->contains("mean")) { cmp.kind = "mean"; cmp.expected = (*e)["mean"].value_or(0.0); }
-      else throw InputError(path + ": compare." + cmp.column + " needs slope = ... or mean = ...");
+      else if (!cmp.group.empty()) { cmp.kind = "slope"; cmp.expected = std::numeric_limits<double>::quiet_NaN(); }
+      else throw InputError(field + " needs slope = ... or mean = ... (or group = ... for slopes without a thesis value)");
+      if (cmp.kind != "slope" && !cmp.group.empty()) throw InputError(field + ".group: only a slope is fitted per group");
+      if (cmp.group.empty() && (!cmp.trend.empty() || !cmp.law.empty()))
+        throw InputError(field + ": trend and law describe the slopes of a group: give group = \"<swept key>\"");
+      if (!cmp.trend.empty() && cmp.trend != "decreasing" && cmp.trend != "increasing")
+        throw InputError(field + ".trend: '" + cmp.trend + "' is not one of decreasing, increasing");
+      if (!cmp.law.empty() && cmp.law != "inverse") throw InputError(field + ".law: '" + cmp.law + "' is not one of inverse");
       cmp.tolerance = (*e)["tolerance"].value_or(0.0);
       cmp.x_min = (*e)["x_min"].value_or(-1e300);
       cmp.x_max = (*e)["x_max"].value_or(1e300);
+      if (!cmp.group.empty()) {
+        bool swept = false;
+        for (const auto& [key, vals] : s.sweep) swept = swept || key == cmp.group;
+        for (const auto& sw : s.sweeps)
+          for (const auto& [key, vals] : sw) swept = swept || key == cmp.group;
+        if (!swept) throw InputError(field + ".group: '" + cmp.group + "' is not a swept key of the study");
+      }
       s.compare.push_back(cmp);
     }
   if (const auto* p = t["plot"].as_table())

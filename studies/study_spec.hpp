@@ -37,7 +37,9 @@
 //             {...} is merged over [base] set
 //   [aggregate] x = "magnet.R", columns = ["/repose@alpha_mean_deg", "/series/roughness_d:mean", ...]
 //             (group@attribute, a dataset's first element, or dataset:mean, the mean of its finite values)
-//   [compare] "<column>" = {slope = 0.5, tolerance = 0.2, x_min = 2}  thesis numbers and tolerances
+//   [compare] "<column>" = {slope = 0.5, tolerance = 0.2, x_min = 2}  thesis numbers and tolerances;
+//             group = "<swept key>" one slope per value of that key (slope may then be left out: no thesis
+//             value), with trend = "decreasing"|"increasing" and law = "inverse" (studies/slope_fits.hpp)
 //   [contrast.<name>] one model choice against another across the sweeps (studies/contrast.hpp)
 //   [plot]    x_label, y_label, reference_x = [...], reference_y = [...] (the thesis's points to overlay);
 //             script = "plot_<kind>.py" (a figure of another kind, drawn by that script beside the study file);
@@ -59,7 +61,10 @@ namespace magpile::studies {
 struct Comparison {
   std::string column;
   std::string kind;  // "slope" (of column against x over x >= x_min) or "mean" (of the column)
-  double expected = 0, tolerance = 0, x_min = -1e300, x_max = 1e300;
+  double expected = 0, tolerance = 0, x_min = -1e300, x_max = 1e300;  // expected NaN: no thesis value
+  std::string group;  // slope: one fit per value of this swept key (studies/slope_fits.hpp)
+  std::string trend;  // with group: "decreasing" or "increasing", the claimed change of the slope with the key
+  std::string law;    // with group: "inverse", slope = A / key, tested against a constant
 };
 
 struct StudySpec {

@@ -3,6 +3,7 @@
 # Figs 4.10 and 4.12) and fig4_13 (v_x(z), Fig 4.13) in fast mode. Each must exit 0 and draw its figure; the
 # ensemble table must carry each point's mean profiles bin by bin; the dipole force in the bulk must be
 # attractive (F_total and F_net < 0 at R > 0: the cancellation of §4.2.6 is partial, never a repulsion).
+# And fig4_15_16's slopes per container length and their figure, from the committed ledger.
 set -u
 bin=$(realpath "$1"); src=$(realpath "$2")
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
@@ -33,5 +34,22 @@ for p in speeds["points"]:
 print("profiles and signs as expected")
 PY
 ok '[ $? -eq 0 ]' "ensemble profiles and the sign of the bulk forces"
+# A study of slopes per group (fig4_15_16: d alpha_r/dR per container length, Fig 4.16) drawn from the
+# committed ledger: one slope per length that has R >= 2 points, and the figure of plot_grouped.py.
+"$bin" results table fig4_15_16 --ledger "$src/results" --studies "$src/studies" --json > "$work/sizes.json"
+"$MAGPILE_PYTHON" - "$work/sizes.json" <<'PY'
+import json, sys
+t = json.load(open(sys.argv[1]))
+f = [f for f in t["fits"] if f["kind"] == "group_slope"]
+assert len(f) == 1 and f[0]["group"] == "container.length", f
+slopes = [g for g in f[0]["groups"] if g["value"] is not None]
+assert len(slopes) >= 2, "fewer than two container lengths with a slope"
+assert all(0 < g["value"] < 2 for g in slopes), slopes
+assert f[0]["trend"]["verdict"] in ("agrees", "differs", "inconclusive") and f[0]["law"]["verdict"] in ("agrees", "differs", "inconclusive")
+print("slopes per container length:", [(g["group_value"], round(g["value"], 3)) for g in slopes])
+PY
+ok '[ $? -eq 0 ]' "fig4_15_16's slopes per container length from the ledger"
+"$bin" results plot fig4_15_16 --ledger "$src/results" --studies "$src/studies" -o "$work/sizes.png" > /dev/null 2>&1
+ok '[ "$(head -c 8 "$work/sizes.png" 2>/dev/null | od -An -c | tr -d " ")" = "211PNG\r\n032\n" ]' "fig4_15_16's grouped figure from the ledger"
 echo "$passed passed, $failed failed"
 [ $failed -eq 0 ]

@@ -1,0 +1,100 @@
+#!/usr/bin/env python3
+"""Draw the figure of a study whose slopes are fitted per group (a [compare] slope with group = "<key>":
+studies/slope_fits.hpp) from its ensemble table (`magpile results table --json`, or ensemble.json).
+
+Usage: plot_grouped.py table.json figure.png
+
+One row of two panels per grouped slope: the observable against the study's x for each group value (the
+realisations' means with their sem, each group's fitted slope through its points' centre: thesis Fig 4.15,
+Figs 4.18-4.21), and the fitted slopes against the group key (thesis Fig 4.16) with the 1/key law and the
+constant where the comparison tests the law, the thesis's slope where it gives one, and the verdicts.
+"""
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from plot_common import finish, load_points  # noqa: E402
+
+
+def same(a, b):
+    """Group values as the table writes them: numbers compared as numbers."""
+    if isinstance(a, (int, float)) and isinstance(b, (int, float)):
+        return abs(a - b) <= 1e-12 * max(abs(a), abs(b), 1.0)
+    return a == b
+
+
+def sweep_panel(ax, fit, pts, t):
+    key, obs = fit["group"], fit["observable"]
+    for i, g in enumerate(fit["groups"]):
+        rows = [p for p in pts if key in p.get("swept", {}) and same(p["swept"][key], g["group_value"])
+                and p["observables"][obs]["mean"] is not None]
+        if not rows:
+            continue
+        colour = "C%d" % (i % 10)
+        xs = [p["x"] for p in rows]
+        ms = [p["observables"][obs]["mean"] for p in rows]
+        es = [p["observables"][obs]["sem"] or 0.0 for p in rows]
+        ax.errorbar(xs, ms, yerr=es, fmt="o-", lw=0.6, color=colour, capsize=3, label="%s = %g" % (key, g["group_value"]))
+        sel = [(x, m) for x, m in zip(xs, ms) if x >= fit["x_min"]]
+        if g.get("value") is not None and len(sel) >= 2:
+            x0 = sum(x for x, _ in sel) / len(sel)
+            y0 = sum(m for _, m in sel) / len(sel)
+            lo, hi = min(x for x, _ in sel), max(x for x, _ in sel)
+            ax.plot([lo, hi], [y0 + g["value"] * (lo - x0), y0 + g["value"] * (hi - x0)], "--", color=colour, lw=1.2)
+    ax.set_xlabel(t.get("x") or "x")
+    ax.set_ylabel(obs)
+    ax.set_title("%s against %s per %s (dashed: each group's fit over %s >= %g)" % (obs, t.get("x"), key, t.get("x"), fit["x_min"]),
+                 fontsize=8)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="best")
+
+
+def slope_panel(ax, fit):
+    key = fit["group"]
+    rows = [g for g in fit["groups"] if g.get("value") is not None and isinstance(g["group_value"], (int, float))]
+    if not rows:
+        ax.text(0.5, 0.5, "no slope yet (fewer than 3 points per group)", transform=ax.transAxes, ha="center")
+        return
+    gs = [g["group_value"] for g in rows]
+    ax.errorbar(gs, [g["value"] for g in rows], yerr=[g["error"] or 0.0 for g in rows], fmt="o", color="C0", capsize=3,
+                label="fitted slope $\\pm$ its error (realisation sems, scatter-scaled)")
+    lo, hi = min(gs), max(gs)
+    span = [lo + (hi - lo) * k / 50.0 for k in range(51)] if hi > lo else [lo]
+    law = fit.get("law")
+    if law and law.get("scale") is not None and lo > 0:
+        ax.plot(span, [law["scale"] / g for g in span], "-", color="C1",
+                label="1/%s law: chi$^2$/dof %.2f (p %.2f)" % (key, law["reduced_chi2"], law["p_value"]))
+        c = law["constant"]
+        ax.plot([lo, hi], [c["value"]] * 2, ":", color="0.4", label="constant: chi$^2$/dof %.2f (p %.2f)" % (c["reduced_chi2"], c["p_value"]))
+    if fit.get("thesis") is not None:
+        ax.axhspan(fit["thesis"] - fit["tolerance"], fit["thesis"] + fit["tolerance"], color="k", alpha=0.08,
+                   label="thesis %.2f $\\pm$ %.2f" % (fit["thesis"], fit["tolerance"]))
+    verdicts = []
+    if fit.get("trend"):
+        verdicts.append("%s with %s: %s" % (fit["trend"]["claim"], key, fit["trend"]["verdict"]))
+    if law:
+        verdicts.append("1/%s law: %s" % (key, law["verdict"]))
+    ax.set_title("; ".join(verdicts) or "slope per %s" % key, fontsize=8)
+    ax.set_xlabel(key)
+    ax.set_ylabel("d %s / d %s" % (fit["observable"], fit["x"]))
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="best")
+
+
+def main(table_path, png):
+    t, pts = load_points(table_path)
+    fits = [f for f in t.get("fits", []) if f.get("kind") == "group_slope"]
+    fig, axes = plt.subplots(max(len(fits), 1), 2, figsize=(11, 4.2 * max(len(fits), 1)), constrained_layout=True, squeeze=False)
+    if not fits:
+        axes[0][0].text(0.5, 0.5, "no grouped slope in this study", transform=axes[0][0].transAxes, ha="center")
+    for row, fit in zip(axes, fits):
+        sweep_panel(row[0], fit, pts, t)
+        slope_panel(row[1], fit)
+    finish(fig, t, pts, png)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1], sys.argv[2])
