@@ -1,4 +1,4 @@
-// bench/dipole_sum_bench: the 2D dipole sum alone (DipoleSum), on a frozen configuration.
+// bench/dipole_sum_bench: the dipole sum alone (DipoleSum, 2D or 3D), on a frozen configuration.
 //
 //   dipole_sum_bench <config.h5> [--part all|near|far] [--reps N] [--set key=value ...]
 //
@@ -57,7 +57,6 @@ int run(int argc, char** argv) {
   const Params p = Params::resolve(schema, std::nullopt, std::nullopt, sets);
   const dem::DemConfig cfg = dem::DemConfig::from(p);
   if (cfg.R <= 0) throw InputError("magnet.R = " + p.value_string("magnet.R") + ": the dipole sum needs R > 0");
-  if (cfg.dim != 2) throw InputError("sim.dimension = 3: this benchmark times the 2D sum");
   dem::Container box;
   box.insertion = false;
   dem::Simulation sim(cfg, box);
@@ -65,32 +64,41 @@ int run(int argc, char** argv) {
   const dem::Grains& g = sim.grains();
   const bool near = part == "near";
   dem::HalfList list;
-  if (near) list.anchor(g.x, g.y, nullptr, cfg.mts_split, cfg.near_skin * cfg.d_mean);
-  else list.anchor(g.x, g.y, nullptr, cfg.cutoff, cfg.magnet_skin * cfg.d_mean);
+  const bool d3 = cfg.dim == 3;
+  const std::vector<double>* z = d3 ? &g.z : nullptr;
+  if (near) list.anchor(g.x, g.y, z, cfg.mts_split, cfg.near_skin * cfg.d_mean);
+  else list.anchor(g.x, g.y, z, cfg.cutoff, cfg.magnet_skin * cfg.d_mean);
   dem::DipoleSum sum;
   sum.prepare(list, g.size());
   const dem::DipoleSplit split =
       dem::split_of(cfg, part == "all" ? dem::DipolePart::All : near ? dem::DipolePart::Near : dem::DipolePart::Far);
   const double rc = near ? cfg.mts_split : cfg.cutoff;
-  std::vector<double> fx(g.size()), fy(g.size());
+  std::vector<double> fx(g.size()), fy(g.size()), fz(g.size());
+  const double b[3] = {cfg.field_dir.x, cfg.field_dir.y, cfg.field_dir.z};
   double best = 1e300;
   for (int round = 0; round < 5; ++round) {
     std::fill(fx.begin(), fx.end(), 0.0);
     std::fill(fy.begin(), fy.end(), 0.0);
+    std::fill(fz.begin(), fz.end(), 0.0);
     const auto t0 = std::chrono::steady_clock::now();
     for (long long r = 0; r < reps; ++r)
-      sum.add_forces(g.x.data(), g.y.data(), g.moment.data(), dipole::prefactor(1.0, 1.0), cfg.field_dir.x,
-                     cfg.field_dir.y, rc * rc, fx.data(), fy.data(), split);
+      if (d3)
+        sum.add_forces_3d(g.x.data(), g.y.data(), g.z.data(), g.moment.data(), dipole::prefactor(1.0, 1.0), b, rc * rc, fx.data(),
+                          fy.data(), fz.data(), split);
+      else
+        sum.add_forces(g.x.data(), g.y.data(), g.moment.data(), dipole::prefactor(1.0, 1.0), cfg.field_dir.x,
+                       cfg.field_dir.y, rc * rc, fx.data(), fy.data(), split);
     const auto t1 = std::chrono::steady_clock::now();
     best = std::min(best, std::chrono::duration<double>(t1 - t0).count() / double(reps));
   }
   double total = 0;
-  for (std::size_t i = 0; i < g.size(); ++i) total += std::hypot(fx[i], fy[i]) / double(reps);
+  for (std::size_t i = 0; i < g.size(); ++i) total += std::hypot(fx[i], fy[i], fz[i]) / double(reps);
   const nlohmann::json j{{"input", path},
                          {"part", part},
                          {"grains", g.size()},
                          {"reps", reps},
                          {"us_per_call", 1e6 * best},
+                         {"pairs_listed", list.j.size()},
                          {"pairs_computed", sum.computed_pairs()},
                          {"chunks", sum.chunks()},
                          {"ns_per_chunk", sum.chunks() > 0 ? 1e9 * best / double(sum.chunks()) : 0.0},

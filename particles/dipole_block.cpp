@@ -50,7 +50,9 @@ void BlockOf(const DipoleBlock& b) {
     V ax = zero, ay = zero, az = zero;
     for (std::uint32_t c = b.cstart[k]; c < b.cstart[k + 1]; ++c) {
       const DipoleSum::Chunk ch = b.chunks[c];
-      auto vector_at = [&](std::size_t o) {
+      // Inlined on every target: called in a loop (narrower vectors), GCC kept it out of line, and every
+      // call reloaded the constants through the closure (AVX2: the near sum 2.5x slower than AVX-512).
+      auto vector_at = [&](std::size_t o) __attribute__((always_inline)) {
         const std::size_t ja = ch.ja + o, jb = ch.jb + o;
         const auto live = hn::FirstN(d, ch.n - o);
         const auto ma = hn::FirstN(d, ch.a > o ? ch.a - o : 0);
