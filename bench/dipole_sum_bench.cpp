@@ -98,7 +98,6 @@ int run(int argc, char** argv) {
                          {"grains", g.size()},
                          {"reps", reps},
                          {"us_per_call", 1e6 * best},
-                         {"pairs_listed", list.j.size()},
                          {"pairs_computed", sum.computed_pairs()},
                          {"chunks", sum.chunks()},
                          {"ns_per_chunk", sum.chunks() > 0 ? 1e9 * best / double(sum.chunks()) : 0.0},
