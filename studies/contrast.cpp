@@ -22,13 +22,6 @@ namespace {
 
 nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
-// The shortest text that reads back as the same number: 0.1, not 0.10000000000000001; 1.5, not 2.
-std::string shortest(double x) {
-  char b[32];
-  const auto r = std::to_chars(b, b + sizeof b, x);
-  return std::string(b, r.ptr);
-}
-
 std::string text_of(const toml::node& n) {
   if (auto s = n.value<std::string>()) return *s;
   if (auto d = n.value<double>()) return shortest(*d);
@@ -244,17 +237,21 @@ nlohmann::json contrast_results(const std::vector<Contrast>& contrasts, const st
   return out;
 }
 
+std::string contrast_label(const nlohmann::json& c) {
+  const std::string both = c.value("both", std::string());
+  return c["b"].get<std::string>().empty()
+             ? c["observable"].get<std::string>() + " at " + c["a"].get<std::string>()
+             : c["observable"].get<std::string>() + ": (" + c["a"].get<std::string>() + ") - (" + c["b"].get<std::string>() + ")" +
+                   (both.empty() ? "" : "; both " + both);
+}
+
 std::string contrast_markdown(const nlohmann::json& results) {
   if (results.empty()) return "";
   std::ostringstream md;
   md << "| figure | contrast | thesis says | at each point (n) | magpile | chi^2/dof | thesis | tolerance | verdict |\n"
      << "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : results) {
-    const std::string both = c.value("both", std::string());
-    const std::string what = c["b"].get<std::string>().empty() ? c["observable"].get<std::string>() + " at " + c["a"].get<std::string>()
-                                                                : c["observable"].get<std::string>() + ": (" + c["a"].get<std::string>() +
-                                                                      ") - (" + c["b"].get<std::string>() + ")" +
-                                                                      (both.empty() ? "" : "; both " + both);
+    const std::string what = contrast_label(c);
     std::string each;
     for (const auto& g : c["groups"]) {
       std::string n = std::to_string(g["n_a"].get<std::size_t>());

@@ -53,5 +53,7 @@ nlohmann::json contrast_results(const std::vector<Contrast>& contrasts, const st
 
 // One markdown table row per contrast; empty text for none.
 std::string contrast_markdown(const nlohmann::json& results);
+// What one contrast result compares, as its table names it ("alpha_r_deg: (a) - (b); both ...").
+std::string contrast_label(const nlohmann::json& result);
 
 }  // namespace magpile::studies

@@ -149,7 +149,7 @@ nlohmann::json ensemble_table(const StudySpec& spec, const std::vector<nlohmann:
       for (const auto& [id, p] : pts) {
         if (!(p.x >= cmp.x_min && p.x <= cmp.x_max)) continue;
         const auto& st = p.s.at(obs);
-        fits.push_back({{"observable", obs}, {"kind", "mean"}, {"point", id}, {"x", xkey}, {"x_min", p.x}, {"thesis", cmp.expected},
+        fits.push_back({{"observable", obs}, {"kind", "mean"}, {"figure", cmp.figure}, {"point", id}, {"x", xkey}, {"x_min", p.x}, {"thesis", cmp.expected},
                         {"tolerance", cmp.tolerance}, {"value", num(st.mean)}, {"error", num(st.sem)}, {"points", st.n},
                         {"verdict", st.n < 2 ? std::string("inconclusive (one realisation: no pile-to-pile scatter)")
                                              : slip::verdict(st.mean, st.sem, cmp.expected, cmp.tolerance)}});
@@ -159,7 +159,9 @@ nlohmann::json ensemble_table(const StudySpec& spec, const std::vector<nlohmann:
     if (cmp.kind != "slope") continue;
     std::vector<SlopePoint> sp;
     for (const auto& [id, p] : pts) sp.push_back({p.x, p.swept, p.s.at(obs)});
-    fits.push_back(slope_comparison(cmp, obs, xkey, sp, records));
+    auto f = slope_comparison(cmp, obs, xkey, sp, records);
+    f["figure"] = cmp.figure;
+    fits.push_back(f);
   }
   return {{"study", spec.name}, {"title", spec.title}, {"reproduces", spec.reproduces}, {"x", xkey},
           {"records", records.size()}, {"points", points}, {"fits", fits}, {"contrasts", contrast_results(spec.contrasts, records)},

@@ -11,6 +11,7 @@
 #include "core/errors.hpp"
 #include "slipmodel/ensemble.hpp"
 #include "studies/ensemble_table.hpp"
+#include "studies/figure_index.hpp"
 #include "studies/table_text.hpp"
 
 namespace fs = std::filesystem;
@@ -248,7 +249,8 @@ std::string results_document(const std::string& tmpl, const std::string& ledger_
     }
     std::istringstream words(line.substr(2, line.size() - 4));
     std::string what, a, b;
-    words >> what >> a >> b;
+    words >> what >> a;
+    if (what != "figures") words >> b;
     if (what == "study") {
       const auto spec = study_named(studies_dir, a);
       std::size_t stale = 0;
@@ -275,8 +277,19 @@ std::string results_document(const std::string& tmpl, const std::string& ledger_
       else out << definition_markdown(definition_comparison(c, current_records(c, opts), prec));
     } else if (what == "ledger") {
       out << inventory(ledger);
+    } else if (what == "figures") {
+      // Every named study's comparisons with the thesis, side by side (studies/figure_index.hpp).
+      std::vector<std::pair<std::string, nlohmann::json>> tables;
+      std::vector<std::string> names{a};
+      for (std::string n; words >> n;) names.push_back(n);
+      for (const auto& name : names) {
+        const auto spec = study_named(studies_dir, name);
+        const auto recs = current_records(spec, opts);
+        if (!recs.empty()) tables.emplace_back(name, ensemble_table(spec, recs));
+      }
+      out << figure_index_markdown(figure_index(tables));
     } else {
-      throw InputError("results document template: unknown directive '" + line + "' (valid: @@study NAME@@, @@protocol CONTINUED GROWN@@, @@predict NAME [ZERO_FIELD_STUDY]@@, @@definition CAMPAIGN PAIRED@@, @@ledger@@)");
+      throw InputError("results document template: unknown directive '" + line + "' (valid: @@study NAME@@, @@protocol CONTINUED GROWN@@, @@predict NAME [ZERO_FIELD_STUDY]@@, @@definition CAMPAIGN PAIRED@@, @@ledger@@, @@figures STUDY ...@@)");
     }
   }
   return out.str();

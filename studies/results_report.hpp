@@ -36,7 +36,8 @@ std::string regression_markdown(const nlohmann::json& check);
 // fits, "@@protocol CONTINUED GROWN@@" the protocol comparison, "@@predict NAME@@" the continuum's prediction
 // of that study's R sweep with its ablation (studies/prediction_inputs.hpp), "@@definition CAMPAIGN PAIRED@@" the
 // campaign's slope under the thesis's definition of the surface line (studies/definition_report.hpp),
-// "@@ledger@@" the ledger's inventory.
+// "@@ledger@@" the ledger's inventory, "@@figures STUDY ...@@" the index of every comparison those studies
+// make with the thesis (studies/figure_index.hpp).
 // Studies are read from studies_dir/<NAME>.toml.
 // resolve: as RunnerOptions::resolve (the records are matched to each study's current parameter sets).
 std::string results_document(const std::string& template_text, const std::string& ledger_dir, const std::string& studies_dir,

@@ -1,7 +1,6 @@
 #include "studies/slope_fits.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -24,11 +23,7 @@ double number_in(const nlohmann::json& obj, const std::string& key) {
 
 // A group value as a reader wants it: a number in its shortest round-trip form.
 std::string value_text(const nlohmann::json& v) {
-  if (v.is_string()) return v.get<std::string>();
-  if (!v.is_number()) return v.dump();
-  char b[32];
-  const auto r = std::to_chars(b, b + sizeof b, v.get<double>());
-  return std::string(b, r.ptr);
+  return v.is_string() ? v.get<std::string>() : v.is_number() ? shortest(v.get<double>()) : v.dump();
 }
 
 // The slope over the points `selects` admits: the weighted fit across the points' means, and each

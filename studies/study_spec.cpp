@@ -130,7 +130,7 @@ StudySpec load_study(const std::string& path) {
   only_keys(t["plot"].as_table(), "plot", {"x_label", "y_label", "reference_x", "reference_y", "reference_column", "reference_label",
                                           "script", "sweep_panels"});
   if (const auto* c = t["compare"].as_table())
-    for (const auto& [k, v] : *c) only_keys(v.as_table(), "compare." + std::string(k.str()), {"slope", "mean", "tolerance", "x_min", "x_max", "group", "trend", "law"});
+    for (const auto& [k, v] : *c) only_keys(v.as_table(), "compare." + std::string(k.str()), {"slope", "mean", "tolerance", "x_min", "x_max", "group", "trend", "law", "figure"});
   s.name = (*st)["name"].value_or(std::string());
   if (s.name.empty()) throw InputError("study file '" + path + "': [study] name is required");
   s.title = (*st)["title"].value_or(std::string());
@@ -222,6 +222,7 @@ StudySpec load_study(const std::string& path) {
       cmp.group = (*e)["group"].value_or(std::string());
       cmp.trend = (*e)["trend"].value_or(std::string());
       cmp.law = (*e)["law"].value_or(std::string());
+      cmp.figure = (*e)["figure"].value_or(s.reproduces);
       if (e->contains("slope")) { cmp.kind = "slope"; cmp.expected = (*e)["slope"].value_or(0.0); }
       else if (e->contains("mean")) { cmp.kind = "mean"; cmp.expected = (*e)["mean"].value_or(0.0); }
       else if (!cmp.group.empty()) { cmp.kind = "slope"; cmp.expected = std::numeric_limits<double>::quiet_NaN(); }

@@ -39,7 +39,8 @@
 //             (group@attribute, a dataset's first element, or dataset:mean, the mean of its finite values)
 //   [compare] "<column>" = {slope = 0.5, tolerance = 0.2, x_min = 2}  thesis numbers and tolerances;
 //             group = "<swept key>" one slope per value of that key (slope may then be left out: no thesis
-//             value), with trend = "decreasing"|"increasing" and law = "inverse" (studies/slope_fits.hpp)
+//             value), with trend = "decreasing"|"increasing" and law = "inverse" (studies/slope_fits.hpp);
+//             figure = "Fig 4.5" names the thesis's figure in docs/results.md's index of figures
 //   [contrast.<name>] one model choice against another across the sweeps (studies/contrast.hpp)
 //   [plot]    x_label, y_label, reference_x = [...], reference_y = [...] (the thesis's points to overlay);
 //             script = "plot_<kind>.py" (a figure of another kind, drawn by that script beside the study file);
@@ -65,6 +66,7 @@ struct Comparison {
   std::string group;  // slope: one fit per value of this swept key (studies/slope_fits.hpp)
   std::string trend;  // with group: "decreasing" or "increasing", the claimed change of the slope with the key
   std::string law;    // with group: "inverse", slope = A / key, tested against a constant
+  std::string figure; // the thesis's figure (or section) the comparison is of; default: the study's [study] reproduces
 };
 
 struct StudySpec {

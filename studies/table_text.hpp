@@ -18,6 +18,13 @@ inline std::string fmt(const nlohmann::json& v, int digits) {
   return b;
 }
 
+// The shortest text that reads back as the same number: 0.1, not 0.10000000000000001; 1.5, not 2.
+inline std::string shortest(double x) {
+  char b[32];
+  const auto r = std::to_chars(b, b + sizeof b, x);
+  return std::string(b, r.ptr);
+}
+
 // A point's id names its swept values as the study file's values were read, to 17 digits
 // ("contact.e_0.10000000000000001", which keeps ids distinct and stable in run files and the ledger); the
 // tables show each such number in its shortest form that reads back as the same double ("contact.e_0.1").
