@@ -75,7 +75,7 @@ commit() {
   cp -a "$repo/results/." "$snap/"
   "$bin" results docs --template "$repo/docs/results.md.in" --ledger "$snap" --studies "$repo/studies" > /dev/null
   mkdir -p "$repo/docs/figures/results"
-  for s in fig4_5 fig4_6_9 fig4_10_12 fig4_13 fig4_15_16 fig4_18_21 horizontal_field; do
+  for s in fig4_5 fig4_6_9 fig4_10_12 fig4_13 fig4_15_16 fig4_18_21 dip3d horizontal_field; do
     "$bin" results plot $s --ledger "$snap" --studies "$repo/studies" -o "$repo/docs/figures/results/$s.png" > /dev/null 2>&1 ||
       echo "no figure of $s (no records yet?)"
   done

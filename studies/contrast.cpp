@@ -29,28 +29,6 @@ std::string text_of(const toml::node& n) {
   return "";
 }
 
-// The run's resolved value of each selected parameter (a number, a text or a boolean) is the selector's.
-bool matches(const nlohmann::json& params, const std::vector<std::pair<std::string, std::string>>& sel) {
-  for (const auto& [k, v] : sel) {
-    if (!params.contains(k)) return false;
-    const auto& x = params[k];
-    if (x.is_array()) {  // a vector (magnet.field_direction): its components as the study file writes them, "0,0,1"
-      std::string t;
-      for (const auto& e : x) t += (t.empty() ? "" : ",") + (e.is_number() ? shortest(e.get<double>()) : e.dump());
-      if (t != v) return false;
-    } else if (x.is_boolean()) {
-      if ((x.get<bool>() ? "true" : "false") != v) return false;
-    } else if (x.is_number()) {
-      char* end = nullptr;
-      const double want = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0' || std::abs(x.get<double>() - want) > 1e-12 * std::max(1.0, std::abs(want))) return false;
-    } else if (!x.is_string() || x.get<std::string>() != v) {
-      return false;
-    }
-  }
-  return true;
-}
-
 double number(const nlohmann::json& o, const std::string& key) {
   return o.contains(key) && o[key].is_number() ? o[key].get<double>() : NAN;
 }
@@ -78,7 +56,7 @@ Side side_of(const Contrast& c, const std::vector<std::pair<std::string, std::st
   std::set<std::string> seen;
   for (const auto& r : records) {
     const std::string point = r.value("point", std::string());
-    if (point == "base" || point.starts_with("base_") || !r.contains("parameters") || !matches(r["parameters"], sel)) continue;
+    if (point == "base" || point.starts_with("base_") || !r.contains("parameters") || !selection_matches(r["parameters"], sel)) continue;
     const std::string hash = r.value("param_hash", std::string());
     if (!hash.empty() && !seen.insert(hash).second) continue;
     double at = 0;
@@ -108,6 +86,28 @@ nlohmann::json selects(const std::vector<std::pair<std::string, std::string>>& s
   return j;
 }
 }  // namespace
+
+// The run's resolved value of each selected parameter (a number, a text or a boolean) is the selector's.
+bool selection_matches(const nlohmann::json& params, const std::vector<std::pair<std::string, std::string>>& sel) {
+  for (const auto& [k, v] : sel) {
+    if (!params.contains(k)) return false;
+    const auto& x = params[k];
+    if (x.is_array()) {  // a vector (magnet.field_direction): its components as the study file writes them, "0,0,1"
+      std::string t;
+      for (const auto& e : x) t += (t.empty() ? "" : ",") + (e.is_number() ? shortest(e.get<double>()) : e.dump());
+      if (t != v) return false;
+    } else if (x.is_boolean()) {
+      if ((x.get<bool>() ? "true" : "false") != v) return false;
+    } else if (x.is_number()) {
+      char* end = nullptr;
+      const double want = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || std::abs(x.get<double>() - want) > 1e-12 * std::max(1.0, std::abs(want))) return false;
+    } else if (!x.is_string() || x.get<std::string>() != v) {
+      return false;
+    }
+  }
+  return true;
+}
 
 std::vector<Contrast> read_contrasts(const std::string& study_path) {
   toml::table t;

@@ -44,6 +44,10 @@ struct Contrast {
   double thesis = 0, tolerance = 0;
 };
 
+// Whether a run's resolved parameters have each selected value (a number within 1e-12 relative, a text, a
+// boolean, or a vector as "0,0,1"): the selections of contrasts and of [compare] select.
+bool selection_matches(const nlohmann::json& params, const std::vector<std::pair<std::string, std::string>>& sel);
+
 // The [contrast.*] tables of a study file (none: empty). InputError naming the table and key for an
 // unknown key, a missing a, a thesis without a tolerance (or the reverse), or a negative tolerance.
 std::vector<Contrast> read_contrasts(const std::string& study_path);

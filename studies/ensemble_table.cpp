@@ -7,6 +7,8 @@
 
 #include "core/errors.hpp"
 #include "slipmodel/ensemble.hpp"
+#include "studies/contrast.hpp"
+#include "studies/minimum_fits.hpp"
 #include "studies/slope_fits.hpp"
 #include "studies/table_text.hpp"
 
@@ -98,11 +100,12 @@ nlohmann::json ensemble_table(const StudySpec& spec, const std::vector<nlohmann:
     double x;
     std::map<std::string, slip::EnsembleStat> s;
     nlohmann::json swept = nlohmann::json::object();
+    nlohmann::json params = nlohmann::json::object();  // the first record's resolved parameters
   };
   std::vector<std::pair<std::string, Pt>> pts;
   for (const auto& [point, recs] : by_point) {
     nlohmann::json pj{{"point", point}, {"realisations", recs.size()}};
-    Pt pt{NAN, {}, nlohmann::json::object()};
+    Pt pt{NAN, {}, nlohmann::json::object(), recs.empty() ? nlohmann::json::object() : recs.front()->value("parameters", nlohmann::json::object())};
     if (!is_base_point(point) && !recs.empty() && recs.front()->contains("swept")) {
       const auto& sw = (*recs.front())["swept"];
       pj["swept"] = sw;
@@ -128,7 +131,7 @@ nlohmann::json ensemble_table(const StudySpec& spec, const std::vector<nlohmann:
       obs[col.name]["values"] = each;  // one per realisation (the figures draw them)
     }
     for (const auto* r : recs)
-      if (const double c = get((*r)["cost"], "cpu_s"); std::isfinite(c)) { cpu += c; ++ncpu; }
+      if (const double c = get(r->value("cost", nlohmann::json::object()), "cpu_s"); std::isfinite(c)) { cpu += c; ++ncpu; }
     pj["cpu_s_mean"] = ncpu ? num(cpu / ncpu) : nlohmann::json(nullptr);
     pj["observables"] = obs;
     pj["profiles"] = mean_profiles(recs);
@@ -156,11 +159,20 @@ nlohmann::json ensemble_table(const StudySpec& spec, const std::vector<nlohmann:
       }
       continue;
     }
-    if (cmp.kind != "slope") continue;
+    if (cmp.kind != "slope" && cmp.kind != "minimum") continue;
+    // [compare] select: only the points (and their records) with those parameter values.
     std::vector<SlopePoint> sp;
-    for (const auto& [id, p] : pts) sp.push_back({p.x, p.swept, p.s.at(obs)});
-    auto f = slope_comparison(cmp, obs, xkey, sp, records);
+    for (const auto& [id, p] : pts)
+      if (cmp.select.empty() || selection_matches(p.params, cmp.select)) sp.push_back({p.x, p.swept, p.s.at(obs)});
+    std::vector<nlohmann::json> chosen;
+    for (const auto& r : records)
+      if (cmp.select.empty() || selection_matches(r.value("parameters", nlohmann::json::object()), cmp.select)) chosen.push_back(r);
+    auto f = cmp.kind == "minimum" ? minimum_comparison(cmp, obs, xkey, sp, chosen) : slope_comparison(cmp, obs, xkey, sp, chosen);
     f["figure"] = cmp.figure;
+    if (!cmp.select.empty()) {
+      f["select"] = nlohmann::json::object();
+      for (const auto& [k, v] : cmp.select) f["select"][k] = v;
+    }
     fits.push_back(f);
   }
   return {{"study", spec.name}, {"title", spec.title}, {"reproduces", spec.reproduces}, {"x", xkey},
@@ -184,11 +196,11 @@ std::string ensemble_markdown(const nlohmann::json& t) {
        << fmt(o["F_net_bulk_Fv"]["mean"], 3) << " | " << fmt(p["cpu_s_mean"], 0) << " |\n";
   }
   bool ungrouped = false;
-  for (const auto& f : t["fits"]) ungrouped = ungrouped || f.value("kind", std::string()) != "group_slope";
+  for (const auto& f : t["fits"]) ungrouped = ungrouped || (f["kind"] != "group_slope" && f["kind"] != "minimum");
   if (ungrouped) {
     md << "\n| comparison | over | magpile | chi^2/dof | realisations' own slopes | thesis | tolerance | verdict |\n|---|---|---|---|---|---|---|---|\n";
     for (const auto& f : t["fits"]) {
-      if (f.value("kind", std::string()) == "group_slope") continue;  // a table of its own, below
+      if (f.value("kind", std::string()) == "group_slope" || f.value("kind", std::string()) == "minimum") continue;  // tables of their own, below
       if (f.value("kind", std::string()) == "mean") {
         md << "| " << f["observable"].get<std::string>() << " at " << display_point(f["point"].get<std::string>()) << " | - | " << fmt(f["value"], 3) << " ± "
            << fmt(f["error"], 3) << " | - | (n = " << f["points"] << ") | " << fmt(f["thesis"], 2) << " | " << fmt(f["tolerance"], 2) << " | "
@@ -204,6 +216,7 @@ std::string ensemble_markdown(const nlohmann::json& t) {
   }
   for (const auto& f : t["fits"])
     if (f.value("kind", std::string()) == "group_slope") md << "\n" << group_slope_markdown(f);
+    else if (f.value("kind", std::string()) == "minimum") md << "\n" << minimum_markdown(f);
   // The avalanches (coupling/avalanche_stats.hpp), where the records carry them.
   bool avalanches = false;
   for (const auto& p : t["points"]) avalanches = avalanches || p["observables"]["avalanche_rate_hz"]["n"].get<std::size_t>() > 0;

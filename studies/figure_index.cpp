@@ -99,6 +99,15 @@ nlohmann::json figure_index(const std::vector<std::pair<std::string, nlohmann::j
         rows.back()["x_key"] = x;
       } else if (kind == "slope") {
         rows.push_back(row(figure, study, "d " + obs + " / d " + x + over, band(f["thesis"], f["tolerance"]), f["value"], f["error"], f["verdict"]));
+      } else if (kind == "minimum") {
+        const std::string g = f["group"].get<std::string>();
+        for (const auto& m : f["groups"]) {
+          const std::string at = g.empty() ? "" : " at " + g + " = " + text_of(m["group_value"]);
+          rows.push_back(row(figure, study, "where " + obs + " is lowest along " + x + at, band(m["thesis"], m["tolerance"]), m["x_min"],
+                             m["x_min_error"], m["verdict"]));
+          rows.push_back(row(figure, study, "the depth of that minimum below " + x + " = " + text_of(m.value("x_first", nlohmann::json())) + at,
+                             "-", m["depth"], m["depth_error"], m["depth"].is_number() ? "a measurement (the contrasts compare the depth)" : "no data"));
+        }
       } else if (kind == "group_slope") {
         const std::string g = f["group"].get<std::string>();
         for (const auto& s : f["groups"])

@@ -130,7 +130,7 @@ StudySpec load_study(const std::string& path) {
   only_keys(t["plot"].as_table(), "plot", {"x_label", "y_label", "reference_x", "reference_y", "reference_column", "reference_label",
                                           "script", "sweep_panels"});
   if (const auto* c = t["compare"].as_table())
-    for (const auto& [k, v] : *c) only_keys(v.as_table(), "compare." + std::string(k.str()), {"slope", "mean", "tolerance", "x_min", "x_max", "group", "trend", "law", "figure"});
+    for (const auto& [k, v] : *c) only_keys(v.as_table(), "compare." + std::string(k.str()), {"slope", "mean", "minimum", "tolerance", "x_min", "x_max", "group", "trend", "law", "figure", "select"});
   s.name = (*st)["name"].value_or(std::string());
   if (s.name.empty()) throw InputError("study file '" + path + "': [study] name is required");
   s.title = (*st)["title"].value_or(std::string());
@@ -225,11 +225,16 @@ StudySpec load_study(const std::string& path) {
       cmp.figure = (*e)["figure"].value_or(s.reproduces);
       if (e->contains("slope")) { cmp.kind = "slope"; cmp.expected = (*e)["slope"].value_or(0.0); }
       else if (e->contains("mean")) { cmp.kind = "mean"; cmp.expected = (*e)["mean"].value_or(0.0); }
+      else if (e->contains("minimum")) { cmp.kind = "minimum"; cmp.expected = (*e)["minimum"].value_or(0.0); }
       else if (!cmp.group.empty()) { cmp.kind = "slope"; cmp.expected = std::numeric_limits<double>::quiet_NaN(); }
-      else throw InputError(field + " needs slope = ... or mean = ... (or group = ... for slopes without a thesis value)");
-      if (cmp.kind != "slope" && !cmp.group.empty()) throw InputError(field + ".group: only a slope is fitted per group");
-      if (cmp.group.empty() && (!cmp.trend.empty() || !cmp.law.empty()))
-        throw InputError(field + ": trend and law describe the slopes of a group: give group = \"<swept key>\"");
+      else throw InputError(field + " needs slope = ..., mean = ... or minimum = ... (or group = ... for slopes without a thesis value)");
+      if (cmp.kind == "mean" && !cmp.group.empty()) throw InputError(field + ".group: a slope or a minimum is fitted per group, not a mean");
+      if ((cmp.group.empty() || cmp.kind != "slope") && (!cmp.trend.empty() || !cmp.law.empty()))
+        throw InputError(field + ": trend and law describe the slopes of a group: give slope and group = \"<swept key>\"");
+      if (e->contains("select")) {
+        if (!(*e)["select"].as_table()) throw InputError(field + ".select must be a table of parameter values, e.g. { \"walls.mu\" = 0.5 }");
+        cmp.select = read_set((*e)["select"].as_table(), field + ".select");
+      }
       if (!cmp.trend.empty() && cmp.trend != "decreasing" && cmp.trend != "increasing")
         throw InputError(field + ".trend: '" + cmp.trend + "' is not one of decreasing, increasing");
       if (!cmp.law.empty() && cmp.law != "inverse") throw InputError(field + ".law: '" + cmp.law + "' is not one of inverse");

@@ -40,7 +40,9 @@
 //   [compare] "<column>" = {slope = 0.5, tolerance = 0.2, x_min = 2}  thesis numbers and tolerances;
 //             group = "<swept key>" one slope per value of that key (slope may then be left out: no thesis
 //             value), with trend = "decreasing"|"increasing" and law = "inverse" (studies/slope_fits.hpp);
-//             figure = "Fig 4.5" names the thesis's figure in docs/results.md's index of figures
+//             figure = "Fig 4.5" names the thesis's figure in docs/results.md's index of figures;
+//             minimum = 1.5 (with tolerance, group): where the column's minimum along x lies (studies/minimum_fits.hpp);
+//             select = { "walls.mu" = 0.5 } compares only the points with those parameter values
 //   [contrast.<name>] one model choice against another across the sweeps (studies/contrast.hpp)
 //   [plot]    x_label, y_label, reference_x = [...], reference_y = [...] (the thesis's points to overlay);
 //             script = "plot_<kind>.py" (a figure of another kind, drawn by that script beside the study file);
@@ -61,12 +63,13 @@ namespace magpile::studies {
 
 struct Comparison {
   std::string column;
-  std::string kind;  // "slope" (of column against x over x >= x_min) or "mean" (of the column)
+  std::string kind;  // "slope" (of column against x over x >= x_min), "mean" (of the column) or "minimum" (its location along x)
   double expected = 0, tolerance = 0, x_min = -1e300, x_max = 1e300;  // expected NaN: no thesis value
   std::string group;  // slope: one fit per value of this swept key (studies/slope_fits.hpp)
   std::string trend;  // with group: "decreasing" or "increasing", the claimed change of the slope with the key
   std::string law;    // with group: "inverse", slope = A / key, tested against a constant
   std::string figure; // the thesis's figure (or section) the comparison is of; default: the study's [study] reproduces
+  std::vector<std::pair<std::string, std::string>> select;  // only the points with these parameter values
 };
 
 struct StudySpec {

@@ -51,5 +51,26 @@ PY
 ok '[ $? -eq 0 ]' "fig4_15_16's slopes per container length from the ledger"
 "$bin" results plot fig4_15_16 --ledger "$src/results" --studies "$src/studies" -o "$work/sizes.png" > /dev/null 2>&1
 ok '[ "$(head -c 8 "$work/sizes.png" 2>/dev/null | od -An -c | tr -d " ")" = "211PNG\r\n032\n" ]' "fig4_15_16's grouped figure from the ledger"
+# plot_grouped.py on a table with a minimum per width (the 3D dip, studies/minimum_fits.hpp), one width
+# with its minimum inside the sweep and one without: the figure is drawn either way.
+"$MAGPILE_PYTHON" - "$work/dip.json" <<'PY'
+import json, sys
+pts, groups = [], []
+for W, R0 in ((2.4e-3, 1.4), (8e-3, -1.0)):
+    for R in (0, 0.5, 1, 1.5, 2, 3, 5):
+        a = 26 + 2 * (R - R0) ** 2
+        pts.append({"point": "W%g_R%g" % (W, R), "x": R, "realisations": 2, "swept": {"container.width": W, "walls.mu": 0.5, "magnet.R": R},
+                    "observables": {"alpha_r_deg": {"mean": a, "sem": 0.1, "values": [a - 0.1, a + 0.1]}}})
+groups.append({"group_value": 2.4e-3, "points": 7, "x_min": 1.4, "x_min_error": 0.05, "value_min": 26.0, "value_min_error": 0.08,
+               "depth": 3.92, "depth_error": 0.13, "thesis": 1.5, "tolerance": 0.5, "verdict": "agrees"})
+groups.append({"group_value": 8e-3, "points": 7, "x_min": 0.0, "x_min_error": None, "depth": None, "depth_error": None, "thesis": 1.5,
+               "tolerance": 0.5, "verdict": "no minimum inside the sweep (its lowest point is an end)"})
+t = {"study": "dip", "title": "a constructed dip", "x": "magnet.R", "points": pts,
+     "fits": [{"kind": "minimum", "observable": "alpha_r_deg", "x": "magnet.R", "group": "container.width", "select": {"walls.mu": "0.5"},
+               "groups": groups}]}
+json.dump(t, open(sys.argv[1], "w"))
+PY
+"$MAGPILE_PYTHON" "$src/studies/plot_grouped.py" "$work/dip.json" "$work/dip.png" > /dev/null 2>&1
+ok '[ "$(head -c 8 "$work/dip.png" 2>/dev/null | od -An -c | tr -d " ")" = "211PNG\r\n032\n" ]' "plot_grouped.py draws a table of minima per group"
 echo "$passed passed, $failed failed"
 [ $failed -eq 0 ]

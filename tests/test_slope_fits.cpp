@@ -128,7 +128,14 @@ TEST_CASE("grouped slopes: the study file's errors name the field", "[slopes]") 
   CHECK_THROWS_WITH(load("\"alpha_r_deg\" = { group = \"walls.p\" }"), Catch::Contains("compare.alpha_r_deg.group: 'walls.p' is not a swept key"));
   CHECK_THROWS_WITH(load("\"alpha_r_deg\" = { group = \"magnet.R\", trend = \"down\" }"), Catch::Contains("compare.alpha_r_deg.trend: 'down'"));
   CHECK_THROWS_WITH(load("\"alpha_r_deg\" = { group = \"magnet.R\", law = \"exp\" }"), Catch::Contains("compare.alpha_r_deg.law: 'exp'"));
-  CHECK_THROWS_WITH(load("\"alpha_r_deg\" = { slope = 0.5, trend = \"decreasing\" }"), Catch::Contains("give group"));
-  CHECK_THROWS_WITH(load("\"alpha_r_deg\" = { mean = 0.5, group = \"magnet.R\" }"), Catch::Contains("only a slope is fitted per group"));
+  CHECK_THROWS_WITH(load("\"alpha_r_deg\" = { slope = 0.5, trend = \"decreasing\" }"), Catch::Contains("give slope and group"));
+  CHECK_THROWS_WITH(load("\"alpha_r_deg\" = { mean = 0.5, group = \"magnet.R\" }"), Catch::Contains("not a mean"));
+  CHECK_THROWS_WITH(load("\"alpha_r_deg\" = { minimum = 1.5, select = 3 }"), Catch::Contains("compare.alpha_r_deg.select must be a table"));
+  CHECK_THROWS_WITH(load("\"alpha_r_deg\" = { minimum = 1.5, group = \"container.length\", law = \"inverse\" }"), Catch::Contains("give slope and group"));
+  const auto m = load("\"alpha_r_deg#dip\" = { minimum = 1.5, tolerance = 0.5, group = \"container.length\", select = { \"walls.mu\" = 0.5 } }");
+  CHECK(m.compare[0].kind == "minimum");
+  CHECK(m.compare[0].expected == 1.5);
+  REQUIRE(m.compare[0].select.size() == 1);
+  CHECK(m.compare[0].select[0].first == "walls.mu");
   fs::remove(f);
 }
