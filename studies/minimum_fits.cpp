@@ -91,17 +91,8 @@ Vertex parabola_vertex(const double x[3], const double y[3]) {
 
 nlohmann::json minimum_comparison(const Comparison& cmp, const std::string& obs, const std::string& xkey, const std::vector<SlopePoint>& pts,
                                   const std::vector<nlohmann::json>& records) {
-  std::vector<nlohmann::json> values;
-  if (!cmp.group.empty()) {
-    for (const auto& p : pts)
-      if (p.swept.contains(cmp.group) && std::find(values.begin(), values.end(), p.swept[cmp.group]) == values.end())
-        values.push_back(p.swept[cmp.group]);
-    std::sort(values.begin(), values.end(), [](const nlohmann::json& a, const nlohmann::json& b) {
-      return a.is_number() && b.is_number() ? a.get<double>() < b.get<double>() : a.dump() < b.dump();
-    });
-  } else {
-    values.push_back(nullptr);
-  }
+  // No group: one minimum over all the points (the null group value).
+  const std::vector<nlohmann::json> values = cmp.group.empty() ? std::vector<nlohmann::json>{nullptr} : group_values(pts, cmp.group);
   auto in_group = [&](const nlohmann::json& sw, const nlohmann::json& g) { return g.is_null() || (sw.contains(cmp.group) && sw[cmp.group] == g); };
   nlohmann::json out{{"observable", obs}, {"kind", "minimum"}, {"x", xkey}, {"group", cmp.group}, {"groups", nlohmann::json::array()}};
   for (const auto& g : values) {

@@ -126,17 +126,20 @@ void trend_and_law(const Comparison& cmp, nlohmann::json& out) {
 
 }  // namespace
 
-nlohmann::json slope_comparison(const Comparison& cmp, const std::string& obs, const std::string& xkey,
-                                const std::vector<SlopePoint>& pts, const std::vector<nlohmann::json>& records) {
-  if (cmp.group.empty()) return fit_over(cmp, obs, xkey, pts, records, [](const nlohmann::json&) { return true; });
-  // The group values the points carry, in order (numbers by value).
+std::vector<nlohmann::json> group_values(const std::vector<SlopePoint>& pts, const std::string& key) {
   std::vector<nlohmann::json> values;
   for (const auto& p : pts)
-    if (p.swept.contains(cmp.group) && std::find(values.begin(), values.end(), p.swept[cmp.group]) == values.end())
-      values.push_back(p.swept[cmp.group]);
+    if (p.swept.contains(key) && std::find(values.begin(), values.end(), p.swept[key]) == values.end()) values.push_back(p.swept[key]);
   std::sort(values.begin(), values.end(), [](const nlohmann::json& a, const nlohmann::json& b) {
     return a.is_number() && b.is_number() ? a.get<double>() < b.get<double>() : a.dump() < b.dump();
   });
+  return values;
+}
+
+nlohmann::json slope_comparison(const Comparison& cmp, const std::string& obs, const std::string& xkey,
+                                const std::vector<SlopePoint>& pts, const std::vector<nlohmann::json>& records) {
+  if (cmp.group.empty()) return fit_over(cmp, obs, xkey, pts, records, [](const nlohmann::json&) { return true; });
+  const auto values = group_values(pts, cmp.group);
   nlohmann::json out{{"observable", obs}, {"kind", "group_slope"}, {"x", xkey}, {"x_min", std::max(cmp.x_min, -1e300)},
                      {"group", cmp.group}, {"thesis", num(cmp.expected)}, {"tolerance", cmp.tolerance}, {"groups", nlohmann::json::array()}};
   for (const auto& v : values) {

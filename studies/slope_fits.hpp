@@ -30,6 +30,9 @@ struct SlopePoint {
   slip::EnsembleStat stat;  // the compared observable over the point's realisations
 };
 
+// The values of swept key `key` among the points, in order (numbers by value, others by their text).
+std::vector<nlohmann::json> group_values(const std::vector<SlopePoint>& pts, const std::string& key);
+
 // One [compare] slope of observable `obs` against `xkey`: a single fit, or with cmp.group one per group
 // value. records: the study's ledger records (for the realisations' own slopes).
 nlohmann::json slope_comparison(const Comparison& cmp, const std::string& obs, const std::string& xkey,
