@@ -5,42 +5,18 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <limits>
 #include <sstream>
 
 #include <toml++/toml.h>
 
 #include "core/errors.hpp"
 #include "core/h5.hpp"
+#include "studies/compare_spec.hpp"
+#include "studies/toml_text.hpp"
 
 namespace magpile::studies {
 
 namespace {
-
-std::string node_text(const toml::node& n, const std::string& where) {
-  if (auto s = n.value<std::string>()) return *s;
-  if (n.is_integer()) return std::to_string(*n.value<int64_t>());
-  if (auto d = n.value<double>()) {
-    std::ostringstream os;
-    os.precision(17);
-    os << *d;
-    return os.str();
-  }
-  if (auto b = n.value<bool>()) return *b ? "true" : "false";
-  if (const auto* a = n.as_array()) {
-    std::string out;
-    for (const auto& e : *a) out += (out.empty() ? "" : ",") + node_text(e, where);
-    return out;
-  }
-  throw InputError(where + ": unsupported value");
-}
-
-std::vector<std::pair<std::string, std::string>> read_set(const toml::table* t, const std::string& where) {
-  std::vector<std::pair<std::string, std::string>> out;
-  if (!t) return out;
-  for (const auto& [k, v] : *t) out.emplace_back(std::string(k.str()), node_text(v, where + "." + std::string(k.str())));
-  return out;
-}
 
 std::vector<std::pair<std::string, std::vector<std::string>>> read_sweep(const toml::table* t, const std::string& where) {
   std::vector<std::pair<std::string, std::vector<std::string>>> out;
@@ -214,41 +190,8 @@ StudySpec load_study(const std::string& path) {
   }
   if (const auto* c = t["compare"].as_table())
     for (const auto& [k, v] : *c) {
-      const auto* e = v.as_table();
-      if (!e) throw InputError(path + ": compare." + std::string(k.str()) + " must be a table");
-      Comparison cmp;
-      cmp.column = std::string(k.str());
-      const std::string field = path + ": compare." + cmp.column;
-      cmp.group = (*e)["group"].value_or(std::string());
-      cmp.trend = (*e)["trend"].value_or(std::string());
-      cmp.law = (*e)["law"].value_or(std::string());
-      cmp.figure = (*e)["figure"].value_or(s.reproduces);
-      if (e->contains("slope")) { cmp.kind = "slope"; cmp.expected = (*e)["slope"].value_or(0.0); }
-      else if (e->contains("mean")) { cmp.kind = "mean"; cmp.expected = (*e)["mean"].value_or(0.0); }
-      else if (e->contains("minimum")) { cmp.kind = "minimum"; cmp.expected = (*e)["minimum"].value_or(0.0); }
-      else if (!cmp.group.empty()) { cmp.kind = "slope"; cmp.expected = std::numeric_limits<double>::quiet_NaN(); }
-      else throw InputError(field + " needs slope = ..., mean = ... or minimum = ... (or group = ... for slopes without a thesis value)");
-      if (cmp.kind == "mean" && !cmp.group.empty()) throw InputError(field + ".group: a slope or a minimum is fitted per group, not a mean");
-      if ((cmp.group.empty() || cmp.kind != "slope") && (!cmp.trend.empty() || !cmp.law.empty()))
-        throw InputError(field + ": trend and law describe the slopes of a group: give slope and group = \"<swept key>\"");
-      if (e->contains("select")) {
-        if (!(*e)["select"].as_table()) throw InputError(field + ".select must be a table of parameter values, e.g. { \"walls.mu\" = 0.5 }");
-        cmp.select = read_set((*e)["select"].as_table(), field + ".select");
-      }
-      if (!cmp.trend.empty() && cmp.trend != "decreasing" && cmp.trend != "increasing")
-        throw InputError(field + ".trend: '" + cmp.trend + "' is not one of decreasing, increasing");
-      if (!cmp.law.empty() && cmp.law != "inverse") throw InputError(field + ".law: '" + cmp.law + "' is not one of inverse");
-      cmp.tolerance = (*e)["tolerance"].value_or(0.0);
-      cmp.x_min = (*e)["x_min"].value_or(-1e300);
-      cmp.x_max = (*e)["x_max"].value_or(1e300);
-      if (!cmp.group.empty()) {
-        bool swept = false;
-        for (const auto& [key, vals] : s.sweep) swept = swept || key == cmp.group;
-        for (const auto& sw : s.sweeps)
-          for (const auto& [key, vals] : sw) swept = swept || key == cmp.group;
-        if (!swept) throw InputError(field + ".group: '" + cmp.group + "' is not a swept key of the study");
-      }
-      s.compare.push_back(cmp);
+      if (!v.as_table()) throw InputError(path + ": compare." + std::string(k.str()) + " must be a table");
+      s.compare.push_back(read_comparison(*v.as_table(), std::string(k.str()), s, path));
     }
   if (const auto* p = t["plot"].as_table())
     for (const auto& [k, v] : *p) s.plot[std::string(k.str())] = node_text(v, path + ": plot");
