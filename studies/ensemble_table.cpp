@@ -150,12 +150,13 @@ nlohmann::json ensemble_table(const StudySpec& spec, const std::vector<nlohmann:
     if (cmp.kind == "mean") {
       // Each point inside [x_min, x_max]: its ensemble mean against the thesis's value.
       for (const auto& [id, p] : pts) {
-        if (!(p.x >= cmp.x_min && p.x <= cmp.x_max)) continue;
+        if (!(p.x >= cmp.x_min && p.x <= cmp.x_max) || (!cmp.select.empty() && !selection_matches(p.params, cmp.select))) continue;
         const auto& st = p.s.at(obs);
         fits.push_back({{"observable", obs}, {"kind", "mean"}, {"figure", cmp.figure}, {"point", id}, {"x", xkey}, {"x_min", p.x}, {"thesis", cmp.expected},
                         {"tolerance", cmp.tolerance}, {"value", num(st.mean)}, {"error", num(st.sem)}, {"points", st.n},
-                        {"verdict", st.n < 2 ? std::string("inconclusive (one realisation: no pile-to-pile scatter)")
-                                             : slip::verdict(st.mean, st.sem, cmp.expected, cmp.tolerance)}});
+                        {"verdict", st.n == 0  ? std::string("no data")
+                                   : st.n < 2 ? std::string("inconclusive (one realisation: no pile-to-pile scatter)")
+                                              : slip::verdict(st.mean, st.sem, cmp.expected, cmp.tolerance)}});
       }
       continue;
     }
