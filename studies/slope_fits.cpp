@@ -106,7 +106,9 @@ void trend_and_law(const Comparison& cmp, nlohmann::json& out) {
   }
   if (cmp.law == "inverse") {
     nlohmann::json law{{"law", "inverse"}, {"groups", g.size()}};
-    if (g.size() >= 2) {
+    if (std::any_of(g.begin(), g.end(), [](double x) { return !(x > 0); })) {
+      law["verdict"] = "no data (the 1/" + cmp.group + " law needs its values above zero)";
+    } else if (g.size() >= 2) {
       std::vector<double> inv, one(g.size(), 1.0);
       for (double x : g) inv.push_back(1.0 / x);
       const auto li = slip::fit_scale(inv, s, e);
