@@ -33,6 +33,8 @@ const std::vector<ObservableColumn>& ensemble_columns() {
       {"avalanche_duration_s", "avalanche_duration_err_s", "s", "mean avalanche duration"},
       {"avalanche_mass_grains", "avalanche_mass_err_grains", "grains", "mean mass moved per avalanche, in mean grains"},
       {"avalanche_depth_d", "avalanche_depth_err_d", "d", "mean depth reached by the moved grains"},
+      {"wall_attraction_Fa_Fv", "", "F_v",
+       "3D: transverse magnetic force F_a on the grains touching the front and back walls, positive towards the bulk (Figs 4.27-4.29)"},
   };
   return c;
 }
@@ -231,6 +233,18 @@ std::string ensemble_markdown(const nlohmann::json& t) {
          << fmt(o["avalanche_duration_s"]["sem"], 3) << " | " << fmt(o["avalanche_mass_grains"]["mean"], 0) << " ± "
          << fmt(o["avalanche_mass_grains"]["sem"], 0) << " | " << fmt(o["avalanche_depth_d"]["mean"], 1) << " ± "
          << fmt(o["avalanche_depth_d"]["sem"], 1) << " |\n";
+    }
+  }
+  // The 3D piles' wall forces (particles/observables_3d.hpp), where the records carry them.
+  bool walls = false;
+  for (const auto& p : t["points"]) walls = walls || p["observables"]["wall_attraction_Fa_Fv"]["n"].get<std::size_t>() > 0;
+  if (walls) {
+    md << "\n| point | n | F_a/F_v at the walls (towards the bulk +) | sd |\n|---|---|---|---|\n";
+    for (const auto& p : t["points"]) {
+      const auto& o = p["observables"]["wall_attraction_Fa_Fv"];
+      if (o["n"].get<std::size_t>() == 0) continue;
+      md << "| " << display_point(p["point"].get<std::string>()) << " | " << o["n"] << " | " << fmt(o["mean"], 3) << " ± " << fmt(o["sem"], 3)
+         << " | " << fmt(o["sd"], 3) << " |\n";
     }
   }
   if (t.contains("contrasts") && !t["contrasts"].empty()) md << "\n" << contrast_markdown(t["contrasts"]);
