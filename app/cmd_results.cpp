@@ -132,7 +132,10 @@ void ingest(const Opts& o) {
 void plot(const Opts& o) {
   need_ledger(o.ledger);
   const auto spec = named_study(o, o.study);
-  const auto t = studies::ensemble_table(spec, studies::current_records(spec, runner_options(o)));
+  const auto records = studies::current_records(spec, runner_options(o));
+  // An empty figure is no figure: say so before drawing anything.
+  if (records.empty()) throw InputError("results plot: study " + spec.name + " has no records of its current parameter sets in " + o.ledger);
+  const auto t = studies::ensemble_table(spec, records);
   const std::string png = o.output.empty() ? spec.name + "_ensemble.png" : o.output;
   const std::string js = png + ".json.tmp";
   std::ofstream(js) << t.dump();

@@ -76,8 +76,11 @@ commit() {
   "$bin" results docs --template "$repo/docs/results.md.in" --ledger "$snap" --studies "$repo/studies" > /dev/null
   mkdir -p "$repo/docs/figures/results"
   for s in fig4_5 fig4_6_9 fig4_10_12 fig4_13 fig4_15_16 fig4_18_21 dip3d horizontal_field; do
-    "$bin" results plot $s --ledger "$snap" --studies "$repo/studies" -o "$repo/docs/figures/results/$s.png" > /dev/null 2>&1 ||
+    "$bin" results plot $s --ledger "$snap" --studies "$repo/studies" -o "$repo/docs/figures/results/$s.png" > /dev/null 2>&1 || {
       echo "no figure of $s (no records yet?)"
+      git -C "$repo" rm -q --cached --ignore-unmatch "docs/figures/results/$s.png"
+      rm -f "$repo/docs/figures/results/$s.png"
+    }
   done
   rm -f "$repo/docs/figures/results/predict_fig4_5.png"
   "$bin" results predict fig4_5 --zero-field feed_r0 --ledger "$snap" --studies "$repo/studies" \

@@ -277,6 +277,10 @@ std::string results_document(const std::string& tmpl, const std::string& ledger_
       else out << definition_markdown(definition_comparison(c, current_records(c, opts), prec));
     } else if (what == "ledger") {
       out << inventory(ledger);
+    } else if (what == "figure") {
+      // A study's figure where its ledger has records (campaign.sh draws it then), else a line saying so.
+      if (current_records(study_named(studies_dir, a), opts).empty()) out << "*No figure of `" << a << "` yet: no records.*\n";
+      else out << "![" << a << "](" << b << ")\n";
     } else if (what == "figures") {
       // Every named study's comparisons with the thesis, side by side (studies/figure_index.hpp).
       std::vector<std::pair<std::string, nlohmann::json>> tables;
@@ -289,7 +293,7 @@ std::string results_document(const std::string& tmpl, const std::string& ledger_
       }
       out << figure_index_markdown(figure_index(tables));
     } else {
-      throw InputError("results document template: unknown directive '" + line + "' (valid: @@study NAME@@, @@protocol CONTINUED GROWN@@, @@predict NAME [ZERO_FIELD_STUDY]@@, @@definition CAMPAIGN PAIRED@@, @@ledger@@, @@figures STUDY ...@@)");
+      throw InputError("results document template: unknown directive '" + line + "' (valid: @@study NAME@@, @@protocol CONTINUED GROWN@@, @@predict NAME [ZERO_FIELD_STUDY]@@, @@definition CAMPAIGN PAIRED@@, @@ledger@@, @@figures STUDY ...@@, @@figure STUDY PATH@@)");
     }
   }
   return out.str();

@@ -37,7 +37,8 @@ std::string regression_markdown(const nlohmann::json& check);
 // of that study's R sweep with its ablation (studies/prediction_inputs.hpp), "@@definition CAMPAIGN PAIRED@@" the
 // campaign's slope under the thesis's definition of the surface line (studies/definition_report.hpp),
 // "@@ledger@@" the ledger's inventory, "@@figures STUDY ...@@" the index of every comparison those studies
-// make with the thesis (studies/figure_index.hpp).
+// make with the thesis (studies/figure_index.hpp), "@@figure STUDY PATH@@" the image at PATH where the study
+// has records (a line saying it has none otherwise).
 // Studies are read from studies_dir/<NAME>.toml.
 // resolve: as RunnerOptions::resolve (the records are matched to each study's current parameter sets).
 std::string results_document(const std::string& template_text, const std::string& ledger_dir, const std::string& studies_dir,

@@ -51,6 +51,12 @@ PY
 ok '[ $? -eq 0 ]' "fig4_15_16's slopes per container length from the ledger"
 "$bin" results plot fig4_15_16 --ledger "$src/results" --studies "$src/studies" -o "$work/sizes.png" > /dev/null 2>&1
 ok '[ "$(head -c 8 "$work/sizes.png" 2>/dev/null | od -An -c | tr -d " ")" = "211PNG\r\n032\n" ]' "fig4_15_16's grouped figure from the ledger"
+# A study without records has no figure: results plot refuses (exit 2, naming the study) and writes nothing.
+mkdir -p "$work/empty-ledger"
+"$bin" results plot fig4_18_21 --ledger "$work/empty-ledger" --studies "$src/studies" -o "$work/none.png" > "$work/none.out" 2>&1
+rc=$?
+ok '[ $rc -eq 2 ] && grep -q "study fig4_18_21 has no records" "$work/none.out" && [ ! -e "$work/none.png" ]' \
+  "results plot of a study without records: exit 2 and no file (rc $rc: $(cat "$work/none.out"))"
 # plot_grouped.py on a table with a minimum per width (the 3D dip, studies/minimum_fits.hpp), one width
 # with its minimum inside the sweep and one without: the figure is drawn either way.
 "$MAGPILE_PYTHON" - "$work/dip.json" <<'PY'
