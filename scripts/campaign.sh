@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The results campaign, resumable across sessions and machines (docs/results.md).
 #   bash scripts/campaign.sh start [build-dir]   start it in the background (a frozen copy of the binary and
-#                                                 the study files, so rebuilding does not disturb it)
+#                                                 the study files, so rebuilding does not disturb it; JOBS=2,
+#                                                 LANES=1: study commands side by side, STUDIES: the list)
 #   bash scripts/campaign.sh status               what runs now, how far each run is, records so far
 #   bash scripts/campaign.sh commit               regenerate docs/results.md and its figures, commit the records (safe
 #                                                 while the campaign runs: what lands meanwhile waits for the next)
@@ -34,23 +35,47 @@ start() {
   cp "$build/magpile" "$camp/bin/magpile-$c"
   rm -rf "$camp/studies-$c" && cp -r "$repo/studies" "$camp/studies-$c"
   local rest=${STUDIES:-"fig4_5 mu0_angle fig4_6_9 fig4_15_16 fig4_18_21 horizontal_field:container.width=2.4e-3 dip3d:container.width=2.4e-3 horizontal_field dip3d"}
-  cat > "$camp/run.sh" <<RUN
+  # LANES=n runs n study commands side by side, each with JOBS/n jobs, so that no core idles while one
+  # study waits for its last run. Every entry of one study goes to the same lane (two runners may not share a
+  # study's output folder), the studies dealt out in the order they first appear. Studies that share runs
+  # ([study] reuse) should share a lane too: a run one lane is making, the other would make again.
+  local lanes=${LANES:-1} lane_jobs
+  lane_jobs=$(( jobs / lanes )); [ "$lane_jobs" -ge 1 ] || lane_jobs=1
+  local -a lane_list=() names=()
+  local e s k i
+  for e in $rest; do
+    s=${e%%:*}; k=-1
+    for i in "${!names[@]}"; do [ "${names[$i]}" = "$s" ] && k=$i; done
+    if [ "$k" -lt 0 ]; then names+=("$s"); k=$(( ${#names[@]} - 1 )); fi
+    lane_list[$(( k % lanes ))]+="$e "
+  done
+  rm -f "$camp"/run*.sh
+  for (( i = 0; i < lanes; i++ )); do
+    {
+      cat <<HEAD
 #!/usr/bin/env bash
 cd "$camp"
 B=$camp/bin/magpile-$c
 S=$camp/studies-$c
 L=$repo/results
-\$B study run \$S/fig4_5.toml --jobs $jobs --out out --ledger \$L --only magnet.R=0,5,10 --no-plot --json > log-fig4_5-first.json 2> log-fig4_5-first.err
-\$B study run \$S/protocol_check.toml --jobs $jobs --out out --ledger \$L --no-plot --json > log-protocol_check.json 2> log-protocol_check.err
-for e in $rest; do
+HEAD
+      # The validation points and the thesis's protocol first, in the first lane.
+      [ "$i" -eq 0 ] && cat <<FIRST
+\$B study run \$S/fig4_5.toml --jobs $lane_jobs --out out --ledger \$L --only magnet.R=0,5,10 --no-plot --json > log-fig4_5-first.json 2> log-fig4_5-first.err
+\$B study run \$S/protocol_check.toml --jobs $lane_jobs --out out --ledger \$L --no-plot --json > log-protocol_check.json 2> log-protocol_check.err
+FIRST
+      cat <<LOOP
+for e in ${lane_list[$i]:-}; do
   s=\${e%%:*}; only=(); log=\$s
   if [ "\$e" != "\$s" ]; then only=(--only "\${e#*:}"); log=\$s-\$(echo "\${e#*:}" | tr -c 'A-Za-z0-9._\n-' '_'); fi
-  \$B study run \$S/\$s.toml --jobs $jobs --out out --ledger \$L "\${only[@]}" --no-plot --json > log-\$log.json 2> log-\$log.err
+  \$B study run \$S/\$s.toml --jobs $lane_jobs --out out --ledger \$L "\${only[@]}" --no-plot --json > log-\$log.json 2> log-\$log.err
 done
-RUN
-  chmod +x "$camp/run.sh"
-  (cd "$camp" && setsid nohup "$camp/run.sh" > /dev/null 2>&1 &)
-  echo "campaign started with magpile-$c ($jobs jobs); logs in $camp"
+LOOP
+    } > "$camp/run-$i.sh"
+    chmod +x "$camp/run-$i.sh"
+    (cd "$camp" && setsid nohup "$camp/run-$i.sh" > /dev/null 2>&1 &)
+  done
+  echo "campaign started with magpile-$c ($lanes lane(s) of $lane_jobs job(s)); logs in $camp"
 }
 
 status() {
@@ -92,7 +117,7 @@ commit() {
 }
 
 stop() {
-  pkill -f "$camp/run.sh" || true
+  pkill -f "$camp/run(-[0-9]+)?[.]sh" || true
   pkill -TERM -f "$camp/bin/.* study run" || true
   echo "stopped; its runs wrote checkpoints (bash $0 start resumes them)"
 }
