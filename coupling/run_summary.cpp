@@ -137,6 +137,13 @@ nlohmann::json summarize_dem_run(const std::string& path) {
     prof["F_net_Fv"] = compact(r.doubles("/magnetic/F_net"));
   }
   if (run.physics.dim == 3) obs["wall_attraction_Fa_Fv"] = num(run.wall_attraction);
+  // The 3D profiles across the width and up the central strip at x = L/4 (thesis Figs 4.31-4.36,
+  // docs/hdf5-schema.md: /profile3d), for the figures drawn from the ledger.
+  if (r.exists("/profile3d/z_norm"))
+    for (const char* k : {"z", "z_norm", "height_norm", "volume_fraction_surface", "volume_fraction_surface_sem", "volume_fraction_bulk",
+                          "volume_fraction_bulk_sem", "speed_vs_z_surface", "speed_vs_z_surface_sem", "speed_vs_z_bulk", "speed_vs_z_bulk_sem",
+                          "speed_vs_height", "speed_vs_height_sem"})
+      if (const std::string at = std::string("/profile3d/") + k; r.exists(at)) prof[std::string("profile3d_") + k] = compact(r.doubles(at));
   obs["grains"] = r.doubles("/final/x").size();
   // Avalanches over the window alpha_r averages (§4.2.7: two or three a second at R = 0).
   if (r.exists("/events/kind") && first < tail_t.size()) {

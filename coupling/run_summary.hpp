@@ -1,6 +1,7 @@
 // The summary of one DEM pile run that the results ledger keeps (docs/results.md): every observable a
 // figure of thesis §4.2-4.3 needs, with its within-run error, and the compact profiles behind them
-// (v(z) at L/4, F_total and F_net against height), read from a dem.run file.
+// (v(z) at L/4, F_total and F_net against height; in 3D the /profile3d profiles across the width and up the
+// central strip, Figs 4.31-4.36), read from a dem.run file.
 //
 // The angle of repose alpha_r is the mean of the surface angle alpha(t) after its initial transient, cut
 // by MSER (slipmodel/ensemble.hpp, on batches of 1/200 of the series) but never before the run's own

@@ -32,5 +32,21 @@ for p in ref["points"]:
     lim = 3 * math.hypot(s, p["alpha_sem_deg"]) + ref["alpha_scatter_deg"]
     check(abs(a - p["alpha_deg"]) <= lim, f"R = {p['R']}: alpha {a:.2f} deg against the reference {p['alpha_deg']:.2f} +- {lim:.2f}")
     print(f"R = {p['R']}: alpha = {a:.2f} +- {s:.2f} deg (reference {p['alpha_deg']:.2f}), {len(z)} grains")
+# The ledger's 3D records carry the profiles across the width (Figs 4.31-4.36, coupling/run_summary.cpp):
+# one volume fraction per z bin, each a fraction; one speed per normalised position.
+for p in ref["points"]:
+    rec = json.load(open(os.path.join(d, "ledger", "fig4_24_26", f"magnet.R_{p['R']:g}.json")))
+    pr = rec["profiles"]
+    n = len(pr.get("profile3d_z", []))
+    check(n > 0 and len(pr.get("profile3d_volume_fraction_surface", [])) == n == len(pr.get("profile3d_volume_fraction_bulk", [])),
+          f"R = {p['R']}: the record's volume fraction across the width ({n} bins)")
+    check(all(v is None or 0 <= v < 1 for v in pr.get("profile3d_volume_fraction_bulk", [])), f"R = {p['R']}: volume fractions in [0, 1)")
+    check(len(pr.get("profile3d_speed_vs_z_surface", [])) == len(pr.get("profile3d_z_norm", [])) > 0, f"R = {p['R']}: the speed across the width")
 sys.exit(1 if failed else 0)
 PY
+[ $? -eq 0 ] || exit 1
+# The ledger's figure of the 3D profiles (plot_profiles3d.py) from those records.
+"$bin" results table fig4_24_26 --fast --ledger "$work/fig4_24_26-fast/ledger" --studies "$src/studies" --json > "$work/t3.json" &&
+  "$py" "$src/studies/plot_profiles3d.py" "$work/t3.json" "$work/p3.png" > /dev/null 2>&1 &&
+  [ "$(head -c 8 "$work/p3.png" | od -An -c | tr -d " ")" = "211PNG\r\n032\n" ] || { echo "FAIL: plot_profiles3d.py drew no figure"; exit 1; }
+echo "3D profiles drawn"
