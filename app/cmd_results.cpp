@@ -29,7 +29,7 @@ namespace {
 
 struct Opts {
   std::string study, other, candidate, tmpl = "docs/results.md.in", output, out_dir = "out/studies";
-  std::string studies_dir = "studies", ledger = "results", figure;
+  std::string studies_dir = "studies", ledger = "results", figure, script;
   double family_alpha = 0.05, margin = 1.0;
   std::vector<std::string> observables;
   bool json = false, check = false, fast = false;
@@ -132,6 +132,13 @@ void ingest(const Opts& o) {
 void plot(const Opts& o) {
   need_ledger(o.ledger);
   const auto spec = named_study(o, o.study);
+  // --script: another of the figure scripts beside the study file (e.g. the 3D profiles of a dip study).
+  if (!o.script.empty()) {
+    const bool plain = o.script.starts_with("plot_") && o.script.ends_with(".py") && o.script.find('/') == std::string::npos;
+    if (!plain || !fs::is_regular_file(fs::path(spec.path).parent_path() / o.script))
+      throw InputError("--script = '" + o.script + "': must name a plot_*.py file beside the study file (" +
+                       fs::path(spec.path).parent_path().string() + ")");
+  }
   const auto records = studies::current_records(spec, runner_options(o));
   // An empty figure is no figure: say so before drawing anything.
   if (records.empty()) throw InputError("results plot: study " + spec.name + " has no records of its current parameter sets in " + o.ledger);
@@ -139,7 +146,7 @@ void plot(const Opts& o) {
   const std::string png = o.output.empty() ? spec.name + "_ensemble.png" : o.output;
   const std::string js = png + ".json.tmp";
   std::ofstream(js) << t.dump();
-  const fs::path script = fs::path(spec.path).parent_path() / studies::ensemble_plot_script(spec);
+  const fs::path script = fs::path(spec.path).parent_path() / (o.script.empty() ? studies::ensemble_plot_script(spec) : o.script);
   const std::string cmd = std::string(MAGPILE_PYTHON) + " '" + script.string() + "' '" + js + "' '" + png + "'";
   const int rc = std::system(cmd.c_str());
   fs::remove(js);
@@ -223,6 +230,7 @@ const RegisterCommand reg("results", [](CLI::App& root) {
   auto* pl = cmd->add_subcommand("plot", "the ensemble figure of a study (a study with [contrast] tables: one panel per contrast)");
   pl->add_option("study", o->study, "study name or file")->required();
   pl->add_option("-o,--output", o->output, "PNG file");
+  pl->add_option("--script", o->script, "another figure script beside the study file (plot_*.py), e.g. plot_profiles3d.py");
   common(pl);
   pl->callback([o] { plot(*o); });
   auto* pr = cmd->add_subcommand("predict", "the continuum calibrated at R = 0 predicting alpha_r, lambda and failure depth at every R");

@@ -107,6 +107,9 @@ commit() {
       rm -f "$repo/docs/figures/results/$s.png"
     }
   done
+  # The 3D piles' profiles across the width and up the central strip (Figs 4.31-4.36), from dip3d's records.
+  "$bin" results plot dip3d --script plot_profiles3d.py --ledger "$snap" --studies "$repo/studies" \
+    -o "$repo/docs/figures/results/dip3d_profiles.png" > /dev/null 2>&1 || rm -f "$repo/docs/figures/results/dip3d_profiles.png"
   rm -f "$repo/docs/figures/results/predict_fig4_5.png"
   "$bin" results predict fig4_5 --zero-field feed_r0 --ledger "$snap" --studies "$repo/studies" \
     --figure "$repo/docs/figures/results/predict_fig4_5.png" > /dev/null

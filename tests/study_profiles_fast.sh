@@ -57,6 +57,10 @@ mkdir -p "$work/empty-ledger"
 rc=$?
 ok '[ $rc -eq 2 ] && grep -q "study fig4_18_21 has no records" "$work/none.out" && [ ! -e "$work/none.png" ]' \
   "results plot of a study without records: exit 2 and no file (rc $rc: $(cat "$work/none.out"))"
+# results plot --script names another figure script beside the study file, or is refused (exit 2) before drawing.
+"$bin" results plot fig4_15_16 --script ../x.py --ledger "$src/results" --studies "$src/studies" -o "$work/bad.png" > "$work/bad.out" 2>&1
+rc=$?
+ok '[ $rc -eq 2 ] && grep -q "script = '"'"'../x.py'"'"'" "$work/bad.out" && [ ! -e "$work/bad.png" ]' "results plot --script outside the studies: exit 2 (rc $rc)"
 # plot_grouped.py on a table with a minimum per width (the 3D dip, studies/minimum_fits.hpp), one width
 # with its minimum inside the sweep and one without: the figure is drawn either way.
 "$MAGPILE_PYTHON" - "$work/dip.json" <<'PY'
