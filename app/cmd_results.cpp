@@ -100,7 +100,9 @@ int docs(const Opts& o) {
   if (!in) throw InputError("cannot read the results template '" + o.tmpl + "'");
   std::stringstream ss;
   ss << in.rdbuf();
-  const std::string text = studies::results_document(ss.str(), o.ledger, o.studies_dir, runner_options(o));
+  // Figures are looked for beside the template (docs/figures/... for docs/results.md.in).
+  const std::string text =
+      studies::results_document(ss.str(), o.ledger, o.studies_dir, runner_options(o), fs::path(o.tmpl).parent_path().string());
   const std::string target = o.output.empty() ? (fs::path(o.tmpl).replace_extension("").string()) : o.output;
   if (o.check) {
     std::ifstream cur(target);

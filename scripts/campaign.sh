@@ -98,7 +98,6 @@ commit() {
   snap=$(mktemp -d)
   trap 'rm -rf "$snap"' RETURN
   cp -a "$repo/results/." "$snap/"
-  "$bin" results docs --template "$repo/docs/results.md.in" --ledger "$snap" --studies "$repo/studies" > /dev/null
   mkdir -p "$repo/docs/figures/results"
   for s in fig4_5 fig4_6_9 fig4_10_12 fig4_13 fig4_15_16 fig4_18_21 dip3d horizontal_field; do
     "$bin" results plot $s --ledger "$snap" --studies "$repo/studies" -o "$repo/docs/figures/results/$s.png" > /dev/null 2>&1 || {
@@ -109,10 +108,15 @@ commit() {
   done
   # The 3D piles' profiles across the width and up the central strip (Figs 4.31-4.36), from dip3d's records.
   "$bin" results plot dip3d --script plot_profiles3d.py --ledger "$snap" --studies "$repo/studies" \
-    -o "$repo/docs/figures/results/dip3d_profiles.png" > /dev/null 2>&1 || rm -f "$repo/docs/figures/results/dip3d_profiles.png"
+    -o "$repo/docs/figures/results/dip3d_profiles.png" > /dev/null 2>&1 || {
+    git -C "$repo" rm -q --cached --ignore-unmatch docs/figures/results/dip3d_profiles.png
+    rm -f "$repo/docs/figures/results/dip3d_profiles.png"
+  }
   rm -f "$repo/docs/figures/results/predict_fig4_5.png"
   "$bin" results predict fig4_5 --zero-field feed_r0 --ledger "$snap" --studies "$repo/studies" \
     --figure "$repo/docs/figures/results/predict_fig4_5.png" > /dev/null
+  # The page last: it shows a figure only where one was drawn.
+  "$bin" results docs --template "$repo/docs/results.md.in" --ledger "$snap" --studies "$repo/studies" > /dev/null
   (cd "$snap" && find . -type f -name '*.json' -printf 'results/%P\0') | git -C "$repo" add --pathspec-from-file=- --pathspec-file-nul
   git -C "$repo" add docs/results.md docs/figures/results
   if git -C "$repo" diff --cached --quiet; then echo "nothing new"; return; fi

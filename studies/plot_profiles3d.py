@@ -80,8 +80,9 @@ def main(table_path, png):
         axes.flat[5].legend(handles, labels, fontsize=8, loc="center", title="sweep point (mean over realisations, sem band)")
     else:
         axes.flat[5].text(0.5, 0.5, "no 3D profiles in these records", ha="center")
+    if not drawn:  # no figure rather than empty panels: the caller says so
+        sys.exit("plot_profiles3d.py: none of the table's points has 3D profiles (records made before they were kept)")
     finish(fig, t, pts, png)
-    return drawn
 
 
 if __name__ == "__main__":

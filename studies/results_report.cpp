@@ -235,7 +235,7 @@ StudySpec study_named(const std::string& studies_dir, const std::string& name) {
 }  // namespace
 
 std::string results_document(const std::string& tmpl, const std::string& ledger_dir, const std::string& studies_dir,
-                             const RunnerOptions& base_opts) {
+                             const RunnerOptions& base_opts, const std::string& doc_dir) {
   RunnerOptions opts = base_opts;
   opts.ledger_dir = ledger_dir;
   opts.fast = false;
@@ -280,6 +280,7 @@ std::string results_document(const std::string& tmpl, const std::string& ledger_
     } else if (what == "figure") {
       // A study's figure where its ledger has records (campaign.sh draws it then), else a line saying so.
       if (current_records(study_named(studies_dir, a), opts).empty()) out << "*No figure of `" << a << "` yet: no records.*\n";
+      else if (!fs::exists(fs::path(doc_dir.empty() ? "." : doc_dir) / b)) out << "*No figure of `" << a << "` yet: " << b << " not drawn.*\n";
       else out << "![" << a << "](" << b << ")\n";
     } else if (what == "figures") {
       // Every named study's comparisons with the thesis, side by side (studies/figure_index.hpp).

@@ -38,10 +38,11 @@ std::string regression_markdown(const nlohmann::json& check);
 // campaign's slope under the thesis's definition of the surface line (studies/definition_report.hpp),
 // "@@ledger@@" the ledger's inventory, "@@figures STUDY ...@@" the index of every comparison those studies
 // make with the thesis (studies/figure_index.hpp), "@@figure STUDY PATH@@" the image at PATH where the study
-// has records (a line saying it has none otherwise).
+// has records and PATH exists (a line saying which is missing otherwise).
 // Studies are read from studies_dir/<NAME>.toml.
 // resolve: as RunnerOptions::resolve (the records are matched to each study's current parameter sets).
+// doc_dir: the folder figure paths are relative to (the template's; "" the working directory).
 std::string results_document(const std::string& template_text, const std::string& ledger_dir, const std::string& studies_dir,
-                             const RunnerOptions& opts);
+                             const RunnerOptions& opts, const std::string& doc_dir = "");
 
 }  // namespace magpile::studies
