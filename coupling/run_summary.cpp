@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "core/errors.hpp"
 #include "core/h5.hpp"
 #include "coupling/avalanche_stats.hpp"
 #include "coupling/dem_run.hpp"
@@ -43,6 +44,45 @@ double bulk_mean(const std::vector<double>& h, const std::vector<double>& f) {
 }
 
 }  // namespace
+
+namespace {
+// The 3D profiles across the width and up the central strip at x = L/4 (thesis Figs 4.31-4.36,
+// docs/hdf5-schema.md: /profile3d), for the figures drawn from the ledger.
+void add_profiles_3d(const H5Reader& r, nlohmann::json& prof) {
+  if (!r.exists("/profile3d/z_norm")) return;
+  for (const char* k : {"z", "z_norm", "height_norm", "volume_fraction_surface", "volume_fraction_surface_sem", "volume_fraction_bulk",
+                        "volume_fraction_bulk_sem", "speed_vs_z_surface", "speed_vs_z_surface_sem", "speed_vs_z_bulk", "speed_vs_z_bulk_sem",
+                        "speed_vs_height", "speed_vs_height_sem"})
+    if (const std::string at = std::string("/profile3d/") + k; r.exists(at)) prof[std::string("profile3d_") + k] = compact(r.doubles(at));
+}
+}  // namespace
+
+nlohmann::json summarize_dem_bed(const std::string& path) {
+  const H5Reader r(path);
+  if (!r.has_attr("/", "kind") || r.attr_string("/", "kind") != "dem.bed" || !r.has_attr("/bed", "F_a_Fv"))
+    throw InputError("'" + path + "' is not a complete dem.bed file (no /bed@F_a_Fv)");
+  nlohmann::json obs, prof = nlohmann::json::object();
+  auto bed = [&](const char* k) { return r.has_attr("/bed", k) ? r.attr_double("/bed", k) : NAN; };
+  // The same names as a pile's 3D wall forces where they are the same quantity; each with the bed's
+  // grain-to-grain standard error (particles/static_bed.hpp).
+  obs["wall_attraction_Fa_Fv"] = num(bed("F_a_Fv"));
+  obs["wall_attraction_sem_Fv"] = num(bed("F_a_Fv_sem_grains"));
+  obs["wall_attraction_Fa_mg"] = num(bed("F_a_mg"));
+  obs["wall_attraction_sem_mg"] = num(bed("F_a_mg_sem_grains"));
+  obs["wall_normal_Fw_mg"] = num(bed("F_w_mg"));
+  obs["wall_normal_sem_mg"] = num(bed("F_w_mg_sem_grains"));
+  obs["wall_normal_Fw_Fv"] = num(bed("F_w_Fv"));
+  obs["wall_normal_sem_Fv"] = num(bed("F_w_Fv_sem_grains"));
+  obs["wall_sum_mg"] = num(bed("F_sum_mg"));
+  obs["wall_sum_sem_mg"] = num(bed("F_sum_mg_sem_grains"));
+  obs["bed_settled"] = bed("settled") != 0;
+  obs["bed_settle_time_s"] = num(bed("settle_time_s"));
+  obs["bed_ke_per_grain_mgd"] = num(bed("ke_per_grain_mgd"));
+  obs["grains"] = r.doubles("/final/x").size();
+  add_profiles_3d(r, prof);
+  const nlohmann::json cost{{"wall_s", num(bed("wall_s"))}, {"cpu_s", nullptr}};
+  return {{"observables", obs}, {"profiles", prof}, {"cost", cost}};
+}
 
 nlohmann::json summarize_dem_run(const std::string& path) {
   const DemRun run = read_dem_run(path);  // InputError for a missing, truncated or foreign file
@@ -137,13 +177,7 @@ nlohmann::json summarize_dem_run(const std::string& path) {
     prof["F_net_Fv"] = compact(r.doubles("/magnetic/F_net"));
   }
   if (run.physics.dim == 3) obs["wall_attraction_Fa_Fv"] = num(run.wall_attraction);
-  // The 3D profiles across the width and up the central strip at x = L/4 (thesis Figs 4.31-4.36,
-  // docs/hdf5-schema.md: /profile3d), for the figures drawn from the ledger.
-  if (r.exists("/profile3d/z_norm"))
-    for (const char* k : {"z", "z_norm", "height_norm", "volume_fraction_surface", "volume_fraction_surface_sem", "volume_fraction_bulk",
-                          "volume_fraction_bulk_sem", "speed_vs_z_surface", "speed_vs_z_surface_sem", "speed_vs_z_bulk", "speed_vs_z_bulk_sem",
-                          "speed_vs_height", "speed_vs_height_sem"})
-      if (const std::string at = std::string("/profile3d/") + k; r.exists(at)) prof[std::string("profile3d_") + k] = compact(r.doubles(at));
+  add_profiles_3d(r, prof);
   obs["grains"] = r.doubles("/final/x").size();
   // Avalanches over the window alpha_r averages (§4.2.7: two or three a second at R = 0).
   if (r.exists("/events/kind") && first < tail_t.size()) {

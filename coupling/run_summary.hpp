@@ -19,4 +19,9 @@ namespace magpile::coupling {
 // InputError for a file that is missing, truncated or not a dem.run file.
 nlohmann::json summarize_dem_run(const std::string& path);
 
+// A static 3D bed (`magpile dem bed`, thesis §4.3.3, Figs 4.22-4.23): the wall forces F_a and F_w with their
+// grain-to-grain errors, whether and when the bed settled, its grains and 3D profiles. InputError for a
+// file that is not a complete dem.bed file.
+nlohmann::json summarize_dem_bed(const std::string& path);
+
 }  // namespace magpile::coupling

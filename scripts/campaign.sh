@@ -99,7 +99,7 @@ commit() {
   trap 'rm -rf "$snap"' RETURN
   cp -a "$repo/results/." "$snap/"
   mkdir -p "$repo/docs/figures/results"
-  for s in fig4_5 fig4_6_9 fig4_10_12 fig4_13 fig4_15_16 fig4_18_21 dip3d horizontal_field; do
+  for s in fig4_5 fig4_6_9 fig4_10_12 fig4_13 fig4_15_16 fig4_18_21 fig4_22_23 dip3d horizontal_field; do
     "$bin" results plot $s --ledger "$snap" --studies "$repo/studies" -o "$repo/docs/figures/results/$s.png" > /dev/null 2>&1 || {
       echo "no figure of $s (no records yet?)"
       git -C "$repo" rm -q --cached --ignore-unmatch "docs/figures/results/$s.png"

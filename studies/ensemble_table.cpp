@@ -33,8 +33,11 @@ const std::vector<ObservableColumn>& ensemble_columns() {
       {"avalanche_duration_s", "avalanche_duration_err_s", "s", "mean avalanche duration"},
       {"avalanche_mass_grains", "avalanche_mass_err_grains", "grains", "mean mass moved per avalanche, in mean grains"},
       {"avalanche_depth_d", "avalanche_depth_err_d", "d", "mean depth reached by the moved grains"},
-      {"wall_attraction_Fa_Fv", "", "F_v",
+      {"wall_attraction_Fa_Fv", "wall_attraction_sem_Fv", "F_v",
        "3D: transverse magnetic force F_a on the grains touching the front and back walls, positive towards the bulk (Figs 4.27-4.29)"},
+      {"wall_attraction_Fa_mg", "wall_attraction_sem_mg", "m g", "3D static bed: F_a in units of the grain weight (Figs 4.22-4.23)"},
+      {"wall_normal_Fw_mg", "wall_normal_sem_mg", "m g", "3D static bed: normal force of a wall-touching grain on the wall (Figs 4.22-4.23)"},
+      {"wall_sum_mg", "wall_sum_sem_mg", "m g", "3D static bed: F_a + F_w (Fig 4.22: roughly constant at W = 3 d)"},
   };
   return c;
 }
@@ -239,12 +242,15 @@ std::string ensemble_markdown(const nlohmann::json& t) {
   bool walls = false;
   for (const auto& p : t["points"]) walls = walls || p["observables"]["wall_attraction_Fa_Fv"]["n"].get<std::size_t>() > 0;
   if (walls) {
-    md << "\n| point | n | F_a/F_v at the walls (towards the bulk +) | sd |\n|---|---|---|---|\n";
+    md << "\n| point | n | F_a/F_v at the walls (towards the bulk +) | sd | F_a/(m g) | F_w/(m g) | (F_a + F_w)/(m g) |\n"
+       << "|---|---|---|---|---|---|---|\n";
+    auto pm = [](const nlohmann::json& o) { return fmt(o["mean"], 3) + " ± " + fmt(o["sem"], 3); };
     for (const auto& p : t["points"]) {
-      const auto& o = p["observables"]["wall_attraction_Fa_Fv"];
+      const auto& ob = p["observables"];
+      const auto& o = ob["wall_attraction_Fa_Fv"];
       if (o["n"].get<std::size_t>() == 0) continue;
-      md << "| " << display_point(p["point"].get<std::string>()) << " | " << o["n"] << " | " << fmt(o["mean"], 3) << " ± " << fmt(o["sem"], 3)
-         << " | " << fmt(o["sd"], 3) << " |\n";
+      md << "| " << display_point(p["point"].get<std::string>()) << " | " << o["n"] << " | " << pm(o) << " | " << fmt(o["sd"], 3) << " | "
+         << pm(ob["wall_attraction_Fa_mg"]) << " | " << pm(ob["wall_normal_Fw_mg"]) << " | " << pm(ob["wall_sum_mg"]) << " |\n";
     }
   }
   if (t.contains("contrasts") && !t["contrasts"].empty()) md << "\n" << contrast_markdown(t["contrasts"]);

@@ -172,7 +172,7 @@ nlohmann::json make_record(const StudySpec& spec, const RunPoint& run, const std
   prov["git_dirty"] = r.has_attr("/", "git_dirty") ? nlohmann::json(r.attr_int("/", "git_dirty") != 0) : nlohmann::json(nullptr);
   rec["provenance"] = prov;
   rec["parameters"] = parameter_values(nlohmann::json::parse(r.attr_string("/parameters", "json")));
-  rec.update(coupling::summarize_dem_run(run_file));
+  rec.update(r.attr_string("/", "kind") == "dem.bed" ? coupling::summarize_dem_bed(run_file) : coupling::summarize_dem_run(run_file));
   return rec;
 }
 

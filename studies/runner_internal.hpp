@@ -16,6 +16,11 @@ namespace magpile::studies::detail {
 
 std::filesystem::path study_dir(const StudySpec& s, const RunnerOptions& o);
 bool is_pile_study(const StudySpec& spec);
+// A study of static beds (`dem bed`); the studies whose runs the ledger records (piles and beds), and the
+// kind of their run files.
+bool is_bed_study(const StudySpec& spec);
+bool records_in_ledger(const StudySpec& spec);
+std::string run_file_kind(const StudySpec& spec);
 // Each run's parameter hash (studies/ledger.hpp), every run resolved before any starts (an InputError
 // names the run). A continued run's hash covers its base pile's.
 std::map<std::string, std::string> run_hashes(const StudySpec& spec, const RunnerOptions& opts, const std::vector<RunPoint>& runs,

@@ -72,7 +72,7 @@ class StudyLaunch {
     if (mpi_.rank == 0) lock.emplace(dir_.string());
     mpi_.broadcast(1);  // the others start once rank 0 holds it
     const StopSignals signals;
-    use_ledger_ = is_pile_study(spec_) && !hashes_.empty();
+    use_ledger_ = records_in_ledger(spec_) && !hashes_.empty();
     ledger_.emplace(use_ledger_ ? ledger_dir_for(spec_, opts_) : std::string());
     if (!hashes_.empty()) {
       refuse_clashes();
@@ -167,7 +167,7 @@ class StudyLaunch {
   void record_complete_files() {
     for (const auto& r : runs_) {
       const fs::path f = dir_ / (r.id + ".h5");
-      if (use_ledger_ && !ledger_->find(spec_.name, r.id) && fs::exists(f) && records_run(f.string(), r, "dem.run")) {
+      if (use_ledger_ && !ledger_->find(spec_.name, r.id) && fs::exists(f) && records_run(f.string(), r, run_file_kind(spec_))) {
         const auto [bid, bh] = base_of(r);
         if (ledger_->append(make_record(spec_, r, f.string(), file_hash(f.string(), bh), bid, bh))) recorded_.push_back(r.id);
       }
@@ -286,7 +286,7 @@ class StudyLaunch {
   // study run --plan: each run's place in the plan, and for the runs still to make their CPU time estimated
   // from the ledger's completed runs of the same kind (studies/run_cost.hpp). Runs nothing, writes nothing.
   nlohmann::json plan_report() {
-    use_ledger_ = is_pile_study(spec_) && !hashes_.empty();
+    use_ledger_ = records_in_ledger(spec_) && !hashes_.empty();
     ledger_.emplace(use_ledger_ ? ledger_dir_for(spec_, opts_) : std::string());
     if (!hashes_.empty()) refuse_clashes();
     plan(true);
@@ -304,7 +304,9 @@ class StudyLaunch {
       if (it != decided_.end() && it->second == kToRun) {
         ++pending;
         const bool continued = !base_of(r).first.empty();
-        const auto e = opts_.resolve ? cost.estimate(parameter_values(opts_.resolve(spec_.preset, r.overrides)), continued) : CostEstimate{NAN, 0, ""};
+        // Piles only: a bed's record has no CPU time, and a pile's rate says nothing of a bed's.
+        const auto e = opts_.resolve && is_pile_study(spec_) ? cost.estimate(parameter_values(opts_.resolve(spec_.preset, r.overrides)), continued)
+                                                            : CostEstimate{NAN, 0, "static bed"};
         row["estimated_cpu_s"] = std::isfinite(e.cpu_s) ? nlohmann::json(e.cpu_s) : nlohmann::json(nullptr);
         row["estimate_kind"] = e.kind;
         row["estimate_basis"] = e.basis;

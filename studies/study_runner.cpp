@@ -55,6 +55,9 @@ double param_value(const H5Reader& r, const std::string& key, std::map<std::stri
 }
 
 bool is_pile_study(const StudySpec& spec) { return spec.command == std::vector<std::string>{"dem", "run"}; }
+bool is_bed_study(const StudySpec& spec) { return spec.command == std::vector<std::string>{"dem", "bed"}; }
+bool records_in_ledger(const StudySpec& spec) { return is_pile_study(spec) || is_bed_study(spec); }
+std::string run_file_kind(const StudySpec& spec) { return is_bed_study(spec) ? "dem.bed" : "dem.run"; }
 
 // Each run's parameter hash (studies/ledger.hpp), every run resolved before any starts (an InputError
 // names the run). A continued run's hash covers its base pile's.
@@ -200,7 +203,7 @@ nlohmann::json aggregate_study(const StudySpec& spec, const RunnerOptions& opts)
     }
   }
   out["comparisons"] = verdicts;
-  if (ensemble_study && is_pile_study(spec)) {
+  if (ensemble_study && records_in_ledger(spec)) {
     ensemble_part(spec, opts, dir, out, verdicts);
   }
   PairedPart paired;

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The 3D pile in the study runner (studies/fig4_24_26.toml --fast: L = 10 d, W = 3 d, R = 0 and 2, 1.5 s),
-# and the regression test of its angles against tests/reference/fig4_24_26_fast.json
-# (regenerate with: bash scripts/regenerate-references.sh).
+# the regression test of its angles against tests/reference/fig4_24_26_fast.json
+# (regenerate with: bash scripts/regenerate-references.sh), its records' 3D profiles and their figure; and the
+# static beds of studies/fig4_22_23.toml --fast in the ledger.
 set -u
 bin=$(realpath "$1"); src=$(realpath "$2")
 py=/usr/bin/python3
@@ -50,3 +51,25 @@ PY
   "$py" "$src/studies/plot_profiles3d.py" "$work/t3.json" "$work/p3.png" > /dev/null 2>&1 &&
   [ "$(head -c 8 "$work/p3.png" | od -An -c | tr -d " ")" = "211PNG\r\n032\n" ] || { echo "FAIL: plot_profiles3d.py drew no figure"; exit 1; }
 echo "3D profiles drawn"
+# Static beds in the ledger (fig4_22_23 --fast: two realisations of W = 3 d beds at R = 0 and 2): each bed's
+# record has its wall forces, and the study's ensemble figure (plot_walls.py) is drawn.
+"$bin" study run "$src/studies/fig4_22_23.toml" --fast --jobs 2 --out "$work" --json > "$work/bed.json" 2> "$work/bed.err" \
+  || { echo "FAIL: the bed study exited $?"; tail -5 "$work/bed.err"; exit 1; }
+"$py" - "$work/fig4_22_23-fast" <<'PY' || exit 1
+import glob, json, os, sys
+d = sys.argv[1]
+recs = [json.load(open(f)) for f in sorted(glob.glob(os.path.join(d, "ledger", "fig4_22_23", "*.json")))]
+assert len(recs) == 4, "four bed records, got %d" % len(recs)
+for r in recs:
+    o = r["observables"]
+    assert o["wall_attraction_Fa_Fv"] is not None and "bed_settled" in o and o["grains"] > 0, (r["run_id"], o)
+    assert r["provenance"]["git_commit"], r["run_id"]
+zero = [r for r in recs if r["swept"]["magnet.R"] == 0]
+assert all(r["observables"]["wall_attraction_Fa_mg"] == 0 for r in zero), "no magnetic force on the walls at R = 0"
+et = json.load(open(os.path.join(d, "ensemble.json")))
+assert any(p["observables"]["wall_normal_Fw_mg"]["n"] > 0 for p in et["points"]), "the ensemble has F_w"
+print("bed records:", [(r["run_id"], round(r["observables"]["wall_attraction_Fa_Fv"], 3)) for r in recs])
+PY
+[ -s "$work/fig4_22_23-fast/fig4_22_23_ensemble.png" ] || { echo "FAIL: no bed figure"; exit 1; }
+echo "static beds recorded"
+
