@@ -45,12 +45,20 @@ nlohmann::json collapse_points(const nlohmann::json& rows) {
   for (std::size_t i = 0; i < rows.size();) {
     std::size_t j = i + 1;
     const auto& r = rows[i];
+    // Neighbours along x only: points at one x that differ in another key (two container lengths at R = 0)
+    // stay rows of their own.
+    std::vector<nlohmann::json> xs{r.value("x", nlohmann::json())};
     if (r.contains("mean_of"))
       while (j < rows.size() && rows[j].contains("mean_of") && rows[j]["mean_of"] == r["mean_of"] && rows[j]["study"] == r["study"] &&
-             rows[j]["figure"] == r["figure"] && rows[j]["thesis"] == r["thesis"])
+             rows[j]["figure"] == r["figure"] && rows[j]["thesis"] == r["thesis"] &&
+             std::find(xs.begin(), xs.end(), rows[j].value("x", nlohmann::json())) == xs.end()) {
+        xs.push_back(rows[j].value("x", nlohmann::json()));
         ++j;
+      }
     if (j == i + 1) {
-      out.push_back(r);
+      nlohmann::json one = r;
+      for (const char* k : {"mean_of", "x", "x_key"}) one.erase(k);
+      out.push_back(one);
       i = j;
       continue;
     }
@@ -105,7 +113,8 @@ nlohmann::json figure_index(const std::vector<std::pair<std::string, nlohmann::j
           const std::string at = g.empty() ? "" : " at " + g + " = " + text_of(m["group_value"]);
           rows.push_back(row(figure, study, "where " + obs + " is lowest along " + x + at, band(m["thesis"], m["tolerance"]), m["x_min"],
                              m["x_min_error"], m["verdict"]));
-          rows.push_back(row(figure, study, "the depth of that minimum below " + x + " = " + text_of(m.value("x_first", nlohmann::json())) + at,
+          const auto first = m.value("x_first", nlohmann::json());
+          rows.push_back(row(figure, study, "the depth of that minimum below " + (first.is_number() ? x + " = " + text_of(first) : "the first point") + at,
                              "-", m["depth"], m["depth_error"], m["depth"].is_number() ? "a measurement (the contrasts compare the depth)" : "no data"));
         }
       } else if (kind == "group_slope") {

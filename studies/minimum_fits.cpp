@@ -32,7 +32,8 @@ nlohmann::json minimum_of(const Comparison& cmp, const Series& s, const std::map
   nlohmann::json f{{"points", s.x.size()}, {"thesis", num(cmp.expected)}, {"tolerance", cmp.tolerance}};
   const int k = interior_lowest(s.y);
   if (k < 0) {
-    f["x_min"] = s.y.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.x[std::min_element(s.y.begin(), s.y.end()) - s.y.begin()]);
+    // Where the lowest point is, once there are enough points to say it is an end.
+    f["x_min"] = s.x.size() < 3 ? nlohmann::json(nullptr) : nlohmann::json(s.x[std::min_element(s.y.begin(), s.y.end()) - s.y.begin()]);
     f["x_min_error"] = nullptr;
     f["depth"] = nullptr;
     f["depth_error"] = nullptr;

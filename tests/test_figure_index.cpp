@@ -44,3 +44,16 @@ TEST_CASE("figure index: ordered by figure, per-point comparisons collapsed, sha
         std::string::npos);
   CHECK(md.find("-0.600 to -0.490 (each ± 0.010 or less)") != std::string::npos);
 }
+
+TEST_CASE("figure index: points at the same x that differ in another key stay rows of their own", "[figures]") {
+  auto at_length = [](const std::string& L, double v) {
+    return nlohmann::json{{"observable", "avalanche_rate_hz"}, {"kind", "mean"}, {"figure", "§4.2.7"},
+                          {"point", "container.length_" + L + "_magnet.R_0"}, {"x", "magnet.R"}, {"x_min", 0}, {"thesis", 2.5},
+                          {"tolerance", 0.5}, {"value", v}, {"error", 0.2}, {"verdict", "inconclusive"}};
+  };
+  const nlohmann::json t{{"fits", {at_length("0.032", 2.06), at_length("0.04", 2.4)}}, {"contrasts", nlohmann::json::array()}};
+  const auto rows = studies::figure_index({{"fig4_15_16", t}});
+  REQUIRE(rows.size() == 2);
+  CHECK(rows[0]["quantity"] == "avalanche_rate_hz at container.length_0.032_magnet.R_0");
+  CHECK_FALSE(rows[0].contains("range"));
+}
