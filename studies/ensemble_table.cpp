@@ -98,7 +98,7 @@ std::string x_key_of(const StudySpec& spec) {
 nlohmann::json ensemble_table(const StudySpec& spec, const std::vector<nlohmann::json>& records) {
   const std::string xkey = x_key_of(spec);
   // point -> records
-  std::map<std::string, std::vector<const nlohmann::json*>> by_point;
+  std::map<std::string, std::vector<const nlohmann::json*>, NaturalLess> by_point;  // the table's rows in reading order
   for (const auto& r : records) by_point[r.value("point", std::string("?"))].push_back(&r);
   nlohmann::json points = nlohmann::json::array();
   struct Pt {

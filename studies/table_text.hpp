@@ -54,4 +54,29 @@ inline std::string display_point(const std::string& id) {
   return out;
 }
 
+// Point ids in the order a reader expects: the numbers in them compared as numbers ("magnet.R_2" before
+// "magnet.R_10", "container.length_0.032" before "container.length_0.04"), the rest as text.
+struct NaturalLess {
+  bool operator()(const std::string& a, const std::string& b) const {
+    std::size_t i = 0, j = 0;
+    auto number_at = [](const std::string& s, std::size_t k) {
+      return k < s.size() && std::isdigit(static_cast<unsigned char>(s[k])) && (k == 0 || s[k - 1] == '_' || s[k - 1] == '-');
+    };
+    while (i < a.size() && j < b.size()) {
+      if (number_at(a, i) && number_at(b, j)) {
+        char *ea = nullptr, *eb = nullptr;
+        const double x = std::strtod(a.c_str() + i, &ea), y = std::strtod(b.c_str() + j, &eb);
+        if (x != y) return x < y;
+        i = static_cast<std::size_t>(ea - a.c_str());
+        j = static_cast<std::size_t>(eb - b.c_str());
+        continue;
+      }
+      if (a[i] != b[j]) return a[i] < b[j];
+      ++i;
+      ++j;
+    }
+    return a.size() - i < b.size() - j;
+  }
+};
+
 }  // namespace magpile::studies

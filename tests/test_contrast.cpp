@@ -187,6 +187,17 @@ TEST_CASE("table text: a point id's 17-digit values in their shortest form that 
   CHECK(studies::display_point("sim.seed_12345678901234567") == "sim.seed_12345678901234567");
 }
 
+TEST_CASE("table text: point ids in reading order, their numbers compared as numbers", "[ensemble]") {
+  const studies::NaturalLess less;
+  CHECK(less("magnet.R_2", "magnet.R_10"));
+  CHECK_FALSE(less("magnet.R_10", "magnet.R_2"));
+  CHECK(less("magnet.R_1.5", "magnet.R_2"));
+  CHECK(less("container.width_0.0023999999999999998_magnet.R_10", "container.width_0.0080000000000000002_magnet.R_0"));
+  CHECK(less("base", "base_contact.e_0.1"));  // a prefix first
+  CHECK_FALSE(less("magnet.R_5", "magnet.R_5"));
+  CHECK(less("fig4_5", "fig4_13"));  // digits after '_' are numbers
+}
+
 TEST_CASE("contrast: each point's own verdict, and a difference that varies with per said so", "[contrast]") {
   // Hertz - linear: 0 at R = 0, 2 at R = 2, 4 at R = 5 (each side two piles 0.2 apart: sem 0.1, difference
   // error 0.14): the points scatter about their weighted mean far beyond their errors.
