@@ -55,13 +55,21 @@ nlohmann::json minimum_of(const Comparison& cmp, const Series& s, const std::map
     vx += std::pow((a.x - b.x) / (2 * h) * s.e[k - 1 + i], 2);
     vy += std::pow((a.y - b.y) / (2 * h) * s.e[k - 1 + i], 2);
   }
+  // The parabola is a model of the curve between points: its vertex is trusted to within the half-spacing
+  // either side of the lowest point (uniform there, sd = spacing / (4 sqrt 3)), in quadrature with the means'.
+  const double grid = (x3[2] - x3[0]) / (4 * std::sqrt(3.0));
   f["x_min"] = v.x;
-  f["x_min_error"] = std::sqrt(vx);
+  f["x_min_error"] = std::sqrt(vx + grid * grid);
+  f["x_min_error_means"] = std::sqrt(vx);
+  f["x_min_error_grid"] = grid;
   f["value_min"] = v.y;
   f["value_min_error"] = std::sqrt(vy);
   f["x_first"] = s.x.front();
   f["depth"] = s.y.front() - v.y;
-  f["depth_error"] = std::sqrt(vy + s.e.front() * s.e.front());
+  // The depth's model part: how far the parabola's minimum lies below the lowest measured mean (small where
+  // the points are dense round the minimum, large where the parabola reaches into an unsampled gap).
+  const double below = y3[1] - v.y;
+  f["depth_error"] = std::sqrt(vy + s.e.front() * s.e.front() + below * below);
   std::vector<double> xs;
   for (const auto& [r, rs] : per_realisation) {
     // The realisation's values at the three x of the ensemble's minimum.
@@ -74,7 +82,7 @@ nlohmann::json minimum_of(const Comparison& cmp, const Series& s, const std::map
   }
   const auto st = slip::ensemble(xs);
   f["realisation_minima"] = {{"n", st.n}, {"mean", num(st.mean)}, {"sd", num(st.sd)}, {"sem", num(st.sem)}};
-  f["verdict"] = std::isfinite(cmp.expected) ? slip::verdict(v.x, std::sqrt(vx), cmp.expected, cmp.tolerance)
+  f["verdict"] = std::isfinite(cmp.expected) ? slip::verdict(v.x, std::sqrt(vx + grid * grid), cmp.expected, cmp.tolerance)
                                              : std::string("no thesis value (a measurement beside the thesis's)");
   return f;
 }

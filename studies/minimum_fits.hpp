@@ -5,8 +5,12 @@
 // The estimate: the point with the lowest realisation mean and its two neighbours along x; the parabola
 // through those three means (y = a + b x + c x^2, exact through three points; c > 0 because the middle one is
 // the lowest) has its vertex at x_min = -b / (2 c) with the value y_min there. Its errors propagate the three
-// means' realisation sems (the derivatives of the vertex by each mean, by central differences). The depth is
-// y(x = lowest x of the sweep) - y_min, its error the first point's sem and y_min's in quadrature. Beside it
+// means' realisation sems (the derivatives of the vertex by each mean, by central differences); x_min's adds
+// in quadrature the parabola's own uncertainty as a model of the curve between the points, the vertex
+// taken as uniform over the half-spacing either side of the lowest point (sd (x_{k+1} - x_{k-1}) / (4 sqrt 3):
+// a sparse sweep cannot locate a minimum finely, whatever its errors). The depth is
+// y(x = lowest x of the sweep) - y_min, its error the first point's sem, y_min's and the parabola's reach below
+// the lowest measured mean (y_k - y_min, its model part) in quadrature. Beside it
 // the realisations' own vertices (each realisation's values through the same three x), whose spread
 // carries the correlation of one realisation's points (they share a base pile). A lowest point at either
 // end of the sweep has no interior minimum: no vertex, verdict "no minimum inside the sweep".

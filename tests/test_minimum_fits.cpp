@@ -69,12 +69,18 @@ TEST_CASE("minimum: the dip of each width located and measured, another sweep's 
   CHECK(w3["x_min"].get<double>() == Approx(1.4).epsilon(1e-10));
   CHECK(w3["value_min"].get<double>() == Approx(26.0).epsilon(1e-12));
   CHECK(w3["depth"].get<double>() == Approx(2.0 * 1.4 * 1.4).epsilon(1e-10));
+  // Its error: the first point's sem (0.1), y_min's, and the parabola's reach below the lowest mean, 2 (1.5 - 1.4)^2.
+  CHECK(w3["depth_error"].get<double>() >= std::hypot(0.1, 2 * 0.1 * 0.1) - 1e-12);
   // Each realisation is the mean shifted by a constant: the same vertex, no spread.
   CHECK(w3["realisation_minima"]["n"] == 2);
   CHECK(w3["realisation_minima"]["mean"].get<double>() == Approx(1.4).epsilon(1e-10));
   // The vertex's error from the three sems of 0.1 deg: finite and small against the band; 1.4 agrees with 1.5 +- 0.5.
   CHECK(w3["x_min_error"].get<double>() > 0);
   CHECK(w3["x_min_error"].get<double>() < 0.2);
+  // Its grid part: the lowest point's neighbours at R = 1 and 2, (2 - 1) / (4 sqrt 3).
+  CHECK(w3["x_min_error_grid"].get<double>() == Approx(1.0 / (4 * std::sqrt(3.0))).epsilon(1e-12));
+  CHECK(w3["x_min_error"].get<double>() ==
+        Approx(std::hypot(w3["x_min_error_means"].get<double>(), w3["x_min_error_grid"].get<double>())).epsilon(1e-12));
   CHECK(w3["verdict"] == "agrees");
   const auto& w10 = (*f)["groups"][1];
   CHECK(w10["x_min"].get<double>() == Approx(1.1).epsilon(1e-10));
