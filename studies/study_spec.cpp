@@ -434,12 +434,22 @@ std::optional<SharedRun> same_run_in(const StudySpec& s, const RunPoint& run, bo
     if (!std::filesystem::exists(other_path))
       throw InputError("study file '" + s.path + "': [study] reuse = '" + name + "': no study file " + other_path.string());
     const StudySpec o = load_study(other_path.string());
-    if (o.command != s.command || o.preset != s.preset || has_initial(o) || (base && base->study != o.name)) continue;
+    if (o.command != s.command || o.preset != s.preset || has_initial(o)) continue;
+    const auto o_dir = std::filesystem::path(out_dir) / (o.name + (fast ? "-fast" : ""));
+    // The other run continues the same base pile: the one this run's base is shared from, or that pile
+    // under the other study's own name (it shares it too, from a third study): the same file.
+    auto same_base = [&](const RunPoint& r) {
+      if (!base) return r.base_id.empty();
+      if (r.base_id.empty()) return false;
+      if (o.name == base->study) return r.base_id == base->run_id;
+      std::error_code ec;
+      const auto f = o_dir / (r.base_id + ".h5");
+      return std::filesystem::exists(f, ec) && std::filesystem::equivalent(f, base->file, ec);
+    };
     for (const auto& r : expand(o, fast)) {
-      if (!r.initial_file.empty() || (base ? r.base_id != base->run_id : !r.base_id.empty())) continue;
+      if (!r.initial_file.empty() || !same_base(r)) continue;
       if (values ? values(o.preset, r.overrides) != want : !same_overrides(r)) continue;
-      const auto f = std::filesystem::path(out_dir) / (o.name + (fast ? "-fast" : "")) / (r.id + ".h5");
-      return SharedRun{o.name, r.id, f.string()};
+      return SharedRun{o.name, r.id, (o_dir / (r.id + ".h5")).string()};
     }
   }
   return std::nullopt;

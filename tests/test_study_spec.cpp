@@ -296,6 +296,53 @@ TEST_CASE("study reuse: a base pile and the points continuing it are shared by t
   fs::remove_all(dir);
 }
 
+TEST_CASE("study reuse: a point is shared from a study that shares the same base pile from a third", "[study]") {
+  // p grows the base pile (mts3d_check's shape); q shares it under its own id and continues it at R = 2
+  // (horizontal_field's); r shares the base from p and finds its R = 2 point in q (dip3d's).
+  const fs::path dir = scratch();
+  const fs::path out = dir / "out";
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / (name + ".toml")) << "[study]\nname = \"" << name << "\"\ncommand = [\"dem\", \"run\"]\nrealisations = 1\n" << text;
+    return studies::load_study((dir / (name + ".toml")).string());
+  };
+  const auto p = write("p", "[base]\nset = { \"time.duration\" = 3.0 }\n[sweep]\n\"magnet.R\" = [0]\n");
+  const auto q = write("q", "reuse = [\"p\"]\n[base]\nper = [\"contact.normal\"]\nset = { \"time.duration\" = 3.0 }\n"
+                            "[sweep]\n\"contact.normal\" = [\"hertz\"]\n\"magnet.R\" = [2]\n");
+  const auto r = write("r", "reuse = [\"p\", \"q\"]\n[base]\nset = { \"time.duration\" = 3.0 }\n[sweep]\n\"magnet.R\" = [2]\n");
+  auto pile = [&](const std::string& study, const std::string& id, const nlohmann::json& values) {
+    fs::create_directories(out / study);
+    const fs::path f = out / study / (id + ".h5");
+    H5Writer w(f.string(), "dem.run", nullptr);
+    w.group("/parameters");
+    for (const auto& [k, v] : values.items())
+      if (v.is_string()) w.attr("/parameters", k, v.get<std::string>());
+      else w.attr("/parameters", k, v.get<double>());
+    w.dataset("/final/x", {1e-3}, "m", "x");
+    w.commit();
+    return f.string();
+  };
+  auto find = [](const std::vector<studies::RunPoint>& rs, const std::string& id) {
+    return *std::find_if(rs.begin(), rs.end(), [&](const auto& x) { return x.id == id; });
+  };
+  const auto prun = studies::expand(p, false), qrun = studies::expand(q, false), rrun = studies::expand(r, false);
+  const std::string base_file = pile("p", "base.r0", resolved("", find(prun, "base.r0").overrides));
+  fs::create_directories(out / "q");
+  fs::create_hard_link(base_file, out / "q" / "base_contact.normal_hertz.r0.h5");  // q's base is p's pile
+  const auto q2 = find(qrun, "contact.normal_hertz_magnet.R_2.r0");
+  const std::string q_point = pile("q", q2.id, resolved("", q2.overrides));
+  const auto rbase = find(rrun, "base.r0"), r2 = find(rrun, "magnet.R_2.r0");
+  const std::map<std::string, studies::SharedRun> bases{{rbase.id, studies::SharedRun{"p", "base.r0", base_file}}};
+  const auto shared = studies::reusable_run(r, r2, false, out.string(), resolved, bases);
+  REQUIRE(shared);
+  CHECK(shared->study == "q");
+  CHECK(shared->file == q_point);
+  // q's base a pile of its own (another file, same parameters): q's point continues another pile, not shared.
+  fs::remove(out / "q" / "base_contact.normal_hertz.r0.h5");
+  pile("q", "base_contact.normal_hertz.r0", resolved("", find(prun, "base.r0").overrides));
+  CHECK_FALSE(studies::reusable_run(r, r2, false, out.string(), resolved, bases));
+  fs::remove_all(dir);
+}
+
 TEST_CASE("study files: a vector parameter (the field direction) of a run or checkpoint is its sweep value", "[study]") {
   ParamSchema schema;
   declare_common_parameters(schema);
