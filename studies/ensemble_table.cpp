@@ -188,9 +188,13 @@ nlohmann::json ensemble_table(const StudySpec& spec, const std::vector<nlohmann:
 
 std::string ensemble_markdown(const nlohmann::json& t) {
   std::ostringstream md;
-  md << "| point | n | alpha_r [deg] | sd | within-run | dominant | alpha_r, whole container [deg] | roughness [d] | lambda [d] | lambda of v_x [d] | failure depth [d] | F_net bulk [F_v] | CPU per run [s] |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  // The piles' table, where the records are piles (a study of static beds has its wall table alone).
+  bool piles = false;
+  for (const auto& p : t["points"]) piles = piles || p["observables"]["alpha_r_deg"]["n"].get<std::size_t>() > 0;
+  if (piles) md << "| point | n | alpha_r [deg] | sd | within-run | dominant | alpha_r, whole container [deg] | roughness [d] | lambda [d] | lambda of v_x [d] | failure depth [d] | F_net bulk [F_v] | CPU per run [s] |\n"
+                << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& p : t["points"]) {
+    if (!piles) break;
     const auto& o = p["observables"];
     const auto& a = o["alpha_r_deg"];
     md << "| " << display_point(p["point"].get<std::string>()) << " | " << a["n"] << " | " << fmt(a["mean"], 2) << " ± " << fmt(a["sem"], 2) << " | "
