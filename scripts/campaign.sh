@@ -80,7 +80,7 @@ LOOP
 
 status() {
   local active
-  active=$(pgrep -af "$camp/bin/.* dem run" | grep -o "output [^ ]*" | sed 's/output //' || true)
+  active=$(pgrep -af "$camp/bin/.* dem (run|bed)" | grep -o "output [^ ]*" | sed 's/output //' || true)
   [ -n "$active" ] || echo "no run active"
   for f in $active; do
     printf '%s: %s\n' "$f" "$(tail -c 200 "$camp/${f%.h5}.log" 2>/dev/null | tr '\r' '\n' | grep 'dem: step' | tail -1)"
