@@ -136,8 +136,7 @@ void plot(const Opts& o) {
   const auto spec = named_study(o, o.study);
   // --script: another of the figure scripts beside the study file (e.g. the 3D profiles of a dip study).
   if (!o.script.empty()) {
-    const bool plain = o.script.starts_with("plot_") && o.script.ends_with(".py") && o.script.find('/') == std::string::npos;
-    if (!plain || !fs::is_regular_file(fs::path(spec.path).parent_path() / o.script))
+    if (!studies::is_plot_script_beside(spec.path, o.script))
       throw InputError("--script = '" + o.script + "': must name a plot_*.py file beside the study file (" +
                        fs::path(spec.path).parent_path().string() + ")");
   }

@@ -105,12 +105,13 @@ nlohmann::json ensemble_table(const StudySpec& spec, const std::vector<nlohmann:
     double x;
     std::map<std::string, slip::EnsembleStat> s;
     nlohmann::json swept = nlohmann::json::object();
-    nlohmann::json params = nlohmann::json::object();  // the first record's resolved parameters
+    const nlohmann::json* params = nullptr;  // the first record's resolved parameters (what [compare] select reads)
   };
   std::vector<std::pair<std::string, Pt>> pts;
   for (const auto& [point, recs] : by_point) {
     nlohmann::json pj{{"point", point}, {"realisations", recs.size()}};
-    Pt pt{NAN, {}, nlohmann::json::object(), recs.empty() ? nlohmann::json::object() : recs.front()->value("parameters", nlohmann::json::object())};
+    static const nlohmann::json none = nlohmann::json::object();
+    Pt pt{NAN, {}, nlohmann::json::object(), recs.front()->contains("parameters") ? &(*recs.front())["parameters"] : &none};
     if (!is_base_point(point) && !recs.empty() && recs.front()->contains("swept")) {
       const auto& sw = (*recs.front())["swept"];
       pj["swept"] = sw;
@@ -155,7 +156,7 @@ nlohmann::json ensemble_table(const StudySpec& spec, const std::vector<nlohmann:
     if (cmp.kind == "mean") {
       // Each point inside [x_min, x_max]: its ensemble mean against the thesis's value.
       for (const auto& [id, p] : pts) {
-        if (!(p.x >= cmp.x_min && p.x <= cmp.x_max) || (!cmp.select.empty() && !selection_matches(p.params, cmp.select))) continue;
+        if (!(p.x >= cmp.x_min && p.x <= cmp.x_max) || (!cmp.select.empty() && !selection_matches(*p.params, cmp.select))) continue;
         const auto& st = p.s.at(obs);
         fits.push_back({{"observable", obs}, {"kind", "mean"}, {"figure", cmp.figure}, {"point", id}, {"x", xkey}, {"x_min", p.x}, {"thesis", cmp.expected},
                         {"tolerance", cmp.tolerance}, {"value", num(st.mean)}, {"error", num(st.sem)}, {"points", st.n},
@@ -169,7 +170,7 @@ nlohmann::json ensemble_table(const StudySpec& spec, const std::vector<nlohmann:
     // [compare] select: only the points (and their records) with those parameter values.
     std::vector<SlopePoint> sp;
     for (const auto& [id, p] : pts)
-      if (cmp.select.empty() || selection_matches(p.params, cmp.select)) sp.push_back({p.x, p.swept, p.s.at(obs)});
+      if (cmp.select.empty() || selection_matches(*p.params, cmp.select)) sp.push_back({p.x, p.swept, p.s.at(obs)});
     std::vector<nlohmann::json> chosen;
     for (const auto& r : records)
       if (cmp.select.empty() || selection_matches(r.value("parameters", nlohmann::json::object()), cmp.select)) chosen.push_back(r);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <tuple>
@@ -14,9 +15,6 @@ namespace magpile::studies {
 
 namespace {
 
-std::string text_of(const nlohmann::json& v) {
-  return v.is_string() ? v.get<std::string>() : v.is_number() ? shortest(v.get<double>()) : v.is_null() ? "-" : v.dump();
-}
 
 // "4.13" of "Fig 4.13" as (4, 13) for ordering; figures first, then sections and tables in their text's order.
 std::tuple<int, int, int, std::string> figure_order(const std::string& figure) {
@@ -24,8 +22,6 @@ std::tuple<int, int, int, std::string> figure_order(const std::string& figure) {
   if (std::sscanf(figure.c_str(), "Fig %d.%d", &a, &b) == 2 || std::sscanf(figure.c_str(), "Figs %d.%d", &a, &b) == 2) return {0, a, b, figure};
   return {1, 0, 0, figure};
 }
-
-nlohmann::json num_or_null(double x) { return std::abs(x) < 1e299 ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 std::string band(const nlohmann::json& thesis, const nlohmann::json& tolerance) {
   if (!thesis.is_number()) return "-";
@@ -35,7 +31,7 @@ std::string band(const nlohmann::json& thesis, const nlohmann::json& tolerance) 
 nlohmann::json row(const std::string& figure, const std::string& study, const std::string& quantity, const std::string& thesis,
                    const nlohmann::json& value, const nlohmann::json& error, const nlohmann::json& verdict) {
   return {{"figure", figure}, {"study", study}, {"quantity", quantity}, {"thesis", thesis}, {"value", value}, {"error", error},
-          {"verdict", text_of(verdict)}};
+          {"verdict", json_text(verdict)}};
 }
 
 // A comparison made at every point of a sweep (e.g. F_net in the bulk at R = 1 ... 10) as one row: the range
@@ -62,7 +58,8 @@ nlohmann::json collapse_points(const nlohmann::json& rows) {
       i = j;
       continue;
     }
-    double lo = 1e300, hi = -1e300, err = 0, x0 = 1e300, x1 = -1e300;
+    const double inf = std::numeric_limits<double>::infinity();
+    double lo = inf, hi = -inf, err = 0, x0 = inf, x1 = -inf;
     std::map<std::string, int> verdicts;
     for (std::size_t k = i; k < j; ++k) {
       const auto& q = rows[k];
@@ -79,7 +76,7 @@ nlohmann::json collapse_points(const nlohmann::json& rows) {
     c.erase("x_key");
     c["quantity"] = r["mean_of"].get<std::string>() + " at " + r.value("x_key", std::string("x")) + " = " + shortest(x0) + " to " + shortest(x1) +
                     " (" + std::to_string(j - i) + " points)";
-    c["range"] = {num_or_null(lo), num_or_null(hi)};
+    c["range"] = {json_number(lo), json_number(hi)};  // null where no point had a value
     c["error"] = err;
     c["value"] = nullptr;
     c["verdict"] = v;
@@ -110,17 +107,17 @@ nlohmann::json figure_index(const std::vector<std::pair<std::string, nlohmann::j
       } else if (kind == "minimum") {
         const std::string g = f["group"].get<std::string>();
         for (const auto& m : f["groups"]) {
-          const std::string at = g.empty() ? "" : " at " + g + " = " + text_of(m["group_value"]);
+          const std::string at = g.empty() ? "" : " at " + g + " = " + json_text(m["group_value"]);
           rows.push_back(row(figure, study, "where " + obs + " is lowest along " + x + at, band(m["thesis"], m["tolerance"]), m["x_min"],
                              m["x_min_error"], m["verdict"]));
           const auto first = m.value("x_first", nlohmann::json());
-          rows.push_back(row(figure, study, "the depth of that minimum below " + (first.is_number() ? x + " = " + text_of(first) : "the first point") + at,
+          rows.push_back(row(figure, study, "the depth of that minimum below " + (first.is_number() ? x + " = " + json_text(first) : "the first point") + at,
                              "-", m["depth"], m["depth_error"], m["depth"].is_number() ? "a measurement (the contrasts compare the depth)" : "no data"));
         }
       } else if (kind == "group_slope") {
         const std::string g = f["group"].get<std::string>();
         for (const auto& s : f["groups"])
-          rows.push_back(row(figure, study, "d " + obs + " / d " + x + over + " at " + g + " = " + text_of(s["group_value"]),
+          rows.push_back(row(figure, study, "d " + obs + " / d " + x + over + " at " + g + " = " + json_text(s["group_value"]),
                              band(s["thesis"], s["tolerance"]), s["value"], s["error"], s["verdict"]));
         if (f.contains("trend"))
           rows.push_back(row(figure, study, "that slope's change per unit " + g, f["trend"]["claim"].get<std::string>(), f["trend"]["value"],

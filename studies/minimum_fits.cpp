@@ -11,12 +11,6 @@ namespace magpile::studies {
 
 namespace {
 
-nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
-
-double number_in(const nlohmann::json& obj, const std::string& key) {
-  return obj.contains(key) && obj[key].is_number() ? obj[key].get<double>() : slip::kNaN;
-}
-
 struct Series {
   std::vector<double> x, y, e;  // ascending x
 };
@@ -29,7 +23,7 @@ int interior_lowest(const std::vector<double>& y) {
 }
 
 nlohmann::json minimum_of(const Comparison& cmp, const Series& s, const std::map<int, Series>& per_realisation) {
-  nlohmann::json f{{"points", s.x.size()}, {"thesis", num(cmp.expected)}, {"tolerance", cmp.tolerance}};
+  nlohmann::json f{{"points", s.x.size()}, {"thesis", json_number(cmp.expected)}, {"tolerance", cmp.tolerance}};
   const int k = interior_lowest(s.y);
   if (k < 0) {
     // Where the lowest point is, once there are enough points to say it is an end.
@@ -81,7 +75,7 @@ nlohmann::json minimum_of(const Comparison& cmp, const Series& s, const std::map
     if (found == 3 && ry[1] < ry[0] + (ry[2] - ry[0]) * (x3[1] - x3[0]) / (x3[2] - x3[0])) xs.push_back(parabola_vertex(x3, ry).x);
   }
   const auto st = slip::ensemble(xs);
-  f["realisation_minima"] = {{"n", st.n}, {"mean", num(st.mean)}, {"sd", num(st.sd)}, {"sem", num(st.sem)}};
+  f["realisation_minima"] = {{"n", st.n}, {"mean", json_number(st.mean)}, {"sd", json_number(st.sd)}, {"sem", json_number(st.sem)}};
   f["verdict"] = std::isfinite(cmp.expected) ? slip::verdict(v.x, std::sqrt(vx + grid * grid), cmp.expected, cmp.tolerance)
                                              : std::string("no thesis value (a measurement beside the thesis's)");
   return f;

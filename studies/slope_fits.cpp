@@ -15,24 +15,13 @@ namespace {
 
 using Selects = std::function<bool(const nlohmann::json& swept)>;
 
-nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
-
-double number_in(const nlohmann::json& obj, const std::string& key) {
-  return obj.contains(key) && obj[key].is_number() ? obj[key].get<double>() : slip::kNaN;
-}
-
-// A group value as a reader wants it: a number in its shortest round-trip form.
-std::string value_text(const nlohmann::json& v) {
-  return v.is_string() ? v.get<std::string>() : v.is_number() ? shortest(v.get<double>()) : v.dump();
-}
-
 // The slope over the points `selects` admits: the weighted fit across the points' means, and each
 // realisation's own slope (its points share one base pile, so their errors are correlated; the spread of
 // these slopes carries that correlation).
 nlohmann::json fit_over(const Comparison& cmp, const std::string& obs, const std::string& xkey, const std::vector<SlopePoint>& pts,
                         const std::vector<nlohmann::json>& records, const Selects& selects) {
   nlohmann::json f{{"observable", obs}, {"kind", "slope"}, {"x", xkey}, {"x_min", std::max(cmp.x_min, -1e300)},
-                   {"thesis", num(cmp.expected)}, {"tolerance", cmp.tolerance}};
+                   {"thesis", json_number(cmp.expected)}, {"tolerance", cmp.tolerance}};
   std::vector<double> xs, ys, ss;
   for (const auto& p : pts) {
     if (!selects(p.swept) || !(p.x >= cmp.x_min && p.x <= cmp.x_max) || !std::isfinite(p.stat.mean) || !(p.stat.sem > 0)) continue;
@@ -46,9 +35,9 @@ nlohmann::json fit_over(const Comparison& cmp, const std::string& obs, const std
     const auto fit = slip::fit_line(xs, ys, ss);
     value = fit.slope;
     err = slip::slope_err_with_scatter(fit);
-    f["fit_error"] = num(fit.slope_err);
-    f["reduced_chi2"] = num(fit.reduced_chi2);
-    f["p_value"] = num(fit.p_value);
+    f["fit_error"] = json_number(fit.slope_err);
+    f["reduced_chi2"] = json_number(fit.reduced_chi2);
+    f["p_value"] = json_number(fit.p_value);
   }
   std::map<int, std::pair<std::vector<double>, std::vector<double>>> per;
   for (const auto& r : records) {
@@ -64,9 +53,9 @@ nlohmann::json fit_over(const Comparison& cmp, const std::string& obs, const std
   for (const auto& [k, xy] : per)
     if (xy.first.size() >= 3) slopes.push_back(slip::fit_line(xy.first, xy.second, {}, {.absolute_sigma = false}).slope);
   const auto rs = slip::ensemble(slopes);
-  f["realisation_slopes"] = {{"n", rs.n}, {"mean", num(rs.mean)}, {"sd", num(rs.sd)}, {"sem", num(rs.sem)}};
-  f["value"] = num(value);
-  f["error"] = num(err);
+  f["realisation_slopes"] = {{"n", rs.n}, {"mean", json_number(rs.mean)}, {"sd", json_number(rs.sd)}, {"sem", json_number(rs.sem)}};
+  f["value"] = json_number(value);
+  f["error"] = json_number(err);
   f["verdict"] = std::isfinite(cmp.expected) ? slip::verdict(value, err, cmp.expected, cmp.tolerance)
                  : std::isfinite(value)      ? std::string("no thesis value (a measurement beside the thesis's)")
                                              : std::string("no data");
@@ -101,7 +90,7 @@ void trend_and_law(const Comparison& cmp, nlohmann::json& out) {
       v = (s[1] - s[0]) / (g[1] - g[0]);
       err = std::hypot(e[0], e[1]) / std::abs(g[1] - g[0]);
     }
-    out["trend"] = {{"claim", cmp.trend}, {"groups", g.size()}, {"value", num(v)}, {"error", num(err)},
+    out["trend"] = {{"claim", cmp.trend}, {"groups", g.size()}, {"value", json_number(v)}, {"error", json_number(err)},
                     {"verdict", sign_verdict(v, err, cmp.trend)}};
   }
   if (cmp.law == "inverse") {
@@ -113,11 +102,11 @@ void trend_and_law(const Comparison& cmp, nlohmann::json& out) {
       for (double x : g) inv.push_back(1.0 / x);
       const auto li = slip::fit_scale(inv, s, e);
       const auto lc = slip::fit_scale(one, s, e);
-      law["scale"] = num(li.scale);
-      law["scale_error"] = num(li.scale_err);
-      law["reduced_chi2"] = num(li.reduced_chi2);
-      law["p_value"] = num(li.p_value);
-      law["constant"] = {{"value", num(lc.scale)}, {"error", num(lc.scale_err)}, {"reduced_chi2", num(lc.reduced_chi2)}, {"p_value", num(lc.p_value)}};
+      law["scale"] = json_number(li.scale);
+      law["scale_error"] = json_number(li.scale_err);
+      law["reduced_chi2"] = json_number(li.reduced_chi2);
+      law["p_value"] = json_number(li.p_value);
+      law["constant"] = {{"value", json_number(lc.scale)}, {"error", json_number(lc.scale_err)}, {"reduced_chi2", json_number(lc.reduced_chi2)}, {"p_value", json_number(lc.p_value)}};
       law["verdict"] = li.p_value < 0.05 ? "differs" : lc.p_value < 0.05 ? "agrees" : "inconclusive";
     } else {
       law["verdict"] = "no data";
@@ -143,7 +132,7 @@ nlohmann::json slope_comparison(const Comparison& cmp, const std::string& obs, c
   if (cmp.group.empty()) return fit_over(cmp, obs, xkey, pts, records, [](const nlohmann::json&) { return true; });
   const auto values = group_values(pts, cmp.group);
   nlohmann::json out{{"observable", obs}, {"kind", "group_slope"}, {"x", xkey}, {"x_min", std::max(cmp.x_min, -1e300)},
-                     {"group", cmp.group}, {"thesis", num(cmp.expected)}, {"tolerance", cmp.tolerance}, {"groups", nlohmann::json::array()}};
+                     {"group", cmp.group}, {"thesis", json_number(cmp.expected)}, {"tolerance", cmp.tolerance}, {"groups", nlohmann::json::array()}};
   for (const auto& v : values) {
     auto f = fit_over(cmp, obs, xkey, pts, records, [&](const nlohmann::json& sw) { return sw.contains(cmp.group) && sw[cmp.group] == v; });
     f["group_value"] = v;
@@ -161,7 +150,7 @@ std::string group_slope_markdown(const nlohmann::json& f) {
      << "|---|---|---|---|---|---|---|---|\n";
   for (const auto& g : f["groups"]) {
     const auto& rs = g["realisation_slopes"];
-    md << "| " << value_text(g["group_value"]) << " | " << g["points"] << " | " << fmt(g["value"], 3) << " ± " << fmt(g["error"], 3) << " | "
+    md << "| " << json_text(g["group_value"]) << " | " << g["points"] << " | " << fmt(g["value"], 3) << " ± " << fmt(g["error"], 3) << " | "
        << fmt(g.value("reduced_chi2", nlohmann::json()), 2) << " | " << fmt(rs["mean"], 3) << " ± " << fmt(rs["sem"], 3) << " (n = " << rs["n"]
        << ") | " << fmt(g["thesis"], 2) << " | " << (g["thesis"].is_number() ? fmt(g["tolerance"], 2) : std::string("-")) << " | " << g["verdict"].get<std::string>() << " |\n";
   }

@@ -199,12 +199,16 @@ StudySpec load_study(const std::string& path) {
     // A figure of another kind than the ensemble panels (e.g. profiles against height): a plotting script
     // beside the study file, reading the ensemble table as plot_ensemble.py does.
     const std::string& script = s.plot["script"];
-    const bool plain = script.starts_with("plot_") && script.ends_with(".py") && script.find('/') == std::string::npos;
-    if (!plain || !std::filesystem::is_regular_file(std::filesystem::path(path).parent_path() / script))
+    if (!is_plot_script_beside(path, script))
       throw InputError("study file '" + path + "': plot.script = '" + script + "' must name a plot_*.py file beside the study file");
   }
   s.contrasts = read_contrasts(path);
   return s;
+}
+
+bool is_plot_script_beside(const std::string& study_path, const std::string& script) {
+  const bool plain = script.starts_with("plot_") && script.ends_with(".py") && script.find('/') == std::string::npos;
+  return plain && std::filesystem::is_regular_file(std::filesystem::path(study_path).parent_path() / script);
 }
 
 std::string ensemble_plot_script(const StudySpec& spec) {

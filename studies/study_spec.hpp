@@ -106,6 +106,8 @@ StudySpec load_study(const std::string& path);  // InputError naming the file an
 // The script beside the study file that draws its ensemble figure: [plot] script where given, else one panel
 // per contrast for a study of contrasts (its sweeps share no x axis), else the ensemble panels against x.
 std::string ensemble_plot_script(const StudySpec& spec);
+// Whether `script` names a figure script (plot_*.py, no folder) beside the study file at study_path.
+bool is_plot_script_beside(const std::string& study_path, const std::string& script);
 
 // One run: its overrides (set + one sweep point) and a file name derived from the sweep point.
 struct RunPoint {

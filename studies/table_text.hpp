@@ -4,7 +4,9 @@
 #include <cctype>
 #include <charconv>
 #include <cstdio>
+#include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -18,11 +20,30 @@ inline std::string fmt(const nlohmann::json& v, int digits) {
   return b;
 }
 
+// A double as a table's JSON holds it: null where it is not a number (no data).
+inline nlohmann::json json_number(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+// obj[key] where it is a number, else NaN.
+inline double number_in(const nlohmann::json& obj, const std::string& key) {
+  return obj.contains(key) && obj[key].is_number() ? obj[key].get<double>() : std::numeric_limits<double>::quiet_NaN();
+}
+
 // The shortest text that reads back as the same number: 0.1, not 0.10000000000000001; 1.5, not 2.
 inline std::string shortest(double x) {
   char b[32];
   const auto r = std::to_chars(b, b + sizeof b, x);
   return std::string(b, r.ptr);
+}
+
+// A JSON value as a table cell: a number in its shortest form, a text as it is, "-" for null.
+inline std::string json_text(const nlohmann::json& v) {
+  return v.is_string() ? v.get<std::string>() : v.is_number() ? shortest(v.get<double>()) : v.is_null() ? "-" : v.dump();
+}
+
+// Whether a number of a point id starts at id[k]: a digit at the start or after a '_' or '-' (the separators
+// of "key_value_key_value"; digits inside a key, "fig4_5"'s 4, are not one).
+inline bool number_starts_at(const std::string& id, std::size_t k) {
+  return k < id.size() && std::isdigit(static_cast<unsigned char>(id[k])) && (k == 0 || id[k - 1] == '_' || id[k - 1] == '-');
 }
 
 // A point's id names its swept values as the study file's values were read, to 17 digits
@@ -33,8 +54,7 @@ inline std::string display_point(const std::string& id) {
   std::string out;
   std::size_t i = 0;
   while (i < id.size()) {
-    const bool starts = (id[i] >= '0' && id[i] <= '9') && (i == 0 || id[i - 1] == '_' || id[i - 1] == '-');
-    if (!starts) { out += id[i++]; continue; }
+    if (!number_starts_at(id, i)) { out += id[i++]; continue; }
     std::size_t j = i;
     while (j < id.size() && (std::isdigit(static_cast<unsigned char>(id[j])) || id[j] == '.' || id[j] == 'e' || id[j] == '-' ||
                              id[j] == '+'))
@@ -59,11 +79,8 @@ inline std::string display_point(const std::string& id) {
 struct NaturalLess {
   bool operator()(const std::string& a, const std::string& b) const {
     std::size_t i = 0, j = 0;
-    auto number_at = [](const std::string& s, std::size_t k) {
-      return k < s.size() && std::isdigit(static_cast<unsigned char>(s[k])) && (k == 0 || s[k - 1] == '_' || s[k - 1] == '-');
-    };
     while (i < a.size() && j < b.size()) {
-      if (number_at(a, i) && number_at(b, j)) {
+      if (number_starts_at(a, i) && number_starts_at(b, j)) {
         char *ea = nullptr, *eb = nullptr;
         const double x = std::strtod(a.c_str() + i, &ea), y = std::strtod(b.c_str() + j, &eb);
         if (x != y) return x < y;

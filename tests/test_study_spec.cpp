@@ -60,6 +60,30 @@ int run_cli(const std::string& args, std::string& err) {
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
+// A study file of dem-run piles with one realisation, loaded; and a stand-in run file with the given
+// resolved parameters and one grain (what reuse looks at).
+studies::StudySpec pile_study(const fs::path& dir, const std::string& name, const std::string& text) {
+  std::ofstream(dir / (name + ".toml")) << "[study]\nname = \"" << name << "\"\ncommand = [\"dem\", \"run\"]\nrealisations = 1\n" << text;
+  return studies::load_study((dir / (name + ".toml")).string());
+}
+
+std::string stand_in_run(const fs::path& out, const std::string& study, const std::string& id, const nlohmann::json& values) {
+  fs::create_directories(out / study);
+  const fs::path f = out / study / (id + ".h5");
+  H5Writer w(f.string(), "dem.run", nullptr);
+  w.group("/parameters");
+  for (const auto& [k, v] : values.items())
+    if (v.is_string()) w.attr("/parameters", k, v.get<std::string>());
+    else w.attr("/parameters", k, v.get<double>());
+  w.dataset("/final/x", {1e-3}, "m", "x");
+  w.commit();
+  return f.string();
+}
+
+const studies::RunPoint& run_named(const std::vector<studies::RunPoint>& rs, const std::string& id) {
+  return *std::find_if(rs.begin(), rs.end(), [&](const auto& x) { return x.id == id; });
+}
+
 }  // namespace
 
 TEST_CASE("study initial pile: one of the study's runs, a file in the output folder, or a path", "[study]") {
@@ -243,31 +267,15 @@ nlohmann::json resolved(const std::string& /*preset*/, const std::vector<std::pa
 TEST_CASE("study reuse: a base pile and the points continuing it are shared by their parameters, not their ids", "[study]") {
   const fs::path dir = scratch();
   const fs::path out = dir / "out";
-  auto write = [&](const std::string& name, const std::string& text) {
-    std::ofstream(dir / (name + ".toml")) << "[study]\nname = \"" << name << "\"\ncommand = [\"dem\", \"run\"]\nrealisations = 1\n" << text;
-    return studies::load_study((dir / (name + ".toml")).string());
-  };
+  auto write = [&](const std::string& name, const std::string& text) { return pile_study(dir, name, text); };
   // p: one base pile grown at R = 0, continued at R = 0 and 2 (fig4_5's shape). q: a base pile per contact law
   // (fig4_6_9's shape): its Hertz base pile and points are p's under other ids.
   const auto p = write("p", "[base]\nset = { \"time.duration\" = 3.0 }\n[sweep]\n\"magnet.R\" = [0, 2]\n");
   const auto q = write("q", "reuse = [\"p\"]\n[base]\nper = [\"contact.normal\"]\nset = { \"time.duration\" = 3.0 }\n"
                             "[sweep]\n\"contact.normal\" = [\"hertz\", \"linear\"]\n\"magnet.R\" = [2]\n");
-  auto pile = [&](const std::string& id, const nlohmann::json& values) {
-    fs::create_directories(out / "p");
-    const fs::path f = out / "p" / (id + ".h5");
-    H5Writer w(f.string(), "dem.run", nullptr);
-    w.group("/parameters");
-    for (const auto& [k, v] : values.items())
-      if (v.is_string()) w.attr("/parameters", k, v.get<std::string>());
-      else w.attr("/parameters", k, v.get<double>());
-    w.dataset("/final/x", {1e-3}, "m", "x");
-    w.commit();
-    return f.string();
-  };
+  auto pile = [&](const std::string& id, const nlohmann::json& values) { return stand_in_run(out, "p", id, values); };
   const auto prun = studies::expand(p, false), qrun = studies::expand(q, false);
-  auto find = [](const std::vector<studies::RunPoint>& rs, const std::string& id) {
-    return *std::find_if(rs.begin(), rs.end(), [&](const auto& r) { return r.id == id; });
-  };
+  const auto& find = run_named;
   const auto pbase = find(prun, "base.r0"), p2 = find(prun, "magnet.R_2.r0");
   const auto qhertz = find(qrun, "base_contact.normal_hertz.r0"), qlinear = find(qrun, "base_contact.normal_linear.r0");
   const auto q2 = find(qrun, "contact.normal_hertz_magnet.R_2.r0"), q2lin = find(qrun, "contact.normal_linear_magnet.R_2.r0");
@@ -301,29 +309,13 @@ TEST_CASE("study reuse: a point is shared from a study that shares the same base
   // (horizontal_field's); r shares the base from p and finds its R = 2 point in q (dip3d's).
   const fs::path dir = scratch();
   const fs::path out = dir / "out";
-  auto write = [&](const std::string& name, const std::string& text) {
-    std::ofstream(dir / (name + ".toml")) << "[study]\nname = \"" << name << "\"\ncommand = [\"dem\", \"run\"]\nrealisations = 1\n" << text;
-    return studies::load_study((dir / (name + ".toml")).string());
-  };
+  auto write = [&](const std::string& name, const std::string& text) { return pile_study(dir, name, text); };
   const auto p = write("p", "[base]\nset = { \"time.duration\" = 3.0 }\n[sweep]\n\"magnet.R\" = [0]\n");
   const auto q = write("q", "reuse = [\"p\"]\n[base]\nper = [\"contact.normal\"]\nset = { \"time.duration\" = 3.0 }\n"
                             "[sweep]\n\"contact.normal\" = [\"hertz\"]\n\"magnet.R\" = [2]\n");
   const auto r = write("r", "reuse = [\"p\", \"q\"]\n[base]\nset = { \"time.duration\" = 3.0 }\n[sweep]\n\"magnet.R\" = [2]\n");
-  auto pile = [&](const std::string& study, const std::string& id, const nlohmann::json& values) {
-    fs::create_directories(out / study);
-    const fs::path f = out / study / (id + ".h5");
-    H5Writer w(f.string(), "dem.run", nullptr);
-    w.group("/parameters");
-    for (const auto& [k, v] : values.items())
-      if (v.is_string()) w.attr("/parameters", k, v.get<std::string>());
-      else w.attr("/parameters", k, v.get<double>());
-    w.dataset("/final/x", {1e-3}, "m", "x");
-    w.commit();
-    return f.string();
-  };
-  auto find = [](const std::vector<studies::RunPoint>& rs, const std::string& id) {
-    return *std::find_if(rs.begin(), rs.end(), [&](const auto& x) { return x.id == id; });
-  };
+  auto pile = [&](const std::string& study, const std::string& id, const nlohmann::json& values) { return stand_in_run(out, study, id, values); };
+  const auto& find = run_named;
   const auto prun = studies::expand(p, false), qrun = studies::expand(q, false), rrun = studies::expand(r, false);
   const std::string base_file = pile("p", "base.r0", resolved("", find(prun, "base.r0").overrides));
   fs::create_directories(out / "q");
