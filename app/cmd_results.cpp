@@ -9,6 +9,7 @@
 //   plot <study> -o fig.png          the ensemble figure of a study
 //   predict <study>                  the continuum calibrated at R = 0 predicting alpha_r, lambda and the failure
 //                                    depth at every R of the study's sweep, with verdicts and the ablation
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -168,6 +169,12 @@ void predict(const Opts& o) {
     if (zero.empty()) throw InputError("results predict: --zero-field " + o.other + " has no records in the ledger '" + o.ledger + "'");
   }
   const auto rep = studies::prediction_report(spec, recs, o.predict, zero.empty() ? "" : o.other, zero);
+  if (rep.contains("groups") && std::none_of(rep["groups"].begin(), rep["groups"].end(),
+                                             [](const nlohmann::json& g) { return g.contains("points"); })) {
+    std::string why;
+    for (const auto& g : rep["groups"]) why += "; " + g["group"].get<std::string>() + ": " + g["error"].get<std::string>();
+    throw InputError("results predict: no R sweep of study " + spec.name + " can be predicted" + why);
+  }
   if (!o.output.empty()) {
     if (fs::exists(o.output)) throw InputError("results predict: -o " + o.output + " exists (remove it first)");
     std::ofstream(o.output + ".tmp") << rep.dump(1) << "\n";

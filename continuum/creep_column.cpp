@@ -31,6 +31,19 @@ void validate(const CreepColumn& c) {
           static_cast<double>(c.cohesion_stress.size()), "must match cohesion_depth's");
   require(std::is_sorted(c.cohesion_depth.begin(), c.cohesion_depth.end()), "cohesion_depth", 0,
           "must be sorted by depth");
+  require(c.wall_gap >= 0 && std::isfinite(c.wall_gap), "wall_gap", c.wall_gap, "must be finite and >= 0 (0: no side walls)");
+  require(c.wall_friction >= 0 && std::isfinite(c.wall_friction), "wall_friction", c.wall_friction, "must be finite and >= 0");
+  require(c.wall_ratio >= 0 && std::isfinite(c.wall_ratio), "wall_ratio", c.wall_ratio, "must be finite and >= 0");
+  require(std::isfinite(c.wall_pull), "wall_pull", c.wall_pull, "must be finite");
+}
+
+double shear_stress(const CreepColumn& c, double z) {
+  const double unit = c.phi * c.rho * c.g, tau = unit * z * std::sin(c.alpha);
+  if (c.wall_gap <= 0 || c.wall_friction <= 0 || c.wall_ratio <= 0) return tau;
+  const double slope = c.wall_ratio * unit * std::cos(c.alpha);  // d(K sigma_n)/dz
+  const double z_a = std::max(c.wall_pull, 0.0) / slope;         // sigma_w = 0 above z_a
+  const double wall = z > z_a ? 0.5 * slope * (z - z_a) * (z - z_a) : 0.0;
+  return std::max(tau - 2.0 * c.wall_friction * wall / c.wall_gap, 0.0);
 }
 
 double cohesive_stress(const CreepColumn& c, double z) {
@@ -56,7 +69,7 @@ CreepProfile creep_profile(const CreepColumn& c) {
     const double z = (i + 0.5) * dz;
     out.z[i] = z;
     out.p[i] = unit * z * std::cos(c.alpha) + cohesive_stress(c, z);
-    out.mu[i] = unit * z * std::sin(c.alpha) / out.p[i];
+    out.mu[i] = shear_stress(c, z) / out.p[i];
   }
   out.g = solve_fluidity(c.k, c.d, c.rho, dz, out.mu, out.p, c.surface_fluidity);
   out.gamma_dot.resize(n);

@@ -23,6 +23,17 @@
 //   q = int_0^H v dz, the bulk volume flux per unit width through the column.
 // Cohesion lowers mu near the surface (sigma_c dominates where sigma_n is small) and so shortens xi there;
 // deeper, mu climbs back towards tan a, xi grows and the creep reaches further down.
+// Side walls (3D piles between front and back walls a gap W apart, thesis §4.3; Jop, Forterre & Pouliquen,
+// J. Fluid Mech. 541, 167 (2005): sidewall friction sets the angle of heap flows in narrow channels):
+// averaged across the gap, each wall resists the motion with mu_w sigma_w per unit area, so the shear stress
+// carried at depth z loses (2 mu_w / W) of the wall stress integrated over the layers above,
+//   tau(z) = phi rho g z sin a - (2 mu_w / W) int_0^z sigma_w dz',   sigma_w = max(0, K sigma_n - sigma_a),
+// with K the wall's normal stress per overburden (Janssen's ratio) and sigma_a the magnetic pull of the wall
+// layer towards the bulk (thesis §4.3.5's F_a, which lowers the wall's normal force). Closed form: with
+// z_a = sigma_a / (K phi rho g cos a), int_0^z sigma_w = K phi rho g cos a (z - z_a)^2 / 2 for z > z_a, else 0.
+// Below the depth where the walls carry the layer's whole weight tau is 0 (the walls' friction is mobilised
+// only as far as it is needed). Without cohesion or pull, mu(z) = tan a - mu_w K z / W: the flowing layer
+// of a heap is h = W (tan a - mu_s) / (mu_w K) deep, Jop et al.'s tan a = mu_s + mu_w K h / W.
 // Expected answer (tests/test_continuum_creep.cpp): without cohesion and below yield everywhere,
 //   g = g_s cosh((H - z)/xi) / cosh(H/xi),   v = mu g_s xi sinh((H - z)/xi) / cosh(H/xi),
 //   q = mu g_s xi^2 (1 - 1/cosh(H/xi)),
@@ -43,6 +54,10 @@ struct CreepColumn {
   std::vector<double> cohesion_depth, cohesion_stress;
   slip::FluidityConstants k;   // mu_s, b, A of the nonlocal fluidity
   double surface_fluidity = 0; // g_s [1/s]
+  double wall_gap = 0;         // W [m], the distance between the side walls; 0: none (2D, or a wide channel)
+  double wall_friction = 0;    // mu_w of the grain-wall contacts
+  double wall_ratio = 1.0;     // K = sigma_w / sigma_n (Jop et al.'s sidewall term takes 1)
+  double wall_pull = 0;        // sigma_a [Pa]: the wall layer's magnetic pull towards the bulk
   int cells = 200;
 };
 
@@ -52,9 +67,10 @@ struct CreepProfile {
 };
 
 // InputError naming the field for a non-physical column (H, d, phi, rho, g <= 0, cells < 4, g_s < 0,
-// mismatched or unsorted cohesion table).
+// mismatched or unsorted cohesion table, a negative wall gap, wall friction or wall ratio).
 void validate(const CreepColumn& c);
 double cohesive_stress(const CreepColumn& c, double z);  // sigma_c(z) [Pa]
+double shear_stress(const CreepColumn& c, double z);     // tau(z) [Pa], the side walls' share taken off
 CreepProfile creep_profile(const CreepColumn& c);
 
 }  // namespace magpile::continuum

@@ -31,9 +31,16 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-// The creep column of one sweep point at tilt alpha [rad], with mu_s and g_s.
-continuum::CreepColumn column_of(const EnsemblePoint& pt, const Grains& gr, const PredictOptions& o, double mu_s,
-                                 double A, double g_s, double alpha) {
+// The creep column's parameters, from the fit's vector q (calibrate_at_zero says its layout): mu_s, A, the
+// surface fluidity g_s and the walls' Janssen ratio K.
+struct Params2 {
+  double mu_s, A, g_s, K;
+};
+
+// The creep column of one sweep point at tilt alpha [rad], with the parameters p.
+continuum::CreepColumn column_of(const EnsemblePoint& pt, const Grains& gr, const PredictOptions& o, const Params2& p,
+                                 double alpha) {
+  const double mu_s = p.mu_s, A = p.A, g_s = p.g_s;
   continuum::CreepColumn c;
   set_column_of_point(c, pt, gr);
   c.alpha = alpha;
@@ -42,6 +49,13 @@ continuum::CreepColumn column_of(const EnsemblePoint& pt, const Grains& gr, cons
   c.k.b = o.b;
   c.surface_fluidity = g_s;
   c.cells = o.cells;
+  if (o.side_walls && pt.wall_gap_d > 0) {
+    c.wall_gap = pt.wall_gap_d * gr.d;
+    c.wall_friction = pt.wall_friction;
+    c.wall_ratio = p.K;
+    if (o.wall_pull && pt.R > 0 && std::isfinite(pt.wall_pull_Fv))
+      c.wall_pull = continuum::wall_suction_stress(pt.wall_pull_Fv, 1.0, pt.R, pt.phi, gr.rho, gr.g, gr.d);
+  }
   if (pt.R > 0 && !pt.kappa.empty()) {
     const double unit = pt.R * pt.phi * gr.rho * gr.g * gr.d;  // sigma_c per unit kappa
     const double kb = bulk_kappa(pt);
@@ -62,10 +76,6 @@ double interp(const std::vector<double>& x, const std::vector<double>& y, double
   return y[hi - 1] + t * (y[hi] - y[hi - 1]);
 }
 
-// The creep column's parameters, from the fit's vector q (calibrate_at_zero says its layout).
-struct Params2 {
-  double mu_s, A, g_s;
-};
 struct Outputs {
   std::vector<double> alpha_deg, lambda_d, failure_d;
   std::vector<std::string> note;
@@ -74,7 +84,7 @@ struct Outputs {
 };
 
 double flux_at(const EnsemblePoint& pt, const Grains& gr, const PredictOptions& o, Params2 p, double a) {
-  return continuum::creep_profile(column_of(pt, gr, o, p.mu_s, p.A, p.g_s, a)).flux;
+  return continuum::creep_profile(column_of(pt, gr, o, p, a)).flux;
 }
 
 // The tilt [rad] at which the column of pt carries flux q0; NaN if none below 60 deg.
@@ -103,7 +113,7 @@ Outputs outputs(const std::vector<EnsemblePoint>& dem, const Grains& gr, const P
     std::string note;
     std::vector<double> zd, v;
     if (std::isfinite(a)) {
-      const auto prof = continuum::creep_profile(column_of(pt, gr, o, p.mu_s, p.A, p.g_s, a));
+      const auto prof = continuum::creep_profile(column_of(pt, gr, o, p, a));
       for (std::size_t i = 0; i < prof.z.size(); ++i) {
         zd.push_back(prof.z[i] / gr.d);
         v.push_back(prof.v[i]);
@@ -134,6 +144,10 @@ Outputs outputs(const std::vector<EnsemblePoint>& dem, const Grains& gr, const P
   return out;
 }
 
+// A prediction's error where the calibration's covariance is singular (a parameter at the edge of its range)
+// is unknown: the verdicts then rest on the DEM's errors alone (CreepCalibration::singular says so).
+double known(double err) { return std::isfinite(err) ? err : 0.0; }
+
 // A continuum profile without an exponential in the window is a plug (its lambda exceeds the column):
 // against a DEM lambda whose band ends below the column height it differs; otherwise the verdict is the
 // three-valued one of the two numbers.
@@ -142,7 +156,7 @@ std::string lambda_verdict(const PredictedPoint& p, const EnsemblePoint& d, cons
     const double band_top = d.lambda_d * (1 + o.lambda_tol_rel) + 2 * (std::isfinite(d.lambda_err) ? d.lambda_err : 0);
     return band_top < d.H_d ? "differs" : "inconclusive";
   }
-  return slip::verdict(p.lambda_d, std::hypot(p.lambda_err, d.lambda_err), d.lambda_d, o.lambda_tol_rel * d.lambda_d);
+  return slip::verdict(p.lambda_d, std::hypot(known(p.lambda_err), d.lambda_err), d.lambda_d, o.lambda_tol_rel * d.lambda_d);
 }
 
 // A continuum flow that keeps more than a tenth of its surface speed over the whole window reaches deeper
@@ -154,14 +168,36 @@ std::string failure_verdict(const PredictedPoint& p, const EnsemblePoint& d, con
     return d.failure_d + o.failure_tol_d + 2 * derr < window ? "differs" : "inconclusive";
   if (!std::isfinite(p.failure_d) && !p.depth_d.empty() && !std::isfinite(d.failure_d)) return "inconclusive";
   if (std::isfinite(p.failure_d) && !std::isfinite(d.failure_d))
-    return p.failure_d + o.failure_tol_d + 2 * p.failure_err < window ? "differs" : "inconclusive";
-  return slip::verdict(p.failure_d, std::hypot(p.failure_err, derr), d.failure_d, o.failure_tol_d);
+    return p.failure_d + o.failure_tol_d + 2 * known(p.failure_err) < window ? "differs" : "inconclusive";
+  return slip::verdict(p.failure_d, std::hypot(known(p.failure_err), derr), d.failure_d, o.failure_tol_d);
+}
+
+// The dip of a 3D sweep (Prediction::dip_*): at the R > 0 of the DEM's lowest mean, both sides against the
+// DEM's alpha_r(0), which the prediction is calibrated at.
+template <class Err>
+void set_dip(Prediction& res, const Outputs& mid, Err err) {
+  const auto& dem = res.dem;
+  if (std::none_of(dem.begin(), dem.end(), [](const EnsemblePoint& p) { return p.wall_gap_d > 0; })) return;
+  std::size_t z = dem.size(), k = dem.size();
+  for (std::size_t i = 0; i < dem.size(); ++i) {
+    if (dem[i].R == 0) z = i;
+    else if (std::isfinite(dem[i].alpha_deg) && (k == dem.size() || dem[i].alpha_deg < dem[k].alpha_deg)) k = i;
+  }
+  if (z == dem.size() || k == dem.size()) return;
+  res.dip_R = dem[k].R;
+  res.dem_dip = dem[z].alpha_deg - dem[k].alpha_deg;
+  res.dem_dip_err = std::hypot(dem[z].alpha_err, dem[k].alpha_err);
+  res.dip = dem[z].alpha_deg - mid.alpha_deg[k];
+  res.dip_err = err([k](const Outputs& x) { return x.alpha_deg[k]; });
+  res.dip_verdict = slip::verdict(res.dip, std::hypot(known(res.dip_err), res.dem_dip_err), res.dem_dip, res.opts.dip_tol_deg);
 }
 
 void check_inputs(const std::vector<EnsemblePoint>& dem, const PredictOptions& o) {
   if (!(o.A > 0 && std::isfinite(o.A))) throw InputError("predict: A = " + std::to_string(o.A) + " must be positive");
   if (!(o.b > 0)) throw InputError("predict: b = " + std::to_string(o.b) + " must be positive");
   if (o.cells < 20) throw InputError("predict: cells = " + std::to_string(o.cells) + " must be at least 20");
+  if (!(o.wall_ratio >= 0 && std::isfinite(o.wall_ratio)))
+    throw InputError("predict: wall_ratio = " + std::to_string(o.wall_ratio) + " must be finite and >= 0");
   const auto zeros = std::count_if(dem.begin(), dem.end(), [](const EnsemblePoint& p) { return p.R == 0; });
   if (zeros == 0) throw InputError("predict: no R = 0 point to calibrate at (magnet.R = 0)");
   if (zeros > 1)
@@ -182,15 +218,25 @@ void check_inputs(const std::vector<EnsemblePoint>& dem, const PredictOptions& o
 namespace {
 
 // The fit's parameter vector: q[0] = ln(mu_s - tan of the steepest calibration heap); q[1] = ln A when A is
-// fitted; then ln(g_s / sqrt(g / d)) per zero-field condition (the sweep's own first).
+// fitted; then ln(g_s / sqrt(g / d)) per zero-field condition (the sweep's own first). Without side walls the
+// column must lie below yield at every depth (else it flows throughout), hence mu_s > tan alpha0; with them
+// mu(z) falls with depth, the surface layer may flow above yield over a creeping bulk (Jop et al.'s heap
+// flow), and q[0] = ln mu_s.
+// With side walls and PredictOptions::fit_wall_ratio, ln K follows (A's slot, if fitted, first).
 struct Layout {
   bool fit_A = false;
+  bool walls = false, fit_K = false;
   double t_max = 0;  // tan alpha0 of the steepest condition
-  std::size_t gs0 = 1;
+  std::size_t kK = 1, gs0 = 1;
   Params2 of(const std::vector<double>& q, const PredictOptions& o, const Grains& gr, std::size_t cond) const {
-    return {t_max + std::exp(q[0]), fit_A ? std::exp(q[1]) : o.A, std::exp(q[gs0 + cond]) * std::sqrt(gr.g / gr.d)};
+    return {(walls ? 0.0 : t_max) + std::exp(q[0]), fit_A ? std::exp(q[1]) : o.A, std::exp(q[gs0 + cond]) * std::sqrt(gr.g / gr.d),
+            fit_K ? std::exp(q[kK]) : o.wall_ratio};
   }
 };
+
+bool has_walls(const EnsemblePoint& p, const PredictOptions& o) {
+  return o.side_walls && p.wall_gap_d > 0 && p.wall_friction > 0 && o.wall_ratio > 0;
+}
 
 struct Datum {
   std::size_t cond;
@@ -201,9 +247,12 @@ CreepCalibration calibrate_at_zero(const std::vector<const EnsemblePoint*>& cond
                                    const Grains& gr, const PredictOptions& o, Layout& lay, std::vector<double>& q_out,
                                    std::vector<double>& cov_out) {
   lay.fit_A = o.fit_A && conds.size() > 1;
-  lay.gs0 = lay.fit_A ? 2 : 1;
   lay.t_max = 0;
   for (const auto* c : conds) lay.t_max = std::max(lay.t_max, std::tan(c->alpha_deg * kDeg));
+  lay.walls = has_walls(*conds[0], o);
+  lay.fit_K = lay.walls && o.fit_wall_ratio;
+  lay.kK = lay.fit_A ? 2 : 1;
+  lay.gs0 = lay.kK + (lay.fit_K ? 1 : 0);
   std::vector<Datum> data;
   for (std::size_t j = 0; j < conds.size(); ++j) {
     const auto& z0 = *conds[j];
@@ -236,7 +285,7 @@ CreepCalibration calibrate_at_zero(const std::vector<const EnsemblePoint*>& cond
       std::vector<continuum::CreepProfile> all;
       for (std::size_t j = 0; j < conds.size(); ++j) {
         const auto p = lay.of(key, o, gr, j);
-        all.push_back(continuum::creep_profile(column_of(*conds[j], gr, o, p.mu_s, p.A, p.g_s, conds[j]->alpha_deg * kDeg)));
+        all.push_back(continuum::creep_profile(column_of(*conds[j], gr, o, p, conds[j]->alpha_deg * kDeg)));
       }
       it = cache.emplace(std::move(key), std::move(all)).first;
     }
@@ -263,7 +312,10 @@ CreepCalibration calibrate_at_zero(const std::vector<const EnsemblePoint*>& cond
   const double t0 = std::tan(conds[0]->alpha_deg * kDeg);
   const double excess0 = std::pow(o.A / lam_of(*conds[0]), 2);  // mu_s - tan alpha0 of the sweep's point
   q0[0] = std::log(std::max(excess0 - (lay.t_max - t0), 1e-3));
+  if (lay.walls)  // Jop et al.: the flowing layer h ~ lambda deep sets tan alpha0 = mu_s + mu_w K h / W
+    q0[0] = std::log(std::max(t0 - conds[0]->wall_friction * o.wall_ratio * lam_of(*conds[0]) / conds[0]->wall_gap_d, 0.05));
   if (lay.fit_A) q0[1] = std::log(o.A);
+  if (lay.fit_K) q0[lay.kK] = std::log(o.wall_ratio);
   for (std::size_t j = 0; j < conds.size(); ++j) {
     const double first = conds[j]->speed.empty() ? 0.0 : conds[j]->speed.front();
     const double g_s = std::max(first, 1e-6) / (std::tan(conds[j]->alpha_deg * kDeg) * lam_of(*conds[j]) * gr.d);
@@ -283,10 +335,13 @@ CreepCalibration calibrate_at_zero(const std::vector<const EnsemblePoint*>& cond
   cal.A = p.A;
   cal.A_fitted = lay.fit_A;
   cal.A_err = lay.fit_A ? p.A * std::sqrt(fit.cov_at(1, 1)) : 0.0;
+  cal.walls = lay.walls;
+  cal.K = p.K;
+  cal.K_err = lay.fit_K ? p.K * std::sqrt(fit.cov_at(static_cast<int>(lay.kK), static_cast<int>(lay.kK))) : 0.0;
   cal.g_s = p.g_s;
   const int g0 = static_cast<int>(lay.gs0);
   cal.ln_g_s_err = std::sqrt(fit.cov_at(g0, g0));
-  cal.xi0_d = p.A / std::sqrt(p.mu_s - t0);
+  cal.xi0_d = p.mu_s > t0 ? p.A / std::sqrt(p.mu_s - t0) : NAN;  // NaN: the surface layer flows (side walls)
   cal.reduced_chi2 = fit.reduced_chi2;
   cal.points = static_cast<int>(data.size());
   for (std::size_t j = 0; j < conds.size(); ++j) {
@@ -300,8 +355,9 @@ CreepCalibration calibrate_at_zero(const std::vector<const EnsemblePoint*>& cond
     z.dem_lambda_err = c.lambda_err;
     z.g_s = pj.g_s;
     z.ln_g_s_err = std::sqrt(fit.cov_at(g0 + static_cast<int>(j), g0 + static_cast<int>(j)));
-    z.xi0_d = pj.A / std::sqrt(pj.mu_s - std::tan(c.alpha_deg * kDeg));
-    const auto prof = continuum::creep_profile(column_of(c, gr, o, pj.mu_s, pj.A, pj.g_s, c.alpha_deg * kDeg));
+    const double excess_j = pj.mu_s - std::tan(c.alpha_deg * kDeg);
+    z.xi0_d = excess_j > 0 ? pj.A / std::sqrt(excess_j) : NAN;
+    const auto prof = continuum::creep_profile(column_of(c, gr, o, pj, c.alpha_deg * kDeg));
     std::vector<double> zd;
     for (double zz : prof.z) zd.push_back(zz / gr.d);
     const auto dl = slip::decay_length(slip::Profile{zd, prof.v, {}}, c.H_d);
@@ -357,7 +413,7 @@ Prediction predict(const std::vector<EnsemblePoint>& dem_in, const Grains& gr, c
       z.ln_g_s_err = NAN;
       const double excess = p.mu_s - std::tan(c.alpha_deg * kDeg);
       z.xi0_d = excess > 0 ? p.A / std::sqrt(excess) : NAN;
-      const auto prof = continuum::creep_profile(column_of(c, gr, fixed, p.mu_s, p.A, p.g_s, c.alpha_deg * kDeg));
+      const auto prof = continuum::creep_profile(column_of(c, gr, fixed, p, c.alpha_deg * kDeg));
       std::vector<double> zd;
       for (double zz : prof.z) zd.push_back(zz / gr.d);
       const auto dl = slip::decay_length(slip::Profile{zd, prof.v, {}}, c.H_d);
@@ -368,13 +424,14 @@ Prediction predict(const std::vector<EnsemblePoint>& dem_in, const Grains& gr, c
   const double a0 = z0.alpha_deg * kDeg;
   auto run = [&](const std::vector<double>& qq) {
     const auto p = lay.of(qq, o, gr, 0);
-    const double q0 = continuum::creep_profile(column_of(z0, gr, o, p.mu_s, p.A, p.g_s, a0)).flux;
+    const double q0 = continuum::creep_profile(column_of(z0, gr, o, p, a0)).flux;
     return outputs(res.dem, gr, o, p, q0, a0);
   };
   const Outputs mid = run(q);
   // Error propagation: J C J^T over the parameters the prediction depends on (mu_s, A if fitted, the sweep's g_s).
   std::vector<std::size_t> ks{0};
   if (lay.fit_A) ks.push_back(1);
+  if (lay.fit_K) ks.push_back(lay.kK);
   ks.push_back(lay.gs0);
   const double h = 1e-3;
   std::vector<Outputs> plus, minus;
@@ -386,6 +443,7 @@ Prediction predict(const std::vector<EnsemblePoint>& dem_in, const Grains& gr, c
     minus.push_back(run(b));
   }
   const std::size_t np = q.size();
+  for (auto k : ks) res.cal.singular = res.cal.singular || !(cov[k * np + k] >= 0 && std::isfinite(cov[k * np + k]));
   auto err = [&](auto get) {
     double v = 0;
     for (std::size_t i = 0; i < ks.size(); ++i)
@@ -429,7 +487,8 @@ Prediction predict(const std::vector<EnsemblePoint>& dem_in, const Grains& gr, c
   } else {
     res.dem_slope = res.dem_slope_err = res.dem_slope_chi2 = NAN;
   }
-  res.slope_verdict = slip::verdict(res.slope, std::hypot(res.slope_err, res.dem_slope_err), res.dem_slope, o.slope_tol);
+  res.slope_verdict = slip::verdict(res.slope, std::hypot(known(res.slope_err), res.dem_slope_err), res.dem_slope, o.slope_tol);
+  set_dip(res, mid, err);
   return res;
 }
 

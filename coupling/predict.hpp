@@ -48,6 +48,11 @@ struct EnsemblePoint {
   double phi = 0;  // solid fraction of the column's bulk
   std::vector<double> height_norm, kappa;             // |F_net| / F_v per normalised height (0: base, 1: surface)
   std::vector<double> depth_d, speed, speed_err;      // time-averaged speed at x = L/4 [d], [m/s], [m/s]
+  // 3D piles between front and back walls (thesis §4.3): the gap, the grain-wall friction and the wall
+  // layer's transverse magnetic force F_a / F_v (towards the bulk +, the DEM's realisation mean).
+  double wall_gap_d = 0;      // W [d]; 0: no side walls (2D)
+  double wall_friction = 0;   // mu_w
+  double wall_pull_Fv = NAN;  // F_a / F_v
 };
 
 struct Grains {
@@ -65,6 +70,14 @@ struct PredictOptions {
   double lambda_tol_rel = 0.3, failure_tol_d = 3.0, slope_tol = 0.1;
   double slope_R_min = 2.0;     // d alpha/dR over R >= this (thesis §4.2.4: non-linear below R = 2)
   int cells = 200;
+  // Side walls (3D points; continuum/creep_column.hpp): Jop et al.'s sidewall friction with Janssen's ratio K,
+  // and the wall layer's magnetic pull sigma_a = (F_a / F_v) R phi rho g d (continuum::wall_suction_stress, one
+  // wall contact per grain of the wall layer, as the static column's).
+  bool side_walls = true;       // false: the 1D column without walls (the ablation)
+  double wall_ratio = 1.0;      // K: fixed (Jop et al. take 1), or the fit's start
+  bool fit_wall_ratio = false;  // fit K with mu_s and g_s to the R = 0 profile of a sweep with side walls
+  bool wall_pull = true;        // false: the walls' normal stress without the magnetic pull
+  double dip_tol_deg = 1.0;     // the dip alpha_r(0) - alpha_r(R_min) compared within this
 };
 
 // One zero-field condition of the calibration: the DEM's angle, height and lambda, the fitted column's.
@@ -84,7 +97,10 @@ struct CreepCalibration {
   std::string A_note;               // why A was fixed although zero-field conditions were given
   double g_s = 0, ln_g_s_err = 0;   // of the sweep's own R = 0 point
   double xi0_d = 0;                 // its A / sqrt(mu_s - tan alpha0)
+  bool walls = false;               // the column has side walls
+  double K = 0, K_err = 0;          // their Janssen ratio (K_err = 0: fixed)
   double reduced_chi2 = 0;
+  bool singular = false;            // the covariance is singular: the prediction's errors are unknown
   int points = 0;                   // depths fitted, all conditions
   double flux0 = 0;                 // q_0 [m^2/s] of the calibrated column at the sweep's feed
   std::vector<ZeroFieldFit> conditions;  // the sweep's own first
@@ -108,6 +124,10 @@ struct Prediction {
   double slope = 0, slope_err = 0;       // predicted d alpha/dR over R >= slope_R_min
   double dem_slope = 0, dem_slope_err = 0, dem_slope_chi2 = 0;
   std::string slope_verdict;
+  // 3D: the dip alpha_r(0) - alpha_r(R_min), R_min the R > 0 of the DEM's lowest mean alpha_r (thesis
+  // Figs 4.24-4.25: R = 1.5), the continuum's at the same R; NaN without side walls.
+  double dip_R = NAN, dem_dip = NAN, dem_dip_err = NAN, dip = NAN, dip_err = NAN;
+  std::string dip_verdict;
 };
 
 // A column's packing, grains and height from one sweep point: the fields a continuum column (CreepColumn,

@@ -1,4 +1,5 @@
 // The continuum prediction's ablation, JSON and markdown (coupling/predict.hpp).
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -64,7 +65,12 @@ nlohmann::json summary(const Prediction& p, const std::string& name, const std::
           {"failure_verdicts", {{"agrees", fa}, {"differs", fd}, {"inconclusive", fi}}},
           {"lambda_rms_relative", num(nl ? std::sqrt(lam_rel / nl) : NAN)},
           {"failure_rms_d", num(nf ? std::sqrt(fail / nf) : NAN)},
-          {"alpha_rms_deg", num(n ? std::sqrt(alpha / n) : NAN)}, {"points", n}, {"curves", curves(p)}};
+          {"alpha_rms_deg", num(n ? std::sqrt(alpha / n) : NAN)}, {"points", n}, {"curves", curves(p)},
+          {"dip_deg", num(p.dip)}, {"dip_err", num(p.dip_err)}, {"dip_verdict", p.dip_verdict}};
+}
+
+bool has_side_walls(const std::vector<EnsemblePoint>& dem) {
+  return std::any_of(dem.begin(), dem.end(), [](const EnsemblePoint& p) { return p.wall_gap_d > 0 && p.wall_friction > 0; });
 }
 
 // The static Mohr-Coulomb column of `couple paired` (continuum/column_static.hpp) on the same inputs:
@@ -132,7 +138,30 @@ nlohmann::json ablation(const std::vector<EnsemblePoint>& dem, const Grains& gr,
     row["slope"] = row["slope_err"] = nullptr;  // the DEM's own angles: nothing predicted
     row["slope_verdict"] = "-";
     row["alpha_rms_deg"] = nullptr;
+    row["dip_deg"] = row["dip_err"] = nullptr;
+    row["dip_verdict"] = "-";
     rows.push_back(row);
+  }
+  if (has_side_walls(dem)) {
+    // Which wall ingredient makes the 3D dip: the column without walls, the walls without the magnetic pull,
+    // and another Janssen ratio.
+    auto o = base;
+    o.side_walls = false;
+    rows.push_back(summary(predict(dem, gr, o, zf, zl), "no side walls", "the 1D column of the 2D piles: no wall friction"));
+    o = base;
+    o.wall_pull = false;
+    rows.push_back(summary(predict(dem, gr, o, zf, zl), "walls without the pull",
+                           "sidewall friction on K sigma_n alone: F_a does not lower the walls' normal stress"));
+    for (double K : {0.25, 0.5}) {
+      o = base;
+      o.wall_ratio = K;
+      o.fit_wall_ratio = false;
+      rows.push_back(summary(predict(dem, gr, o, zf, zl), "K = " + fmt(K, 2), "Janssen's ratio fixed at " + fmt(K, 2)));
+    }
+    o = base;
+    o.fit_wall_ratio = !base.fit_wall_ratio;
+    rows.push_back(summary(predict(dem, gr, o, zf, zl), o.fit_wall_ratio ? "K fitted" : "K fixed",
+                           o.fit_wall_ratio ? "K fitted with mu_s and g_s to the R = 0 profile" : "K fixed at " + fmt(base.wall_ratio, 2)));
   }
   rows.push_back(static_row(ref, gr));
   return rows;
@@ -162,15 +191,20 @@ nlohmann::json to_json(const Prediction& p) {
           {"options", {{"A", p.opts.A}, {"b", p.opts.b}, {"depth_resolved_kappa", p.opts.depth_resolved_kappa},
                        {"flux_balance", p.opts.flux_balance}, {"lambda_tol_rel", p.opts.lambda_tol_rel},
                        {"failure_tol_d", p.opts.failure_tol_d}, {"slope_tol", p.opts.slope_tol},
-                       {"slope_R_min", p.opts.slope_R_min}, {"cells", p.opts.cells}}},
+                       {"slope_R_min", p.opts.slope_R_min}, {"cells", p.opts.cells}, {"side_walls", p.opts.side_walls},
+                       {"wall_ratio", p.opts.wall_ratio},
+                       {"fit_wall_ratio", p.opts.fit_wall_ratio}, {"wall_pull", p.opts.wall_pull}, {"dip_tol_deg", p.opts.dip_tol_deg}}},
           {"calibration", {{"alpha0_deg", c.alpha0_deg}, {"H0_d", c.H0_d}, {"mu_s", c.mu_s}, {"mu_s_err", c.mu_s_err},
                            {"A", c.A}, {"A_err", c.A_err}, {"A_fitted", c.A_fitted}, {"A_note", c.A_note}, {"conditions", conds},
+                           {"side_walls", c.walls}, {"wall_ratio", c.K}, {"wall_ratio_err", c.K_err},
                            {"surface_fluidity_per_s", c.g_s}, {"ln_surface_fluidity_err", c.ln_g_s_err}, {"xi0_d", c.xi0_d},
-                           {"reduced_chi2", c.reduced_chi2}, {"points", c.points}, {"flux0_m2_per_s", c.flux0}}},
+                           {"reduced_chi2", c.reduced_chi2}, {"covariance_singular", c.singular}, {"points", c.points}, {"flux0_m2_per_s", c.flux0}}},
           {"points", pts},
           {"dalpha_dR", {{"continuum", num(p.slope)}, {"continuum_err", num(p.slope_err)}, {"dem", num(p.dem_slope)},
                          {"dem_err", num(p.dem_slope_err)}, {"dem_reduced_chi2", num(p.dem_slope_chi2)},
-                         {"verdict", p.slope_verdict}}}};
+                         {"verdict", p.slope_verdict}}},
+          {"dip", {{"R", num(p.dip_R)}, {"continuum_deg", num(p.dip)}, {"continuum_err", num(p.dip_err)}, {"dem_deg", num(p.dem_dip)},
+                   {"dem_err", num(p.dem_dip_err)}, {"verdict", p.dip_verdict}}}};
 }
 
 std::string prediction_markdown(const Prediction& p) {
@@ -178,7 +212,11 @@ std::string prediction_markdown(const Prediction& p) {
   const auto& c = p.cal;
   md << "Calibration at R = 0 (" << c.conditions.size() << " zero-field condition" << (c.conditions.size() > 1 ? "s" : "") << ", "
      << c.points << " depths): mu_s = " << fmt(c.mu_s, 4) << " ± " << fmt(c.mu_s_err, 4) << ", A = " << fmt(c.A, 3)
-     << (c.A_fitted ? " ± " + fmt(c.A_err, 3) + " (fitted)" : " (fixed)") << ", chi^2/dof = " << fmt(c.reduced_chi2) << "."
+     << (c.A_fitted ? " ± " + fmt(c.A_err, 3) + " (fitted)" : " (fixed)")
+     << (c.walls ? ", side walls' K = " + fmt(c.K, 3) + (c.K_err > 0 ? " ± " + fmt(c.K_err, 3) + " (fitted)" : " (fixed)") : "")
+     << ", chi^2/dof = " << fmt(c.reduced_chi2) << "."
+     << (c.singular ? " Its covariance is singular (a parameter at the edge of its range): the continuum's errors are unknown "
+                      "(-) and the verdicts rest on the DEM's errors alone." : "")
      << (c.A_note.empty() ? "" : " Note: " + c.A_note + ".") << "\n\n";
   md << "| zero-field condition | alpha_r(0) [deg] | H [d] | lambda DEM [d] | lambda fitted column [d] | xi_0 [d] | g_s [1/s] |\n"
         "|---|---|---|---|---|---|---|\n";
@@ -192,7 +230,7 @@ std::string prediction_markdown(const Prediction& p) {
     const auto& q = p.points[i];
     const auto& d = p.dem[i];
     const bool cal = d.R == 0;
-    md << "| " << fmt(d.R, 0) << " | " << d.n << " | " << fmt(d.alpha_deg) << " ± " << fmt(d.alpha_err) << " | "
+    md << "| " << fmt(d.R, d.R == std::round(d.R) ? 0 : 1) << " | " << d.n << " | " << fmt(d.alpha_deg) << " ± " << fmt(d.alpha_err) << " | "
        << (cal ? "(calibrated)" : fmt(q.alpha_deg) + " ± " + fmt(q.alpha_err)) << " | " << fmt(d.lambda_d) << " ± "
        << fmt(d.lambda_err) << " | " << fmt(q.lambda_d) << " ± " << fmt(q.lambda_err) << (cal ? " (fitted)" : "") << " | "
        << q.lambda_verdict << " | " << fmt(d.failure_d, 1) << " ± " << fmt(d.failure_err, 1) << " | " << fmt(q.failure_d, 1)
@@ -201,13 +239,19 @@ std::string prediction_markdown(const Prediction& p) {
   md << "\nd alpha_r/dR over R >= " << fmt(p.opts.slope_R_min, 0) << ": continuum " << fmt(p.slope, 3) << " ± "
      << fmt(p.slope_err, 3) << ", DEM " << fmt(p.dem_slope, 3) << " ± " << fmt(p.dem_slope_err, 3) << " (chi^2/dof "
      << fmt(p.dem_slope_chi2) << "): **" << p.slope_verdict << "** (tolerance " << fmt(p.opts.slope_tol) << " deg per unit R).\n";
+  if (std::isfinite(p.dem_dip))
+    md << "\nThe dip alpha_r(0) - alpha_r(" << fmt(p.dip_R, 1) << ") (the DEM's lowest R > 0): continuum " << fmt(p.dip) << " ± "
+       << fmt(p.dip_err) << ", DEM " << fmt(p.dem_dip) << " ± " << fmt(p.dem_dip_err) << ": **" << p.dip_verdict << "** (tolerance "
+       << fmt(p.opts.dip_tol_deg) << " deg).\n";
   return md.str();
 }
 
 std::string ablation_markdown(const nlohmann::json& rows) {
   std::ostringstream md;
+  const bool dips = std::any_of(rows.begin(), rows.end(), [](const nlohmann::json& r) { return r.value("dip_deg", nlohmann::json()).is_number(); });
   md << "| row | what changes | mu_s | xi_0 [d] | d alpha/dR [deg] | verdict | lambda: agrees / differs / inconclusive | "
-        "rms lambda error | rms failure-depth error [d] | rms alpha_r error [deg] |\n|---|---|---|---|---|---|---|---|---|---|\n";
+        "rms lambda error | rms failure-depth error [d] | rms alpha_r error [deg] |"
+     << (dips ? " dip [deg] | verdict |" : "") << "\n|---|---|---|---|---|---|---|---|---|---|" << (dips ? "---|---|" : "") << "\n";
   auto f = [](const nlohmann::json& v, int dg) { return v.is_number() ? fmt(v.get<double>(), dg) : std::string("-"); };
   for (const auto& r : rows) {
     const auto& lv = r["lambda_verdicts"];
@@ -215,7 +259,11 @@ std::string ablation_markdown(const nlohmann::json& rows) {
        << " | " << f(r.value("xi0_d", nlohmann::json()), 2) << " | " << f(r["slope"], 3) << " ± " << f(r["slope_err"], 3) << " | "
        << r["slope_verdict"].get<std::string>() << " | " << lv["agrees"] << " / " << lv["differs"] << " / " << lv["inconclusive"]
        << " | " << (r["lambda_rms_relative"].is_number() ? fmt(100 * r["lambda_rms_relative"].get<double>(), 0) + " %" : "-")
-       << " | " << f(r["failure_rms_d"], 1) << " | " << f(r["alpha_rms_deg"], 2) << " |\n";
+       << " | " << f(r["failure_rms_d"], 1) << " | " << f(r["alpha_rms_deg"], 2) << " |";
+    if (dips)
+      md << " " << f(r.value("dip_deg", nlohmann::json()), 2) << " ± " << f(r.value("dip_err", nlohmann::json()), 2) << " | "
+         << r.value("dip_verdict", std::string("-")) << " |";
+    md << "\n";
   }
   return md.str();
 }

@@ -112,9 +112,11 @@ commit() {
     git -C "$repo" rm -q --cached --ignore-unmatch docs/figures/results/dip3d_profiles.png
     rm -f "$repo/docs/figures/results/dip3d_profiles.png"
   }
-  rm -f "$repo/docs/figures/results/predict_fig4_5.png"
+  rm -f "$repo/docs/figures/results/predict_fig4_5.png" "$repo/docs/figures/results/predict_dip3d.png"
   "$bin" results predict fig4_5 --zero-field feed_r0 --ledger "$snap" --studies "$repo/studies" \
     --figure "$repo/docs/figures/results/predict_fig4_5.png" > /dev/null
+  "$bin" results predict dip3d --ledger "$snap" --studies "$repo/studies" \
+    --figure "$repo/docs/figures/results/predict_dip3d.png" > /dev/null || echo "no continuum figure of dip3d"
   # The page last: it shows a figure only where one was drawn.
   "$bin" results docs --template "$repo/docs/results.md.in" --ledger "$snap" --studies "$repo/studies" > /dev/null
   (cd "$snap" && find . -type f -name '*.json' -printf 'results/%P\0') | git -C "$repo" add --pathspec-from-file=- --pathspec-file-nul

@@ -9,6 +9,7 @@
 #include "coupling/run_summary.hpp"
 #include "studies/ledger.hpp"
 #include "slipmodel/ensemble.hpp"
+#include "studies/table_text.hpp"
 
 namespace magpile::studies {
 
@@ -66,7 +67,7 @@ std::vector<coupling::EnsemblePoint> prediction_points(const std::vector<nlohman
   bool first = true;
   for (const auto& r : records) {
     const std::string point = r.value("point", std::string());
-    if (point == "base" || point.empty()) continue;
+    if (is_base_record(r) || point.empty()) continue;
     const auto& par = r["parameters"];
     const coupling::Grains g{number(par, "grain.diameter"), number(par, "grain.density"), number(par, "gravity.g")};
     if (first) grains = g;
@@ -92,6 +93,14 @@ std::vector<coupling::EnsemblePoint> prediction_points(const std::vector<nlohman
     p.failure_d = f.mean;
     // One realisation with a failure depth has no spread: its error is unknown, not zero.
     p.failure_err = f.n >= 2 ? f.sem : NAN;
+    if (number(rs.front()["parameters"], "sim.dimension") == 3) {
+      p.wall_gap_d = number(rs.front()["parameters"], "container.width") / grains.d;
+      p.wall_friction = number(rs.front()["parameters"], "walls.mu");
+      p.wall_pull_Fv = observable(rs, "wall_attraction_Fa_Fv", nullptr).mean;
+      if (!(p.wall_gap_d > 0) || !std::isfinite(p.wall_friction))
+        throw InputError("prediction: 3D record " + rs.front().value("run_id", std::string("?")) +
+                         " lacks container.width or walls.mu");
+    }
     p.H_d = observable(rs, "pile_height_d", nullptr).mean;
     p.phi = observable(rs, "solid_fraction", nullptr).mean;
     p.depth_d = profile(rs.front(), "depth_d");
@@ -114,9 +123,31 @@ std::vector<coupling::EnsemblePoint> prediction_points(const std::vector<nlohman
   return out;
 }
 
-nlohmann::json prediction_report(const StudySpec& spec, const std::vector<nlohmann::json>& records,
-                                 const coupling::PredictOptions& opts, const std::string& zero_field_study,
-                                 const std::vector<nlohmann::json>& zero_field_records) {
+bool is_base_record(const nlohmann::json& r) {
+  const auto it = r.find("protocol");
+  return r.value("point", std::string()) == "base" || (it != r.end() && it->is_object() && it->contains("base_of_realisation"));
+}
+
+std::vector<std::pair<std::string, std::vector<nlohmann::json>>> prediction_groups(const std::vector<nlohmann::json>& records) {
+  std::map<std::string, std::vector<nlohmann::json>> by;
+  for (const auto& r : records) {
+    if (is_base_record(r)) continue;
+    std::string label;
+    const auto it = r.find("swept");
+    if (it != r.end() && it->is_object())
+      for (const auto& [k, v] : it->items()) {
+        if (k == "magnet.R") continue;
+        label += (label.empty() ? "" : ", ") + k + " = " + json_text(v);
+      }
+    by[label].push_back(r);
+  }
+  return {by.begin(), by.end()};
+}
+
+namespace {
+
+nlohmann::json one_report(const StudySpec& spec, const std::vector<nlohmann::json>& records, const coupling::PredictOptions& opts,
+                          const std::string& zero_field_study, const std::vector<nlohmann::json>& zero_field_records) {
   coupling::Grains grains;
   const auto pts = prediction_points(records, grains);
   std::vector<coupling::EnsemblePoint> zf;
@@ -138,8 +169,45 @@ nlohmann::json prediction_report(const StudySpec& spec, const std::vector<nlohma
   return out;
 }
 
-std::string prediction_report_markdown(const nlohmann::json& r) {
+std::string one_markdown(const nlohmann::json& r) {
   return r["markdown"].get<std::string>() + "\nAblation (each row recalibrated at R = 0):\n\n" + r["ablation_markdown"].get<std::string>();
+}
+
+}  // namespace
+
+nlohmann::json prediction_report(const StudySpec& spec, const std::vector<nlohmann::json>& records,
+                                 const coupling::PredictOptions& opts, const std::string& zero_field_study,
+                                 const std::vector<nlohmann::json>& zero_field_records) {
+  const auto groups = prediction_groups(records);
+  if (groups.size() == 1 && groups.front().first.empty())
+    return one_report(spec, groups.front().second, opts, zero_field_study, zero_field_records);
+  if (!zero_field_records.empty())
+    throw InputError("prediction: study " + spec.name + " sweeps more than magnet.R; zero-field piles of " + zero_field_study +
+                     " calibrate a single R sweep");
+  // One R sweep per value of the other swept keys (a 3D study: per width and wall friction), each calibrated
+  // at its own R = 0; a group that cannot be predicted (no R = 0 or no R > 0 point yet) says why.
+  nlohmann::json out = {{"study", spec.name}, {"groups", nlohmann::json::array()}};
+  for (const auto& [label, recs] : groups) {
+    nlohmann::json g;
+    try {
+      g = one_report(spec, recs, opts, "", {});
+    } catch (const InputError& e) {
+      g = {{"error", e.what()}};
+    }
+    g["group"] = label;
+    out["groups"].push_back(std::move(g));
+  }
+  return out;
+}
+
+std::string prediction_report_markdown(const nlohmann::json& r) {
+  if (!r.contains("groups")) return one_markdown(r);
+  std::string md;
+  for (const auto& g : r["groups"]) {
+    md += "**" + g["group"].get<std::string>() + "**\n\n";
+    md += g.contains("error") ? "Not predicted: " + g["error"].get<std::string>() + ".\n\n" : one_markdown(g) + "\n";
+  }
+  return md;
 }
 
 std::vector<nlohmann::json> records_of_runs(const std::vector<std::string>& files) {

@@ -5,6 +5,7 @@
 // realisations' sem, never below what the runs' own sems give (slip::ensemble).
 #pragma once
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -15,13 +16,23 @@
 namespace magpile::studies {
 
 // records: a study's current ledger records, one ensemble point per sweep point, sorted by R (labels: the
-// points' names). The base piles (point "base") are left out: the sweep's own R = 0 point is the
-// calibration. InputError if there is no sweep point, a record lacks magnet.R, or the grains differ.
+// points' names). The base piles are left out: the sweep's own R = 0 point is the calibration. 3D records
+// give the side walls' gap, friction (walls.mu) and F_a / F_v. InputError if there is no sweep point, a
+// record lacks magnet.R, or the grains differ.
 std::vector<coupling::EnsemblePoint> prediction_points(const std::vector<nlohmann::json>& records, coupling::Grains& grains,
                                                        std::vector<std::string>* labels = nullptr);
 
+// A grown base pile's record (point "base", or a protocol naming the realisation it is the base of).
+bool is_base_record(const nlohmann::json& record);
+
+// The records of one R sweep per value of the study's other swept keys (label "key = value, ..."; empty
+// when only magnet.R is swept), base piles left out.
+std::vector<std::pair<std::string, std::vector<nlohmann::json>>> prediction_groups(const std::vector<nlohmann::json>& records);
+
 // predict + ablation + the markdown of both, for the results document and `magpile results predict`.
 // zero_field_records: the records of a study of R = 0 piles at other feed rates (e.g. feed_r0), or empty.
+// A study that sweeps more than magnet.R (3D: container.width, walls.mu) gives {"groups": [...]}: one
+// report per prediction_groups group, or {"error": why} for a group that cannot be predicted yet.
 nlohmann::json prediction_report(const StudySpec& spec, const std::vector<nlohmann::json>& records,
                                  const coupling::PredictOptions& opts, const std::string& zero_field_study = "",
                                  const std::vector<nlohmann::json>& zero_field_records = {});

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `magpile results predict` on the repository's ledger: the report (markdown and --json with the
 # calibration, the points and the ablation), the JSON file and the figure it writes, and the refusal to
-# overwrite either. The physics of the prediction is tested in tests/test_continuum_creep.cpp.
+# overwrite either; a 3D study's report per width and wall friction. The physics of the prediction is tested
+# in tests/test_continuum_creep.cpp.
 set -u
 bin=$(realpath "$1")
 repo=$(realpath "$2")
@@ -36,6 +37,27 @@ names = [row["name"] for row in r["ablation"]]
 assert names[0] == "prediction" and "static Mohr-Coulomb column" in names, names
 PY
 [ "$(head -c 8 pred.png | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] || fail "pred.png is not a PNG"
+
+# A 3D study sweeps the width and mu_w as well: one calibrated R sweep per group, each with its dip, and the
+# wall rows in the ablation of a group whose walls have friction; the figure has a row per group.
+"$bin" results predict dip3d "${led[@]}" --json -o dip.json --figure dip.png > /dev/null 2> err.txt ||
+  fail "predict dip3d: $(cat err.txt)"
+"$py" - dip.json <<'PY' || fail "grouped report content"
+import json, sys
+r = json.load(open(sys.argv[1]))
+groups = r["groups"]
+assert groups and all(g["group"].startswith("container.width = ") for g in groups), [g["group"] for g in groups]
+done = [g for g in groups if "points" in g]
+assert done, "at least one group is predicted"
+for g in done:
+    assert g["dip"]["verdict"] in ("agrees", "differs", "inconclusive", "no data"), g["dip"]
+    names = [row["name"] for row in g["ablation"]]
+    if "walls.mu = 0.5" in g["group"]:
+        assert g["calibration"]["side_walls"] and "no side walls" in names and "walls without the pull" in names, names
+for g in groups:
+    assert "points" in g or g["error"], g
+PY
+[ "$(head -c 8 dip.png | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] || fail "dip.png is not a PNG"
 
 # Neither output is overwritten: exit 2, the files as they were.
 before=$(md5sum report.json pred.png)

@@ -4,7 +4,8 @@
 //   q = mu g_s xi^2 (1 - 1/cosh(H/xi)),  xi = A d / sqrt(mu_s - mu).
 // The finite-volume solution is second order in dz. The calibration recovers the parameters of profiles made
 // by the column itself: mu_s and A together from two zero-field tilts, mu_s alone (A fixed) from one, and one
-// tilt cannot tell A from mu_s (the same xi_0 and chi^2 for two A).
+// tilt cannot tell A from mu_s (the same xi_0 and chi^2 for two A). With side walls (Jop et al. 2005) and
+// no cohesion mu(z) = tan a - mu_w K z / W exactly, 0 where the walls carry the whole weight.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -58,9 +59,12 @@ double max_rel_error(const continuum::CreepColumn& c) {
   return e;
 }
 
-// A DEM-like ensemble point made by the column itself: speed in 1 d bins with 2 % errors.
-coupling::EnsemblePoint synthetic(double alpha_deg, double mu_s, double A) {
-  const auto c = column(alpha_deg, mu_s, A, 400);
+// A DEM-like ensemble point made by the column itself: speed in 1 d bins with 2 % errors; walls (gap W [d],
+// friction mu_w, K = 1) when W > 0.
+coupling::EnsemblePoint synthetic(double alpha_deg, double mu_s, double A, double W = 0, double mu_w = 0) {
+  auto c = column(alpha_deg, mu_s, A, 400);
+  c.wall_gap = W * c.d;
+  c.wall_friction = mu_w;
   const auto p = continuum::creep_profile(c);
   coupling::EnsemblePoint e;
   e.R = 0;
@@ -81,7 +85,9 @@ coupling::EnsemblePoint synthetic(double alpha_deg, double mu_s, double A) {
     e.speed.push_back(v);
     e.speed_err.push_back(0.02 * v);
   }
-  e.lambda_d = closed_form(c).xi / c.d;
+  e.wall_gap_d = W;
+  e.wall_friction = mu_w;
+  e.lambda_d = W > 0 ? 2.0 : closed_form(c).xi / c.d;
   e.lambda_err = 0.1;
   e.failure_d = 2.3 * e.lambda_d;
   e.failure_err = 0.5;
@@ -183,4 +189,61 @@ TEST_CASE("zero-field conditions at one angle leave A unidentified: the calibrat
   CHECK_FALSE(p.cal.A_fitted);
   CHECK(p.cal.A == 0.7);
   CHECK_THAT(p.cal.A_note, Catch::Contains("unidentified"));
+}
+
+TEST_CASE("side walls take mu_w K z / W off the stress ratio, and the magnetic pull lifts it off the top layer", "[continuum][creep]") {
+  auto c = column(28.0, 0.30, 0.8, 100);
+  c.wall_gap = 3 * c.d;
+  c.wall_friction = 0.5;
+  c.wall_ratio = 1.0;
+  const auto p = continuum::creep_profile(c);
+  const double t = std::tan(c.alpha);
+  int clamped = 0;
+  for (std::size_t i = 0; i < p.z.size(); ++i) {
+    const double expect = std::max(t - 0.5 * 1.0 * p.z[i] / c.wall_gap, 0.0);
+    CHECK(p.mu[i] == Approx(expect).margin(1e-12));
+    clamped += p.mu[i] == 0.0;
+  }
+  CHECK(clamped > 0);  // below W tan a / (mu_w K) = 3.19 d the walls carry the layers' weight
+  // A pull of K sigma_n(2 d) leaves the top 2 d without wall stress; below, (z - 2 d)^2 / 2 of it.
+  const double unit = c.phi * c.rho * c.g, cs = std::cos(c.alpha), sn = std::sin(c.alpha);
+  c.wall_pull = 1.0 * unit * cs * 2 * c.d;
+  CHECK(continuum::shear_stress(c, 1.5 * c.d) == Approx(unit * 1.5 * c.d * sn).epsilon(1e-14));
+  const double z = 2.5 * c.d;
+  CHECK(continuum::shear_stress(c, z) == Approx(unit * z * sn - 2 * 0.5 * 0.5 * unit * cs * 0.25 * c.d * c.d / c.wall_gap).epsilon(1e-12));
+  c.wall_gap = -1e-3;
+  CHECK_THROWS_WITH(continuum::creep_profile(c), Catch::Contains("wall_gap = -0.001"));
+}
+
+TEST_CASE("with side walls the calibration recovers mu_s, the pull lowers the predicted angle and the dip is reported", "[coupling][predict]") {
+  const double mu_s = 0.40, A = 0.8;
+  const auto z = synthetic(25.0, mu_s, A, 6.0, 0.3);
+  std::vector<coupling::EnsemblePoint> sweep{z};
+  for (double R : {1.5, 5.0}) {
+    auto p = z;
+    p.R = R;
+    p.alpha_deg = R == 1.5 ? 23.0 : 27.0;  // a DEM with a dip at R = 1.5
+    p.height_norm = {0.1, 0.5, 0.9};
+    p.kappa = {0.4, 0.5, 0.6};
+    p.wall_pull_Fv = 0.2;
+    sweep.push_back(p);
+  }
+  coupling::PredictOptions o;
+  o.A = A;
+  o.fit_A = false;
+  const auto with = coupling::predict(sweep, coupling::Grains{}, o);
+  CHECK(with.cal.walls);
+  CHECK(with.cal.mu_s == Approx(mu_s).margin(2e-3));
+  CHECK(with.cal.reduced_chi2 < 1e-2);
+  o.wall_pull = false;
+  const auto without = coupling::predict(sweep, coupling::Grains{}, o);
+  CHECK(with.points[1].alpha_deg < without.points[1].alpha_deg - 0.05);  // less wall stress, less wall friction
+  CHECK(with.dip_R == 1.5);
+  CHECK(with.dem_dip == Approx(2.0));
+  CHECK(with.dip == Approx(25.0 - with.points[1].alpha_deg));
+  CHECK((with.dip_verdict == "agrees" || with.dip_verdict == "differs" || with.dip_verdict == "inconclusive"));
+  // A 2D sweep has no dip to report.
+  auto flat = sweep;
+  for (auto& p : flat) p.wall_gap_d = 0;
+  CHECK(std::isnan(coupling::predict(flat, coupling::Grains{}, o).dip));
 }
