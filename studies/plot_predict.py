@@ -30,6 +30,10 @@ def finite(v):
     return v is not None
 
 
+def num(v, fmt="%.2f"):
+    return fmt % v if v is not None else "-"
+
+
 # Besides the prediction: in 2D the rows with another fixed A; in 3D the wall ingredients.
 WALL_ROWS = ("no side walls", "walls without the pull", "K = 0.50")
 
@@ -82,11 +86,12 @@ def draw_group(axes, r, title):
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
     s = r["dalpha_dR"]
-    head = "d$\\alpha_r$/dR: DEM %.2f $\\pm$ %.2f, continuum %.2f (%s)" % (
-        s["dem"] or float("nan"), s["dem_err"] or float("nan"), s["continuum"] or float("nan"), s["verdict"])
+    head = "d$\\alpha_r$/dR: DEM %s $\\pm$ %s, continuum %s (%s)" % (num(s["dem"]), num(s["dem_err"]), num(s["continuum"]),
+                                                                    s["verdict"])
     dip = r.get("dip", {})
     if dip.get("dem_deg") is not None:
-        head += "\ndip at R = %g: DEM %.1f, continuum %.1f (%s)" % (dip["R"], dip["dem_deg"], dip["continuum_deg"], dip["verdict"])
+        head += "\ndip at R = %g: DEM %s, continuum %s (%s)" % (dip["R"], num(dip["dem_deg"], "%.1f"),
+                                                               num(dip["continuum_deg"], "%.1f"), dip["verdict"])
     axes[0].set_title((title + "\n" if title else "") + head, fontsize=9)
     axes[1].set_title("$\\blacktriangle$: no $\\lambda$ (plug: it exceeds the column)", fontsize=9)
     axes[2].set_title("$\\blacktriangle$: the flow reaches below 0.8 H", fontsize=9)
