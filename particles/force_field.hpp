@@ -41,6 +41,9 @@ struct DeepestOverlap { double depth_d = 0; std::int64_t id = -1, other = -1; };
 
 class ForceField {
  public:
+  // The 3D contact pass's fixed chunks (force_field_contacts.cpp): rows per selection chunk, touching entries
+  // per terms chunk (a multiple of every SIMD target's width).
+  static constexpr std::size_t kContactRowChunk = 256, kContactTermChunk = 512;
   explicit ForceField(const EngineConfig& cfg) : cfg_(cfg) {}
 
   bool multiple_time_stepping() const { return cfg_.mts_every > 1 && cfg_.R > 0; }
@@ -109,6 +112,7 @@ class ForceField {
     std::vector<std::uint32_t> entry, row;
     std::vector<double> fx, fy, ti, tj, fn, delta;  // each one's force on j, torques, |F_n|, overlap
     std::vector<double> fz, tix, tiy, tjx, tjy;     // 3D: the rest of its force and torques
+    std::vector<std::size_t> chunk_count;          // 3D: touching entries per chunk of kContactRowChunk rows
   } touching_;
   std::unordered_map<std::uint64_t, std::array<double, 3>> stash_;
   bool stashed_ = false;

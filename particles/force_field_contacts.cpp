@@ -18,7 +18,8 @@
 //  2. per grain (parallel): its entries as the first body (-F), then the entries that name it
 //     as the second body (+F), in the fixed order of the reverse index built with the list.
 // Each grain's sum has one order, fixed by the list, whichever thread computes it. 3D runs (the
-// thesis's have 1000-2500 grains) always take the serial pass.
+// thesis's have 1000-2500 grains) always take the serial pass, its selection and terms in fixed chunks
+// that several threads share when the contacts are the whole force pass (R = 0); the sums stay serial.
 #include <algorithm>
 #include <cmath>
 
@@ -228,24 +229,64 @@ void ForceField::contact_loop(Grains& g, const Container& box) {
     auto& te = touching_;
     te.entry.resize(clist_.pairs());
     te.row.resize(clist_.pairs());
+    // Rows [r0, r1): their touching entries, in list order, from slot `at` on; returns how many.
+    auto select_rows = [&](std::size_t r0, std::size_t r1, std::size_t at) {
+      std::size_t k = at;
+      for (std::size_t i = r0; i < r1; ++i)
+        for (std::uint32_t c = clist_.start[i]; c < clist_.start[i + 1]; ++c) {
+          const bool t = touching(i, c);
+          keep_spring(c, t);
+          te.entry[k] = c;
+          te.row[k] = std::uint32_t(i);
+          k += t ? 1 : 0;
+        }
+      return k - at;
+    };
     std::size_t nt = 0;
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::uint32_t c = clist_.start[i]; c < clist_.start[i + 1]; ++c) {
-        const bool t = touching(i, c);
-        keep_spring(c, t);
-        te.entry[nt] = c;
-        te.row[nt] = std::uint32_t(i);
-        nt += t ? 1 : 0;
-      }
-    // The terms of all touching entries at once (vectorised for the CPU's SIMD target; they agree with
-    // the per-pair kernels to rounding).
-    for (auto* v : {&te.fx, &te.fy, &te.ti, &te.tj, &te.fn, &te.delta}) v->resize(nt);
     if constexpr (D3) {
-      for (auto* v : {&te.fz, &te.tix, &te.tiy, &te.tjx, &te.tjy}) v->resize(nt);
-      contact_terms_3d_many(L, arr3, te.row.data(), te.entry.data(), nt,
-                            {te.fx.data(), te.fy.data(), te.ti.data(), te.tj.data(), te.fn.data(), te.delta.data(),
-                             te.fz.data(), te.tix.data(), te.tiy.data(), te.tjx.data(), te.tjy.data()});
+      // 3D piles have a few thousand grains and the heaviest terms: the selection and the terms run in
+      // fixed chunks (of rows, then of touching entries), on several threads when the contacts are the
+      // whole force pass (R = 0; with magnets they run on one thread beside the dipole sum,
+      // ForceField::compute). The chunks do not depend on the thread count, and each chunk's entries are
+      // moved into list order before the sums: the same bits on any number of threads. (The wall contacts
+      // stay serial: threaded, their small loop cost more in the parallel region than it saved.)
+      const bool team = threads() > 1 && cfg_.R <= 0;
+      // On one thread, no call into the OpenMP runtime (its overhead shows in a small step).
+      auto for_chunks = [team](std::size_t chunks, const auto& body) {
+        if (!team) {
+          for (std::size_t k = 0; k < chunks; ++k) body(k);
+          return;
+        }
+#pragma omp parallel for schedule(static) num_threads(threads())
+        for (std::size_t k = 0; k < chunks; ++k) body(k);
+      };
+      const std::size_t chunks = (n + kContactRowChunk - 1) / kContactRowChunk;
+      auto& count = te.chunk_count;
+      count.assign(chunks, 0);
+      for_chunks(chunks, [&](std::size_t k) {
+        const std::size_t r0 = k * kContactRowChunk, r1 = std::min(n, r0 + kContactRowChunk);
+        count[k] = select_rows(r0, r1, clist_.start[r0]);
+      });
+      for (std::size_t k = 0; k < chunks; ++k) {  // each chunk's compacted entries down to their place
+        const std::size_t from = clist_.start[k * kContactRowChunk];
+        std::copy_n(te.entry.begin() + std::ptrdiff_t(from), count[k], te.entry.begin() + std::ptrdiff_t(nt));
+        std::copy_n(te.row.begin() + std::ptrdiff_t(from), count[k], te.row.begin() + std::ptrdiff_t(nt));
+        nt += count[k];
+      }
+      for (auto* v : {&te.fx, &te.fy, &te.ti, &te.tj, &te.fn, &te.delta, &te.fz, &te.tix, &te.tiy, &te.tjx, &te.tjy})
+        v->resize(nt);
+      for_chunks((nt + kContactTermChunk - 1) / kContactTermChunk, [&](std::size_t k) {
+        const std::size_t q = k * kContactTermChunk, m = std::min(nt - q, kContactTermChunk);
+        contact_terms_3d_many(L, arr3, te.row.data() + q, te.entry.data() + q, m,
+                              {te.fx.data() + q, te.fy.data() + q, te.ti.data() + q, te.tj.data() + q, te.fn.data() + q,
+                               te.delta.data() + q, te.fz.data() + q, te.tix.data() + q, te.tiy.data() + q,
+                               te.tjx.data() + q, te.tjy.data() + q});
+      });
     } else {
+      nt = select_rows(0, n, 0);
+      // The terms of all touching entries at once (vectorised for the CPU's SIMD target; they agree with
+      // the per-pair kernels to rounding).
+      for (auto* v : {&te.fx, &te.fy, &te.ti, &te.tj, &te.fn, &te.delta}) v->resize(nt);
       contact_terms_2d_many(L, arr, te.row.data(), te.entry.data(), nt,
                             {te.fx.data(), te.fy.data(), te.ti.data(), te.tj.data(), te.fn.data(), te.delta.data()});
     }

@@ -187,6 +187,36 @@ TEST_CASE("a magnetic DEM trajectory is bit-identical at 1 and 2 threads", "[dem
   }
 }
 
+TEST_CASE("the 3D contact pass at R = 0, its selection and terms shared by threads, is bit-identical at 1, 2 and 3 threads", "[dem][perf]") {
+  // More rows than one selection chunk and more touching entries than one terms chunk, with static friction
+  // (its springs are kept or reset by the selection), falling between the walls onto each other.
+  auto trajectory = [](int threads) {
+    set_threads(threads);
+    const auto cfg = magpile::dem::testing::config({"sim.dimension=3", "container.width=0.004", "magnet.R=0", "contact.tangential=static"});
+    Container box;
+    box.insertion = false;
+    Simulation sim(cfg, box);
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(-0.02, 0.02);
+    for (int i = 0; i < 24; ++i)
+      for (int j = 0; j < 14; ++j)
+        for (int k = 0; k < 4; ++k)
+          sim.add_grain((i + 0.6 + u(rng)) * 1.02 * d, (j + 0.6 + u(rng)) * 1.02 * d, (k + 0.6 + u(rng)) * 1.1 * d,
+                        sim.sample_diameter(), false);
+    sim.refresh();
+    for (int s = 0; s < 300; ++s) sim.step();
+    set_threads(0);
+    REQUIRE(sim.grains().size() > 2 * ForceField::kContactRowChunk);
+    return std::vector<std::vector<double>>{sim.grains().x, sim.grains().y, sim.grains().z, sim.grains().vx, sim.grains().wx};
+  };
+  const auto one = trajectory(1);
+  CHECK(one == trajectory(2));
+  CHECK(one == trajectory(3));
+  double wmax = 0;
+  for (double w : one[4]) wmax = std::max(wmax, std::fabs(w));
+  CHECK(wmax > 0);  // frictional contacts acted
+}
+
 TEST_CASE("the threaded contact loop and kicks (above kParallelGrains) are bit-identical at 1 and 2 threads", "[dem][perf]") {
   // A 150 x 150 block of pressed grains on the base: all contact and kick loops run
   // their parallel branch (22 500 grains > kParallelGrains).
