@@ -129,7 +129,7 @@ bool is_base_record(const nlohmann::json& r) {
 }
 
 std::vector<std::pair<std::string, std::vector<nlohmann::json>>> prediction_groups(const std::vector<nlohmann::json>& records) {
-  std::map<std::string, std::vector<nlohmann::json>> by;
+  std::map<std::string, std::vector<nlohmann::json>, NaturalLess> by;  // numbers in the labels compared as numbers
   for (const auto& r : records) {
     if (is_base_record(r)) continue;
     std::string label;
