@@ -68,6 +68,9 @@ std::vector<coupling::EnsemblePoint> prediction_points(const std::vector<nlohman
   for (const auto& r : records) {
     const std::string point = r.value("point", std::string());
     if (is_base_record(r) || point.empty()) continue;
+    if (r.contains("observables") && r["observables"].contains("bed_settled"))
+      throw InputError("prediction: record " + r.value("run_id", std::string("?")) +
+                       " is a static bed (dem bed): the continuum forecasts piles");
     const auto& par = r["parameters"];
     const coupling::Grains g{number(par, "grain.diameter"), number(par, "grain.density"), number(par, "gravity.g")};
     if (first) grains = g;

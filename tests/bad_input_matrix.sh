@@ -129,6 +129,7 @@ expect 2 "no study file" results predict nosuch "${led[@]}"
 expect 2 "\-\-A: Value 0 not in range" results predict fig4_5 "${led[@]}" --A 0
 expect 2 "the ledger 'emptyledger' has no records of study fig4_5" results predict fig4_5 --ledger emptyledger --studies "$repo/studies"
 expect 2 "-o exists.json exists" results predict fig4_5 "${led[@]}" -o exists.json
+expect 2 "is a static bed (dem bed): the continuum forecasts piles" results predict fig4_22_23 "${led[@]}"
 expect 2 "no R sweep of study feed_r0 can be predicted; insert.interval = 1000: predict: no point with magnet.R > 0" results predict feed_r0 "${led[@]}"
 rmdir emptyledger
 rm exists.json
