@@ -11,7 +11,8 @@
 # record goes straight into the repository's results/, which is what survives: commit it as it grows.
 # The order: fig4_5's validation points (R = 0, 5, 10), the thesis's protocol (protocol_check), the rest of
 # fig4_5, then the other §4.2 figures (STUDIES overrides the list after the first two; an entry
-# study:key=v1,v2 runs only those points first, e.g. STUDIES="fig4_5 fig4_6_9:contact.normal=hertz,linear fig4_6_9").
+# study:key=v1,v2 runs only those points first, e.g. STUDIES="fig4_5 fig4_6_9:contact.normal=hertz,linear fig4_6_9";
+# several filters join with +: fig4_24_26:container.width=2.4e-3+magnet.R=0,1.5).
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 camp=${CAMPAIGN:-/work/campaign}
@@ -67,7 +68,10 @@ FIRST
       cat <<LOOP
 for e in ${lane_list[$i]:-}; do
   s=\${e%%:*}; only=(); log=\$s
-  if [ "\$e" != "\$s" ]; then only=(--only "\${e#*:}"); log=\$s-\$(echo "\${e#*:}" | tr -c 'A-Za-z0-9._\n-' '_'); fi
+  if [ "\$e" != "\$s" ]; then
+    for f in \$(echo "\${e#*:}" | tr '+' ' '); do only+=(--only "\$f"); done
+    log=\$s-\$(echo "\${e#*:}" | tr -c 'A-Za-z0-9._\n-' '_')
+  fi
   \$B study run \$S/\$s.toml --jobs $lane_jobs --out out --ledger \$L "\${only[@]}" --no-plot --json > log-\$log.json 2> log-\$log.err
 done
 LOOP
