@@ -120,7 +120,7 @@ nlohmann::json flow_summary(const FlowRun& fr) {
   const auto& s = res.stats;
   return {{"integrator", fr.so.integrator}, {"linear_solver", fr.so.linear_solver}, {"ranks", res.ranks},
           {"cells", spec.cells}, {"t_end_s", fr.so.t_end}, {"alpha_end_deg", a_end * kDegPerRad}, {"height_end_m", H},
-          {"feed_rate_m_per_s", spec.feed_rate}, {"static_hold", spec.static_hold},
+          {"feed_rate_m_per_s", spec.feed_rate}, {"foot_height_m", spec.feed_foot}, {"static_hold", spec.static_hold},
           {"v_surface_m_per_s", v.front()}, {"v_surface_steady_m_per_s", st.v.front()},
           {"max_shear_depth_m", zmax_shear}, {"mean_shear_depth_m", sw > 0 ? szw / sw : std::nan("")},
           {"decay_length", fit.ok ? nlohmann::json{{"lambda_m", fit.lambda}, {"lambda_d", fit.lambda / spec.col.d},
@@ -160,6 +160,7 @@ void write_flow(H5Writer& w, const FlowRun& fr, const nlohmann::json& j) {
   w.attr("/flow", "lambda_m", dl.is_null() ? std::nan("") : dl["lambda_m"].get<double>());
   w.attr("/flow", "integrator", fr.so.integrator);
   w.attr("/flow", "feed_rate_m_per_s", spec.feed_rate);
+  w.attr("/flow", "foot_height_m", spec.feed_foot);
   w.group("/events");
   std::vector<double> et, ez, ea, ed, eh;
   std::vector<std::string> ek;

@@ -36,8 +36,12 @@ void declare_continuum_parameters(ParamSchema& s) {
       .real("continuum.tilt_rate", 0.0, "deg s^-1", -1e3, 1e3, "rate d alpha/dt of a slow tilt (flow runs)", "flow_model.hpp")
       .real("continuum.feed_rate", 0.0, "m s^-1", 0, 1,
             "feeding (flow runs): rate at which grains added on top raise the column height H while nothing flows; "
-            "the heap stays a plane through its foot at container.length (alpha = atan(H / lever)) and the flux "
+            "the heap stays a plane through its foot at container.length (alpha = atan((H - foot_height) / lever)) and the flux "
             "out of the column lowers H (continuum/feeding.hpp). 0: off", "§4.2.7; Restagno et al. 2004")
+      .real("continuum.foot_height", 0.0, "m", 0, 1,
+            "feeding: height at which the heap's surface plane meets the open edge x = container.length (0: the floor; "
+            "a DEM heap's surface meets it above the floor); alpha = atan((H - foot_height) / lever)",
+            "continuum/feeding.hpp")
       .boolean("continuum.static_hold", false,
                "flow runs: hold the column rigid at rest until the static Mohr-Coulomb margin (friction.mu, as in "
                "continuum failure) fails, and again after each arrest; with friction.mu > mu_s a slow drive gives "

@@ -85,6 +85,7 @@ FlowInputs flow_inputs_from_params(const Params& p) {
   in.damping_ratio = p.real("continuum.damping_ratio");
   in.relax_time = p.real("continuum.relax_time");
   in.feed_rate = p.real("continuum.feed_rate");
+  in.foot_height = p.real("continuum.foot_height");
   return in;
 }
 
@@ -109,9 +110,10 @@ FlowSpec flow_from_inputs(const FlowInputs& in) {
   s.t_g = in.relax_time;
   s.feed_rate = in.feed_rate;
   if (s.feeding()) {
-    const auto geo = feed_geometry(s.col.H, s.alpha0, in.column.physics.length);
+    const auto geo = feed_geometry(s.col.H, s.alpha0, in.column.physics.length, in.foot_height);
     s.feed_lever = geo.lever;
     s.feed_upstream = geo.upstream;
+    s.feed_foot = geo.foot;
   }
   validate(s);
   return s;

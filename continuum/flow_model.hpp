@@ -52,15 +52,16 @@ struct FlowSpec {
   double damping_ratio = 1.0;    // zeta of the slowest elastic mode
   double t_g = 1e-3;             // s, ODE-form fluidity relaxation time
   // Feeding (continuum/feeding.hpp): H is then an unknown, raised at feed_rate and lowered by the flux out,
-  // and the slope follows it, alpha = atan(H / feed_lever). 0: off (fixed H, tilt driving).
+  // and the slope follows it, alpha = atan((H - feed_foot) / feed_lever). 0: off (fixed H, tilt driving).
   double feed_rate = 0;      // m/s
   double feed_lever = 0;     // m, distance of the column from the heap's foot
   double feed_upstream = 0;  // m, heap area upstream of the column per unit height
+  double feed_foot = 0;      // m, height of the heap's foot at the open edge
 
   double mu_yield() const { return rheology->mu_s(); }
   double alpha(double t) const { return alpha0 + tilt_rate * t; }
   bool feeding() const { return feed_rate > 0; }
-  double alpha_at(double t, double H) const { return feeding() ? std::atan(H / feed_lever) : alpha(t); }
+  double alpha_at(double t, double H) const { return feeding() ? std::atan((H - feed_foot) / feed_lever) : alpha(t); }
   // The column of height H at the angle of the fed heap (grid stretched to H, no tilt).
   FlowSpec at_height(double H) const;
   double dz() const { return col.H / cells; }
@@ -82,6 +83,7 @@ struct FlowInputs {
   int cells = 200;
   double v_reg = 1e-5, modulus = 1e6, damping_ratio = 1, relax_time = 1e-3;
   double feed_rate = 0;           // m/s
+  double foot_height = 0;         // m, the fed heap's foot at the open edge (continuum.foot_height)
 };
 FlowInputs flow_inputs_from_params(const Params& p);
 // Validates (InputError naming the parameter) and builds the spec.

@@ -73,6 +73,36 @@ TEST_CASE("a fed column fails first at the closed-form height H*, at the base", 
   CHECK(r.height[1] == Approx(spec.col.H + spec.feed_rate * r.times[1]).margin(elastic_export(spec, r.height[1])));
 }
 
+TEST_CASE("a foot above the floor: lever (H0 - h_f) / tan a0, the same upstream area per height, the first failure at its H*", "[continuum]") {
+  const double a0 = 20 * std::numbers::pi / 180, foot = 3e-3;
+  const auto g = feed_geometry(10e-3, a0, 40e-3, foot);
+  CHECK(g.lever == Approx(7e-3 / std::tan(a0)).epsilon(1e-14));
+  const double xc = 40e-3 - g.lever;  // d/dH of h_f xc + tan a (L xc - xc^2/2), tan a = (H - h_f) / lever
+  CHECK(g.upstream * g.lever == Approx(40e-3 * xc - 0.5 * xc * xc).epsilon(1e-12));
+  CHECK_THROWS_WITH(feed_geometry(10e-3, a0, 40e-3, 10e-3), Catch::Contains("continuum.foot_height"));
+  // Without cohesion the margin fails at tan a = mu whatever the foot: H* = h_f + lever mu.
+  const auto flat = feed_failure_point(0.5, 0.0, 4e4, g.lever, foot);
+  CHECK(flat.height == Approx(foot + 0.5 * g.lever).epsilon(1e-14));
+  // With the foot the heap grows less per degree (H = h_f + lever tan a against H0 tan a / tan a0 from the floor):
+  // at each steeper angle it is shorter, its cohesion counts for more, and it fails steeper.
+  const auto spec = flow_from_params(params({"continuum.foot_height=3e-3"}));
+  REQUIRE(spec.feed_foot == foot);
+  CHECK(spec.alpha_at(0, spec.col.H) == Approx(a0).epsilon(1e-12));
+  const double c = spec.hold.cohesion.c0, mu = spec.hold.mu;
+  const auto star = feed_failure_point(mu, c, spec.hold.unit_stress(), spec.feed_lever, foot);
+  CHECK(std::tan(star.alpha) == Approx(mu + c / (spec.hold.unit_stress() * star.height * std::cos(star.alpha))).epsilon(1e-12));
+  CHECK(star.height == Approx(foot + spec.feed_lever * std::tan(star.alpha)).epsilon(1e-14));
+  const auto no_foot = feed_failure_point(mu, c, spec.hold.unit_stress(), spec.feed_lever + foot / std::tan(a0));
+  CHECK(star.alpha > no_foot.alpha);
+  const double t_star = (star.height - spec.col.H) / spec.feed_rate;
+  const double td = spec.at_height(star.height).damping_time(), dH = elastic_export(spec, star.height);
+  const auto r = run_flow(spec, options(t_star + 0.05));
+  REQUIRE(!r.events.empty());
+  CHECK(r.events.front().kind == "failure_onset");
+  CHECK(r.events.front().t == Approx(t_star).margin(3 * td + dH / spec.feed_rate));
+  CHECK(r.events.front().height == Approx(star.height).margin(3 * td * spec.feed_rate + dH));
+}
+
 TEST_CASE("stick-slip cycles: alpha_m > alpha_r, loading time = rebuilt height / feed rate", "[continuum]") {
   const auto spec = flow_from_params(params({}));
   const auto star = feed_failure_point(spec.hold.mu, spec.hold.cohesion.c0, spec.hold.unit_stress(), spec.feed_lever);
