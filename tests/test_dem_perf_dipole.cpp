@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "particles/dem.hpp"
@@ -39,6 +40,26 @@ Sum fast(const Cloud& c, double rc, int threads) {
   set_threads(0);
   return f;
 }
+// The state after `steps` steps, on `threads` threads, of a simulation of the settings without insertion whose
+// grains place(sim, jitter) adds (jitter(): uniform in +-amp, seeded): what the thread-count tests compare; get
+// picks the arrays.
+template <class Place, class Get>
+std::vector<std::vector<double>> run_on_threads(int threads, const std::vector<std::string>& sets, unsigned seed, double amp,
+                                               int steps, const Place& place, const Get& get) {
+  set_threads(threads);
+  const auto cfg = magpile::dem::testing::config(sets);
+  Container box;
+  box.insertion = false;
+  Simulation sim(cfg, box);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-amp, amp);
+  place(sim, [&] { return u(rng); });
+  sim.refresh();
+  for (int s = 0; s < steps; ++s) sim.step();
+  set_threads(0);
+  return get(sim);
+}
+
 }  // namespace
 
 TEST_CASE("fast dipole sum equals the reference pair kernel over all pairs (1e-12 relative)", "[dem][perf]") {
@@ -157,26 +178,20 @@ TEST_CASE("a magnetic DEM trajectory is bit-identical at 1 and 2 threads", "[dem
     const bool d3 = extra.size() == 2;
     INFO((extra.empty() ? std::string("k = 1") : extra.front()));
     auto trajectory = [&](int threads) {
-      set_threads(threads);
       std::vector<std::string> sets{"magnet.R=5", "magnet.field_direction=0.3,1,0.2"};
       sets.insert(sets.end(), extra.begin(), extra.end());
-      const auto cfg = magpile::dem::testing::config(sets);
-      Container box;
-      box.insertion = false;
-      Simulation sim(cfg, box);
-      std::mt19937_64 rng(3);
-      std::uniform_real_distribution<double> u(-0.02, 0.02);
-      for (int i = 0; i < 20; ++i)
-        for (int j = 0; j < 12; ++j) {
-          const double x = (i + 0.6 + u(rng)) * 1.15 * d, y = (j + 0.6 + u(rng)) * 1.15 * d;
-          if (d3) sim.add_grain(x, y, (2.5 + 40 * u(rng)) * d, sim.sample_diameter(), false);
-          else sim.add_grain(x, y, sim.sample_diameter());
-        }
-      sim.refresh();
-      for (int s = 0; s < 400; ++s) sim.step();
-      set_threads(0);
-      REQUIRE(sim.magnet_pair_list().pairs() > 5000);
-      return std::vector<std::vector<double>>{sim.grains().x, sim.grains().y, sim.grains().z, sim.grains().vx, sim.grains().vy};
+      auto place = [d3](Simulation& sim, const auto& jitter) {
+        for (int i = 0; i < 20; ++i)
+          for (int j = 0; j < 12; ++j) {
+            const double x = (i + 0.6 + jitter()) * 1.15 * d, y = (j + 0.6 + jitter()) * 1.15 * d;
+            if (d3) sim.add_grain(x, y, (2.5 + 40 * jitter()) * d, sim.sample_diameter(), false);
+            else sim.add_grain(x, y, sim.sample_diameter());
+          }
+      };
+      return run_on_threads(threads, sets, 3, 0.02, 400, place, [](Simulation& sim) {
+        REQUIRE(sim.magnet_pair_list().pairs() > 5000);
+        return std::vector<std::vector<double>>{sim.grains().x, sim.grains().y, sim.grains().z, sim.grains().vx, sim.grains().vy};
+      });
     };
     const auto one = trajectory(1), two = trajectory(2);
     CHECK(one == two);
@@ -189,25 +204,28 @@ TEST_CASE("a magnetic DEM trajectory is bit-identical at 1 and 2 threads", "[dem
 
 TEST_CASE("the 3D contact pass at R = 0, its selection and terms shared by threads, is bit-identical at 1, 2 and 3 threads", "[dem][perf]") {
   // More rows than one selection chunk and more touching entries than one terms chunk, with static friction
-  // (its springs are kept or reset by the selection), falling between the walls onto each other.
+  // (its springs are kept or reset by the selection), pressed between the walls and settling.
   auto trajectory = [](int threads) {
-    set_threads(threads);
-    const auto cfg = magpile::dem::testing::config({"sim.dimension=3", "container.width=0.004", "magnet.R=0", "contact.tangential=static"});
-    Container box;
-    box.insertion = false;
-    Simulation sim(cfg, box);
-    std::mt19937_64 rng(11);
-    std::uniform_real_distribution<double> u(-0.02, 0.02);
-    for (int i = 0; i < 24; ++i)
-      for (int j = 0; j < 14; ++j)
-        for (int k = 0; k < 4; ++k)
-          sim.add_grain((i + 0.6 + u(rng)) * 1.02 * d, (j + 0.6 + u(rng)) * 1.02 * d, (k + 0.6 + u(rng)) * 1.1 * d,
-                        sim.sample_diameter(), false);
-    sim.refresh();
-    for (int s = 0; s < 300; ++s) sim.step();
-    set_threads(0);
-    REQUIRE(sim.grains().size() > 2 * ForceField::kContactRowChunk);
-    return std::vector<std::vector<double>>{sim.grains().x, sim.grains().y, sim.grains().z, sim.grains().vx, sim.grains().wx};
+    // Equal grains on a cubic lattice 1 % closer than a diameter, the outer layers pressed on the walls.
+    auto place = [](Simulation& sim, const auto& jitter) {
+      for (int i = 0; i < 24; ++i)
+        for (int j = 0; j < 14; ++j)
+          for (int k = 0; k < 4; ++k) {
+            const double x = (i + 0.6 + jitter()) * 0.99 * d, y = (j + 0.6 + jitter()) * 0.99 * d;
+            sim.add_grain(x, y, (k + 0.5 + jitter()) * 0.99 * d, sim.sample_diameter(), false);
+          }
+    };
+    return run_on_threads(threads, {"sim.dimension=3", "container.width=0.0032", "magnet.R=0", "contact.tangential=static",
+                                    "grain.diameter_sigma=0"},
+                          11, 0.005, 300, place, [](Simulation& sim) {
+                            REQUIRE(sim.grains().size() > 2 * ForceField::kContactRowChunk);
+                            const auto& g = sim.grains();
+                            std::int64_t touching = 0;  // each grain-grain contact counted at both grains
+                            for (auto c : g.contacts) touching += c;
+                            INFO("contacts counted " << touching);
+                            REQUIRE(touching > std::int64_t(4 * ForceField::kContactTermChunk));
+                            return std::vector<std::vector<double>>{g.x, g.y, g.z, g.vx, g.wx};
+                          });
   };
   const auto one = trajectory(1);
   CHECK(one == trajectory(2));
@@ -222,20 +240,19 @@ TEST_CASE("the threaded contact loop and kicks (above kParallelGrains) are bit-i
   // their parallel branch (22 500 grains > kParallelGrains).
   REQUIRE(150 * 150 > int(kParallelGrains));
   auto trajectory = [](int threads) {
-    set_threads(threads);
     // Equal grains on a square lattice 0.5 % closer than a diameter: every neighbour in contact.
-    const auto cfg = magpile::dem::testing::config({"contact.tangential=static", "container.length=0.2", "grain.diameter_sigma=0"});
-    Container box;
-    box.insertion = false;
-    Simulation sim(cfg, box);
-    std::mt19937_64 rng(5);
-    std::uniform_real_distribution<double> u(-0.01, 0.01);
-    for (int i = 0; i < 150; ++i)
-      for (int j = 0; j < 150; ++j) sim.add_grain((i + 0.6 + u(rng)) * 0.995 * d, (j + 0.6 + u(rng)) * 0.995 * d, sim.sample_diameter());
-    sim.refresh();
-    for (int s = 0; s < 60; ++s) sim.step();
-    set_threads(0);
-    return std::vector<std::vector<double>>{sim.grains().x, sim.grains().y, sim.grains().vx, sim.grains().w, sim.grains().fx};
+    auto place = [](Simulation& sim, const auto& jitter) {
+      for (int i = 0; i < 150; ++i)
+        for (int j = 0; j < 150; ++j) {
+          const double x = (i + 0.6 + jitter()) * 0.995 * d, y = (j + 0.6 + jitter()) * 0.995 * d;
+          sim.add_grain(x, y, sim.sample_diameter());
+        }
+    };
+    return run_on_threads(threads, {"contact.tangential=static", "container.length=0.2", "grain.diameter_sigma=0"}, 5, 0.01, 60,
+                          place, [](Simulation& sim) {
+                            const auto& g = sim.grains();
+                            return std::vector<std::vector<double>>{g.x, g.y, g.vx, g.w, g.fx};
+                          });
   };
   const auto one = trajectory(1), two = trajectory(2);
   CHECK(one == two);
