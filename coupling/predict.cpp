@@ -235,7 +235,7 @@ struct Layout {
 };
 
 bool has_walls(const EnsemblePoint& p, const PredictOptions& o) {
-  return o.side_walls && p.wall_gap_d > 0 && p.wall_friction > 0 && o.wall_ratio > 0;
+  return o.side_walls && rubbing_walls(p) && o.wall_ratio > 0;
 }
 
 struct Datum {

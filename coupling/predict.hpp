@@ -55,6 +55,9 @@ struct EnsemblePoint {
   double wall_pull_Fv = NAN;  // F_a / F_v
 };
 
+// A 3D point whose side walls rub (a gap and wall friction): the column's wall terms act on it.
+inline bool rubbing_walls(const EnsemblePoint& p) { return p.wall_gap_d > 0 && p.wall_friction > 0; }
+
 struct Grains {
   double d = 0.8e-3, rho = 7500, g = 9.81;  // diameter [m], density [kg/m^3], gravity [m/s^2]
 };

@@ -70,7 +70,7 @@ nlohmann::json summary(const Prediction& p, const std::string& name, const std::
 }
 
 bool has_side_walls(const std::vector<EnsemblePoint>& dem) {
-  return std::any_of(dem.begin(), dem.end(), [](const EnsemblePoint& p) { return p.wall_gap_d > 0 && p.wall_friction > 0; });
+  return std::any_of(dem.begin(), dem.end(), rubbing_walls);
 }
 
 // The static Mohr-Coulomb column of `couple paired` (continuum/column_static.hpp) on the same inputs:
