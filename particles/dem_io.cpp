@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/errors.hpp"
+#include "core/provenance.hpp"
 
 namespace magpile::dem {
 
@@ -118,6 +119,7 @@ void write_checkpoint(const std::string& path, const Params& p, const Simulation
   w.attr("/state", "rng", sim.rng_state());
   w.attr("/state", "wall_s", cost.wall_s);
   w.attr("/state", "cpu_s", cost.cpu_s);
+  w.attr("/state", "segments", cost.segments.dump());
   const auto h = sim.history();
   w.dataset_int("/state/history/a", h.a, {h.a.size()}, "1", "grain id of each static-friction spring");
   w.dataset_int("/state/history/b", h.b, {h.b.size()}, "1", "other grain id");
@@ -146,7 +148,20 @@ RunCost read_checkpoint(const std::string& path, Simulation& sim, Observer& obs)
   RunCost cost;
   if (r.has_attr("/state", "wall_s")) cost.wall_s = r.attr_double("/state", "wall_s");
   if (r.has_attr("/state", "cpu_s")) cost.cpu_s = r.attr_double("/state", "cpu_s");
+  if (r.has_attr("/state", "segments")) cost.segments = nlohmann::json::parse(r.attr_string("/state", "segments"));
   return cost;
+}
+
+nlohmann::json run_segments(const RunCost& earlier, std::int64_t from, std::int64_t to) {
+  nlohmann::json s = earlier.segments;
+  const Provenance& prov = provenance();
+  s.push_back({{"git_commit", prov.git_commit},
+               {"git_dirty", prov.git_dirty},
+               {"simd_target", prov.simd_target},
+               {"cpu_model", prov.cpu_model},
+               {"from_step", from},
+               {"to_step", to}});
+  return s;
 }
 
 Params params_from_file(const H5Reader& r, const ParamSchema& schema) {

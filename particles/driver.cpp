@@ -50,6 +50,7 @@ void write_run(const std::string& path, const std::string& kind, const Params& p
   w.attr("/summary", "total_wall_s", total.wall_s);
   w.attr("/summary", "total_cpu_s", total.cpu_s);
   w.attr("/summary", "damping_coef", sim.config().laws.damping_coef);
+  if (!total.segments.empty()) w.attr("/summary", "segments", total.segments.dump());
   w.commit();
 }
 
@@ -65,6 +66,7 @@ nlohmann::json summary_json(const Simulation& sim, const Observer& obs, double w
   j["total_wall_s"] = total.wall_s;
   j["total_cpu_s"] = total.cpu_s;
   j["damping_coef"] = sim.config().laws.damping_coef;
+  if (!total.segments.empty()) j["segments"] = total.segments;
   return j;
 }
 
@@ -102,7 +104,11 @@ nlohmann::json run_pile(const Params& p, const RunOptions& o) {
   }
   Progress prog(sim.steps());
   const double cpu0 = process_cpu_seconds();
-  const auto cost_so_far = [&] { return RunCost{before.wall_s + prog.elapsed(), before.cpu_s + process_cpu_seconds() - cpu0}; };
+  const std::int64_t first_step = sim.steps();
+  const auto cost_so_far = [&] {
+    return RunCost{before.wall_s + prog.elapsed(), before.cpu_s + process_cpu_seconds() - cpu0,
+                   run_segments(before, first_step, sim.steps())};
+  };
   std::int64_t here = 0;
   std::size_t events_seen = obs.events().size();  // after a resume, only new events reach the hook
   int stop = 0;  // the signal that asked the run to stop

@@ -7,8 +7,13 @@
 #   bash scripts/campaign.sh commit               regenerate docs/results.md and its figures, commit the records (safe
 #                                                 while the campaign runs: what lands meanwhile waits for the next)
 #   bash scripts/campaign.sh stop                 stop it (its runs write checkpoints; start resumes them)
+#   bash scripts/campaign.sh carry                after stop: commit the checkpoints of the runs still in flight
+#                                                 (campaign/checkpoints/), so that start on another machine
+#                                                 resumes them instead of starting over
 # Runs and checkpoints live in $CAMPAIGN (default /work/campaign, outside the work tree); every completed run's
-# record goes straight into the repository's results/, which is what survives: commit it as it grows.
+# record goes straight into the repository's results/, which is what survives: commit it as it grows. A run
+# longer than a machine's lease (a W = 10 d 3D pile, an L = 100 d 2D one) goes on across machines through its
+# carried checkpoint; its record names every build that stepped it (provenance.segments).
 # The order: fig4_5's validation points (R = 0, 5, 10), the thesis's protocol (protocol_check), the rest of
 # fig4_5, then the other §4.2 figures (STUDIES overrides the list after the first two; an entry
 # study:key=v1,v2 runs only those points first, e.g. STUDIES="fig4_5 fig4_6_9:contact.normal=hertz,linear fig4_6_9";
@@ -33,6 +38,7 @@ start() {
   local c
   c=$(git -C "$repo" rev-parse --short HEAD)
   mkdir -p "$camp/bin" "$camp/out"
+  restore_carried
   cp "$build/magpile" "$camp/bin/magpile-$c"
   rm -rf "$camp/studies-$c" && cp -r "$repo/studies" "$camp/studies-$c"
   local rest=${STUDIES:-"fig4_5 mu0_angle fig4_6_9 fig4_15_16 fig4_18_21 horizontal_field:container.width=2.4e-3 dip3d:container.width=2.4e-3 horizontal_field dip3d"}
@@ -129,6 +135,44 @@ commit() {
   git -C "$repo" commit -q -m "results: campaign records so far; docs/results.md and its figure regenerated" && echo committed
 }
 
+carried=$repo/campaign/checkpoints
+
+# The carried checkpoints into the campaign's folders, where the study runner finds and resumes them; one
+# already there (this machine's own, as new or newer) is kept.
+restore_carried() {
+  local f rel n=0
+  [ -d "$carried" ] || return 0
+  while IFS= read -r -d '' f; do
+    rel=${f#"$carried"/}
+    [ -e "$camp/out/$rel" ] && continue
+    mkdir -p "$(dirname "$camp/out/$rel")" && cp "$f" "$camp/out/$rel" && n=$((n + 1))
+  done < <(find "$carried" -name '*.h5.ckpt.h5' -print0)
+  [ "$n" -eq 0 ] || echo "resuming $n carried checkpoint(s) from campaign/checkpoints"
+}
+
+# The checkpoints of the runs not yet in the ledger into campaign/checkpoints/<study>/, committed; a carried
+# one whose run has since made its record is removed. Only while nothing runs: a stopped run's checkpoint is its
+# last state, a running one's may be minutes old (and is rewritten as it is copied).
+carry() {
+  if pgrep -f "$camp/bin/" > /dev/null; then echo "the campaign is running: bash $0 stop first" >&2; exit 2; fi
+  local f s id n=0
+  while IFS= read -r -d '' f; do
+    s=$(basename "$(dirname "$f")"); id=$(basename "$f" .h5.ckpt.h5)
+    [ -e "$repo/results/$s/$id.json" ] || [ -e "$camp/out/$s/$id.h5" ] && continue
+    mkdir -p "$carried/$s" && cp "$f" "$carried/$s/" && n=$((n + 1))
+  done < <(find "$camp/out" -name '*.h5.ckpt.h5' -print0 2>/dev/null)
+  if [ -d "$carried" ]; then
+    while IFS= read -r -d '' f; do
+      s=$(basename "$(dirname "$f")"); id=$(basename "$f" .h5.ckpt.h5)
+      [ -e "$repo/results/$s/$id.json" ] && { git -C "$repo" rm -q --cached --ignore-unmatch "${f#"$repo"/}"; rm -f "$f"; }
+    done < <(find "$carried" -name '*.h5.ckpt.h5' -print0)
+    git -C "$repo" add -A campaign/checkpoints
+  fi
+  echo "$n checkpoint(s) of runs in flight carried"
+  if git -C "$repo" diff --cached --quiet; then echo "nothing new"; return; fi
+  git -C "$repo" commit -q -m "campaign: checkpoints of the runs in flight, carried to the next machine" && echo committed
+}
+
 stop() {
   pkill -f "$camp/run(-[0-9]+)?[.]sh" || true
   pkill -TERM -f "$camp/bin/.* study run" || true
@@ -140,5 +184,6 @@ case $cmd in
   status) status ;;
   commit) commit ;;
   stop) stop ;;
-  *) echo "usage: bash $0 start [build-dir] | status | commit | stop" >&2; exit 2 ;;
+  carry) carry ;;
+  *) echo "usage: bash $0 start [build-dir] | status | commit | stop | carry" >&2; exit 2 ;;
 esac

@@ -170,6 +170,9 @@ nlohmann::json make_record(const StudySpec& spec, const RunPoint& run, const std
   for (const char* k : {"git_commit", "build_type", "build_flags", "compiler", "vector_isa", "simd_target", "command_line", "cpu_model", "magpile_version", "created_utc"})
     prov[k] = r.has_attr("/", k) ? nlohmann::json(r.attr_string("/", k)) : nlohmann::json(nullptr);
   prov["git_dirty"] = r.has_attr("/", "git_dirty") ? nlohmann::json(r.attr_int("/", "git_dirty") != 0) : nlohmann::json(nullptr);
+  // Which builds stepped the run, when it was resumed from a checkpoint (particles/dem_io.hpp RunCost): the
+  // commit above is the one that finished it.
+  if (r.has_attr("/summary", "segments")) prov["segments"] = nlohmann::json::parse(r.attr_string("/summary", "segments"));
   rec["provenance"] = prov;
   rec["parameters"] = parameter_values(nlohmann::json::parse(r.attr_string("/parameters", "json")));
   rec.update(r.attr_string("/", "kind") == "dem.bed" ? coupling::summarize_dem_bed(run_file) : coupling::summarize_dem_run(run_file));

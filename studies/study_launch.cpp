@@ -190,7 +190,10 @@ class StudyLaunch {
     for (const auto& r : runs_) {
       if (r.base_id.empty() || !selected(opts_, r)) continue;
       bases_selected.insert(r.base_id);
-      if (!(use_ledger_ && ledger_->find(spec_.name, r.id)) && !fs::exists(dir_ / (r.id + ".h5"))) bases_needed.insert(r.base_id);
+      // A point with a checkpoint continues from it, without its base pile's file (a checkpoint carried to
+      // another machine: scripts/campaign.sh carry).
+      if (!(use_ledger_ && ledger_->find(spec_.name, r.id)) && !fs::exists(dir_ / (r.id + ".h5")) && !resumable_checkpoint(spec_, r, dir_))
+        bases_needed.insert(r.base_id);
     }
     // Piles others start from run first; with MPI, base piles and points are dealt out to the ranks in turn
     // and the study's own initial pile is grown on rank 0.
@@ -325,7 +328,7 @@ class StudyLaunch {
   std::vector<std::size_t> ready_points() {
     std::vector<std::size_t> ready;
     for (auto i : todo_) {
-      if (!runs_[i].base_id.empty() && !fs::exists(dir_ / (runs_[i].base_id + ".h5"))) {
+      if (!runs_[i].base_id.empty() && !fs::exists(dir_ / (runs_[i].base_id + ".h5")) && !resumable_checkpoint(spec_, runs_[i], dir_)) {
         failed_.push_back(runs_[i].id + " (not started: its base pile " + runs_[i].base_id + " was not made)");
         continue;
       }

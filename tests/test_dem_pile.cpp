@@ -132,6 +132,16 @@ TEST_CASE("checkpoint and resume give a bit-identical trajectory", "[dem]") {
     CHECK(same);
   }
   CHECK(ra.ints("/final/id") == rb.ints("/final/id"));
+  // The resumed run's file names both processes that stepped it, back to back; the whole run one.
+  const auto whole = nlohmann::json::parse(ra.attr_string("/summary", "segments"));
+  const auto parts = nlohmann::json::parse(rb.attr_string("/summary", "segments"));
+  REQUIRE(whole.size() == 1);
+  REQUIRE(parts.size() == 2);
+  CHECK(parts[0]["from_step"] == 0);
+  CHECK(parts[0]["to_step"] == 3000);
+  CHECK(parts[1]["from_step"] == 3000);
+  CHECK(parts[1]["to_step"] == whole[0]["to_step"]);
+  CHECK(parts[1]["git_commit"] == whole[0]["git_commit"]);
   for (const auto& f : {a.output, a.checkpoint, b.output, b.checkpoint}) std::remove(f.c_str());
 }
 

@@ -389,3 +389,48 @@ TEST_CASE("study resume: a run killed with its study continues from its checkpoi
   CHECK(r.attr_int("/summary", "steps") == 300000);
   fs::remove_all(dir);
 }
+
+TEST_CASE("study resume: a continued point's checkpoint resumes without its base pile's file", "[study]") {
+  // A checkpoint carried to another machine (scripts/campaign.sh carry) comes without the base pile it
+  // was continued from: the base is in the ledger, so the point resumes and the base is not grown again.
+  const fs::path dir = scratch();
+  const fs::path f = dir / "c.toml";
+  std::ofstream(f) << "[study]\nname = \"c\"\ncommand = [\"dem\", \"run\"]\nrealisations = 1\n"
+                   << "[base]\nset = { \"magnet.R\" = 0, \"time.duration\" = 0.3 }\n"
+                   << "[set]\n\"container.length\" = 10e-3\n\"time.duration\" = 1.5\n\"insert.interval\" = 1000\n"
+                   << "\"checkpoint.every\" = 20000\n\"observables.wait_for_outflow\" = false\n[sweep]\n\"magnet.R\" = [2]\n";
+  const fs::path out = dir / "out", ledger = dir / "ledger", ckpt = out / "c" / "magnet.R_2.r0.h5.ckpt.h5";
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    ::setsid();
+    const std::string bin = MAGPILE_BINARY;
+    ::execl(bin.c_str(), bin.c_str(), "study", "run", f.c_str(), "--no-plot", "--out", out.c_str(), "--ledger", ledger.c_str(),
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  for (int i = 0; i < 12000 && !fs::exists(ckpt); ++i) ::usleep(10000);
+  ::kill(-pid, SIGKILL);
+  int st = 0;
+  ::waitpid(pid, &st, 0);
+  REQUIRE(fs::exists(ckpt));
+  REQUIRE(fs::exists(ledger / "c" / "base.r0.json"));
+  REQUIRE_FALSE(fs::exists(out / "c" / "magnet.R_2.r0.h5"));
+  // The other machine: the checkpoint alone.
+  for (const auto& e : fs::directory_iterator(out / "c"))
+    if (e.path() != ckpt) fs::remove_all(e.path());
+  const std::string json = (dir / "second.json").string();
+  REQUIRE(std::system((std::string(MAGPILE_BINARY) + " study run '" + f.string() + "' --no-plot --json --out '" + out.string() +
+                       "' --ledger '" + ledger.string() + "' > '" + json + "' 2>/dev/null").c_str()) == 0);
+  std::ifstream in(json);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  CHECK_THAT(ss.str(), Catch::Contains("\"resumed\":[\"magnet.R_2.r0\"]"));
+  CHECK_FALSE(fs::exists(out / "c" / "base.r0.h5"));
+  // Its record names both processes that stepped it.
+  std::ifstream rec_in(ledger / "c" / "magnet.R_2.r0.json");
+  const auto rec = nlohmann::json::parse(rec_in);
+  REQUIRE(rec["provenance"]["segments"].size() == 2);
+  CHECK(rec["provenance"]["segments"][1]["from_step"] == rec["provenance"]["segments"][0]["to_step"]);
+  fs::remove_all(dir);
+}
