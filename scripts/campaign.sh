@@ -8,8 +8,10 @@
 #                                                 while the campaign runs: what lands meanwhile waits for the next)
 #   bash scripts/campaign.sh stop                 stop it (its runs write checkpoints; start resumes them)
 #   bash scripts/campaign.sh carry                after stop: commit the checkpoints of the runs still in flight
-#                                                 (campaign/checkpoints/), so that start on another machine
-#                                                 resumes them instead of starting over
+#                                                 (campaign/checkpoints/) and the final configurations of the base
+#                                                 piles that points still to run continue (campaign/bases/), so
+#                                                 that start on another machine resumes them instead of starting
+#                                                 over
 # Runs and checkpoints live in $CAMPAIGN (default /work/campaign, outside the work tree); every completed run's
 # record goes straight into the repository's results/, which is what survives: commit it as it grows. A run
 # longer than a machine's lease (a W = 10 d 3D pile, an L = 100 d 2D one) goes on across machines through its
@@ -136,6 +138,7 @@ commit() {
 }
 
 carried=$repo/campaign/checkpoints
+bases=$repo/campaign/bases
 
 # The carried checkpoints into the campaign's folders, where the study runner finds and resumes them; one
 # already there (this machine's own, as new or newer) is kept.
@@ -143,29 +146,90 @@ restore_carried() {
   local f rel n=0
   [ -d "$carried" ] || return 0
   while IFS= read -r -d '' f; do
-    rel=${f#"$carried"/}
+    rel=${f#"$carried"/}; rel=${rel%.xz}
+    [ -e "$camp/out/$rel" ] && continue
+    mkdir -p "$(dirname "$camp/out/$rel")" && xz -dc "$f" > "$camp/out/$rel.tmp" && mv "$camp/out/$rel.tmp" "$camp/out/$rel" && n=$((n + 1))
+  done < <(find "$carried" -name '*.h5.ckpt.h5.xz' -print0)
+  [ "$n" -eq 0 ] || echo "resuming $n carried checkpoint(s) from campaign/checkpoints"
+  n=0
+  [ -d "$bases" ] || return 0
+  while IFS= read -r -d '' f; do
+    rel=${f#"$bases"/}
     [ -e "$camp/out/$rel" ] && continue
     mkdir -p "$(dirname "$camp/out/$rel")" && cp "$f" "$camp/out/$rel" && n=$((n + 1))
-  done < <(find "$carried" -name '*.h5.ckpt.h5' -print0)
-  [ "$n" -eq 0 ] || echo "resuming $n carried checkpoint(s) from campaign/checkpoints"
+  done < <(find "$bases" -name '*.h5' -print0)
+  [ "$n" -eq 0 ] || echo "continuing from $n carried base pile(s) from campaign/bases"
 }
 
-# The checkpoints of the runs not yet in the ledger into campaign/checkpoints/<study>/, committed; a carried
-# one whose run has since made its record is removed. Only while nothing runs: a stopped run's checkpoint is its
-# last state, a running one's may be minutes old (and is rewritten as it is copied).
+# The base piles of study $1 that a point still to run continues (its plan, against the repository's ledger).
+bases_wanted() {
+  "$repo/build/magpile" study run "$repo/studies/$1.toml" --plan --out "$camp/out" --ledger "$repo/results" --json 2> /dev/null |
+    /usr/bin/python3 -c '
+import json, sys
+plan = json.load(sys.stdin)
+print("\n".join(sorted({r["base_run"] for r in plan["runs"] if "base_run" in r and r["status"] == "to run"})))'
+}
+
+# A base pile's final configuration, its parameters and provenance (all that a point continuing it reads:
+# dem run --initial takes /final), ~1 % of its run file.
+strip_base() {
+  /usr/bin/python3 - "$1" "$2" <<'PY'
+import sys, h5py
+src, dst = sys.argv[1:3]
+with h5py.File(src, "r") as a, h5py.File(dst + ".tmp", "w") as b:
+    for k, v in a.attrs.items():
+        b.attrs[k] = v
+    b.attrs["carried"] = "the base pile's /final and /parameters only (scripts/campaign.sh carry); its record is in the ledger"
+    for g in ("parameters", "final"):
+        a.copy(g, b)
+import os
+os.replace(dst + ".tmp", dst)
+PY
+}
+
+# The CPU seconds a checkpoint's run has cost so far (its /state@cpu_s).
+checkpoint_cpu_s() {
+  /usr/bin/python3 -c 'import sys, h5py; print(int(h5py.File(sys.argv[1], "r")["/state"].attrs.get("cpu_s", 0)))' "$1"
+}
+
+# The checkpoints of the runs not yet in the ledger into campaign/checkpoints/<study>/ (xz: the observer's
+# series are most of a checkpoint and grow with the run, ~1 MB per 10 s of a 2D pile), committed; a carried
+# one whose run has since made its record is removed. Only runs that have cost CARRY_MIN_CPU_S (default
+# 1800 s) are carried: a shorter one is cheaper to run again than to keep in the history. Only while nothing
+# runs: a stopped run's checkpoint is its last state, a running one's may be minutes old.
 carry() {
   if pgrep -f "$camp/bin/" > /dev/null; then echo "the campaign is running: bash $0 stop first" >&2; exit 2; fi
-  local f s id n=0
+  local f s id n=0 cpu
   while IFS= read -r -d '' f; do
     s=$(basename "$(dirname "$f")"); id=$(basename "$f" .h5.ckpt.h5)
     [ -e "$repo/results/$s/$id.json" ] || [ -e "$camp/out/$s/$id.h5" ] && continue
-    mkdir -p "$carried/$s" && cp "$f" "$carried/$s/" && n=$((n + 1))
+    cpu=$(checkpoint_cpu_s "$f")
+    if [ "$cpu" -lt "${CARRY_MIN_CPU_S:-1800}" ]; then echo "not carried ($cpu s of CPU so far): $s/$id"; continue; fi
+    mkdir -p "$carried/$s" && xz -6 -T1 -c "$f" > "$carried/$s/$id.h5.ckpt.h5.xz" && n=$((n + 1))
+    echo "carried ($cpu s of CPU so far, $(du -k "$carried/$s/$id.h5.ckpt.h5.xz" | cut -f1) KiB): $s/$id"
   done < <(find "$camp/out" -name '*.h5.ckpt.h5' -print0 2>/dev/null)
+  # The base piles that points still to run continue; carried ones no point needs any more go.
+  local want nb=0
+  for s in $( (ls "$camp/out" "$bases" 2> /dev/null || true) | grep -v ':$' | sort -u); do
+    [ -f "$repo/studies/$s.toml" ] || continue
+    want=$(bases_wanted "$s")
+    for f in "$bases/$s"/*.h5; do
+      [ -f "$f" ] || continue
+      id=$(basename "$f" .h5)
+      grep -qxF "$id" <<< "$want" || { git -C "$repo" rm -q --cached --ignore-unmatch "${f#"$repo"/}"; rm -f "$f"; }
+    done
+    for id in $want; do
+      [ -f "$camp/out/$s/$id.h5" ] && [ -f "$repo/results/$s/$id.json" ] && [ ! -f "$bases/$s/$id.h5" ] || continue
+      mkdir -p "$bases/$s" && strip_base "$camp/out/$s/$id.h5" "$bases/$s/$id.h5" && nb=$((nb + 1))
+    done
+  done
+  [ -d "$bases" ] && git -C "$repo" add -A campaign/bases
+  echo "$nb base pile(s) carried"
   if [ -d "$carried" ]; then
     while IFS= read -r -d '' f; do
-      s=$(basename "$(dirname "$f")"); id=$(basename "$f" .h5.ckpt.h5)
+      s=$(basename "$(dirname "$f")"); id=$(basename "$f" .h5.ckpt.h5.xz)
       [ -e "$repo/results/$s/$id.json" ] && { git -C "$repo" rm -q --cached --ignore-unmatch "${f#"$repo"/}"; rm -f "$f"; }
-    done < <(find "$carried" -name '*.h5.ckpt.h5' -print0)
+    done < <(find "$carried" -name '*.h5.ckpt.h5.xz' -print0)
     git -C "$repo" add -A campaign/checkpoints
   fi
   echo "$n checkpoint(s) of runs in flight carried"

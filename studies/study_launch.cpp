@@ -304,6 +304,7 @@ class StudyLaunch {
     for (const auto& r : runs_) {
       const auto it = decided_.find(r.id);
       nlohmann::json row{{"run", r.id}, {"base", r.is_base}, {"status", it == decided_.end() ? "not selected (--only)" : it->second}};
+      if (!r.base_id.empty()) row["base_run"] = r.base_id;  // the pile it continues (scripts/campaign.sh carry)
       if (it != decided_.end() && it->second == kToRun) {
         ++pending;
         const bool continued = !base_of(r).first.empty();
