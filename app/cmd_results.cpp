@@ -9,6 +9,8 @@
 //   plot <study> -o fig.png          the ensemble figure of a study
 //   predict <study>                  the continuum calibrated at R = 0 predicting alpha_r, lambda and the failure
 //                                    depth at every R of the study's sweep, with verdicts and the ablation
+//   avalanches <study>               the fed continuum column's stick-slip cycles against the DEM's avalanches
+//                                    (rate, drop, duration, share of the feed), with verdicts
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
@@ -19,6 +21,7 @@
 #include "app/command.hpp"
 #include "core/errors.hpp"
 #include "studies/ensemble_table.hpp"
+#include "studies/fed_avalanche_inputs.hpp"
 #include "studies/prediction_inputs.hpp"
 #include "studies/results_report.hpp"
 #include "studies/study_runner.hpp"
@@ -35,6 +38,7 @@ struct Opts {
   std::vector<std::string> observables;
   bool json = false, check = false, fast = false;
   coupling::PredictOptions predict;
+  coupling::FedOptions fed;
 };
 
 studies::RunnerOptions runner_options(const Opts& o) {
@@ -47,6 +51,9 @@ studies::RunnerOptions runner_options(const Opts& o) {
     for (const auto& [k, v] : kv) texts.push_back(k + "=" + v);
     return Params::resolve(full_schema(), preset, std::nullopt, texts).to_json();
   };
+  // The continuum keys' defaults (the fed column of the results document's avalanche comparison).
+  static const Params defaults = Params::resolve(full_schema(), std::nullopt, std::nullopt, {});
+  r.base = &defaults;
   return r;
 }
 
@@ -196,6 +203,18 @@ void predict(const Opts& o) {
   if (!o.figure.empty()) std::cout << "\nwrote " << o.figure << "\n";
 }
 
+void avalanches(const Opts& o) {
+  need_ledger(o.ledger);
+  const auto spec = named_study(o, o.study);
+  const auto ro = runner_options(o);
+  const auto recs = studies::current_records(spec, ro);
+  if (recs.empty()) throw InputError("results avalanches: the ledger '" + o.ledger + "' has no records of study " + spec.name);
+  const auto rep = studies::fed_avalanche_study(spec, recs, *ro.base, o.fed);
+  if (o.json) return print_json(rep);
+  std::cout << "# " << spec.name << ": the fed continuum column against the DEM's avalanches\n"
+            << coupling::fed_avalanche_markdown(rep);
+}
+
 const RegisterCommand reg("results", [](CLI::App& root) {
   auto o = std::make_shared<Opts>();
   auto* cmd = root.add_subcommand("results", "tables, figures, checks and docs from the results ledger (results/)");
@@ -255,6 +274,14 @@ const RegisterCommand reg("results", [](CLI::App& root) {
   pr->add_option("--figure", o->figure, "also draw the prediction against the DEM into this PNG (refused if it exists)");
   common(pr);
   pr->callback([o] { predict(*o); });
+  auto* av = cmd->add_subcommand("avalanches", "the fed continuum column's stick-slip cycles against the DEM's avalanches");
+  av->add_option("study", o->study, "study name or file (2D piles whose records carry avalanche statistics)")->required();
+  av->add_option("--t-end", o->fed.t_end, "seconds of feeding per column run [s]")->capture_default_str()->check(CLI::Range(0.1, 1000.0));
+  av->add_option("--t-skip", o->fed.t_skip, "seconds left out of the rates at the start [s]")->capture_default_str()->check(CLI::Range(0.0, 1000.0));
+  av->add_option("--cells", o->fed.cells, "cells of the column")->capture_default_str()->check(CLI::Range(20, 20000));
+  av->add_option("--tolerance", o->fed.tolerance, "relative band of the rate and drop verdicts")->capture_default_str()->check(CLI::Range(0.01, 10.0));
+  common(av);
+  av->callback([o] { avalanches(*o); });
 });
 
 }  // namespace

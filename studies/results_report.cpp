@@ -1,5 +1,6 @@
 #include "studies/results_report.hpp"
 #include "studies/definition_report.hpp"
+#include "studies/fed_avalanche_inputs.hpp"
 #include "studies/prediction_inputs.hpp"
 
 #include <cmath>
@@ -270,6 +271,12 @@ std::string results_document(const std::string& tmpl, const std::string& ledger_
       if (!b.empty()) zero = current_records(study_named(studies_dir, b), opts);
       if (recs.empty()) out << "*No records of `" << a << "` in the ledger yet.*\n";
       else out << prediction_report_markdown(prediction_report(spec, recs, coupling::PredictOptions{}, zero.empty() ? "" : b, zero));
+    } else if (what == "avalanches") {
+      const auto spec = study_named(studies_dir, a);
+      const auto recs = current_records(spec, opts);
+      if (!opts.base) out << "*No continuum parameters given: the avalanche comparison is drawn by magpile results docs.*\n";
+      else if (recs.empty()) out << "*No records of `" << a << "` in the ledger yet.*\n";
+      else out << coupling::fed_avalanche_markdown(fed_avalanche_study(spec, recs, *opts.base));
     } else if (what == "definition") {
       const auto c = study_named(studies_dir, a), p = study_named(studies_dir, b);
       const auto prec = current_records(p, opts);
@@ -294,7 +301,7 @@ std::string results_document(const std::string& tmpl, const std::string& ledger_
       }
       out << figure_index_markdown(figure_index(tables));
     } else {
-      throw InputError("results document template: unknown directive '" + line + "' (valid: @@study NAME@@, @@protocol CONTINUED GROWN@@, @@predict NAME [ZERO_FIELD_STUDY]@@, @@definition CAMPAIGN PAIRED@@, @@ledger@@, @@figures STUDY ...@@, @@figure STUDY PATH@@)");
+      throw InputError("results document template: unknown directive '" + line + "' (valid: @@study NAME@@, @@protocol CONTINUED GROWN@@, @@predict NAME [ZERO_FIELD_STUDY]@@, @@avalanches NAME@@, @@definition CAMPAIGN PAIRED@@, @@ledger@@, @@figures STUDY ...@@, @@figure STUDY PATH@@)");
     }
   }
   return out.str();

@@ -66,4 +66,23 @@ before=$(md5sum report.json pred.png)
 "$bin" results predict fig4_5 "${led[@]}" --figure pred.png > /dev/null 2> err.txt; rc=$?
 [ "$rc" -eq 2 ] && grep -q "exists" err.txt || fail "--figure onto an existing file: rc=$rc $(cat err.txt)"
 [ "$before" = "$(md5sum report.json pred.png)" ] || fail "an existing output was changed"
-echo "results predict: report, JSON, figure and refusals as specified"
+
+# `results avalanches`: the fed column against the DEM's avalanches, per box length of fig4_15_16.
+"$bin" results avalanches fig4_15_16 "${led[@]}" --json > aval.json 2> err.txt || fail "avalanches: $(cat err.txt)"
+"$py" - aval.json <<'PY' || fail "avalanche report content"
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["study"] == "fig4_15_16" and r["groups"], r
+for g in r["groups"]:
+    if "error" in g:
+        continue
+    assert 0 < g["mu_s"] < g["mu_start"], g
+    for row in g["rows"]:
+        assert row["rate_verdict"] in ("agrees", "differs", "inconclusive", "no data"), row
+        assert row["feed_rate_m_s"] > 0 and row["column"]["cycles"] >= 0, row
+PY
+"$bin" results avalanches fig4_5 "${led[@]}" > /dev/null 2> err.txt; rc=$?
+[ "$rc" -eq 2 ] && grep -q "no record of study fig4_5 has avalanche statistics" err.txt || fail "avalanches without statistics: rc=$rc $(cat err.txt)"
+"$bin" results avalanches fig4_15_16 "${led[@]}" --t-end 1 --t-skip 2 > /dev/null 2> err.txt; rc=$?
+[ "$rc" -eq 2 ] && grep -q "t_end must exceed t_skip" err.txt || fail "--t-skip past --t-end: rc=$rc $(cat err.txt)"
+echo "results predict and avalanches: report, JSON, figure and refusals as specified"
