@@ -74,10 +74,56 @@ StepArrays arrays(Grains& g) {
                     g.fy.data(), g.torque.data(), g.inv_mass.data(), g.inv_inertia.data(), g.fixed.data()};
 }
 
+namespace hn = hwy::HWY_NAMESPACE;
+
+// The kick (and drift) of N grains at once, written against Highway: GCC's vectoriser keeps the select on
+// the fixed flag scalar and branchy where the target lacks cheap masked stores (AVX2, SSE4: the kicks were
+// ~14 % of an AVX2 contacts-only step). A fixed grain keeps its old values by a blend on the mask of its flag;
+// the arithmetic is the scalar kick's (one fused multiply-add where the target has FMA, as GCC contracts the
+// scalar expression), so the vector lanes and the scalar tail agree bit for bit.
+template <bool Drift>
+int kick_lanes(const StepArrays& a, std::size_t n, double h, double dt) {
+  const hn::ScalableTag<double> d;
+  const hn::Rebind<std::int32_t, decltype(d)> di;
+  const hn::Rebind<std::uint8_t, decltype(d)> d8;
+  const std::size_t N = hn::Lanes(d);
+  const auto vh = hn::Set(d, h), vdt = hn::Set(d, dt), zero = hn::Zero(d);
+  auto bad = hn::FirstN(d, 0);
+  std::size_t i = 0;
+  for (; i + N <= n; i += N) {
+    const auto flag = hn::PromoteTo(d, hn::PromoteTo(di, hn::LoadU(d8, a.fixed + i)));
+    const auto mobile = hn::Eq(flag, zero);
+    const auto vx0 = hn::LoadU(d, a.vx + i), vy0 = hn::LoadU(d, a.vy + i), w0 = hn::LoadU(d, a.w + i);
+    const auto im = hn::LoadU(d, a.im + i);
+    const auto vx = hn::MulAdd(hn::Mul(vh, hn::LoadU(d, a.fx + i)), im, vx0);
+    const auto vy = hn::MulAdd(hn::Mul(vh, hn::LoadU(d, a.fy + i)), im, vy0);
+    const auto w = hn::MulAdd(hn::Mul(vh, hn::LoadU(d, a.tq + i)), hn::LoadU(d, a.ii + i), w0);
+    hn::StoreU(hn::IfThenElse(mobile, vx, vx0), d, a.vx + i);
+    hn::StoreU(hn::IfThenElse(mobile, vy, vy0), d, a.vy + i);
+    hn::StoreU(hn::IfThenElse(mobile, w, w0), d, a.w + i);
+    const auto x0 = hn::LoadU(d, a.x + i), y0 = hn::LoadU(d, a.y + i);
+    if constexpr (Drift) {
+      const auto p0 = hn::LoadU(d, a.phi + i);
+      hn::StoreU(hn::IfThenElse(mobile, hn::MulAdd(vdt, vx, x0), x0), d, a.x + i);
+      hn::StoreU(hn::IfThenElse(mobile, hn::MulAdd(vdt, vy, y0), y0), d, a.y + i);
+      hn::StoreU(hn::IfThenElse(mobile, hn::MulAdd(vdt, w, p0), p0), d, a.phi + i);
+    } else {
+      // Non-finite: x + y + vx + vy + w is NaN or infinite exactly when one of them is (or they overflow).
+      const auto s = hn::Add(hn::Add(hn::Add(hn::Add(x0, y0), vx), vy), w);
+      bad = hn::Or(bad, hn::And(mobile, hn::Not(hn::IsFinite(s))));
+    }
+  }
+  int nonfinite = hn::AllFalse(d, bad) ? 0 : 1;
+  for (; i < n; ++i) {
+    if constexpr (Drift) kick_drift(a, i, h, dt);
+    else nonfinite |= kick(a, i, h);
+  }
+  return nonfinite;
+}
+
 // Plain pointers: through the vectors, every store makes GCC reload the arrays' addresses (a
-// grain's `fixed` flag is a char, which may alias anything), and the loops run scalar. A fixed
-// grain keeps its old values by a select on a 64-bit flag: with `continue` GCC uses masked stores,
-// with a select on the char flag it keeps the loop scalar (both slower).
+// grain's `fixed` flag is a char, which may alias anything). Above kParallelGrains on several threads,
+// the threads share the grains in the plain `omp simd` loop (one grain's update: kick, kick_drift).
 void HalfKickAndDrift(Grains& g, double h, double dt) {
   const std::size_t n = g.size();
   const StepArrays a = arrays(g);
@@ -87,8 +133,7 @@ void HalfKickAndDrift(Grains& g, double h, double dt) {
 #pragma omp parallel for simd num_threads(threads()) schedule(static)
     for (std::size_t i = 0; i < n; ++i) kick_drift(a, i, h, dt);
   } else {
-#pragma omp simd
-    for (std::size_t i = 0; i < n; ++i) kick_drift(a, i, h, dt);
+    kick_lanes<true>(a, n, h, dt);
   }
   if (g.dim == 3) kick_drift_z(g, h, dt);
 }
@@ -101,8 +146,7 @@ bool HalfKick(Grains& g, double h) {
 #pragma omp parallel for simd num_threads(threads()) schedule(static) reduction(| : nonfinite)
     for (std::size_t i = 0; i < m; ++i) nonfinite |= kick(a, i, h);
   } else {
-#pragma omp simd reduction(| : nonfinite)
-    for (std::size_t i = 0; i < m; ++i) nonfinite |= kick(a, i, h);
+    nonfinite = kick_lanes<false>(a, m, h, 0.0);
   }
   bool bad = nonfinite != 0;
   if (g.dim == 3) bad |= kick_z(g, h);

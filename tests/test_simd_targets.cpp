@@ -2,7 +2,8 @@
 // this CPU runs (core/simd.hpp), each against the reference pair kernel (dipole::pair_force weighted by
 // dipole::near_weight, summed over all pairs inside the cutoff): the whole sum and both parts of the
 // multiple-time-stepping split, 2D and 3D, to 1e-12 of each grain's force scale; and each target
-// deterministic (the same bits twice, and at 1 and 2 threads).
+// deterministic (the same bits twice, and at 1 and 2 threads). The integrator's kick and drift on every target
+// against the scalar update (fixed grains unmoved, a mobile grain's non-finite state flagged).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -14,6 +15,8 @@
 #include "core/simd.hpp"
 #include "particles/dipole_kernel.hpp"
 #include "particles/dipole_sum.hpp"
+#include "particles/grains.hpp"
+#include "particles/integrator.hpp"
 #include "particles/neighbour_list.hpp"
 #include "particles/threads.hpp"
 #include "test_dem_util.hpp"
@@ -129,4 +132,51 @@ TEST_CASE("MAGPILE_SIMD names a target this CPU runs, or the error lists those i
   CHECK(simd::target() == targets.back());
   simd::restrict_to("");
   CHECK(simd::target() == targets.front());
+}
+
+TEST_CASE("every SIMD target's kick and drift equal the scalar update, fixed grains unmoved (1e-15)", "[simd]") {
+  // 37 grains: whole vectors and a tail on every target; every fifth grain fixed (stuck to the base).
+  Restore restore;
+  Grains g0;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int k = 0; k < 37; ++k) {
+    g0.add(k, 0.01 + 1e-3 * u(rng), 0.02 + 1e-3 * u(rng), 0.0, d, 7500, 0.0);
+    const auto i = g0.size() - 1;
+    g0.vx[i] = 0.1 * u(rng); g0.vy[i] = 0.1 * u(rng); g0.w[i] = 10 * u(rng);
+    g0.fx[i] = 1e-5 * u(rng); g0.fy[i] = 1e-5 * u(rng); g0.torque[i] = 1e-9 * u(rng);
+    g0.fixed[i] = k % 5 == 0 ? 1 : 0;
+  }
+  const double h = 2.5e-6, dt = 5e-6;
+  auto close = [](double a, double b) { return std::fabs(a - b) <= 1e-15 * std::max(std::fabs(b), 1e-300); };
+  for (const auto& t : simd::available_targets()) {
+    simd::restrict_to(t);
+    INFO("target " << t);
+    Grains g = g0;
+    half_kick_and_drift(g, h, dt);
+    CHECK_FALSE(half_kick(g, h));
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      INFO("grain " << i);
+      if (g0.fixed[i]) {
+        CHECK((g.x[i] == g0.x[i] && g.y[i] == g0.y[i] && g.vx[i] == g0.vx[i] && g.vy[i] == g0.vy[i] && g.w[i] == g0.w[i] &&
+               g.phi[i] == g0.phi[i]));
+        continue;
+      }
+      const double vx = g0.vx[i] + h * g0.fx[i] * g0.inv_mass[i], vy = g0.vy[i] + h * g0.fy[i] * g0.inv_mass[i];
+      const double w = g0.w[i] + h * g0.torque[i] * g0.inv_inertia[i];
+      CHECK(close(g.x[i], g0.x[i] + dt * vx));
+      CHECK(close(g.y[i], g0.y[i] + dt * vy));
+      CHECK(close(g.phi[i], g0.phi[i] + dt * w));
+      CHECK(close(g.vx[i], vx + h * g0.fx[i] * g0.inv_mass[i]));
+      CHECK(close(g.w[i], w + h * g0.torque[i] * g0.inv_inertia[i]));
+    }
+    // A mobile grain's non-finite force is flagged; a fixed grain's is not (it does not move).
+    Grains bad = g0;
+    bad.fx[3] = NAN;
+    CHECK(half_kick(bad, h));
+    Grains held = g0;
+    held.fx[5] = NAN;
+    CHECK_FALSE(half_kick(held, h));
+    CHECK(held.vx[5] == g0.vx[5]);
+  }
 }
