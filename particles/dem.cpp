@@ -66,9 +66,9 @@ void Simulation::step() {
   const double dt = cfg_.dt, h = 0.5 * dt, h_far = 0.5 * double(cfg_.mts_every) * cfg_.dt;
   const bool mts = multiple_time_stepping();
   if (mts && step_ % cfg_.mts_every == 0) far_kick(g_, h_far);  // opening half kick of the outer step
-  half_kick_and_drift(g_, h, dt);
+  const DriftCrossings seen = half_kick_and_drift(g_, h, dt, box_.open_edge ? cfg_.length : HUGE_VAL);
   ++step_;
-  const ContainerChanges c = container_events();
+  const ContainerChanges c = container_events(seen);
   const bool scheduled = (rebuild_every_ > 0 && step_ % rebuild_every_ == 0) || std::exchange(rebuild_requested_, false);
   rebuilt_all_ = c.changed || scheduled;
   // A grain stuck to the base changes its pairs' cached m*: refresh them.

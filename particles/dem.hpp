@@ -26,6 +26,7 @@
 #include "particles/dem_params.hpp"
 #include "particles/force_field.hpp"
 #include "particles/grains.hpp"
+#include "particles/integrator.hpp"
 #include "particles/neighbour_list.hpp"
 
 namespace magpile::dem {
@@ -97,7 +98,7 @@ class Simulation {
  private:
   // The pile procedure (pile_procedure.cpp): what the container did to the grain set this step.
   struct ContainerChanges { bool changed = false, fixed_now = false; };
-  ContainerChanges container_events();
+  ContainerChanges container_events(const DriftCrossings& seen);  // seen: what the drift found (scans if not known)
   void fix_to_base(std::size_t i);  // the adhesive floor takes grain i (RunError if it went through)
   [[noreturn]] void overlap_blow_up() const;
 

@@ -140,7 +140,12 @@ void ForceField::left_wall_2d(Grains& g, double& worst, std::int64_t& worst_id, 
   double* fx = g.fx.data(); double* fy = g.fy.data(); double* tq = g.torque.data(); double* fns = g.fn_sum.data();
   std::int32_t* nc = g.contacts.data();
   auto lambda_eff = [&](double inv_m_sum) { return viscous_lambda_eff(L, inv_m_sum, dt); };
-  for (std::size_t i = 0; i < n; ++i) {
+  // The grains the contact list's build found near the wall (the others have delta < 0 and their springs
+  // at 0), or every grain when the pile has changed since (a force call before any build).
+  const bool listed = wall_grains_ == n;
+  const std::size_t count = listed ? near_left_wall_.size() : n;
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::size_t i = listed ? near_left_wall_[k] : k;
     const double delta = rad[i] - x[i];
     if (delta <= 0 || fixed[i]) {
       g.wall_xi[i] = 0;

@@ -20,7 +20,7 @@ namespace magpile::dem::HWY_NAMESPACE {
 // the loop: as lambdas capturing them, it reloads them per grain and keeps both loops scalar.
 struct StepArrays {
   double *vx, *vy, *w, *x, *y, *phi;
-  const double *fx, *fy, *tq, *im, *ii;
+  const double *fx, *fy, *tq, *im, *ii, *r;
   const std::uint8_t* fixed;
 };
 // Closing half kick (and the opening one's kick); 1 if a mobile grain's state is no longer finite.
@@ -71,7 +71,7 @@ bool kick_z(Grains& g, double h) {
 
 StepArrays arrays(Grains& g) {
   return StepArrays{g.vx.data(), g.vy.data(), g.w.data(), g.x.data(), g.y.data(), g.phi.data(), g.fx.data(),
-                    g.fy.data(), g.torque.data(), g.inv_mass.data(), g.inv_inertia.data(), g.fixed.data()};
+                    g.fy.data(), g.torque.data(), g.inv_mass.data(), g.inv_inertia.data(), g.radius.data(), g.fixed.data()};
 }
 
 namespace hn = hwy::HWY_NAMESPACE;
@@ -81,14 +81,16 @@ namespace hn = hwy::HWY_NAMESPACE;
 // ~14 % of an AVX2 contacts-only step). A fixed grain keeps its old values by a blend on the mask of its flag;
 // the arithmetic is the scalar kick's (one fused multiply-add where the target has FMA, as GCC contracts the
 // scalar expression), so the vector lanes and the scalar tail agree bit for bit.
+// With Drift, the floor and edge crossings after the drift go to `seen` (DriftCrossings).
 template <bool Drift>
-int kick_lanes(const StepArrays& a, std::size_t n, double h, double dt) {
+int kick_lanes(const StepArrays& a, std::size_t n, double h, double dt, double edge = 0, DriftCrossings* seen = nullptr) {
   const hn::ScalableTag<double> d;
   const hn::Rebind<std::int32_t, decltype(d)> di;
   const hn::Rebind<std::uint8_t, decltype(d)> d8;
   const std::size_t N = hn::Lanes(d);
   const auto vh = hn::Set(d, h), vdt = hn::Set(d, dt), zero = hn::Zero(d);
-  auto bad = hn::FirstN(d, 0);
+  auto bad = hn::FirstN(d, 0), floor = bad, past = bad;
+  const auto vedge = hn::Set(d, edge);
   std::size_t i = 0;
   for (; i + N <= n; i += N) {
     const auto flag = hn::PromoteTo(d, hn::PromoteTo(di, hn::LoadU(d8, a.fixed + i)));
@@ -104,9 +106,12 @@ int kick_lanes(const StepArrays& a, std::size_t n, double h, double dt) {
     const auto x0 = hn::LoadU(d, a.x + i), y0 = hn::LoadU(d, a.y + i);
     if constexpr (Drift) {
       const auto p0 = hn::LoadU(d, a.phi + i);
-      hn::StoreU(hn::IfThenElse(mobile, hn::MulAdd(vdt, vx, x0), x0), d, a.x + i);
-      hn::StoreU(hn::IfThenElse(mobile, hn::MulAdd(vdt, vy, y0), y0), d, a.y + i);
+      const auto x1 = hn::IfThenElse(mobile, hn::MulAdd(vdt, vx, x0), x0), y1 = hn::IfThenElse(mobile, hn::MulAdd(vdt, vy, y0), y0);
+      hn::StoreU(x1, d, a.x + i);
+      hn::StoreU(y1, d, a.y + i);
       hn::StoreU(hn::IfThenElse(mobile, hn::MulAdd(vdt, w, p0), p0), d, a.phi + i);
+      floor = hn::Or(floor, hn::And(mobile, hn::Le(hn::Sub(y1, hn::LoadU(d, a.r + i)), zero)));
+      past = hn::Or(past, hn::Gt(x1, vedge));
     } else {
       // Non-finite: x + y + vx + vy + w is NaN or infinite exactly when one of them is (or they overflow).
       const auto s = hn::Add(hn::Add(hn::Add(hn::Add(x0, y0), vx), vy), w);
@@ -114,28 +119,37 @@ int kick_lanes(const StepArrays& a, std::size_t n, double h, double dt) {
     }
   }
   int nonfinite = hn::AllFalse(d, bad) ? 0 : 1;
+  bool at_floor = !hn::AllFalse(d, floor), past_edge = !hn::AllFalse(d, past);
   for (; i < n; ++i) {
-    if constexpr (Drift) kick_drift(a, i, h, dt);
-    else nonfinite |= kick(a, i, h);
+    if constexpr (Drift) {
+      kick_drift(a, i, h, dt);
+      at_floor |= !a.fixed[i] && a.y[i] - a.r[i] <= 0.0;
+      past_edge |= a.x[i] > edge;
+    } else {
+      nonfinite |= kick(a, i, h);
+    }
   }
+  if (seen) *seen = {true, at_floor, past_edge};
   return nonfinite;
 }
 
 // Plain pointers: through the vectors, every store makes GCC reload the arrays' addresses (a
 // grain's `fixed` flag is a char, which may alias anything). Above kParallelGrains on several threads,
 // the threads share the grains in the plain `omp simd` loop (one grain's update: kick, kick_drift).
-void HalfKickAndDrift(Grains& g, double h, double dt) {
+DriftCrossings HalfKickAndDrift(Grains& g, double h, double dt, double edge) {
   const std::size_t n = g.size();
   const StepArrays a = arrays(g);
+  DriftCrossings seen;
   // Not an `if` clause on the parallel loop: even when false it enters the OpenMP runtime at
   // each call (with the closing kick's loop, ~5 % of a one-thread MTS step).
   if (n > kParallelGrains && threads() > 1) {
 #pragma omp parallel for simd num_threads(threads()) schedule(static)
     for (std::size_t i = 0; i < n; ++i) kick_drift(a, i, h, dt);
   } else {
-    kick_lanes<true>(a, n, h, dt);
+    kick_lanes<true>(a, n, h, dt, edge, &seen);
   }
   if (g.dim == 3) kick_drift_z(g, h, dt);
+  return seen;
 }
 
 bool HalfKick(Grains& g, double h) {
@@ -172,7 +186,9 @@ HWY_EXPORT(HalfKickAndDrift);
 HWY_EXPORT(HalfKick);
 HWY_EXPORT(FarKick);
 
-void half_kick_and_drift(Grains& g, double h, double dt) { HWY_DYNAMIC_DISPATCH(HalfKickAndDrift)(g, h, dt); }
+DriftCrossings half_kick_and_drift(Grains& g, double h, double dt, double edge) {
+  return HWY_DYNAMIC_DISPATCH(HalfKickAndDrift)(g, h, dt, edge);
+}
 bool half_kick(Grains& g, double h) { return HWY_DYNAMIC_DISPATCH(HalfKick)(g, h); }
 void far_kick(Grains& g, double h) { HWY_DYNAMIC_DISPATCH(FarKick)(g, h); }
 }  // namespace magpile::dem

@@ -60,13 +60,14 @@ bool Simulation::insert_grain() {
 
 // The container's events after a drift (§2.5.4): grains reaching the base stick to it, grains
 // past the open edge leave, and a due insertion releases a grain.
-Simulation::ContainerChanges Simulation::container_events() {
+Simulation::ContainerChanges Simulation::container_events(const DriftCrossings& seen) {
   ContainerChanges c;
   const std::size_t n = g_.size();
-  // A vectorised test first: grains reach the base rarely, and the loop that sticks them reloads
-  // the arrays after each store (a char flag may alias anything).
-  std::int64_t at_base = 0;
-  if (box_.base) {
+  // A test first, the drift's where it looked (its vector loop sees every new position): grains reach the
+  // base rarely, and the loop that sticks them reloads the arrays after each store (a char flag may alias
+  // anything).
+  std::int64_t at_base = box_.base && seen.known && seen.at_floor ? 1 : 0;
+  if (box_.base && !seen.known) {
     const double *y = g_.y.data(), *r = g_.radius.data();
     const std::uint8_t* fx = g_.fixed.data();
 #pragma omp simd reduction(+ : at_base)
@@ -78,7 +79,7 @@ Simulation::ContainerChanges Simulation::container_events() {
         fix_to_base(i);
         c.fixed_now = true;
       }
-  if (box_.open_edge) {
+  if (box_.open_edge && (!seen.known || seen.past_edge)) {
     std::int64_t out = 0;
     const double L = cfg_.length, *x = g_.x.data();
 #pragma omp simd reduction(+ : out)
