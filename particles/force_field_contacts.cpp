@@ -208,14 +208,14 @@ void ForceField::contact_loop(Grains& g, const Container& box) {
     } else {
       r2 = dx * dx + dy * dy;
     }
-    return r2 < rs * rs && !(fixed[i] & fixed[j]);
+    return (r2 < rs * rs) & !(fixed[i] & fixed[j]);  // & rather than &&: no branch
   };
-  auto keep_spring = [&](std::uint32_t c, bool t) __attribute__((always_inline)) {  // a select, not a branch
+  auto keep_spring = [xi = xi_.data()](std::uint32_t c, bool t) __attribute__((always_inline)) {  // a select, not a branch
     if constexpr (T::has_spring) {
       if constexpr (D3)
-        for (int a = 0; a < 3; ++a) xi_[3 * c + a] = t ? xi_[3 * c + a] : 0.0;
+        for (int a = 0; a < 3; ++a) xi[3 * c + a] = t ? xi[3 * c + a] : 0.0;
       else
-        xi_[c] = t ? xi_[c] : 0.0;
+        xi[c] = t ? xi[c] : 0.0;
     }
   };
   // One listed pair (the threaded pass): false if not touching, else its terms.
@@ -235,14 +235,16 @@ void ForceField::contact_loop(Grains& g, const Container& box) {
     te.entry.resize(clist_.pairs());
     te.row.resize(clist_.pairs());
     // Rows [r0, r1): their touching entries, in list order, from slot `at` on; returns how many.
-    auto select_rows = [&](std::size_t r0, std::size_t r1, std::size_t at) {
+    // (Through plain pointers: stores through the vectors make GCC reload their data pointers per entry.)
+    auto select_rows = [&, start = clist_.start.data(), entry = te.entry.data(), row = te.row.data()](std::size_t r0, std::size_t r1,
+                                                                                                     std::size_t at) {
       std::size_t k = at;
       for (std::size_t i = r0; i < r1; ++i)
-        for (std::uint32_t c = clist_.start[i]; c < clist_.start[i + 1]; ++c) {
+        for (std::uint32_t c = start[i], e = start[i + 1]; c < e; ++c) {
           const bool t = touching(i, c);
           keep_spring(c, t);
-          te.entry[k] = c;
-          te.row[k] = std::uint32_t(i);
+          entry[k] = c;
+          row[k] = std::uint32_t(i);
           k += t ? 1 : 0;
         }
       return k - at;
