@@ -44,29 +44,45 @@ inline __attribute__((always_inline)) void kick_drift(const StepArrays& a, std::
 }
 
 // The third translational and the two extra rotational degrees of freedom of a 3D step (the
-// x-y-about-z part is the 2D update above, shared): opening half kick and drift, then closing
-// half kick (returns true if anything became non-finite). Spheres: I is isotropic, so the
-// Euler equations reduce to dw/dt = torque / I.
-void kick_drift_z(Grains& g, double h, double dt) {
-  for (std::size_t i = 0; i < g.size(); ++i) {
-    if (g.fixed[i]) continue;
-    g.vz[i] += h * g.fz[i] * g.inv_mass[i];
-    g.wx[i] += h * g.tqx[i] * g.inv_inertia[i];
-    g.wy[i] += h * g.tqy[i] * g.inv_inertia[i];
-    g.z[i] += dt * g.vz[i];
+// x-y-about-z part is the 2D update, shared): opening half kick and drift, or the closing half kick
+// (returns 1 if a mobile grain's z state became non-finite). Spheres: I is isotropic, so the Euler
+// equations reduce to dw/dt = torque / I. Vectorised as kick_lanes below (a blend on the fixed flag).
+template <bool Drift>
+int kick_z_lanes(Grains& g, double h, double dt) {
+  namespace hn = hwy::HWY_NAMESPACE;
+  const hn::ScalableTag<double> d;
+  const hn::Rebind<std::int32_t, decltype(d)> di;
+  const hn::Rebind<std::uint8_t, decltype(d)> d8;
+  const std::size_t n = g.size(), N = hn::Lanes(d);
+  double *vz = g.vz.data(), *wx = g.wx.data(), *wy = g.wy.data(), *z = g.z.data();
+  const double *fz = g.fz.data(), *tqx = g.tqx.data(), *tqy = g.tqy.data(), *im = g.inv_mass.data(), *ii = g.inv_inertia.data();
+  const std::uint8_t* fixed = g.fixed.data();
+  const auto vh = hn::Set(d, h), vdt = hn::Set(d, dt), zero = hn::Zero(d);
+  auto bad = hn::FirstN(d, 0);
+  std::size_t i = 0;
+  for (; i + N <= n; i += N) {
+    const auto mobile = hn::Eq(hn::PromoteTo(d, hn::PromoteTo(di, hn::LoadU(d8, fixed + i))), zero);
+    const auto vz0 = hn::LoadU(d, vz + i), wx0 = hn::LoadU(d, wx + i), wy0 = hn::LoadU(d, wy + i), z0 = hn::LoadU(d, z + i);
+    const auto ivi = hn::LoadU(d, ii + i);
+    const auto vz1 = hn::IfThenElse(mobile, hn::MulAdd(hn::Mul(vh, hn::LoadU(d, fz + i)), hn::LoadU(d, im + i), vz0), vz0);
+    const auto wx1 = hn::IfThenElse(mobile, hn::MulAdd(hn::Mul(vh, hn::LoadU(d, tqx + i)), ivi, wx0), wx0);
+    const auto wy1 = hn::IfThenElse(mobile, hn::MulAdd(hn::Mul(vh, hn::LoadU(d, tqy + i)), ivi, wy0), wy0);
+    hn::StoreU(vz1, d, vz + i);
+    hn::StoreU(wx1, d, wx + i);
+    hn::StoreU(wy1, d, wy + i);
+    if constexpr (Drift) hn::StoreU(hn::IfThenElse(mobile, hn::MulAdd(vdt, vz1, z0), z0), d, z + i);
+    else bad = hn::Or(bad, hn::And(mobile, hn::Not(hn::IsFinite(hn::Add(hn::Add(hn::Add(z0, vz1), wx1), wy1)))));
   }
-}
-
-bool kick_z(Grains& g, double h) {
-  bool bad = false;
-  for (std::size_t i = 0; i < g.size(); ++i) {
-    if (g.fixed[i]) continue;
-    g.vz[i] += h * g.fz[i] * g.inv_mass[i];
-    g.wx[i] += h * g.tqx[i] * g.inv_inertia[i];
-    g.wy[i] += h * g.tqy[i] * g.inv_inertia[i];
-    bad |= !std::isfinite(g.z[i] + g.vz[i] + g.wx[i] + g.wy[i]);
+  int nonfinite = hn::AllFalse(d, bad) ? 0 : 1;
+  for (; i < n; ++i) {
+    if (fixed[i]) continue;
+    vz[i] += h * fz[i] * im[i];
+    wx[i] += h * tqx[i] * ii[i];
+    wy[i] += h * tqy[i] * ii[i];
+    if constexpr (Drift) z[i] += dt * vz[i];
+    else nonfinite |= !std::isfinite(z[i] + vz[i] + wx[i] + wy[i]);
   }
-  return bad;
+  return nonfinite;
 }
 
 StepArrays arrays(Grains& g) {
@@ -148,7 +164,7 @@ DriftCrossings HalfKickAndDrift(Grains& g, double h, double dt, double edge) {
   } else {
     kick_lanes<true>(a, n, h, dt, edge, &seen);
   }
-  if (g.dim == 3) kick_drift_z(g, h, dt);
+  if (g.dim == 3) kick_z_lanes<true>(g, h, dt);
   return seen;
 }
 
@@ -163,7 +179,7 @@ bool HalfKick(Grains& g, double h) {
     nonfinite = kick_lanes<false>(a, m, h, 0.0);
   }
   bool bad = nonfinite != 0;
-  if (g.dim == 3) bad |= kick_z(g, h);
+  if (g.dim == 3) bad |= kick_z_lanes<false>(g, h, 0.0) != 0;
   return bad;
 }
 

@@ -170,6 +170,30 @@ TEST_CASE("every SIMD target's kick and drift equal the scalar update, fixed gra
       CHECK(close(g.vx[i], vx + h * g0.fx[i] * g0.inv_mass[i]));
       CHECK(close(g.w[i], w + h * g0.torque[i] * g0.inv_inertia[i]));
     }
+    // 3D: the third axis and the two other rotations alike.
+    Grains g3 = g0;
+    g3.dim = 3;
+    for (std::size_t i = 0; i < g3.size(); ++i) {
+      g3.vz[i] = 0.1 * u(rng); g3.wx[i] = 10 * u(rng); g3.wy[i] = 10 * u(rng);
+      g3.fz[i] = 1e-5 * u(rng); g3.tqx[i] = 1e-9 * u(rng); g3.tqy[i] = 1e-9 * u(rng);
+    }
+    const Grains g30 = g3;
+    half_kick_and_drift(g3, h, dt);
+    CHECK_FALSE(half_kick(g3, h));
+    for (std::size_t i = 0; i < g3.size(); ++i) {
+      INFO("3D grain " << i);
+      if (g30.fixed[i]) {
+        CHECK((g3.z[i] == g30.z[i] && g3.vz[i] == g30.vz[i] && g3.wx[i] == g30.wx[i] && g3.wy[i] == g30.wy[i]));
+        continue;
+      }
+      const double vz = g30.vz[i] + h * g30.fz[i] * g30.inv_mass[i], wx = g30.wx[i] + h * g30.tqx[i] * g30.inv_inertia[i];
+      CHECK(close(g3.z[i], g30.z[i] + dt * vz));
+      CHECK(close(g3.vz[i], vz + h * g30.fz[i] * g30.inv_mass[i]));
+      CHECK(close(g3.wx[i], wx + h * g30.tqx[i] * g30.inv_inertia[i]));
+    }
+    Grains bad3 = g30;
+    bad3.fz[7] = NAN;
+    CHECK(half_kick(bad3, h));
     // A mobile grain's non-finite force is flagged; a fixed grain's is not (it does not move).
     Grains bad = g0;
     bad.fx[3] = NAN;
