@@ -356,6 +356,42 @@ TEST_CASE("study files: a vector parameter (the field direction) of a run or che
   fs::remove_all(scratch());
 }
 
+namespace {
+// `magpile study run <study> --no-plot --out <out> [extra]` in its own process group, killed (runner and run)
+// once `ckpt` exists (at most 2 minutes); whether it does.
+bool run_study_until_checkpoint(const fs::path& study, const fs::path& out, const fs::path& ckpt, const std::vector<std::string>& extra = {}) {
+  const pid_t pid = ::fork();
+  if (pid < 0) return false;
+  if (pid == 0) {
+    ::setsid();
+    const std::string bin = MAGPILE_BINARY;
+    std::vector<std::string> args{bin, "study", "run", study.string(), "--no-plot", "--out", out.string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(bin.c_str(), argv.data());
+    ::_exit(127);
+  }
+  for (int i = 0; i < 12000 && !fs::exists(ckpt); ++i) ::usleep(10000);
+  ::kill(-pid, SIGKILL);
+  int st = 0;
+  ::waitpid(pid, &st, 0);
+  return fs::exists(ckpt);
+}
+
+// What a second `study run` (to completion, --json) printed.
+std::string run_study_json(const fs::path& study, const fs::path& out, const fs::path& json, const std::string& extra = "") {
+  const std::string cmd = std::string(MAGPILE_BINARY) + " study run '" + study.string() + "' --no-plot --json --out '" + out.string() +
+                          "'" + extra + " > '" + json.string() + "' 2>/dev/null";
+  if (std::system(cmd.c_str()) != 0) return "";
+  std::ifstream in(json);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+}  // namespace
+
 TEST_CASE("study resume: a run killed with its study continues from its checkpoint", "[study]") {
   const fs::path dir = scratch();
   const fs::path f = dir / "k.toml";
@@ -363,28 +399,9 @@ TEST_CASE("study resume: a run killed with its study continues from its checkpoi
                    << "[set]\n\"container.length\" = 10e-3\n\"time.duration\" = 1.5\n\"insert.interval\" = 1000\n"
                    << "\"checkpoint.every\" = 20000\n[sweep]\n\"magnet.R\" = [0]\n";
   const fs::path out = dir / "out", ckpt = out / "k" / "magnet.R_0.h5.ckpt.h5";
-  // The study in its own process group, killed (runner and run) once the first checkpoint is there.
-  const pid_t pid = ::fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    ::setsid();
-    const std::string bin = MAGPILE_BINARY;
-    ::execl(bin.c_str(), bin.c_str(), "study", "run", f.c_str(), "--no-plot", "--out", out.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  for (int i = 0; i < 6000 && !fs::exists(ckpt); ++i) ::usleep(10000);
-  ::kill(-pid, SIGKILL);
-  int st = 0;
-  ::waitpid(pid, &st, 0);
-  REQUIRE(fs::exists(ckpt));
+  REQUIRE(run_study_until_checkpoint(f, out, ckpt));
   REQUIRE_FALSE(fs::exists(out / "k" / "magnet.R_0.h5"));  // 300 000 steps: far from done at the first checkpoint
-  const std::string json = (dir / "second.json").string();
-  REQUIRE(std::system((std::string(MAGPILE_BINARY) + " study run '" + f.string() + "' --no-plot --json --out '" + out.string() +
-                       "' > '" + json + "' 2>/dev/null").c_str()) == 0);
-  std::ifstream in(json);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  CHECK_THAT(ss.str(), Catch::Contains("\"resumed\":[\"magnet.R_0\"]"));
+  CHECK_THAT(run_study_json(f, out, dir / "second.json"), Catch::Contains("\"resumed\":[\"magnet.R_0\"]"));
   const H5Reader r((out / "k" / "magnet.R_0.h5").string());
   CHECK(r.attr_int("/summary", "steps") == 300000);
   fs::remove_all(dir);
@@ -400,32 +417,14 @@ TEST_CASE("study resume: a continued point's checkpoint resumes without its base
                    << "[set]\n\"container.length\" = 10e-3\n\"time.duration\" = 1.5\n\"insert.interval\" = 1000\n"
                    << "\"checkpoint.every\" = 20000\n\"observables.wait_for_outflow\" = false\n[sweep]\n\"magnet.R\" = [2]\n";
   const fs::path out = dir / "out", ledger = dir / "ledger", ckpt = out / "c" / "magnet.R_2.r0.h5.ckpt.h5";
-  const pid_t pid = ::fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    ::setsid();
-    const std::string bin = MAGPILE_BINARY;
-    ::execl(bin.c_str(), bin.c_str(), "study", "run", f.c_str(), "--no-plot", "--out", out.c_str(), "--ledger", ledger.c_str(),
-            static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  for (int i = 0; i < 12000 && !fs::exists(ckpt); ++i) ::usleep(10000);
-  ::kill(-pid, SIGKILL);
-  int st = 0;
-  ::waitpid(pid, &st, 0);
-  REQUIRE(fs::exists(ckpt));
+  REQUIRE(run_study_until_checkpoint(f, out, ckpt, {"--ledger", ledger.string()}));
   REQUIRE(fs::exists(ledger / "c" / "base.r0.json"));
   REQUIRE_FALSE(fs::exists(out / "c" / "magnet.R_2.r0.h5"));
   // The other machine: the checkpoint alone.
   for (const auto& e : fs::directory_iterator(out / "c"))
     if (e.path() != ckpt) fs::remove_all(e.path());
-  const std::string json = (dir / "second.json").string();
-  REQUIRE(std::system((std::string(MAGPILE_BINARY) + " study run '" + f.string() + "' --no-plot --json --out '" + out.string() +
-                       "' --ledger '" + ledger.string() + "' > '" + json + "' 2>/dev/null").c_str()) == 0);
-  std::ifstream in(json);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  CHECK_THAT(ss.str(), Catch::Contains("\"resumed\":[\"magnet.R_2.r0\"]"));
+  CHECK_THAT(run_study_json(f, out, dir / "second.json", " --ledger '" + ledger.string() + "'"),
+             Catch::Contains("\"resumed\":[\"magnet.R_2.r0\"]"));
   CHECK_FALSE(fs::exists(out / "c" / "base.r0.h5"));
   // Its record names both processes that stepped it.
   std::ifstream rec_in(ledger / "c" / "magnet.R_2.r0.json");
