@@ -209,7 +209,17 @@ void avalanches(const Opts& o) {
   const auto ro = runner_options(o);
   const auto recs = studies::current_records(spec, ro);
   if (recs.empty()) throw InputError("results avalanches: the ledger '" + o.ledger + "' has no records of study " + spec.name);
+  if (!o.figure.empty() && fs::exists(o.figure)) throw InputError("results avalanches: --figure " + o.figure + " exists (remove it first)");
   const auto rep = studies::fed_avalanche_study(spec, recs, *ro.base, o.fed);
+  if (!o.figure.empty()) {
+    const std::string js = o.figure + ".json.tmp";
+    std::ofstream(js) << rep.dump();
+    const fs::path script = fs::path(spec.path).parent_path() / "plot_avalanches.py";
+    const std::string cmd = std::string(MAGPILE_PYTHON) + " '" + script.string() + "' '" + js + "' '" + o.figure + "'";
+    const int rc = std::system(cmd.c_str());
+    fs::remove(js);
+    if (rc != 0) throw RunError("plotting failed: " + cmd);
+  }
   if (o.json) return print_json(rep);
   std::cout << "# " << spec.name << ": the fed continuum column against the DEM's avalanches\n"
             << coupling::fed_avalanche_markdown(rep);
@@ -280,6 +290,7 @@ const RegisterCommand reg("results", [](CLI::App& root) {
   av->add_option("--t-skip", o->fed.t_skip, "seconds left out of the rates at the start [s]")->capture_default_str()->check(CLI::Range(0.0, 1000.0));
   av->add_option("--cells", o->fed.cells, "cells of the column")->capture_default_str()->check(CLI::Range(20, 20000));
   av->add_option("--tolerance", o->fed.tolerance, "relative band of the rate and drop verdicts")->capture_default_str()->check(CLI::Range(0.01, 10.0));
+  av->add_option("--figure", o->figure, "also draw the comparison into this PNG (refused if it exists)");
   common(av);
   av->callback([o] { avalanches(*o); });
 });

@@ -129,6 +129,9 @@ commit() {
     --figure "$repo/docs/figures/results/predict_fig4_5.png" > /dev/null
   "$bin" results predict dip3d --ledger "$snap" --studies "$repo/studies" \
     --figure "$repo/docs/figures/results/predict_dip3d.png" > /dev/null || echo "no continuum figure of dip3d"
+  rm -f "$repo/docs/figures/results/avalanches_fig4_15_16.png"
+  "$bin" results avalanches fig4_15_16 --ledger "$snap" --studies "$repo/studies" \
+    --figure "$repo/docs/figures/results/avalanches_fig4_15_16.png" > /dev/null || echo "no avalanche figure of fig4_15_16"
   # The page last: it shows a figure only where one was drawn.
   "$bin" results docs --template "$repo/docs/results.md.in" --ledger "$snap" --studies "$repo/studies" > /dev/null
   (cd "$snap" && find . -type f -name '*.json' -printf 'results/%P\0') | git -C "$repo" add --pathspec-from-file=- --pathspec-file-nul

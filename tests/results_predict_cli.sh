@@ -81,6 +81,10 @@ for g in r["groups"]:
         assert row["rate_verdict"] in ("agrees", "differs", "inconclusive", "no data"), row
         assert row["feed_rate_m_s"] > 0 and row["column"]["cycles"] >= 0, row
 PY
+"$bin" results avalanches fig4_15_16 "${led[@]}" --figure aval.png > /dev/null 2> err.txt || fail "avalanches --figure: $(cat err.txt)"
+[ "$(head -c 8 aval.png | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] || fail "aval.png is not a PNG"
+"$bin" results avalanches fig4_15_16 "${led[@]}" --figure aval.png > /dev/null 2> err.txt; rc=$?
+[ "$rc" -eq 2 ] && grep -q "exists" err.txt || fail "avalanches --figure onto an existing file: rc=$rc $(cat err.txt)"
 "$bin" results avalanches fig4_5 "${led[@]}" > /dev/null 2> err.txt; rc=$?
 [ "$rc" -eq 2 ] && grep -q "no record of study fig4_5 has avalanche statistics" err.txt || fail "avalanches without statistics: rc=$rc $(cat err.txt)"
 "$bin" results avalanches fig4_15_16 "${led[@]}" --t-end 1 --t-skip 2 > /dev/null 2> err.txt; rc=$?
