@@ -20,6 +20,7 @@
 
 #include "app/command.hpp"
 #include "core/errors.hpp"
+#include "core/format.hpp"
 #include "studies/ensemble_table.hpp"
 #include "studies/fed_avalanche_inputs.hpp"
 #include "studies/prediction_inputs.hpp"
@@ -204,6 +205,9 @@ void predict(const Opts& o) {
 }
 
 void avalanches(const Opts& o) {
+  if (!(o.fed.t_skip < o.fed.t_end))
+    throw InputError("results avalanches: --t-skip " + format_number(o.fed.t_skip, 6) + " s must be below --t-end " +
+                     format_number(o.fed.t_end, 6) + " s");
   need_ledger(o.ledger);
   const auto spec = named_study(o, o.study);
   const auto ro = runner_options(o);

@@ -88,5 +88,7 @@ PY
 "$bin" results avalanches fig4_5 "${led[@]}" > /dev/null 2> err.txt; rc=$?
 [ "$rc" -eq 2 ] && grep -q "no record of study fig4_5 has avalanche statistics" err.txt || fail "avalanches without statistics: rc=$rc $(cat err.txt)"
 "$bin" results avalanches fig4_15_16 "${led[@]}" --t-end 1 --t-skip 2 > /dev/null 2> err.txt; rc=$?
-[ "$rc" -eq 2 ] && grep -q "t_end must exceed t_skip" err.txt || fail "--t-skip past --t-end: rc=$rc $(cat err.txt)"
+[ "$rc" -eq 2 ] && grep -q "\-\-t-skip 2 s must be below \-\-t-end 1 s" err.txt || fail "--t-skip past --t-end: rc=$rc $(cat err.txt)"
+"$bin" results avalanches dip3d "${led[@]}" > /dev/null 2> err.txt; rc=$?
+[ "$rc" -eq 2 ] && grep -q "is a 3D pile" err.txt || fail "avalanches of a 3D study: rc=$rc $(cat err.txt)"
 echo "results predict and avalanches: report, JSON, figure and refusals as specified"
