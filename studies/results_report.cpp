@@ -2,6 +2,7 @@
 #include "studies/definition_report.hpp"
 #include "studies/fed_avalanche_inputs.hpp"
 #include "studies/prediction_inputs.hpp"
+#include "studies/study_runner.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -271,6 +272,34 @@ std::string results_document(const std::string& tmpl, const std::string& ledger_
       if (!b.empty()) zero = current_records(study_named(studies_dir, b), opts);
       if (recs.empty()) out << "*No records of `" << a << "` in the ledger yet.*\n";
       else out << prediction_report_markdown(prediction_report(spec, recs, coupling::PredictOptions{}, zero.empty() ? "" : b, zero));
+    } else if (what == "remaining") {
+      // What each named study still has to run (its plan against this ledger alone: no run files count).
+      std::vector<std::string> names{a};
+      if (!b.empty()) names.push_back(b);
+      for (std::string n; words >> n;) names.push_back(n);
+      out << "| study | runs in the ledger | runs to make | of them base piles | estimated CPU [h] |\n|---|---|---|---|---|\n";
+      for (const auto& name : names) {
+        const auto spec = study_named(studies_dir, name);
+        RunnerOptions plan = opts;
+        plan.plan_only = true;
+        plan.out_dir = (fs::path(ledger_dir) / ".plan-without-run-files").string();
+        const auto rep = run_study(spec, plan);
+        std::size_t todo = 0, bases = 0, done = 0;
+        for (const auto& r : rep["runs"]) {
+          const std::string st = r.value("status", std::string());
+          if (st == "to run") {
+            ++todo;
+            if (r.value("base", false)) ++bases;
+          } else if (st == "in the ledger") {
+            ++done;
+          }
+        }
+        char cpu[64];
+        std::snprintf(cpu, sizeof cpu, "%.1f", rep.value("estimated_cpu_s", 0.0) / 3600);
+        const auto unest = rep.value("unestimated", 0);
+        out << "| " << name << " | " << done << " | " << todo << " | " << bases << " | " << cpu
+            << (unest ? " (+" + std::to_string(unest) + " unestimated)" : std::string()) << " |\n";
+      }
     } else if (what == "avalanches") {
       const auto spec = study_named(studies_dir, a);
       const auto recs = current_records(spec, opts);
@@ -301,7 +330,7 @@ std::string results_document(const std::string& tmpl, const std::string& ledger_
       }
       out << figure_index_markdown(figure_index(tables));
     } else {
-      throw InputError("results document template: unknown directive '" + line + "' (valid: @@study NAME@@, @@protocol CONTINUED GROWN@@, @@predict NAME [ZERO_FIELD_STUDY]@@, @@avalanches NAME@@, @@definition CAMPAIGN PAIRED@@, @@ledger@@, @@figures STUDY ...@@, @@figure STUDY PATH@@)");
+      throw InputError("results document template: unknown directive '" + line + "' (valid: @@study NAME@@, @@protocol CONTINUED GROWN@@, @@predict NAME [ZERO_FIELD_STUDY]@@, @@avalanches NAME@@, @@remaining STUDY ...@@, @@definition CAMPAIGN PAIRED@@, @@ledger@@, @@figures STUDY ...@@, @@figure STUDY PATH@@)");
     }
   }
   return out.str();
