@@ -39,11 +39,14 @@ void ForceField::rebuild_contacts(const Grains& g) {
   if (cfg_.dim != 3 && g.size() > kParallelGrains) index_contacts(g);  // the threaded contact loop's slots (force_field_contacts.cpp)
   else cterms_.rstart.clear();
   index_pair_constants(g);
-  near_left_wall_.clear();
-  if (cfg_.dim != 3) {
-    const double skin = cfg_.contact_skin * cfg_.d_mean;
-    for (std::size_t i = 0; i < g.size(); ++i)
-      if (g.x[i] - g.radius[i] <= skin) near_left_wall_.push_back(std::uint32_t(i));
+  near_walls_.clear();
+  {
+    const double skin = cfg_.contact_skin * cfg_.d_mean, W = cfg_.width;
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      const double r = g.radius[i];
+      const bool near = g.x[i] - r <= skin || (cfg_.dim == 3 && (g.z[i] - r <= skin || W - g.z[i] - r <= skin));
+      if (near) near_walls_.push_back(std::uint32_t(i));
+    }
   }
   wall_grains_ = g.size();
   if (!stash_.empty())

@@ -114,10 +114,10 @@ class ForceField {
     std::vector<double> fz, tix, tiy, tjx, tjy;     // 3D: the rest of its force and torques
     std::vector<std::size_t> chunk_count;          // 3D: touching entries per chunk of kContactRowChunk rows
   } touching_;
-  // 2D: the grains that can reach the left wall before the contact list's next build (x - r within the
-  // contact skin of the wall when it was built; none moves half a skin before a rebuild), so that the wall
-  // pass visits a few dozen grains instead of the pile. Valid while the pile has `wall_grains` grains.
-  std::vector<std::uint32_t> near_left_wall_;
+  // The grains that can reach a wall before the contact list's next build (x - r, in 3D also z - r or
+  // W - z - r, within the contact skin when it was built; none moves half a skin before a rebuild), so that
+  // the wall pass visits them instead of the pile. Valid while the pile has `wall_grains` grains.
+  std::vector<std::uint32_t> near_walls_;
   std::size_t wall_grains_ = SIZE_MAX;
   std::unordered_map<std::uint64_t, std::array<double, 3>> stash_;
   bool stashed_ = false;

@@ -82,7 +82,12 @@ void ForceField::walls_3d(Grains& g, const Container& box, double& worst, std::i
   const Wall walls[3] = {{0, 1.0, box.left_wall, {&g.wall_xi, &g.wall_xi_lz}, {1, 2}},
                          {2, 1.0, box.side_walls, {&g.wall_xi_fx, &g.wall_xi_fy}, {0, 1}},
                          {2, -1.0, box.side_walls, {&g.wall_xi_bx, &g.wall_xi_by}, {0, 1}}};
-  for (std::size_t i = 0; i < g.size(); ++i) {
+  // The grains the contact list's build found near a wall (the others touch none, their springs at 0), or
+  // every grain when the pile has changed since (a force call before any build).
+  const bool listed = wall_grains_ == g.size();
+  const std::size_t count = listed ? near_walls_.size() : g.size();
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::size_t i = listed ? near_walls_[k] : k;
     const double p[3] = {g.x[i], g.y[i], g.z[i]};
     const double v[3] = {g.vx[i], g.vy[i], g.vz[i]}, wv[3] = {g.wx[i], g.wy[i], g.w[i]};
     const double r = g.radius[i];
@@ -143,9 +148,9 @@ void ForceField::left_wall_2d(Grains& g, double& worst, std::int64_t& worst_id, 
   // The grains the contact list's build found near the wall (the others have delta < 0 and their springs
   // at 0), or every grain when the pile has changed since (a force call before any build).
   const bool listed = wall_grains_ == n;
-  const std::size_t count = listed ? near_left_wall_.size() : n;
+  const std::size_t count = listed ? near_walls_.size() : n;
   for (std::size_t k = 0; k < count; ++k) {
-    const std::size_t i = listed ? near_left_wall_[k] : k;
+    const std::size_t i = listed ? near_walls_[k] : k;
     const double delta = rad[i] - x[i];
     if (delta <= 0 || fixed[i]) {
       g.wall_xi[i] = 0;
