@@ -165,6 +165,17 @@ void plot(const Opts& o) {
   else std::cout << "wrote " << png << "\n";
 }
 
+// A report drawn by a figure script beside the study file (it reads the report's JSON, writes the PNG).
+void draw_report(const studies::StudySpec& spec, const std::string& script_name, const nlohmann::json& rep, const std::string& png) {
+  const std::string js = png + ".json.tmp";
+  std::ofstream(js) << rep.dump();
+  const fs::path script = fs::path(spec.path).parent_path() / script_name;
+  const std::string cmd = std::string(MAGPILE_PYTHON) + " '" + script.string() + "' '" + js + "' '" + png + "'";
+  const int rc = std::system(cmd.c_str());
+  fs::remove(js);
+  if (rc != 0) throw RunError("plotting failed: " + cmd);
+}
+
 void predict(const Opts& o) {
   need_ledger(o.ledger);
   const auto spec = named_study(o, o.study);
@@ -190,13 +201,7 @@ void predict(const Opts& o) {
   }
   if (!o.figure.empty()) {
     if (fs::exists(o.figure)) throw InputError("results predict: --figure " + o.figure + " exists (remove it first)");
-    const std::string js = o.figure + ".json.tmp";
-    std::ofstream(js) << rep.dump();
-    const fs::path script = fs::path(spec.path).parent_path() / "plot_predict.py";
-    const std::string cmd = std::string(MAGPILE_PYTHON) + " '" + script.string() + "' '" + js + "' '" + o.figure + "'";
-    const int rc = std::system(cmd.c_str());
-    fs::remove(js);
-    if (rc != 0) throw RunError("plotting failed: " + cmd);
+    draw_report(spec, "plot_predict.py", rep, o.figure);
   }
   if (o.json) return print_json(rep);
   std::cout << "# " << spec.name << ": the continuum calibrated at R = 0, predicting every R\n\n"
@@ -215,15 +220,7 @@ void avalanches(const Opts& o) {
   if (recs.empty()) throw InputError("results avalanches: the ledger '" + o.ledger + "' has no records of study " + spec.name);
   if (!o.figure.empty() && fs::exists(o.figure)) throw InputError("results avalanches: --figure " + o.figure + " exists (remove it first)");
   const auto rep = studies::fed_avalanche_study(spec, recs, *ro.base, o.fed);
-  if (!o.figure.empty()) {
-    const std::string js = o.figure + ".json.tmp";
-    std::ofstream(js) << rep.dump();
-    const fs::path script = fs::path(spec.path).parent_path() / "plot_avalanches.py";
-    const std::string cmd = std::string(MAGPILE_PYTHON) + " '" + script.string() + "' '" + js + "' '" + o.figure + "'";
-    const int rc = std::system(cmd.c_str());
-    fs::remove(js);
-    if (rc != 0) throw RunError("plotting failed: " + cmd);
-  }
+  if (!o.figure.empty()) draw_report(spec, "plot_avalanches.py", rep, o.figure);
   if (o.json) return print_json(rep);
   std::cout << "# " << spec.name << ": the fed continuum column against the DEM's avalanches\n"
             << coupling::fed_avalanche_markdown(rep);
