@@ -3,6 +3,7 @@
 #include "studies/fed_avalanche_inputs.hpp"
 #include "studies/prediction_inputs.hpp"
 #include "studies/study_runner.hpp"
+#include "studies/wall_layer.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -300,6 +301,11 @@ std::string results_document(const std::string& tmpl, const std::string& ledger_
         out << "| " << name << " | " << done << " | " << todo << " | " << bases << " | " << cpu
             << (unest ? " (+" + std::to_string(unest) + " unestimated)" : std::string()) << " |\n";
       }
+    } else if (what == "walllayer") {
+      const auto spec = study_named(studies_dir, a);
+      const auto t = wall_layer_table(current_records(spec, opts));
+      if (t["groups"].empty()) out << "*No records of `" << a << "` with the 3D profiles yet.*\n";
+      else out << wall_layer_markdown(t);
     } else if (what == "avalanches") {
       const auto spec = study_named(studies_dir, a);
       const auto recs = current_records(spec, opts);
@@ -330,7 +336,7 @@ std::string results_document(const std::string& tmpl, const std::string& ledger_
       }
       out << figure_index_markdown(figure_index(tables));
     } else {
-      throw InputError("results document template: unknown directive '" + line + "' (valid: @@study NAME@@, @@protocol CONTINUED GROWN@@, @@predict NAME [ZERO_FIELD_STUDY]@@, @@avalanches NAME@@, @@remaining STUDY ...@@, @@definition CAMPAIGN PAIRED@@, @@ledger@@, @@figures STUDY ...@@, @@figure STUDY PATH@@)");
+      throw InputError("results document template: unknown directive '" + line + "' (valid: @@study NAME@@, @@protocol CONTINUED GROWN@@, @@predict NAME [ZERO_FIELD_STUDY]@@, @@avalanches NAME@@, @@remaining STUDY ...@@, @@walllayer NAME@@, @@definition CAMPAIGN PAIRED@@, @@ledger@@, @@figures STUDY ...@@, @@figure STUDY PATH@@)");
     }
   }
   return out.str();
