@@ -83,7 +83,8 @@ std::string wall_layer_markdown(const nlohmann::json& t) {
   };
   std::ostringstream s;
   for (const auto& g : t["groups"]) {
-    s << "\n**" << g["group"].get<std::string>() << "**\n\n"
+    const std::string label = g["group"].get<std::string>();
+    s << "\n**" << (label.empty() ? std::string("the sweep") : label) << "**\n\n"
       << "| R | n | alpha_r [deg] | F_a / F_v | phi surface: walls | centre | phi bulk: walls | centre | surface speed: walls "
          "[mm/s] | centre [mm/s] |\n|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& r : g["rows"])
