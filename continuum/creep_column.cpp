@@ -35,6 +35,27 @@ void validate(const CreepColumn& c) {
   require(c.wall_friction >= 0 && std::isfinite(c.wall_friction), "wall_friction", c.wall_friction, "must be finite and >= 0");
   require(c.wall_ratio >= 0 && std::isfinite(c.wall_ratio), "wall_ratio", c.wall_ratio, "must be finite and >= 0");
   require(std::isfinite(c.wall_pull), "wall_pull", c.wall_pull, "must be finite");
+  require(c.wall_contact_depth.size() == c.wall_contact_fraction.size(), "wall_contact_fraction size",
+          static_cast<double>(c.wall_contact_fraction.size()), "must match wall_contact_depth's");
+  require(std::is_sorted(c.wall_contact_depth.begin(), c.wall_contact_depth.end()), "wall_contact_depth", 0,
+          "must be sorted by depth");
+  for (double f : c.wall_contact_fraction)
+    require(f >= 0 && std::isfinite(f), "wall_contact_fraction", f, "must be finite and >= 0");
+}
+
+namespace {
+// The table (depths ascending) at z: linear between its points, held beyond them.
+double table_at(const std::vector<double>& zs, const std::vector<double>& v, double z) {
+  if (z <= zs.front()) return v.front();
+  if (z >= zs.back()) return v.back();
+  const auto hi = static_cast<std::size_t>(std::upper_bound(zs.begin(), zs.end(), z) - zs.begin());
+  const double t = (z - zs[hi - 1]) / (zs[hi] - zs[hi - 1]);
+  return v[hi - 1] + t * (v[hi] - v[hi - 1]);
+}
+}  // namespace
+
+double wall_contact(const CreepColumn& c, double z) {
+  return c.wall_contact_depth.empty() ? 1.0 : table_at(c.wall_contact_depth, c.wall_contact_fraction, z);
 }
 
 double shear_stress(const CreepColumn& c, double z) {
@@ -42,19 +63,23 @@ double shear_stress(const CreepColumn& c, double z) {
   if (c.wall_gap <= 0 || c.wall_friction <= 0 || c.wall_ratio <= 0) return tau;
   const double slope = c.wall_ratio * unit * std::cos(c.alpha);  // d(K sigma_n)/dz
   const double z_a = std::max(c.wall_pull, 0.0) / slope;         // sigma_w = 0 above z_a
-  const double wall = z > z_a ? 0.5 * slope * (z - z_a) * (z - z_a) : 0.0;
+  double wall = z > z_a ? 0.5 * slope * (z - z_a) * (z - z_a) : 0.0;
+  if (!c.wall_contact_depth.empty() && z > z_a) {
+    // int_{z_a}^z c_w(z') slope (z' - z_a) dz' by the midpoint rule (c_w is piecewise linear: 256 steps put
+    // the error far below the DEM's errors of c_w).
+    constexpr int kSteps = 256;
+    const double h = (z - z_a) / kSteps;
+    wall = 0;
+    for (int k = 0; k < kSteps; ++k) {
+      const double zm = z_a + (k + 0.5) * h;
+      wall += wall_contact(c, zm) * slope * (zm - z_a) * h;
+    }
+  }
   return std::max(tau - 2.0 * c.wall_friction * wall / c.wall_gap, 0.0);
 }
 
 double cohesive_stress(const CreepColumn& c, double z) {
-  const auto& zs = c.cohesion_depth;
-  const auto& s = c.cohesion_stress;
-  if (zs.empty()) return 0.0;
-  if (z <= zs.front()) return s.front();
-  if (z >= zs.back()) return s.back();
-  const auto hi = static_cast<std::size_t>(std::upper_bound(zs.begin(), zs.end(), z) - zs.begin());
-  const double t = (z - zs[hi - 1]) / (zs[hi] - zs[hi - 1]);
-  return s[hi - 1] + t * (s[hi] - s[hi - 1]);
+  return c.cohesion_depth.empty() ? 0.0 : table_at(c.cohesion_depth, c.cohesion_stress, z);
 }
 
 CreepProfile creep_profile(const CreepColumn& c) {

@@ -58,6 +58,10 @@ struct CreepColumn {
   double wall_friction = 0;    // mu_w of the grain-wall contacts
   double wall_ratio = 1.0;     // K = sigma_w / sigma_n (Jop et al.'s sidewall term takes 1)
   double wall_pull = 0;        // sigma_a [Pa]: the wall layer's magnetic pull towards the bulk
+  // c_w(z): the fraction of the walls' contacts left at depth z (the DEM's wall-layer packing against the
+  // zero-field pile's, docs/results.md "wall layer"), multiplying sigma_w; interpolated linearly between the
+  // depths [m] and held beyond them; empty: 1 (every contact), and tau keeps its closed form.
+  std::vector<double> wall_contact_depth, wall_contact_fraction;
   int cells = 200;
 };
 
@@ -67,10 +71,12 @@ struct CreepProfile {
 };
 
 // InputError naming the field for a non-physical column (H, d, phi, rho, g <= 0, cells < 4, g_s < 0,
-// mismatched or unsorted cohesion table, a negative wall gap, wall friction or wall ratio).
+// mismatched or unsorted cohesion or wall-contact table, a negative wall gap, wall friction, wall ratio or
+// wall-contact fraction).
 void validate(const CreepColumn& c);
 double cohesive_stress(const CreepColumn& c, double z);  // sigma_c(z) [Pa]
 double shear_stress(const CreepColumn& c, double z);     // tau(z) [Pa], the side walls' share taken off
+double wall_contact(const CreepColumn& c, double z);     // c_w(z) (1 without a table)
 CreepProfile creep_profile(const CreepColumn& c);
 
 }  // namespace magpile::continuum

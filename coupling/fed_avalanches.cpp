@@ -152,8 +152,11 @@ nlohmann::json fed_avalanche_report(const std::vector<FedPilePoint>& points, con
     const FedPilePoint* zero = nullptr;
     for (const auto* p : pts)
       if (p->R == 0) zero = p;
-    if (!zero || !std::isfinite(zero->drop_deg.value)) {
-      g["error"] = zero ? "its R = 0 point has no avalanche drop to calibrate the static friction with" : "no R = 0 point to calibrate at";
+    // The static friction is the angle before an avalanche: it needs avalanches that lower the angle at R = 0.
+    if (!zero || !(zero->drop_deg.value > 0)) {
+      g["error"] = zero ? "its R = 0 point's mean avalanche drop (" + std::to_string(zero->drop_deg.value) +
+                              " deg) is not positive: no static/dynamic hysteresis to calibrate the static friction with"
+                        : "no R = 0 point to calibrate at";
       out["groups"].push_back(g);
       continue;
     }

@@ -53,6 +53,10 @@ struct EnsemblePoint {
   double wall_gap_d = 0;      // W [d]; 0: no side walls (2D)
   double wall_friction = 0;   // mu_w
   double wall_pull_Fv = NAN;  // F_a / F_v
+  // The wall layer's packing (the bins next to the walls across the width, studies/wall_layer.hpp) in the
+  // surface layer and the bulk, against the sweep's zero-field point's: the fraction of wall contacts left
+  // (PredictOptions::wall_contacts). NaN: not measured.
+  double wall_contact_surface = NAN, wall_contact_bulk = NAN;
 };
 
 // A 3D point whose side walls rub (a gap and wall friction): the column's wall terms act on it.
@@ -80,6 +84,10 @@ struct PredictOptions {
   double wall_ratio = 1.0;      // K: fixed (Jop et al. take 1), or the fit's start
   bool fit_wall_ratio = false;  // fit K with mu_s and g_s to the R = 0 profile of a sweep with side walls
   bool wall_pull = true;        // false: the walls' normal stress without the magnetic pull
+  // true: the walls' stress scaled by the DEM's wall contacts left at each R (EnsemblePoint::wall_contact_*,
+  // the surface value at depth 1 d, the bulk's at H / 2, continuum/creep_column.hpp's c_w(z)) instead of the
+  // pull (the ablation row "the DEM's wall contacts").
+  bool wall_contacts = false;
   double dip_tol_deg = 1.0;     // the dip alpha_r(0) - alpha_r(R_min) compared within this
 };
 

@@ -152,6 +152,16 @@ nlohmann::json ablation(const std::vector<EnsemblePoint>& dem, const Grains& gr,
     o.wall_pull = false;
     rows.push_back(summary(predict(dem, gr, o, zf, zl), "walls without the pull",
                            "sidewall friction on K sigma_n alone: F_a does not lower the walls' normal stress"));
+    if (std::any_of(dem.begin(), dem.end(), [](const EnsemblePoint& p) { return std::isfinite(p.wall_contact_surface); })) {
+      o = base;
+      o.wall_contacts = true;
+      rows.push_back(summary(predict(dem, gr, o, zf, zl), "the DEM's wall contacts",
+                             "the walls' stress scaled by the wall layer's packing left at each R (surface, bulk), no pull"));
+      o.wall_ratio = 0.5;
+      o.fit_wall_ratio = false;
+      rows.push_back(summary(predict(dem, gr, o, zf, zl), "the DEM's wall contacts, K = 0.50",
+                             "the same with Janssen's ratio fixed at 0.50"));
+    }
     for (double K : {0.25, 0.5}) {
       o = base;
       o.wall_ratio = K;

@@ -1,5 +1,6 @@
 #include "studies/prediction_inputs.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -48,6 +49,16 @@ void mean_profile(const std::vector<nlohmann::json>& rs, const char* key, const 
     mean[b] = st.mean;
     if (err) (*err)[b] = st.sem;
   }
+}
+
+// The realisation mean of a 3D width profile's two wall bins (the first and last), over the records that have it.
+double wall_bins_mean(const std::vector<nlohmann::json>& rs, const char* key) {
+  std::vector<double> v;
+  for (const auto& r : rs) {
+    const auto p = profile(r, key);
+    if (p.size() >= 3) v.push_back(0.5 * (p.front() + p.back()));
+  }
+  return v.empty() ? NAN : slip::ensemble(v).mean;
 }
 
 slip::EnsembleStat observable(const std::vector<nlohmann::json>& rs, const char* key, const char* err_key) {
@@ -100,6 +111,9 @@ std::vector<coupling::EnsemblePoint> prediction_points(const std::vector<nlohman
       p.wall_gap_d = number(rs.front()["parameters"], "container.width") / grains.d;
       p.wall_friction = number(rs.front()["parameters"], "walls.mu");
       p.wall_pull_Fv = observable(rs, "wall_attraction_Fa_Fv", nullptr).mean;
+      // The wall layer's packing (normalised by the zero-field point's below, once every point is read).
+      p.wall_contact_surface = wall_bins_mean(rs, "profile3d_volume_fraction_surface");
+      p.wall_contact_bulk = wall_bins_mean(rs, "profile3d_volume_fraction_bulk");
       if (!(p.wall_gap_d > 0) || !std::isfinite(p.wall_friction))
         throw InputError("prediction: 3D record " + rs.front().value("run_id", std::string("?")) +
                          " lacks container.width or walls.mu");
@@ -118,6 +132,13 @@ std::vector<coupling::EnsemblePoint> prediction_points(const std::vector<nlohman
     pts.emplace_back(point, std::move(p));
   }
   std::stable_sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.second.R < b.second.R; });
+  // The wall contacts left: each point's wall-layer packing against the zero-field point's.
+  const auto zero = std::find_if(pts.begin(), pts.end(), [](const auto& q) { return q.second.R == 0; });
+  for (auto& [label, p] : pts) {
+    const bool ref = zero != pts.end() && zero->second.wall_contact_surface > 0 && zero->second.wall_contact_bulk > 0;
+    p.wall_contact_surface = ref ? p.wall_contact_surface / zero->second.wall_contact_surface : NAN;
+    p.wall_contact_bulk = ref ? p.wall_contact_bulk / zero->second.wall_contact_bulk : NAN;
+  }
   std::vector<coupling::EnsemblePoint> out;
   for (auto& [label, p] : pts) {
     if (labels) labels->push_back(label);

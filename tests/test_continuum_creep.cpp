@@ -215,6 +215,28 @@ TEST_CASE("side walls take mu_w K z / W off the stress ratio, and the magnetic p
   CHECK_THROWS_WITH(continuum::creep_profile(c), Catch::Contains("wall_gap = -0.001"));
 }
 
+TEST_CASE("the walls' contact fraction scales their stress: closed forms for a constant and a two-step table", "[continuum][creep]") {
+  auto c = column(28.0, 0.30, 0.8, 100);
+  c.wall_gap = 3 * c.d;
+  c.wall_friction = 0.5;
+  c.wall_ratio = 1.0;
+  const double unit = c.phi * c.rho * c.g, cs = std::cos(c.alpha), sn = std::sin(c.alpha);
+  const double z = 2.5 * c.d, k = 2 * 0.5 / c.wall_gap;  // 2 mu_w / W
+  // A constant fraction f: (2 mu_w / W) f K phi rho g cos a z^2 / 2.
+  c.wall_contact_depth = {1e-3};
+  c.wall_contact_fraction = {0.4};
+  CHECK(continuum::shear_stress(c, z) == Approx(unit * z * sn - k * 0.4 * 0.5 * unit * cs * z * z).epsilon(1e-12));
+  // A fraction rising linearly from 0 at the surface to 1 at depth D, held beyond: int_0^z (z'/D) s z' dz' = s z^3 / (3 D)
+  // for z <= D.
+  const double D = 4 * c.d;
+  c.wall_contact_depth = {0.0, D};
+  c.wall_contact_fraction = {0.0, 1.0};
+  CHECK(continuum::shear_stress(c, z) == Approx(unit * z * sn - k * unit * cs * z * z * z / (3 * D)).epsilon(1e-5));
+  CHECK(continuum::wall_contact(c, 0.5 * D) == Approx(0.5));
+  c.wall_contact_fraction = {0.0, -1.0};
+  CHECK_THROWS_WITH(continuum::creep_profile(c), Catch::Contains("wall_contact_fraction = -1"));
+}
+
 TEST_CASE("with side walls the calibration recovers mu_s, the pull lowers the predicted angle and the dip is reported", "[coupling][predict]") {
   const double mu_s = 0.40, A = 0.8;
   const auto z = synthetic(25.0, mu_s, A, 6.0, 0.3);

@@ -98,6 +98,11 @@ TEST_CASE("fed avalanches: a group without an R = 0 point says so", "[coupling][
   const auto rep = fed_avalanche_report({p}, base());
   REQUIRE(rep["groups"].size() == 1);
   CHECK(rep["groups"][0]["error"] == "no R = 0 point to calibrate at");
+  // Bursts that do not lower the angle at R = 0 leave no hysteresis to calibrate with.
+  FedPilePoint flat = heap(60);
+  flat.drop_deg = {-0.15, 0.15};
+  const auto none = fed_avalanche_report({flat}, base());
+  CHECK_THAT(none["groups"][0]["error"].get<std::string>(), Catch::Contains("is not positive"));
   FedOptions bad;
   bad.t_skip = bad.t_end;
   CHECK_THROWS_AS(fed_avalanche_report({p}, base(), bad), InputError);
