@@ -9,7 +9,7 @@ nonlocal amplitude A are thin lines, so the figure shows how much of the answer 
 lambda that is missing is a plug (its decay length exceeds the column): it is drawn as an arrow at the top.
 A report of a study that sweeps more than R (3D: per width and wall friction) has one row of panels per group;
 there the thin lines are the wall ingredients of the ablation (no side walls, walls without the magnetic
-pull, another Janssen ratio) and each row's title gives the dip.
+pull, another Janssen ratio, the DEM's wall contacts at K = 0.5) and each row's title gives the dip.
 """
 import json
 import sys
@@ -35,12 +35,12 @@ def num(v, fmt="%.2f"):
 
 
 # Besides the prediction: in 2D the rows with another fixed A; in 3D the wall ingredients.
-WALL_ROWS = ("no side walls", "walls without the pull", "K = 0.50")
+WALL_ROWS = ("no side walls", "walls without the pull", "K = 0.50", "the DEM's wall contacts, K = 0.50")
 
 
 # One colour per ablation row, the same in every group (and figure).
 COLOURS = {"prediction": "C0", "A = 0.30": "C1", "A = 0.48": "C2", "A = 0.90": "C3", "A = 1.20": "C4", "A = 1.50": "C5",
-           "no side walls": "C6", "walls without the pull": "C9", "K = 0.50": "C8"}
+           "no side walls": "C6", "walls without the pull": "C9", "K = 0.50": "C8", "the DEM's wall contacts, K = 0.50": "darkred"}
 
 
 def drawn(row, walls):
