@@ -164,13 +164,16 @@ restore_carried() {
   [ "$n" -eq 0 ] || echo "continuing from $n carried base pile(s) from campaign/bases"
 }
 
-# The base piles of study $1 that a point still to run continues (its plan, against the repository's ledger).
+# The base piles of study $1 that a point still to run continues (its plan, against the repository's ledger);
+# fails (exit 1, nothing printed) when the plan cannot be made, so that nothing carried is dropped on its word.
 bases_wanted() {
-  "$repo/build/magpile" study run "$repo/studies/$1.toml" --plan --out "$camp/out" --ledger "$repo/results" --json 2> /dev/null |
-    /usr/bin/python3 -c '
+  local plan
+  plan=$("$repo/build/magpile" study run "$repo/studies/$1.toml" --plan --out "$camp/out" --ledger "$repo/results" --json 2> /dev/null) ||
+    return 1
+  /usr/bin/python3 -c '
 import json, sys
 plan = json.load(sys.stdin)
-print("\n".join(sorted({r["base_run"] for r in plan["runs"] if "base_run" in r and r["status"] == "to run"})))'
+print("\n".join(sorted({r["base_run"] for r in plan["runs"] if "base_run" in r and r["status"] == "to run"})))' <<< "$plan"
 }
 
 # A base pile's final configuration, its parameters and provenance (all that a point continuing it reads:
@@ -215,7 +218,7 @@ carry() {
   local want nb=0
   for s in $( (ls "$camp/out" "$bases" 2> /dev/null || true) | grep -v ':$' | sort -u); do
     [ -f "$repo/studies/$s.toml" ] || continue
-    want=$(bases_wanted "$s")
+    if ! want=$(bases_wanted "$s"); then echo "no plan of $s: its carried base piles are kept" >&2; continue; fi
     for f in "$bases/$s"/*.h5; do
       [ -f "$f" ] || continue
       id=$(basename "$f" .h5)
