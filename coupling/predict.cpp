@@ -53,14 +53,12 @@ continuum::CreepColumn column_of(const EnsemblePoint& pt, const Grains& gr, cons
     c.wall_gap = pt.wall_gap_d * gr.d;
     c.wall_friction = pt.wall_friction;
     c.wall_ratio = p.K;
-    if (o.wall_contacts) {
-      if (std::isfinite(pt.wall_contact_surface) && std::isfinite(pt.wall_contact_bulk) && 0.5 * c.H > gr.d) {
-        c.wall_contact_depth = {gr.d, 0.5 * c.H};
-        c.wall_contact_fraction = {pt.wall_contact_surface, pt.wall_contact_bulk};
-      }
-    } else if (o.wall_pull && pt.R > 0 && std::isfinite(pt.wall_pull_Fv)) {
-      c.wall_pull = continuum::wall_suction_stress(pt.wall_pull_Fv, 1.0, pt.R, pt.phi, gr.rho, gr.g, gr.d);
+    if (o.wall_contacts && std::isfinite(pt.wall_contact_surface) && std::isfinite(pt.wall_contact_bulk) && 0.5 * c.H > gr.d) {
+      c.wall_contact_depth = {gr.d, 0.5 * c.H};  // the DEM's surface layer, then its bulk (studies/wall_layer.hpp)
+      c.wall_contact_fraction = {pt.wall_contact_surface, pt.wall_contact_bulk};
     }
+    if (!o.wall_contacts && o.wall_pull && pt.R > 0 && std::isfinite(pt.wall_pull_Fv))
+      c.wall_pull = continuum::wall_suction_stress(pt.wall_pull_Fv, 1.0, pt.R, pt.phi, gr.rho, gr.g, gr.d);
   }
   if (pt.R > 0 && !pt.kappa.empty()) {
     const double unit = pt.R * pt.phi * gr.rho * gr.g * gr.d;  // sigma_c per unit kappa
