@@ -394,9 +394,16 @@ class StudyLaunch {
         print_status(running);
         continue;
       }
-      if (pid < 0) {  // a stop signal: pass it on; each run writes its checkpoint and exits
-        if (const int sig = stop_signal())
+      if (pid < 0) {  // a stop signal: pass it on once; each run writes its checkpoint and exits
+        // Once only: a run takes a second signal for "stop at once, no checkpoint" (core/stop_signals.hpp), and
+        // wait_any_for returns at once while the signal stands, so forwarding it every time would kill a run still
+        // stepping to a state its checkpoint resumes exactly (an MTS run can take seconds).
+        if (const int sig = stop_signal(); sig && !forwarded_stop_) {
           for (const auto& [child, i] : running) kill(child, sig);
+          forwarded_stop_ = true;
+        } else {
+          usleep(100000);
+        }
         continue;
       }
       const auto it = running.find(pid);
@@ -466,6 +473,7 @@ class StudyLaunch {
   std::vector<std::size_t> first_, todo_;
   std::size_t skipped_ = 0, not_selected_ = 0, done_ = 0;
   std::vector<std::string> in_ledger_, recorded_, reused_, resumed_, failed_, not_recorded_;
+  bool forwarded_stop_ = false;  // the stop signal has been passed on to the running runs
   std::map<std::string, std::string> decided_;  // run id -> what the plan made of it
   std::map<std::string, std::string> planned_base_hash_;  // --plan: the hash a shared base pile's record would carry
   Progress* progress_ = nullptr;

@@ -54,6 +54,11 @@ ok 'grep -q "stopped by signal 15" "$work/first.err"' "it says it was stopped an
 sleep 0.5
 ok '! pgrep -f "$work/out/slow" > /dev/null' "no run is left behind"
 ok '[ ! -e "$work/out/slow/magnet.R_0.h5" ] || [ ! -e "$work/out/slow/magnet.R_2.h5" ]' "the stopped runs did not complete"
+# Each run was passed the signal once and wrote its state at the stop (a second signal means "stop at once").
+for r in magnet.R_0 magnet.R_2; do
+  [ -e "$work/out/slow/$r.h5" ] && continue
+  ok 'grep -q "its state is in the checkpoint" "$work/out/slow/$r.log"' "$r wrote its checkpoint at the stop: $(tail -c 300 "$work/out/slow/$r.log")"
+done
 (run > "$work/third.json" 2> "$work/third.err")
 rc=$?
 ok '[ $rc -eq 0 ]' "the same command completes the study (exit $rc): $(tail -3 "$work/third.err")"
