@@ -6,6 +6,7 @@
 
 #include "continuum/rheology_nonlocal.hpp"
 #include "core/errors.hpp"
+#include "core/interpolate.hpp"
 
 namespace magpile::continuum {
 
@@ -43,19 +44,8 @@ void validate(const CreepColumn& c) {
     require(f >= 0 && std::isfinite(f), "wall_contact_fraction", f, "must be finite and >= 0");
 }
 
-namespace {
-// The table (depths ascending) at z: linear between its points, held beyond them.
-double table_at(const std::vector<double>& zs, const std::vector<double>& v, double z) {
-  if (z <= zs.front()) return v.front();
-  if (z >= zs.back()) return v.back();
-  const auto hi = static_cast<std::size_t>(std::upper_bound(zs.begin(), zs.end(), z) - zs.begin());
-  const double t = (z - zs[hi - 1]) / (zs[hi] - zs[hi - 1]);
-  return v[hi - 1] + t * (v[hi] - v[hi - 1]);
-}
-}  // namespace
-
 double wall_contact(const CreepColumn& c, double z) {
-  return c.wall_contact_depth.empty() ? 1.0 : table_at(c.wall_contact_depth, c.wall_contact_fraction, z);
+  return c.wall_contact_depth.empty() ? 1.0 : interpolate_held(c.wall_contact_depth, c.wall_contact_fraction, z);
 }
 
 double shear_stress(const CreepColumn& c, double z) {
@@ -79,7 +69,7 @@ double shear_stress(const CreepColumn& c, double z) {
 }
 
 double cohesive_stress(const CreepColumn& c, double z) {
-  return c.cohesion_depth.empty() ? 0.0 : table_at(c.cohesion_depth, c.cohesion_stress, z);
+  return c.cohesion_depth.empty() ? 0.0 : interpolate_held(c.cohesion_depth, c.cohesion_stress, z);
 }
 
 CreepProfile creep_profile(const CreepColumn& c) {

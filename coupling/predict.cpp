@@ -11,6 +11,7 @@
 #include "continuum/column_static.hpp"
 #include "continuum/creep_column.hpp"
 #include "core/errors.hpp"
+#include "core/interpolate.hpp"
 #include "slipmodel/decay_length.hpp"
 #include "slipmodel/ensemble.hpp"
 #include "slipmodel/fit_least_squares.hpp"
@@ -70,14 +71,6 @@ continuum::CreepColumn column_of(const EnsemblePoint& pt, const Grains& gr, cons
     }
   }
   return c;
-}
-
-double interp(const std::vector<double>& x, const std::vector<double>& y, double at) {
-  if (at <= x.front()) return y.front();
-  if (at >= x.back()) return y.back();
-  const auto hi = static_cast<std::size_t>(std::upper_bound(x.begin(), x.end(), at) - x.begin());
-  const double t = (at - x[hi - 1]) / (x[hi] - x[hi - 1]);
-  return y[hi - 1] + t * (y[hi] - y[hi - 1]);
 }
 
 struct Outputs {
@@ -298,7 +291,7 @@ CreepCalibration calibrate_at_zero(const std::vector<const EnsemblePoint*>& cond
   auto model = [&](const double* qp, double x) {
     const auto& d = data[static_cast<std::size_t>(x)];
     const auto& pr = profile(qp, d.cond);
-    return interp(pr.z, pr.v, d.depth_d * gr.d);
+    return interpolate_held(pr.z, pr.v, d.depth_d * gr.d);
   };
   prob.f = model;
   prob.df = [&](const double* qp, double x, double* grad) {

@@ -21,13 +21,7 @@ double number(const nlohmann::json& j, const char* key) {
   return it != j.end() && it->is_number() ? it->get<double>() : NAN;
 }
 
-std::vector<double> profile(const nlohmann::json& r, const char* key) {
-  std::vector<double> v;
-  const auto& p = r["profiles"];
-  if (!p.contains(key)) return v;
-  for (const auto& x : p[key]) v.push_back(x.is_number() ? x.get<double>() : NAN);
-  return v;
-}
+std::vector<double> profile(const nlohmann::json& r, const char* key) { return record_profile(r, key); }
 
 // Per bin: the realisation mean and its error (slip::ensemble) of one profile.
 void mean_profile(const std::vector<nlohmann::json>& rs, const char* key, const char* sem_key, std::vector<double>& mean,
@@ -55,8 +49,8 @@ void mean_profile(const std::vector<nlohmann::json>& rs, const char* key, const 
 double wall_bins_mean(const std::vector<nlohmann::json>& rs, const char* key) {
   std::vector<double> v;
   for (const auto& r : rs) {
-    const auto p = profile(r, key);
-    if (p.size() >= 3) v.push_back(0.5 * (p.front() + p.back()));
+    const double w = wall_and_centre(profile(r, key)).first;
+    if (std::isfinite(w)) v.push_back(w);
   }
   return v.empty() ? NAN : slip::ensemble(v).mean;
 }
@@ -71,6 +65,21 @@ slip::EnsembleStat observable(const std::vector<nlohmann::json>& rs, const char*
 }
 
 }  // namespace
+
+std::vector<double> record_profile(const nlohmann::json& r, const char* key) {
+  std::vector<double> v;
+  const auto& p = r["profiles"];
+  if (!p.contains(key)) return v;
+  for (const auto& x : p[key]) v.push_back(x.is_number() ? x.get<double>() : NAN);
+  return v;
+}
+
+std::pair<double, double> wall_and_centre(const std::vector<double>& v) {
+  if (v.size() < 3) return {NAN, NAN};
+  double c = 0;
+  for (std::size_t k = 1; k + 1 < v.size(); ++k) c += v[k];
+  return {0.5 * (v.front() + v.back()), c / double(v.size() - 2)};
+}
 
 std::vector<coupling::EnsemblePoint> prediction_points(const std::vector<nlohmann::json>& records, coupling::Grains& grains,
                                                        std::vector<std::string>* labels) {

@@ -22,6 +22,12 @@ namespace magpile::studies {
 std::vector<coupling::EnsemblePoint> prediction_points(const std::vector<nlohmann::json>& records, coupling::Grains& grains,
                                                        std::vector<std::string>* labels = nullptr);
 
+// A record's profile `key` (NaN for a null bin; empty if the record has none).
+std::vector<double> record_profile(const nlohmann::json& record, const char* key);
+// A 3D width profile's two wall bins (the first and last) averaged, and its inner bins averaged; NaN with fewer
+// than three bins.
+std::pair<double, double> wall_and_centre(const std::vector<double>& across_width);
+
 // A grown base pile's record (point "base", or a protocol naming the realisation it is the base of).
 bool is_base_record(const nlohmann::json& record);
 

@@ -13,22 +13,6 @@ namespace magpile::studies {
 
 namespace {
 
-std::vector<double> profile(const nlohmann::json& r, const char* key) {
-  std::vector<double> v;
-  const auto& p = r["profiles"];
-  if (!p.contains(key)) return v;
-  for (const auto& x : p[key]) v.push_back(x.is_number() ? x.get<double>() : NAN);
-  return v;
-}
-
-// The walls' bins (first and last) and the centre's (the rest), averaged; NaN with fewer than three bins.
-std::pair<double, double> wall_and_centre(const std::vector<double>& v) {
-  if (v.size() < 3) return {NAN, NAN};
-  double c = 0;
-  for (std::size_t k = 1; k + 1 < v.size(); ++k) c += v[k];
-  return {0.5 * (v.front() + v.back()), c / double(v.size() - 2)};
-}
-
 double observable(const nlohmann::json& r, const char* key) {
   const auto& o = r["observables"];
   return o.contains(key) && o[key].is_number() ? o[key].get<double>() : NAN;
@@ -53,9 +37,9 @@ nlohmann::json wall_layer_table(const std::vector<nlohmann::json>& records) {
     for (const auto& [R, rs] : by_R) {
       std::map<std::string, std::vector<double>> v;
       for (const auto* r : rs) {
-        const auto [sw, sc] = wall_and_centre(profile(*r, "profile3d_volume_fraction_surface"));
-        const auto [bw, bc] = wall_and_centre(profile(*r, "profile3d_volume_fraction_bulk"));
-        const auto [uw, uc] = wall_and_centre(profile(*r, "profile3d_speed_vs_z_surface"));
+        const auto [sw, sc] = wall_and_centre(record_profile(*r, "profile3d_volume_fraction_surface"));
+        const auto [bw, bc] = wall_and_centre(record_profile(*r, "profile3d_volume_fraction_bulk"));
+        const auto [uw, uc] = wall_and_centre(record_profile(*r, "profile3d_speed_vs_z_surface"));
         v["alpha_r_deg"].push_back(observable(*r, "alpha_r_deg"));
         v["wall_pull_Fa_Fv"].push_back(observable(*r, "wall_attraction_Fa_Fv"));
         v["phi_surface_wall"].push_back(sw);
