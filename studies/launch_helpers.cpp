@@ -1,6 +1,7 @@
 #include "studies/launch_helpers.hpp"
 
 #include <algorithm>
+#include <tuple>
 #include <cstdlib>
 #include <filesystem>
 
@@ -39,6 +40,18 @@ bool selected(const RunnerOptions& opts, const RunPoint& r) {
     if (std::none_of(values.begin(), values.end(), [&](const std::string& v) { return same_value(v, it->second); })) return false;
   }
   return true;
+}
+
+std::vector<std::size_t> realisation_order(const std::vector<RunPoint>& runs, std::vector<std::size_t> planned,
+                                           const std::string& initial_run_id) {
+  // Sort key: the initial pile, then the realisation, then base piles before points; ties keep the study's order.
+  auto key = [&](std::size_t i) {
+    const RunPoint& r = runs.at(i);
+    const bool initial = !initial_run_id.empty() && r.id == initial_run_id;
+    return std::make_tuple(initial ? 0 : 1, r.realisation, r.is_base ? 0 : 1);
+  };
+  std::stable_sort(planned.begin(), planned.end(), [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
+  return planned;
 }
 
 }  // namespace magpile::studies::detail

@@ -27,6 +27,7 @@
 #include "studies/run_cost.hpp"
 #include "studies/launch_helpers.hpp"
 #include "studies/mpi_world.hpp"
+#include "studies/run_pool.hpp"
 #include "studies/runner_internal.hpp"
 
 namespace fs = std::filesystem;
@@ -85,16 +86,27 @@ class StudyLaunch {
     Progress progress("study " + spec_.name + (mpi_.active ? " rank " + std::to_string(mpi_.rank) : ""),
                       static_cast<double>(first_.size() + todo_.size()), "runs", 5.0);
     progress_ = &progress;
-    pool(first_);
-    stop_if_signalled();
-    mpi_.barrier();
-    if (initial_ && !fs::exists(initial_->path))
-      throw RunError("the initial pile '" + initial_->path + "' was not made" +
-                     (failed_.empty() ? std::string() : ": " + failed_.front()) + "; the runs that start from it were not started");
-    pool(ready_points());
+    if (mpi_.active) {  // the ranks share the piles: all of them are grown before any rank continues one
+      pool(first_);
+      stop_if_signalled();
+      mpi_.barrier();
+      require_initial_pile();
+      pool(todo_);
+    } else {
+      std::vector<std::size_t> all = first_;
+      all.insert(all.end(), todo_.begin(), todo_.end());
+      pool(realisation_order(runs_, all, initial_ ? initial_->run_id : std::string()));
+      require_initial_pile();
+    }
     stop_if_signalled();
     mpi_.barrier();
     return report();
+  }
+
+  void require_initial_pile() const {
+    if (initial_ && !fs::exists(initial_->path) && !stop_signal())
+      throw RunError("the initial pile '" + initial_->path + "' was not made" +
+                     (failed_.empty() ? std::string() : ": " + failed_.front()) + "; the runs that start from it were not started");
   }
 
   // Every run's parameters resolved (so every sweep value checked) before the folder is made. A named
@@ -325,17 +337,16 @@ class StudyLaunch {
             {"estimated_wall_s", total / opts_.jobs}};
   }
 
-  // A realisation whose base pile was not made cannot run its points: they are reported, the others run.
-  std::vector<std::size_t> ready_points() {
-    std::vector<std::size_t> ready;
-    for (auto i : todo_) {
-      if (!runs_[i].base_id.empty() && !fs::exists(dir_ / (runs_[i].base_id + ".h5")) && !resumable_checkpoint(spec_, runs_[i], dir_)) {
-        failed_.push_back(runs_[i].id + " (not started: its base pile " + runs_[i].base_id + " was not made)");
-        continue;
-      }
-      ready.push_back(i);
-    }
-    return ready;
+  // The run of this study that grows the pile run i continues (its base pile, or the study's own initial
+  // pile), if any, and that pile's file.
+  std::optional<RunPool::Pile> continued_run(std::size_t i) const {
+    const RunPoint& r = runs_[i];
+    const bool from_initial = r.base_id.empty() && r.initial_file.empty() && initial_ && !initial_->run_id.empty() && r.id != initial_->run_id;
+    const std::string& id = from_initial ? initial_->run_id : r.base_id;
+    if (id.empty()) return std::nullopt;
+    for (std::size_t j = 0; j < runs_.size(); ++j)
+      if (runs_[j].id == id) return RunPool::Pile{j, from_initial ? fs::path(initial_->path) : dir_ / (id + ".h5")};
+    return std::nullopt;
   }
 
   pid_t launch(std::size_t i) {
@@ -380,38 +391,22 @@ class StudyLaunch {
                  line.c_str());
   }
 
+  // The runs of `list`, --jobs at a time, each once the pile it continues is grown (studies/run_pool.hpp).
   void pool(const std::vector<std::size_t>& list) {
-    std::map<pid_t, std::size_t> running;
-    std::size_t next = 0;
-    while ((next < list.size() && !stop_signal()) || !running.empty()) {
-      while (!stop_signal() && next < list.size() && static_cast<int>(running.size()) < opts_.jobs) {
-        const std::size_t i = list[next++];
-        running[launch(i)] = i;
-      }
-      int code = 0;
-      const pid_t pid = wait_any_for(code, 30.0);
-      if (pid == 0) {
-        print_status(running);
-        continue;
-      }
-      if (pid < 0) {  // a stop signal: pass it on once; each run writes its checkpoint and exits
-        // Once only: a run takes a second signal for "stop at once, no checkpoint" (core/stop_signals.hpp), and
-        // wait_any_for returns at once while the signal stands, so forwarding it every time would kill a run still
-        // stepping to a state its checkpoint resumes exactly (an MTS run can take seconds).
-        if (const int sig = stop_signal(); sig && !forwarded_stop_) {
-          for (const auto& [child, i] : running) kill(child, sig);
-          forwarded_stop_ = true;
-        } else {
-          usleep(100000);
-        }
-        continue;
-      }
-      const auto it = running.find(pid);
-      if (it == running.end()) continue;
-      finished(it->second, code);
-      running.erase(it);
-      progress_->update(static_cast<double>(++done_));
-    }
+    if (!pool_)
+      pool_.emplace(opts_.jobs, RunPool::Hooks{
+          [this](std::size_t i) { return launch(i); },
+          [this](std::size_t i, int code) {
+            finished(i, code);
+            progress_->update(static_cast<double>(++done_));
+          },
+          [this](std::size_t i) { return continued_run(i); },
+          [this](std::size_t i) { return resumable_checkpoint(spec_, runs_[i], dir_).has_value(); },
+          [this](std::size_t i, std::size_t j) {
+            failed_.push_back(runs_[i].id + " (not started: the pile it continues, " + runs_[j].id + ", was not made)");
+          },
+          [this](const std::map<pid_t, std::size_t>& running) { print_status(running); }});
+    pool_->run(list);
   }
 
   void stop_if_signalled() const {
@@ -469,11 +464,12 @@ class StudyLaunch {
   std::map<std::string, SharedRun> shared_bases_;
   bool use_ledger_ = false;
   std::optional<Ledger> ledger_;
-  // The plan: runs to make first (piles others continue), then the rest; what is left alone and why.
+  // The plan: the piles others continue, and the rest (launched realisation by realisation, see pool);
+  // what is left alone and why.
   std::vector<std::size_t> first_, todo_;
   std::size_t skipped_ = 0, not_selected_ = 0, done_ = 0;
   std::vector<std::string> in_ledger_, recorded_, reused_, resumed_, failed_, not_recorded_;
-  bool forwarded_stop_ = false;  // the stop signal has been passed on to the running runs
+  std::optional<RunPool> pool_;
   std::map<std::string, std::string> decided_;  // run id -> what the plan made of it
   std::map<std::string, std::string> planned_base_hash_;  // --plan: the hash a shared base pile's record would carry
   Progress* progress_ = nullptr;

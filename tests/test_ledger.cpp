@@ -12,6 +12,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "studies/ledger.hpp"
 
@@ -146,5 +148,20 @@ TEST_CASE("ledger: study run records, skips and refuses", "[ledger][study]") {
   CHECK(err.find("other parameters") != std::string::npos);
   CHECK(err.find("nothing was run") != std::string::npos);
   CHECK(count_records(ledger / "tiny") == 6);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("study run: one job runs realisation by realisation, each base pile's points before the next base pile", "[ledger][study]") {
+  const fs::path dir = scratch("order");
+  const fs::path f = dir / "tiny.toml";
+  write_study(f, 0.2);
+  const fs::path ledger = dir / "ledger";
+  std::string out, err;
+  REQUIRE(run_cli("study run '" + f.string() + "' --jobs 1 --no-plot --json --out '" + dir.string() + "' --ledger '" + ledger.string() + "'", out,
+                  err) == 0);
+  const auto j = nlohmann::json::parse(out);
+  // recorded lists the runs as they finished: with one job, the order they ran in.
+  const std::vector<std::string> order = j["recorded"].get<std::vector<std::string>>();
+  CHECK(order == std::vector<std::string>{"base.r0", "magnet.R_0.r0", "magnet.R_3.r0", "base.r1", "magnet.R_0.r1", "magnet.R_3.r1"});
   fs::remove_all(dir);
 }
