@@ -273,7 +273,7 @@ const RegisterCommand reg("results", [](CLI::App& root) {
   pl->callback([o] { plot(*o); });
   auto* pr = cmd->add_subcommand("predict", "the continuum calibrated at R = 0 predicting alpha_r, lambda and failure depth at every R");
   pr->add_option("study", o->study, "study name or file (a 2D sweep of magnet.R with an R = 0 point)")->required();
-  pr->add_option("--zero-field", o->other, "a study of R = 0 piles at other feed rates (e.g. feed_r0): A is fitted with mu_s");
+  pr->add_option("--zero-field", o->other, "a study whose R = 0 piles are other zero-field conditions (feed_r0: feed rates; fig4_15_16: container lengths): A is fitted with mu_s");
   pr->add_option("--A", o->predict.A, "nonlocal amplitude A: fixed (not identified by one zero-field condition; Henann & Kamrin: 0.48)")
       ->capture_default_str()->check(CLI::Range(0.01, 10.0))->each([o](const std::string&) { o->predict.fit_A = false; });
   pr->add_option("--cells", o->predict.cells, "cells of the creep column")->capture_default_str()->check(CLI::Range(20, 20000));

@@ -390,7 +390,7 @@ Prediction predict(const std::vector<EnsemblePoint>& dem_in, const Grains& gr, c
     std::ostringstream note;
     note.precision(3);
     note << "the " << conds.size() << " zero-field conditions leave A unidentified (fit: A = " << res.cal.A << " +- "
-         << res.cal.A_err << "; their tan alpha_r(0) differ too little); A fixed at " << o.A;
+         << res.cal.A_err << "; " << why_A_unidentified(conds) << "); A fixed at " << o.A;
     // Calibrate on the sweep's own zero-field point alone; the others stay as a test of the column: at
     // fixed A its lambda at their angles, against theirs.
     auto fixed = o;

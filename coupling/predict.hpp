@@ -170,6 +170,13 @@ nlohmann::json ablation(const std::vector<EnsemblePoint>& dem, const Grains& gra
 
 nlohmann::json to_json(const Prediction& p);
 std::string prediction_markdown(const Prediction& p);
+// Why zero-field conditions leave the nonlocal amplitude A unidentified, for the calibration's note. The column's
+// decay length xi = A d / sqrt(mu_s - tan alpha) rises with the angle for every A and mu_s: conditions whose DEM
+// lambda falls as tan alpha_r(0) rises (a line fit, 2 sigma with the scatter) are outside the column, not
+// short of leverage; otherwise their angles differ too little.
+std::string why_A_unidentified(const std::vector<const EnsemblePoint*>& conds);
+// Its first part: the calibration and the table of zero-field conditions (the column at each one's tilt).
+std::string calibration_markdown(const Prediction& p);
 std::string ablation_markdown(const nlohmann::json& rows);
 
 }  // namespace magpile::coupling

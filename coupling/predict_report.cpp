@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "continuum/column_static.hpp"
+#include "core/errors.hpp"
 #include "coupling/predict.hpp"
 #include "slipmodel/cohesion_laws.hpp"
 #include "slipmodel/ensemble.hpp"
@@ -217,7 +218,29 @@ nlohmann::json to_json(const Prediction& p) {
                    {"dem_err", num(p.dem_dip_err)}, {"verdict", p.dip_verdict}}}};
 }
 
-std::string prediction_markdown(const Prediction& p) {
+std::string why_A_unidentified(const std::vector<const EnsemblePoint*>& conds) {
+  std::vector<double> x, y, s;
+  for (const auto* c : conds) {
+    x.push_back(std::tan(c->alpha_deg * std::numbers::pi / 180));
+    y.push_back(c->lambda_d);
+    s.push_back(c->lambda_err);
+  }
+  if (std::any_of(s.begin(), s.end(), [](double e) { return !(e > 0); })) s.clear();
+  try {
+    const auto f = slip::fit_line(x, y, s);
+    if (f.slope + 2 * slip::slope_err_with_scatter(f) < 0) {
+      std::ostringstream w;
+      w.precision(3);
+      w << "the DEM's lambda falls as alpha_r(0) rises across them (d lambda / d tan alpha = " << f.slope << " +- "
+        << slip::slope_err_with_scatter(f) << " d), where the column's rises for every A";
+      return w.str();
+    }
+  } catch (const InputError&) {  // fewer than 3 conditions, or one angle: no trend to read
+  }
+  return "their tan alpha_r(0) differ too little";
+}
+
+std::string calibration_markdown(const Prediction& p) {
   std::ostringstream md;
   const auto& c = p.cal;
   md << "Calibration at R = 0 (" << c.conditions.size() << " zero-field condition" << (c.conditions.size() > 1 ? "s" : "") << ", "
@@ -233,7 +256,12 @@ std::string prediction_markdown(const Prediction& p) {
   for (const auto& z : c.conditions)
     md << "| " << z.label << " | " << fmt(z.alpha0_deg) << " | " << fmt(z.H0_d, 1) << " | " << fmt(z.dem_lambda_d) << " ± "
        << fmt(z.dem_lambda_err) << " | " << fmt(z.lambda_d) << " | " << fmt(z.xi0_d) << " | " << fmt(z.g_s, 2) << " |\n";
-  md << "\n";
+  return md.str();
+}
+
+std::string prediction_markdown(const Prediction& p) {
+  std::ostringstream md;
+  md << calibration_markdown(p) << "\n";
   md << "| R | n | alpha_r DEM [deg] | alpha_r continuum [deg] | lambda DEM [d] | lambda continuum [d] | verdict (30 %) "
         "| failure depth DEM [d] | failure depth continuum [d] | verdict (3 d) |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < p.points.size(); ++i) {

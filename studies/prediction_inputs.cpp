@@ -185,9 +185,16 @@ nlohmann::json one_report(const StudySpec& spec, const std::vector<nlohmann::jso
   const auto pts = prediction_points(records, grains);
   std::vector<coupling::EnsemblePoint> zf;
   std::vector<std::string> zl;
-  if (!zero_field_records.empty()) {
+  // The zero-field study's R = 0 piles are the conditions (a study that sweeps R too, fig4_15_16 over L, gives
+  // its R = 0 points).
+  std::vector<nlohmann::json> zero_records;
+  for (const auto& r : zero_field_records)
+    if (r.contains("parameters") && number(r["parameters"], "magnet.R") == 0) zero_records.push_back(r);
+  if (!zero_field_records.empty() && zero_records.empty())
+    throw InputError("prediction: study " + zero_field_study + " has no magnet.R = 0 record to calibrate from");
+  if (!zero_records.empty()) {
     coupling::Grains zg;
-    zf = prediction_points(zero_field_records, zg, &zl);
+    zf = prediction_points(zero_records, zg, &zl);
     if (zg.d != grains.d || zg.rho != grains.rho || zg.g != grains.g)
       throw InputError("prediction: study " + zero_field_study + " has other grains than " + spec.name);
     for (auto& l : zl) l = zero_field_study + " " + l;
@@ -198,6 +205,7 @@ nlohmann::json one_report(const StudySpec& spec, const std::vector<nlohmann::jso
   out["zero_field_study"] = zero_field_study;
   out["ablation"] = coupling::ablation(pts, grains, opts, zf, zl);
   out["markdown"] = coupling::prediction_markdown(pred);
+  out["calibration_markdown"] = coupling::calibration_markdown(pred);
   out["ablation_markdown"] = coupling::ablation_markdown(out["ablation"]);
   return out;
 }

@@ -273,6 +273,12 @@ std::string results_document(const std::string& tmpl, const std::string& ledger_
       if (!b.empty()) zero = current_records(study_named(studies_dir, b), opts);
       if (recs.empty()) out << "*No records of `" << a << "` in the ledger yet.*\n";
       else out << prediction_report_markdown(prediction_report(spec, recs, coupling::PredictOptions{}, zero.empty() ? "" : b, zero));
+    } else if (what == "calibration") {  // the calibration alone, against another study's zero-field piles
+      const auto spec = study_named(studies_dir, a);
+      const auto recs = current_records(spec, opts);
+      const auto zero = current_records(study_named(studies_dir, b), opts);
+      if (recs.empty() || zero.empty()) out << "*No records of `" << (recs.empty() ? a : b) << "` in the ledger yet.*\n";
+      else out << prediction_report(spec, recs, coupling::PredictOptions{}, b, zero)["calibration_markdown"].get<std::string>();
     } else if (what == "remaining") {
       // What each named study still has to run (its plan against this ledger alone: no run files count).
       std::vector<std::string> names{a};
@@ -336,7 +342,7 @@ std::string results_document(const std::string& tmpl, const std::string& ledger_
       }
       out << figure_index_markdown(figure_index(tables));
     } else {
-      throw InputError("results document template: unknown directive '" + line + "' (valid: @@study NAME@@, @@protocol CONTINUED GROWN@@, @@predict NAME [ZERO_FIELD_STUDY]@@, @@avalanches NAME@@, @@remaining STUDY ...@@, @@walllayer NAME@@, @@definition CAMPAIGN PAIRED@@, @@ledger@@, @@figures STUDY ...@@, @@figure STUDY PATH@@)");
+      throw InputError("results document template: unknown directive '" + line + "' (valid: @@study NAME@@, @@protocol CONTINUED GROWN@@, @@predict NAME [ZERO_FIELD_STUDY]@@, @@calibration NAME ZERO_FIELD_STUDY@@, @@avalanches NAME@@, @@remaining STUDY ...@@, @@walllayer NAME@@, @@definition CAMPAIGN PAIRED@@, @@ledger@@, @@figures STUDY ...@@, @@figure STUDY PATH@@)");
     }
   }
   return out.str();

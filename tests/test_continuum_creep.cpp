@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "continuum/creep_column.hpp"
 #include "core/errors.hpp"
@@ -189,6 +190,28 @@ TEST_CASE("zero-field conditions at one angle leave A unidentified: the calibrat
   CHECK_FALSE(p.cal.A_fitted);
   CHECK(p.cal.A == 0.7);
   CHECK_THAT(p.cal.A_note, Catch::Contains("unidentified"));
+}
+
+TEST_CASE("zero-field conditions whose lambda falls as the angle rises are outside the column, whatever A", "[coupling][predict]") {
+  // The column's xi = A d / sqrt(mu_s - tan alpha) rises with alpha for every A: a DEM lambda of 6.5, 4.2, 3.6 d at
+  // 16.6, 18.2, 18.7 deg (fig4_15_16's zero-field piles at L = 70, 50, 40 d) cannot be fitted by any A.
+  std::vector<coupling::EnsemblePoint> c(3);
+  const double alpha[] = {16.6, 18.2, 18.7}, lambda[] = {6.5, 4.2, 3.6};
+  std::vector<const coupling::EnsemblePoint*> conds;
+  for (int i = 0; i < 3; ++i) {
+    c[i].alpha_deg = alpha[i];
+    c[i].lambda_d = lambda[i];
+    c[i].lambda_err = 0.1;
+    conds.push_back(&c[i]);
+  }
+  CHECK_THAT(coupling::why_A_unidentified(conds), Catch::Contains("falls as alpha_r(0) rises"));
+  // The same angles with lambda rising as the column's does: only the leverage can be short.
+  c[0].lambda_d = 3.6;
+  c[2].lambda_d = 6.5;
+  CHECK_THAT(coupling::why_A_unidentified(conds), Catch::Contains("differ too little"));
+  // Two conditions give no trend to read.
+  conds.pop_back();
+  CHECK_THAT(coupling::why_A_unidentified(conds), Catch::Contains("differ too little"));
 }
 
 TEST_CASE("side walls take mu_w K z / W off the stress ratio, and the magnetic pull lifts it off the top layer", "[continuum][creep]") {
