@@ -15,6 +15,7 @@
 #include "coupling/avalanche_stats.hpp"
 #include "coupling/dem_run.hpp"
 #include "slipmodel/fit_profile.hpp"
+#include "slipmodel/slope_drops.hpp"
 
 namespace magpile::app {
 namespace {
@@ -22,6 +23,7 @@ namespace {
 struct Opts {
   std::string file;
   std::optional<double> max_depth;
+  slip::SlopeDropOptions drops;
   bool json = false;
 };
 
@@ -122,6 +124,10 @@ void print_summary(const std::string& file, const nlohmann::json& j) {
 void run(const Opts& o) {
   if (o.max_depth && !(*o.max_depth > 0))
     throw InputError("--max-depth must be a positive number of diameters, got " + std::to_string(*o.max_depth));
+  if (!(o.drops.threshold_deg > 0 && o.drops.threshold_deg <= 45))
+    throw InputError("--drop-threshold must be in (0, 45] deg, got " + std::to_string(o.drops.threshold_deg));
+  if (!(o.drops.smooth_s > 0 && o.drops.smooth_s <= 10))
+    throw InputError("--drop-smooth must be in (0, 10] s, got " + std::to_string(o.drops.smooth_s));
   const auto dem = coupling::read_dem_run(o.file);  // InputError for a missing, truncated or foreign file
   const H5Reader r(o.file);
   nlohmann::json j{{"file", o.file}, {"R", dem.physics.R}, {"alpha_r_deg", dem.alpha_deg}, {"alpha_r_sem_deg", dem.alpha_sem_deg},
@@ -148,6 +154,12 @@ void run(const Opts& o) {
     j["avalanche_mass_mean_kg"] = a.mass_kg;
     j["avalanche_duration_mean_s"] = a.duration_s;
   }
+  // The avalanches as drops of the slope angle (slipmodel/slope_drops.hpp), over the whole run.
+  if (rr.exists("/series/alpha_deg")) {
+    const auto ts = rr.doubles("/series/time");
+    if (ts.size() > 1)
+      j["slope_drops"] = slip::slope_drop_observables(slip::slope_drops(ts, rr.doubles("/series/alpha_deg"), ts.front(), ts.back() + 1e-12, o.drops), o.drops);
+  }
   j["steps"] = rr.attr_int("/summary", "steps");
   j["time_s"] = rr.attr_double("/summary", "time_s");
   j["inserted"] = rr.attr_int("/summary", "inserted");
@@ -165,6 +177,10 @@ const RegisterCommand reg("analyze", [](CLI::App& root) {
   cmd->add_option("file", o->file, "DEM run file (kind dem.run)")->required();
   cmd->add_option("--max-depth", o->max_depth,
                   "fit the variant models down to this depth [d] (default 0.8 H; the run's lambda keeps the definition's window)");
+  cmd->add_option("--drop-threshold", o->drops.threshold_deg, "slope drops: the smallest drop of alpha(t) that counts [deg], (0, 45]")
+      ->capture_default_str();
+  cmd->add_option("--drop-smooth", o->drops.smooth_s, "slope drops: the running mean's width over alpha(t) [s], (0, 10]")
+      ->capture_default_str();
   cmd->add_flag("--json", o->json, "one JSON object on stdout");
   cmd->callback([o] { run(*o); });
 });

@@ -1,5 +1,5 @@
-// Avalanche statistics of a fed pile (thesis §4.2.7: "avalanches occurred two or three times a second"),
-// from the recorded events of a DEM run (/events: avalanche_start and avalanche_stop, found by the
+// Avalanche statistics of a fed pile (thesis §4.2.7: the feed is slow enough that there is no constantly
+// moving surface layer; the thesis gives no rate), from the recorded events of a DEM run (/events: avalanche_start and avalanche_stop, found by the
 // kinetic-energy signal with hysteresis, particles/observables.hpp) over the run's averaging window:
 //   rate      avalanches started per second, error sqrt(n) / T (counting; the loading between avalanches
 //             makes them more regular than a Poisson process, so this error is an upper bound);

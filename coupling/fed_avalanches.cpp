@@ -175,7 +175,7 @@ nlohmann::json fed_avalanche_report(const std::vector<FedPilePoint>& points, con
       if (p == zero) r.critical_feed = critical_feed(*p, r.feed_rate, mu_s, mu_start, base, o);
       g["rows"].push_back({{"R", p->R}, {"n", p->n}, {"alpha_r_deg", p->alpha_r_deg}, {"feed_rate_m_s", r.feed_rate},
                            {"foot_height_m", r.foot}, {"kappa", num(p->R > 0 ? p->kappa : NAN)},
-                           {"dem", {{"rate_hz", measured(p->rate_hz)}, {"drop_deg", measured(p->drop_deg)},
+                           {"dem", {{"events", p->events}, {"rate_hz", measured(p->rate_hz)}, {"drop_deg", measured(p->drop_deg)},
                                     {"duration_s", measured(p->duration_s)}, {"depth_d", measured(p->depth_d)},
                                     {"share", num(r.dem_share)}}},
                            {"column", {{"cycles", r.column.cycles}, {"rate_hz", r.column.rate_hz}, {"drop_deg", num(r.column.drop_deg)},
@@ -209,13 +209,13 @@ std::string fed_avalanche_markdown(const nlohmann::json& rep) {
       continue;
     }
     s << " (mu_s = " << f(g["mu_s"], "%.4f") << ", friction.mu = " << f(g["mu_start"], "%.4f") << "):\n\n"
-      << "| R | n | feed [mm/s] | rate DEM / column [Hz] | verdict | drop DEM / column [deg] | verdict | duration DEM / column [s] "
+      << "| R | n | DEM's avalanches | feed [mm/s] | rate DEM / column [Hz] | verdict | drop DEM / column [deg] | verdict | duration DEM / column [s] "
          "| depth DEM [d] | share of the feed DEM / column | alpha_r DEM / column at t_end [deg] | critical feed [mm/s] |\n"
-      << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+      << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& r : g["rows"]) {
       const auto &d = r["dem"], &c = r["column"];
       const nlohmann::json cf = r["critical_feed_m_s"].is_number() ? nlohmann::json(1e3 * r["critical_feed_m_s"].get<double>()) : nlohmann::json();
-      s << "| " << f(r["R"], "%g") << " | " << r["n"].get<int>() << " | " << f(nlohmann::json(1e3 * r["feed_rate_m_s"].get<double>()), "%.2f")
+      s << "| " << f(r["R"], "%g") << " | " << r["n"].get<int>() << " | " << d["events"].get<std::string>() << " | " << f(nlohmann::json(1e3 * r["feed_rate_m_s"].get<double>()), "%.2f")
         << " | " << pm(d["rate_hz"], "%.2f") << " / " << f(c["rate_hz"], "%.2f") << " | " << r["rate_verdict"].get<std::string>()
         << " | " << pm(d["drop_deg"], "%.2f") << " / " << f(c["drop_deg"], "%.2f") << " | " << r["drop_verdict"].get<std::string>()
         << " | " << pm(d["duration_s"], "%.3f") << " / " << f(c["duration_s"], "%.3f") << " | " << pm(d["depth_d"], "%.1f") << " | "

@@ -1,5 +1,6 @@
-// The fed column's avalanches against the DEM's (thesis §4.2.7: "avalanches occurred two or three times a
-// second"; the DEM's statistics: coupling/avalanche_stats.hpp). Each DEM point (realisation means of one R of
+// The fed column's avalanches against the DEM's (thesis §4.2.7: the feed is slow enough that the surface layer
+// does not flow all the time; the DEM's statistics: slipmodel/slope_drops.hpp, where the records carry them, else
+// coupling/avalanche_stats.hpp). Each DEM point (realisation means of one R of
 // one pile geometry) is run as the fed, held column of continuum/feeding.hpp at the DEM's own geometry and feed:
 //   column at x = L/4, H0 = the DEM's height there, alpha0 = its alpha_r, foot h_f = H0 - (3 L / 4) tan alpha_r
 //     (the surface plane through the open edge);
@@ -43,6 +44,7 @@ struct FedPilePoint {
   double alpha_r_deg = 0, kappa = 0; // kappa: |F_net / F_v| in the bulk (R > 0)
   double grains_per_s = 0;           // 1 / (insert.interval dt)
   Measured rate_hz, drop_deg, duration_s, depth_d;
+  std::string events = "kinetic-energy events";  // or "slope drops": what the DEM's avalanches were read from
 };
 
 struct FedColumnRun {

@@ -13,6 +13,7 @@
 #include "slipmodel/decay_length.hpp"
 #include "slipmodel/ensemble.hpp"
 #include "slipmodel/profile_failure.hpp"
+#include "slipmodel/slope_drops.hpp"
 
 namespace magpile::coupling {
 namespace {
@@ -179,10 +180,15 @@ nlohmann::json summarize_dem_run(const std::string& path) {
   if (run.physics.dim == 3) obs["wall_attraction_Fa_Fv"] = num(run.wall_attraction);
   add_profiles_3d(r, prof);
   obs["grains"] = r.doubles("/final/x").size();
-  // Avalanches over the window alpha_r averages (§4.2.7: two or three a second at R = 0).
+  // The kinetic-energy avalanche events over the window alpha_r averages (coupling/avalanche_stats.hpp).
   if (r.exists("/events/kind") && first < tail_t.size()) {
     const double grain_mass = run.physics.density * M_PI * std::pow(run.physics.d_mean, 3) / 6.0;
     obs.update(avalanche_observables(avalanche_stats_of_run(path, tail_t[first], t.back(), grain_mass)));
+  }
+  // The avalanches as drops of the slope angle over the same window (slipmodel/slope_drops.hpp, thesis §7.2.4).
+  if (first < tail_t.size()) {
+    const slip::SlopeDropOptions sd;
+    obs.update(slip::slope_drop_observables(slip::slope_drops(t, alpha, tail_t[first], t.back() + 1e-12, sd), sd));
   }
   // The thesis's Fig 4.13 plots the horizontal velocity against the normalised height at L/4: the
   // horizontal component and its decay length are kept beside the speed's (a named variant).

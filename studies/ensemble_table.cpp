@@ -29,8 +29,11 @@ const std::vector<ObservableColumn>& ensemble_columns() {
       {"pile_height_d", "", "d", "pile height at L/4"},
       {"solid_fraction", "", "1", "solid fraction at L/4"},
       {"grains", "", "1", "grains in the final pile"},
-      {"avalanche_rate_hz", "avalanche_rate_err_hz", "1/s", "avalanches started per second over alpha_r's window"},
-      {"avalanche_duration_s", "avalanche_duration_err_s", "s", "mean avalanche duration"},
+      {"avalanche_rate_hz", "avalanche_rate_err_hz", "1/s", "kinetic-energy avalanche events started per second over alpha_r's window"},
+      {"avalanche_duration_s", "avalanche_duration_err_s", "s", "mean kinetic-energy event duration"},
+      {"slope_drop_rate_hz", "slope_drop_rate_err_hz", "1/s", "drops of alpha(t) per second over alpha_r's window (slipmodel/slope_drops.hpp)"},
+      {"slope_drop_deg", "slope_drop_err_deg", "deg", "mean drop of alpha(t), alpha_max - alpha_min"},
+      {"slope_drop_duration_s", "slope_drop_duration_err_s", "s", "mean time from a maximum of alpha(t) to the minimum after it"},
       {"avalanche_mass_grains", "avalanche_mass_err_grains", "grains", "mean mass moved per avalanche, in mean grains"},
       {"avalanche_depth_d", "avalanche_depth_err_d", "d", "mean depth reached by the moved grains"},
       {"wall_attraction_Fa_Fv", "wall_attraction_sem_Fv", "F_v",
@@ -228,19 +231,22 @@ std::string ensemble_markdown(const nlohmann::json& t) {
   for (const auto& f : t["fits"])
     if (f.value("kind", std::string()) == "group_slope") md << "\n" << group_slope_markdown(f);
     else if (f.value("kind", std::string()) == "minimum") md << "\n" << minimum_markdown(f);
-  // The avalanches (coupling/avalanche_stats.hpp), where the records carry them.
+  // The avalanches, where the records carry them: the kinetic-energy events (coupling/avalanche_stats.hpp) and
+  // the drops of the slope angle (slipmodel/slope_drops.hpp; records made since they were added).
+  auto has = [&](const nlohmann::json& p, const char* key) { return p["observables"][key]["n"].get<std::size_t>() > 0; };
   bool avalanches = false;
-  for (const auto& p : t["points"]) avalanches = avalanches || p["observables"]["avalanche_rate_hz"]["n"].get<std::size_t>() > 0;
+  for (const auto& p : t["points"]) avalanches = avalanches || has(p, "avalanche_rate_hz") || has(p, "slope_drop_rate_hz");
   if (avalanches) {
-    md << "\n| point | n | avalanches per s | duration [s] | mass moved [grains] | depth reached [d] |\n|---|---|---|---|---|---|\n";
+    md << "\n| point | n | kinetic-energy events per s | duration [s] | mass moved [grains] | depth reached [d] | slope drops per s | "
+          "drop [deg] | drop duration [s] |\n|---|---|---|---|---|---|---|---|---|\n";
+    auto pm = [](const nlohmann::json& o, int digits) { return fmt(o["mean"], digits) + " ± " + fmt(o["sem"], digits); };
     for (const auto& p : t["points"]) {
+      if (!has(p, "avalanche_rate_hz") && !has(p, "slope_drop_rate_hz")) continue;
       const auto& o = p["observables"];
-      if (o["avalanche_rate_hz"]["n"].get<std::size_t>() == 0) continue;
-      md << "| " << display_point(p["point"].get<std::string>()) << " | " << o["avalanche_rate_hz"]["n"] << " | " << fmt(o["avalanche_rate_hz"]["mean"], 2)
-         << " ± " << fmt(o["avalanche_rate_hz"]["sem"], 2) << " | " << fmt(o["avalanche_duration_s"]["mean"], 3) << " ± "
-         << fmt(o["avalanche_duration_s"]["sem"], 3) << " | " << fmt(o["avalanche_mass_grains"]["mean"], 0) << " ± "
-         << fmt(o["avalanche_mass_grains"]["sem"], 0) << " | " << fmt(o["avalanche_depth_d"]["mean"], 1) << " ± "
-         << fmt(o["avalanche_depth_d"]["sem"], 1) << " |\n";
+      md << "| " << display_point(p["point"].get<std::string>()) << " | " << std::max(o["avalanche_rate_hz"]["n"].get<std::size_t>(), o["slope_drop_rate_hz"]["n"].get<std::size_t>())
+         << " | " << pm(o["avalanche_rate_hz"], 2) << " | " << pm(o["avalanche_duration_s"], 3) << " | " << pm(o["avalanche_mass_grains"], 0) << " | "
+         << pm(o["avalanche_depth_d"], 1) << " | " << pm(o["slope_drop_rate_hz"], 2) << " | " << pm(o["slope_drop_deg"], 2) << " | "
+         << pm(o["slope_drop_duration_s"], 3) << " |\n";
     }
   }
   // The 3D piles' wall forces (particles/observables_3d.hpp), where the records carry them.

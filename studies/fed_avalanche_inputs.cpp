@@ -43,7 +43,8 @@ std::vector<coupling::FedPilePoint> fed_pile_points(const std::vector<nlohmann::
     const std::size_t first = out.size();
     std::map<std::string, std::vector<nlohmann::json>> by_point;
     for (const auto& r : group)
-      if (std::isfinite(number(r["observables"], "avalanche_rate_hz"))) by_point[r.value("point", std::string())].push_back(r);
+      if (std::isfinite(number(r["observables"], "avalanche_rate_hz")) || std::isfinite(number(r["observables"], "slope_drop_rate_hz")))
+        by_point[r.value("point", std::string())].push_back(r);
     for (const auto& [point, rs] : by_point) {
       const auto& r0 = rs.front();
       if (parameter(r0, "sim.dimension") != 2)
@@ -60,9 +61,14 @@ std::vector<coupling::FedPilePoint> fed_pile_points(const std::vector<nlohmann::
       p.height = mean_of(rs, "pile_height_d").value * p.d;
       p.phi = mean_of(rs, "solid_fraction").value;
       p.kappa = std::fabs(mean_of(rs, "F_net_bulk_Fv").value);
-      p.rate_hz = mean_of(rs, "avalanche_rate_hz", "avalanche_rate_err_hz");
-      p.drop_deg = mean_of(rs, "avalanche_drop_deg", "avalanche_drop_err_deg");
-      p.duration_s = mean_of(rs, "avalanche_duration_s", "avalanche_duration_err_s");
+      // The drops of the slope angle where every realisation's record has them (slipmodel/slope_drops.hpp: what an
+      // avalanche does to the slope), else the kinetic-energy events (records made before the slope drops).
+      const bool drops = std::all_of(rs.begin(), rs.end(), [](const nlohmann::json& r) { return std::isfinite(number(r["observables"], "slope_drop_rate_hz")); });
+      const std::string ev = drops ? "slope_drop" : "avalanche";
+      p.events = drops ? "slope drops" : "kinetic-energy events";
+      p.rate_hz = mean_of(rs, ev + "_rate_hz", ev + "_rate_err_hz");
+      p.drop_deg = drops ? mean_of(rs, "slope_drop_deg", "slope_drop_err_deg") : mean_of(rs, "avalanche_drop_deg", "avalanche_drop_err_deg");
+      p.duration_s = mean_of(rs, ev + "_duration_s", ev + "_duration_err_s");
       p.depth_d = mean_of(rs, "avalanche_depth_d", "avalanche_depth_err_d");
       if (!(p.height > 0) || !(p.phi > 0) || !std::isfinite(p.alpha_r_deg))
         throw InputError("fed avalanches: point " + point + " lacks the pile's height, solid fraction or alpha_r");

@@ -97,6 +97,8 @@ expect 2 "corrupt" analyze corrupt.h5
 expect 2 "corrupt" fit corrupt.h5 --model exp
 expect 2 "corrupt" couple paired corrupt.h5 run.h5 -o paired.h5
 expect 2 "--max-depth must be a positive" analyze run.h5 --max-depth nan
+expect 2 "--drop-threshold must be in (0, 45] deg, got -1" analyze run.h5 --drop-threshold -1
+expect 2 "--drop-smooth must be in (0, 10] s, got 0" analyze run.h5 --drop-smooth 0
 
 # ---- couple paired: tolerances and runs
 expect 2 "is 'run.h5' again; each DEM run counts once" couple paired run.h5 run.h5 -o paired.h5
