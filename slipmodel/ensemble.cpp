@@ -47,6 +47,14 @@ std::string verdict(double value, double err, double expected, double tolerance)
   return "inconclusive";
 }
 
+std::string sign_verdict(double value, double err, int sign) {
+  if (!std::isfinite(value) || !std::isfinite(err)) return "no data";
+  const double s = sign < 0 ? -1.0 : 1.0;
+  if (s * value - 2 * std::abs(err) > 0) return "agrees";
+  if (s * value + 2 * std::abs(err) < 0) return "differs";
+  return "inconclusive";
+}
+
 TwoSample welch_test(const std::vector<double>& a, const std::vector<double>& b) {
   TwoSample r;
   const auto ea = ensemble(a), eb = ensemble(b);

@@ -36,6 +36,10 @@ EnsembleStat ensemble(const std::vector<double>& values, const std::vector<doubl
 // edge of the band: too wide to tell). A non-finite value or error is "no data". An error that is large
 // can therefore never make a comparison agree.
 std::string verdict(double value, double err, double expected, double tolerance);
+// A claimed sign without a value (sign = -1: negative, +1: positive): "agrees" when the whole 2 sigma interval
+// has that sign, "differs" when it has the other, "inconclusive" when it contains 0, "no data" without a value
+// or an error.
+std::string sign_verdict(double value, double err, int sign);
 
 // Welch's two-sample t test of equal means (unequal variances): t, the Welch-Satterthwaite degrees of
 // freedom, the two-sided p value; and the difference in units of the combined sem.

@@ -19,9 +19,15 @@ Comparison read_comparison(const toml::table& table, const std::string& column, 
   cmp.figure = (*e)["figure"].value_or(s.reproduces);
   if (e->contains("slope")) { cmp.kind = "slope"; cmp.expected = (*e)["slope"].value_or(0.0); }
   else if (e->contains("mean")) { cmp.kind = "mean"; cmp.expected = (*e)["mean"].value_or(0.0); }
-  else if (e->contains("minimum")) { cmp.kind = "minimum"; cmp.expected = (*e)["minimum"].value_or(0.0); }
+  else if (e->contains("sign")) {
+    cmp.kind = "mean";
+    cmp.expected = std::numeric_limits<double>::quiet_NaN();
+    cmp.sign = (*e)["sign"].value_or(std::string());
+    if (cmp.sign != "negative" && cmp.sign != "positive")
+      throw InputError(field + ".sign: '" + cmp.sign + "' is not one of negative, positive");
+  } else if (e->contains("minimum")) { cmp.kind = "minimum"; cmp.expected = (*e)["minimum"].value_or(0.0); }
   else if (!cmp.group.empty()) { cmp.kind = "slope"; cmp.expected = std::numeric_limits<double>::quiet_NaN(); }
-  else throw InputError(field + " needs slope = ..., mean = ... or minimum = ... (or group = ... for slopes without a thesis value)");
+  else throw InputError(field + " needs slope = ..., mean = ..., sign = ... or minimum = ... (or group = ... for slopes without a thesis value)");
   if (cmp.kind == "mean" && !cmp.group.empty()) throw InputError(field + ".group: a slope or a minimum is fitted per group, not a mean");
   if ((cmp.group.empty() || cmp.kind != "slope") && (!cmp.trend.empty() || !cmp.law.empty()))
     throw InputError(field + ": trend and law describe the slopes of a group: give slope and group = \"<swept key>\"");

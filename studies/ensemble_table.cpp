@@ -161,11 +161,13 @@ nlohmann::json ensemble_table(const StudySpec& spec, const std::vector<nlohmann:
       for (const auto& [id, p] : pts) {
         if (!(p.x >= cmp.x_min && p.x <= cmp.x_max) || (!cmp.select.empty() && !selection_matches(*p.params, cmp.select))) continue;
         const auto& st = p.s.at(obs);
-        fits.push_back({{"observable", obs}, {"kind", "mean"}, {"figure", cmp.figure}, {"point", id}, {"x", xkey}, {"x_min", p.x}, {"thesis", cmp.expected},
+        fits.push_back({{"observable", obs}, {"kind", "mean"}, {"figure", cmp.figure}, {"point", id}, {"x", xkey}, {"x_min", p.x}, {"thesis", num(cmp.expected)},
                         {"tolerance", cmp.tolerance}, {"value", num(st.mean)}, {"error", num(st.sem)}, {"points", st.n},
                         {"verdict", st.n == 0  ? std::string("no data")
                                    : st.n < 2 ? std::string("inconclusive (one realisation: no pile-to-pile scatter)")
-                                              : slip::verdict(st.mean, st.sem, cmp.expected, cmp.tolerance)}});
+                                   : cmp.sign.empty() ? slip::verdict(st.mean, st.sem, cmp.expected, cmp.tolerance)
+                                                      : slip::sign_verdict(st.mean, st.sem, cmp.sign == "negative" ? -1 : 1)}});
+        if (!cmp.sign.empty()) fits.back()["claim"] = cmp.sign;
       }
       continue;
     }
@@ -217,7 +219,8 @@ std::string ensemble_markdown(const nlohmann::json& t) {
       if (f.value("kind", std::string()) == "group_slope" || f.value("kind", std::string()) == "minimum") continue;  // tables of their own, below
       if (f.value("kind", std::string()) == "mean") {
         md << "| " << f["observable"].get<std::string>() << " at " << display_point(f["point"].get<std::string>()) << " | - | " << fmt(f["value"], 3) << " ± "
-           << fmt(f["error"], 3) << " | - | (n = " << f["points"] << ") | " << fmt(f["thesis"], 2) << " | " << fmt(f["tolerance"], 2) << " | "
+           << fmt(f["error"], 3) << " | - | (n = " << f["points"] << ") | " << (f.contains("claim") ? f["claim"].get<std::string>() : fmt(f["thesis"], 2))
+           << " | " << fmt(f["tolerance"], 2) << " | "
            << f["verdict"].get<std::string>() << " |\n";
         continue;
       }

@@ -97,8 +97,8 @@ nlohmann::json figure_index(const std::vector<std::pair<std::string, nlohmann::j
       const std::string over = " over " + x + " >= " + fmt(f["x_min"], 0);
       const std::string kind = f.value("kind", std::string());
       if (kind == "mean") {
-        rows.push_back(row(figure, study, obs + " at " + display_point(f["point"].get<std::string>()), band(f["thesis"], f["tolerance"]),
-                           f["value"], f["error"], f["verdict"]));
+        rows.push_back(row(figure, study, obs + " at " + display_point(f["point"].get<std::string>()),
+                           f.contains("claim") ? f["claim"].get<std::string>() : band(f["thesis"], f["tolerance"]), f["value"], f["error"], f["verdict"]));
         rows.back()["mean_of"] = obs;  // a point of a per-point comparison: collapsed with its neighbours below
         rows.back()["x"] = f["x_min"];
         rows.back()["x_key"] = x;

@@ -64,11 +64,7 @@ nlohmann::json fit_over(const Comparison& cmp, const std::string& obs, const std
 
 // The claimed sign of a change against its 2 sigma interval.
 std::string sign_verdict(double value, double err, const std::string& trend) {
-  if (!std::isfinite(value) || !std::isfinite(err)) return "no data";
-  const double s = trend == "decreasing" ? -1.0 : 1.0;
-  if (s * value - 2 * err > 0) return "agrees";
-  if (s * value + 2 * err < 0) return "differs";
-  return "inconclusive";
+  return slip::sign_verdict(value, err, trend == "decreasing" ? -1 : 1);
 }
 
 // How the groups' slopes change with the group key (trend) and whether they follow 1/key (law).

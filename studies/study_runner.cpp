@@ -197,8 +197,10 @@ nlohmann::json aggregate_study(const StudySpec& spec, const RunnerOptions& opts)
       v["uncertainty"] = err;
       v["points"] = xs.size();
       // Three outcomes (slipmodel/ensemble.hpp): without an error a comparison cannot agree.
-      v["verdict"] = !std::isfinite(value) ? "too few runs" : std::isfinite(err) ? slip::verdict(value, err, cmp.expected, cmp.tolerance)
-                                                                                 : "inconclusive (no error)";
+      v["verdict"] = !std::isfinite(value) ? "too few runs"
+                     : !std::isfinite(err) ? "inconclusive (no error)"
+                     : cmp.sign.empty()    ? slip::verdict(value, err, cmp.expected, cmp.tolerance)
+                                           : slip::sign_verdict(value, err, cmp.sign == "negative" ? -1 : 1);
       verdicts.push_back(v);
     }
   }

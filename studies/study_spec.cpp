@@ -106,7 +106,7 @@ StudySpec load_study(const std::string& path) {
   only_keys(t["plot"].as_table(), "plot", {"x_label", "y_label", "reference_x", "reference_y", "reference_column", "reference_label",
                                           "script", "sweep_panels"});
   if (const auto* c = t["compare"].as_table())
-    for (const auto& [k, v] : *c) only_keys(v.as_table(), "compare." + std::string(k.str()), {"slope", "mean", "minimum", "tolerance", "x_min", "x_max", "group", "trend", "law", "figure", "select"});
+    for (const auto& [k, v] : *c) only_keys(v.as_table(), "compare." + std::string(k.str()), {"slope", "mean", "sign", "minimum", "tolerance", "x_min", "x_max", "group", "trend", "law", "figure", "select"});
   s.name = (*st)["name"].value_or(std::string());
   if (s.name.empty()) throw InputError("study file '" + path + "': [study] name is required");
   s.title = (*st)["title"].value_or(std::string());

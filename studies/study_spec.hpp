@@ -68,6 +68,7 @@ struct Comparison {
   std::string group;  // slope: one fit per value of this swept key (studies/slope_fits.hpp)
   std::string trend;  // with group: "decreasing" or "increasing", the claimed change of the slope with the key
   std::string law;    // with group: "inverse", slope = A / key, tested against a constant
+  std::string sign;   // mean without a thesis value: "negative" or "positive", the claimed sign (slip::sign_verdict)
   std::string figure; // the thesis's figure (or section) the comparison is of; default: the study's [study] reproduces
   std::vector<std::pair<std::string, std::string>> select;  // only the points with these parameter values
 };

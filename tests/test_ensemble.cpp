@@ -56,6 +56,14 @@ TEST_CASE("verdict: agrees only when the whole 2 sigma interval is inside the ba
   CHECK(verdict(NAN, 0.1, 0.5, 0.15) == "no data");
 }
 
+TEST_CASE("sign_verdict: a claimed sign against the whole 2 sigma interval", "[ensemble]") {
+  CHECK(sign_verdict(-0.05, 0.02, -1) == "agrees");        // [-0.09, -0.01]: negative
+  CHECK(sign_verdict(-0.05, 0.03, -1) == "inconclusive");  // [-0.11, 0.01] contains 0
+  CHECK(sign_verdict(0.05, 0.02, -1) == "differs");        // [0.01, 0.09]: positive
+  CHECK(sign_verdict(0.05, 0.02, +1) == "agrees");
+  CHECK(sign_verdict(0.05, NAN, +1) == "no data");
+}
+
 TEST_CASE("welch_test: equal and shifted means", "[ensemble]") {
   // Two samples with the same mean: t = 0, p = 1.
   const auto same = welch_test({1, 2, 3, 4}, {2.5, 2.5, 2.4, 2.6});

@@ -11,6 +11,7 @@
 #include <csignal>
 
 #include <cstdio>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -431,5 +432,17 @@ TEST_CASE("study resume: a continued point's checkpoint resumes without its base
   const auto rec = nlohmann::json::parse(rec_in);
   REQUIRE(rec["provenance"]["segments"].size() == 2);
   CHECK(rec["provenance"]["segments"][1]["from_step"] == rec["provenance"]["segments"][0]["to_step"]);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("study files: a [compare] sign claims negative or positive, anything else is refused naming it", "[study]") {
+  const fs::path dir = scratch();
+  const auto ok = pile_study(dir, "ok", "[sweep]\n\"magnet.R\" = [0, 1]\n[compare]\n\"wall_attraction_Fa_Fv#w\" = { sign = \"negative\", x_min = 1 }\n");
+  REQUIRE(ok.compare.size() == 1);
+  CHECK(ok.compare[0].kind == "mean");
+  CHECK(ok.compare[0].sign == "negative");
+  CHECK(std::isnan(ok.compare[0].expected));
+  CHECK_THROWS_WITH(pile_study(dir, "bad", "[sweep]\n\"magnet.R\" = [0, 1]\n[compare]\n\"alpha_r_deg\" = { sign = \"sideways\" }\n"),
+                    Catch::Contains("sign: 'sideways' is not one of negative, positive"));
   fs::remove_all(dir);
 }
