@@ -83,7 +83,10 @@ CreepProfile creep_profile(const CreepColumn& c) {
   for (int i = 0; i < n; ++i) {
     const double z = (i + 0.5) * dz;
     out.z[i] = z;
-    out.p[i] = unit * z * std::cos(c.alpha) + cohesive_stress(c, z);
+    // A repulsive sigma_c (kappa < 0) can cancel the weight near the surface: the contacts there carry no
+    // normal stress, held at a thousandth of a grain layer's so that mu = tau / p stays finite (and far above
+    // mu_s: that layer flows).
+    out.p[i] = std::max(unit * z * std::cos(c.alpha) + cohesive_stress(c, z), 1e-3 * unit * c.d);
     out.mu[i] = shear_stress(c, z) / out.p[i];
   }
   out.g = solve_fluidity(c.k, c.d, c.rho, dz, out.mu, out.p, c.surface_fluidity);

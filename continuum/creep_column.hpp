@@ -15,12 +15,14 @@
 // Equations (z = depth from the free surface, 0 <= z <= H; stresses of a slope at tilt a, solid fraction phi):
 //   sigma_n = phi rho g z cos a,   tau = phi rho g z sin a,
 //   p = sigma_n + sigma_c(z)                 (sigma_c: the magnetic cohesive normal stress, depth-resolved,
-//                                             kappa(z) R phi rho g d with kappa(z) = |F_net(z)| / F_v measured
+//                                             kappa(z) R phi rho g d with kappa(z) = -F_net(z) / F_v measured
 //                                             by the DEM; slipmodel/cohesion_laws.hpp: c = mu_s sigma_c)
 //   mu(z) = tau / p,
 //   A^2 d^2 g'' = |mu - mu_s| (g - g_loc(mu, p))      (continuum/rheology_nonlocal.hpp)
 //   g(0) = g_s,  g'(H) = 0,  gamma_dot = g mu,  v(z) = int_z^H gamma_dot dz'  (no slip at the base),
 //   q = int_0^H v dz, the bulk volume flux per unit width through the column.
+// A negative sigma_c (net repulsion at the contacts) raises mu instead; where it cancels the weight p is held
+// at 1e-3 phi rho g d (contacts without normal stress).
 // Cohesion lowers mu near the surface (sigma_c dominates where sigma_n is small) and so shortens xi there;
 // deeper, mu climbs back towards tan a, xi grows and the creep reaches further down.
 // Side walls (3D piles between front and back walls a gap W apart, thesis §4.3; Jop, Forterre & Pouliquen,

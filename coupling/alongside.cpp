@@ -139,8 +139,8 @@ void Alongside::write(H5Writer& w) const {
     w.dataset(std::string("/alongside/kappa_series/") + name, v, name[0] == 't' ? "s" : "1", doc);
   };
   kcol("t", [](const KappaSample& s) { return s.t; }, "time of the DEM event at which F_net/F_v was sampled");
-  kcol("kappa_last", [](const KappaSample& s) { return s.kappa_last; }, "bulk |F_net|/F_v of that sample alone");
-  kcol("kappa_running", [](const KappaSample& s) { return s.kappa_running; }, "bulk |F_net|/F_v of all samples so far (what the column uses)");
+  kcol("kappa_last", [](const KappaSample& s) { return s.kappa_last; }, "bulk -F_net/F_v of that sample alone (positive: attraction)");
+  kcol("kappa_running", [](const KappaSample& s) { return s.kappa_running; }, "bulk -F_net/F_v of all samples so far (what the column uses)");
   w.dataset("/alongside/kappa_series/F_net", probe_.bin_means(), "F_v", "running mean F_net per height bin at the end");
   w.dataset("/alongside/kappa_series/height_norm", probe_.bin_centres(), "1", "normalised height, bin centres");
   w.attr("/alongside", "summary_json", summary().dump());

@@ -10,7 +10,7 @@
 //   rheology: calibrated at R = 0 only: the flow yields at mu_s = tan alpha_r(0) (the angle the zero-field heap
 //     flows at) and the held column fails at friction.mu = tan(alpha_r(0) + drop(0)) (its angle before an
 //     avalanche): Pouliquen's mu_start > mu_stop, the hysteresis that makes stick-slip; at R > 0 the cohesion
-//     kappa R phi rho g d takes the DEM's bulk kappa = |F_net / F_v| at that R (a depth input, as in predict).
+//     kappa R phi rho g d takes the DEM's bulk kappa = -F_net / F_v at that R (a depth input, as in predict).
 // Reported per point: the column's rate, drop and duration of its stick-slip cycles over [t_skip, t_end) at
 // that feed, with verdicts against the DEM's (agrees: the 2 sigma interval of the difference inside
 // `tolerance` x the DEM's value); the share of the feed each sheds in avalanche drops,
@@ -41,7 +41,7 @@ struct FedPilePoint {
   int n = 0;                         // realisations
   double length = 0, d = 0, rho = 0; // m: container.length, grain.diameter; kg/m^3: grain.density
   double height = 0, phi = 0;        // m at L/4; volume fraction (slab spheres)
-  double alpha_r_deg = 0, kappa = 0; // kappa: |F_net / F_v| in the bulk (R > 0)
+  double alpha_r_deg = 0, kappa = 0; // kappa: -F_net / F_v in the bulk (R > 0; negative: repulsion)
   double grains_per_s = 0;           // 1 / (insert.interval dt)
   Measured rate_hz, drop_deg, duration_s, depth_d;
   std::string events = "kinetic-energy events";  // or "slope drops": what the DEM's avalanches were read from

@@ -74,7 +74,7 @@ double bulk_kappa(const std::vector<double>& centres, const std::vector<double>&
   int n = 0;
   for (std::size_t i = 0; i < centres.size() && i < f_net.size(); ++i)
     if (centres[i] >= 0.2 && centres[i] <= 0.8 && std::isfinite(f_net[i])) { s += f_net[i]; ++n; }
-  return n > 0 ? std::abs(s / n) : kNaN;
+  return n > 0 ? -s / n : kNaN;
 }
 
 }  // namespace magpile::coupling

@@ -35,7 +35,10 @@ class KappaProbe {
   double last_ = std::numeric_limits<double>::quiet_NaN();
 };
 
-// |mean| of the finite values among bins whose centre lies in [0.2, 0.8]; NaN if none.
+// The cohesion factor kappa = -mean of the finite F_net / F_v values among bins whose centre lies in [0.2, 0.8];
+// NaN if none. Signed: positive where the dipole force at contacts attracts on average (F_net < 0, every 2D
+// pile), negative where it repels (3D piles whose contacts lie mostly beside the field: a field along the
+// walls' normal, or wide boxes at small R), which the columns take as a negative cohesion.
 double bulk_kappa(const std::vector<double>& centres, const std::vector<double>& f_net);
 
 }  // namespace magpile::coupling

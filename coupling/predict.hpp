@@ -3,7 +3,7 @@
 // refitted beyond R = 0. The column is the time-averaged creep column of continuum/creep_column.hpp.
 //
 // Inputs measured by the DEM, per R: the cohesive stress profile sigma_c(z) = kappa(z) R phi rho g d with
-// kappa(z) = |F_net(z)| / F_v of that R's piles (§4.2.6, Fig 4.12: the surface layer and the base are not the
+// kappa(z) = -F_net(z) / F_v of that R's piles (negative where contacts repel: coupling/kappa_probe.hpp) (§4.2.6, Fig 4.12: the surface layer and the base are not the
 // bulk), the solid fraction phi and the pile height H at x = L/4.
 // Calibration at R = 0 only: the creep column's parameters are fitted by weighted least squares
 // (slip::least_squares, Levenberg-Marquardt, finite-difference Jacobian over column solves) to the R = 0
@@ -46,7 +46,7 @@ struct EnsemblePoint {
   double failure_d = 0, failure_err = 0;
   double H_d = 0;  // pile height at x = L/4 [d]
   double phi = 0;  // solid fraction of the column's bulk
-  std::vector<double> height_norm, kappa;             // |F_net| / F_v per normalised height (0: base, 1: surface)
+  std::vector<double> height_norm, kappa;             // -F_net / F_v per normalised height (0: base, 1: surface)
   std::vector<double> depth_d, speed, speed_err;      // time-averaged speed at x = L/4 [d], [m/s], [m/s]
   // 3D piles between front and back walls (thesis §4.3): the gap, the grain-wall friction and the wall
   // layer's transverse magnetic force F_a / F_v (towards the bulk +, the DEM's realisation mean).

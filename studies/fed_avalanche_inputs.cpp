@@ -60,7 +60,7 @@ std::vector<coupling::FedPilePoint> fed_pile_points(const std::vector<nlohmann::
       p.alpha_r_deg = mean_of(rs, "alpha_r_deg").value;
       p.height = mean_of(rs, "pile_height_d").value * p.d;
       p.phi = mean_of(rs, "solid_fraction").value;
-      p.kappa = std::fabs(mean_of(rs, "F_net_bulk_Fv").value);
+      p.kappa = -mean_of(rs, "F_net_bulk_Fv").value;  // signed, as coupling/kappa_probe.hpp's
       // The drops of the slope angle where every realisation's record has them (slipmodel/slope_drops.hpp: what an
       // avalanche does to the slope), else the kinetic-energy events (records made before the slope drops).
       const bool drops = std::all_of(rs.begin(), rs.end(), [](const nlohmann::json& r) { return std::isfinite(number(r["observables"], "slope_drop_rate_hz")); });

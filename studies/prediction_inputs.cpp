@@ -135,7 +135,7 @@ std::vector<coupling::EnsemblePoint> prediction_points(const std::vector<nlohman
       p.height_norm = profile(rs.front(), "height_norm");
       std::vector<double> fnet;
       mean_profile(rs, "F_net_Fv", nullptr, fnet, nullptr);
-      for (double v : fnet) p.kappa.push_back(std::fabs(v));
+      for (double v : fnet) p.kappa.push_back(-v);  // kappa = -F_net / F_v: negative where contacts repel (coupling/kappa_probe.hpp)
       if (p.kappa.size() != p.height_norm.size()) { p.kappa.clear(); p.height_norm.clear(); }
     }
     pts.emplace_back(point, std::move(p));

@@ -119,6 +119,24 @@ TEST_CASE("cohesion slows the creep at a fixed tilt, and a steeper tilt speeds i
   CHECK(continuum::creep_profile(c).flux > q5);
 }
 
+TEST_CASE("a repulsive cohesion (kappa < 0) speeds the creep; where it cancels the weight p is held positive", "[continuum][creep]") {
+  auto c = column(20.0, 0.37, 1.0, 200);
+  const double q0 = continuum::creep_profile(c).flux;
+  const double unit = c.phi * c.rho * c.g;
+  // kappa = -0.4 at R = 1.5: sigma_c = -0.6 phi rho g d, which cancels the weight down to z = 0.6 d / cos(20 deg).
+  c.cohesion_depth = {0.0, c.H};
+  c.cohesion_stress = {-0.6 * unit * c.d, -0.6 * unit * c.d};
+  const auto p = continuum::creep_profile(c);
+  CHECK(p.flux > q0);
+  const double z_cancel = 0.6 * c.d / std::cos(c.alpha);
+  for (std::size_t i = 0; i < p.z.size(); ++i) {
+    CHECK(p.p[i] > 0);
+    CHECK(std::isfinite(p.v[i]));
+    if (p.z[i] < z_cancel) CHECK(p.p[i] == Approx(1e-3 * unit * c.d));
+    else CHECK(p.p[i] == Approx(unit * p.z[i] * std::cos(c.alpha) - 0.6 * unit * c.d));
+  }
+}
+
 TEST_CASE("creep column rejects non-physical inputs, naming the field", "[continuum][creep]") {
   auto c = column(18.0, 0.36, 0.8, 100);
   c.H = 0;

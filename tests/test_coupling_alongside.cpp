@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <vector>
 
 #include "continuum/continuum_params.hpp"
 #include "core/common_params.hpp"
@@ -131,4 +132,12 @@ TEST_CASE("alongside: kappa fed from the DEM's F_net/F_v lies in the range the D
   CHECK(a.doubles("/alongside/kappa_series/kappa_running").size() == series.size());
   CHECK(a.attr_string("/alongside/kappa", "units") == "1");
   for (const auto& x : {out, ap}) std::remove(x.c_str());
+}
+
+TEST_CASE("the cohesion factor kappa = -F_net / F_v is signed: positive for attraction, negative for repulsion", "[coupling]") {
+  // Bins 0.1 ... 0.9 of the height; only 0.2-0.8 count.
+  const std::vector<double> h{0.1, 0.3, 0.5, 0.7, 0.9};
+  CHECK(coupling::bulk_kappa(h, {-9.0, -0.4, -0.5, -0.6, -9.0}) == Approx(0.5));  // a 2D pile's attraction (Fig 4.12)
+  CHECK(coupling::bulk_kappa(h, {9.0, 0.1, 0.2, 0.3, 9.0}) == Approx(-0.2));       // contacts beside the field repel
+  CHECK(std::isnan(coupling::bulk_kappa({0.1, 0.9}, {-1.0, -1.0})));
 }
