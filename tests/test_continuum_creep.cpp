@@ -119,7 +119,7 @@ TEST_CASE("cohesion slows the creep at a fixed tilt, and a steeper tilt speeds i
   CHECK(continuum::creep_profile(c).flux > q5);
 }
 
-TEST_CASE("a repulsive cohesion (kappa < 0) speeds the creep; where it cancels the weight p is held positive", "[continuum][creep]") {
+TEST_CASE("a repulsive cohesion (kappa < 0) speeds the creep, and where it cancels the weight p is held positive", "[continuum][creep]") {
   auto c = column(20.0, 0.37, 1.0, 200);
   const double q0 = continuum::creep_profile(c).flux;
   const double unit = c.phi * c.rho * c.g;
