@@ -157,8 +157,12 @@ void run(const Opts& o) {
   // The avalanches as drops of the slope angle (slipmodel/slope_drops.hpp), over the whole run.
   if (rr.exists("/series/alpha_deg")) {
     const auto ts = rr.doubles("/series/time");
-    if (ts.size() > 1)
-      j["slope_drops"] = slip::slope_drop_observables(slip::slope_drops(ts, rr.doubles("/series/alpha_deg"), ts.front(), ts.back() + 1e-12, o.drops), o.drops);
+    if (ts.size() > 1) {
+      const auto sd = slip::slope_drops(ts, rr.doubles("/series/alpha_deg"), ts.front(), ts.back() + 1e-12, o.drops);
+      j["slope_drops"] = slip::slope_drop_observables(sd, o.drops);
+      auto& list = j["slope_drops"]["drops"] = nlohmann::json::array();  // [t_max, t_min, alpha_max, alpha_min] (s, deg)
+      for (const auto& d : sd.drops) list.push_back({d.t_max, d.t_min, d.alpha_max, d.alpha_min});
+    }
   }
   j["steps"] = rr.attr_int("/summary", "steps");
   j["time_s"] = rr.attr_double("/summary", "time_s");

@@ -34,6 +34,12 @@ produce line.h5 fit-line --R 0,1,2 --alpha 20,21,22.5 --r-min 0 --write line.h5
 "$py" "$src/tests/test_python_reader.py" "$src/python" "$work" || fail "test_python_reader.py"
 "$py" "$src/studies/plot_paired.py" paired.h5 paired.png 2> plot.err || { tail -5 plot.err; fail "plot_paired.py exited non-zero"; }
 [ -s paired.png ] || fail "plot_paired.py drew no figure"
+# The slope drops beside the kinetic-energy events over alpha(t) of a pile (studies/plot_slope_drops.py).
+"$bin" analyze run5.h5 --json > run5.json || fail "magpile analyze --json exited non-zero"
+"$py" -c "import json, sys; s = json.load(open('run5.json'))['slope_drops']; sys.exit(0 if isinstance(s['drops'], list) and s['slope_drop_threshold_deg'] == 0.5 else 1)" \
+  || fail "magpile analyze --json has no slope_drops with its drops and options"
+"$py" "$src/studies/plot_slope_drops.py" drops.png --from 0 --to 0.3 run5.h5 run5.json 2> drops.err || { tail -5 drops.err; fail "plot_slope_drops.py exited non-zero"; }
+[ -s drops.png ] || fail "plot_slope_drops.py drew no figure"
 PYTHONPATH="$src/python" "$py" -m magpile_reader slip.h5 > list.txt || fail "python3 -m magpile_reader exited non-zero"
 grep -q "^slip.h5: kind continuum.slip" list.txt && grep -q "/flow/v .*\[m s^-1\]" list.txt \
   || { head -5 list.txt; fail "python3 -m magpile_reader did not list the slip file"; }
