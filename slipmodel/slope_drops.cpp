@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/errors.hpp"
+#include "slipmodel/ensemble.hpp"
 
 namespace magpile::slip {
 namespace {
@@ -29,22 +30,6 @@ void smoothed(const std::vector<double>& t, const std::vector<double>& a, double
     ts.push_back(tt[i]);
     as.push_back(sum / static_cast<double>(hi - lo));
   }
-}
-
-struct MeanSem {
-  double mean = NAN, sem = NAN;
-};
-MeanSem mean_sem(const std::vector<double>& x) {
-  MeanSem m;
-  if (x.empty()) return m;
-  double s = 0;
-  for (double v : x) s += v;
-  m.mean = s / static_cast<double>(x.size());
-  if (x.size() < 2) return m;
-  double q = 0;
-  for (double v : x) q += (v - m.mean) * (v - m.mean);
-  m.sem = std::sqrt(q / static_cast<double>(x.size() - 1) / static_cast<double>(x.size()));
-  return m;
 }
 
 nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
@@ -97,9 +82,10 @@ SlopeDropStats slope_drops(const std::vector<double>& t, const std::vector<doubl
   const double n = static_cast<double>(kept.size());
   s.rate_hz = s.window_s > 0 ? n / s.window_s : NAN;
   s.rate_err_hz = s.window_s > 0 ? std::sqrt(n) / s.window_s : NAN;
-  const auto d = mean_sem(drop), u = mean_sem(duration), r = mean_sem(rise);
-  s.drop_deg = d.mean, s.drop_err_deg = d.sem;
-  s.duration_s = u.mean, s.duration_err_s = u.sem;
+  // Mean and sem over the drops (slip::ensemble, without within-run errors: sd / sqrt(n)).
+  const auto d = ensemble(drop), u = ensemble(duration), r = ensemble(rise);
+  s.drop_deg = d.mean, s.drop_err_deg = d.sem_between;
+  s.duration_s = u.mean, s.duration_err_s = u.sem_between;
   s.rise_rate_deg_s = r.mean;
   return s;
 }
