@@ -33,8 +33,48 @@ double number(const nlohmann::json& o, const std::string& key) {
   return o.contains(key) && o[key].is_number() ? o[key].get<double>() : NAN;
 }
 
-// per value -> (values, within-run errors) of the runs one side selects.
-using Side = std::map<double, std::pair<std::vector<double>, std::vector<double>>>;
+// One run of a side: its value, within-run error, and the pile it continues (base hash and realisation; empty
+// for a run grown from empty), which matches it with the other side's run of the same pile.
+struct SideRun {
+  double value = NAN, within = NAN;
+  std::string pile;
+};
+// per value -> the runs one side selects.
+using Side = std::map<double, std::vector<SideRun>>;
+
+std::vector<double> values_of(const std::vector<SideRun>& runs, double SideRun::*field) {
+  std::vector<double> v;
+  for (const auto& r : runs) v.push_back(r.*field);
+  return v;
+}
+
+// The runs' ensemble (slip::ensemble) of one side at one point.
+slip::EnsembleStat side_stat(const std::vector<SideRun>& runs) {
+  return slip::ensemble(values_of(runs, &SideRun::value), values_of(runs, &SideRun::within));
+}
+
+// matched = true: each a-run against the b-run continued from the same base pile (same base parameters, same
+// realisation); the differences' ensemble, each with the error hypot(within_a, within_b). Runs without a
+// partner are left out and counted.
+struct Matched {
+  slip::EnsembleStat stat;
+  std::size_t unmatched = 0;
+};
+Matched matched_difference(const std::vector<SideRun>& a, const std::vector<SideRun>& b) {
+  std::map<std::string, const SideRun*> by_pile;
+  for (const auto& r : b)
+    if (!r.pile.empty()) by_pile.emplace(r.pile, &r);
+  std::vector<double> d, e;
+  std::size_t paired = 0;
+  for (const auto& r : a) {
+    const auto it = r.pile.empty() ? by_pile.end() : by_pile.find(r.pile);
+    if (it == by_pile.end()) continue;
+    d.push_back(r.value - it->second->value);
+    e.push_back(std::hypot(r.within, it->second->within));
+    ++paired;
+  }
+  return {slip::ensemble(d, e), a.size() + b.size() - 2 * paired};
+}
 
 Side side_of(const Contrast& c, const std::vector<std::pair<std::string, std::string>>& sel, const std::vector<nlohmann::json>& records) {
   Side s;
@@ -66,8 +106,10 @@ Side side_of(const Contrast& c, const std::vector<std::pair<std::string, std::st
       at = x;
     }
     const auto& o = r["observables"];
-    s[at].first.push_back(number(o, c.observable));
-    s[at].second.push_back(within_of(o));
+    std::string pile;
+    if (r.contains("protocol") && r["protocol"].value("kind", std::string()) == "continued")
+      pile = r["protocol"].value("base_hash", std::string()) + "/r" + std::to_string(r.value("realisation", -1));
+    s[at].push_back({number(o, c.observable), within_of(o), pile});
   }
   return s;
 }
@@ -123,10 +165,10 @@ std::vector<Contrast> read_contrasts(const std::string& study_path) {
     const std::string where = "study file '" + study_path + "': [contrast." + std::string(name.str()) + "]";
     const auto* e = node.as_table();
     if (!e) throw InputError(where + " must be a table");
-    static const std::vector<std::string> valid{"figure", "claim", "observable", "a", "b", "per", "thesis", "tolerance"};
+    static const std::vector<std::string> valid{"figure", "claim", "observable", "a", "b", "per", "matched", "thesis", "tolerance"};
     for (const auto& [k, v] : *e)
       if (std::find(valid.begin(), valid.end(), std::string(k.str())) == valid.end())
-        throw InputError(where + ": unknown key '" + std::string(k.str()) + "'; valid: figure, claim, observable, a, b, per, thesis, tolerance");
+        throw InputError(where + ": unknown key '" + std::string(k.str()) + "'; valid: figure, claim, observable, a, b, per, matched, thesis, tolerance");
     Contrast c;
     c.name = std::string(name.str());
     c.figure = (*e)["figure"].value_or(std::string());
@@ -149,6 +191,12 @@ std::vector<Contrast> read_contrasts(const std::string& study_path) {
     c.a = selector("a");
     c.b = selector("b");
     if (c.a.empty()) throw InputError(where + ": a = { ... } (the parameter values of the runs it is about) is required");
+    if (e->contains("matched")) {
+      const auto m = (*e)["matched"].value<bool>();
+      if (!m || !(*e)["matched"].is_boolean()) throw InputError(where + ": matched must be true or false");
+      c.matched = *m;
+      if (c.matched && c.b.empty()) throw InputError(where + ": matched = true pairs the runs of a with those of b: b = { ... } is required");
+    }
     // No thesis value: a measurement beside the thesis's (an ablation), reported without a verdict.
     if (e->contains("thesis") != e->contains("tolerance")) throw InputError(where + ": thesis = ... and tolerance = ... go together");
     c.thesis = (*e)["thesis"].value_or(double(NAN));
@@ -177,21 +225,31 @@ nlohmann::json contrast_results(const std::vector<Contrast>& contrasts, const st
       for (const auto& kv : *side) points.insert(kv.first);
     for (const double at : points) {
       const auto ia = a.find(at), ib = b.find(at);
-      const auto sa = ia != a.end() ? slip::ensemble(ia->second.first, ia->second.second) : slip::EnsembleStat{};
-      const auto sb = ib != b.end() ? slip::ensemble(ib->second.first, ib->second.second) : slip::EnsembleStat{};
-      const double diff = c.b.empty() ? sa.mean : sa.mean - sb.mean;
-      const double err = c.b.empty() ? sa.sem : std::hypot(sa.sem, sb.sem);
-      nlohmann::json g{{"n_a", sa.n}, {"a", num(sa.mean)}, {"a_err", num(sa.sem)}, {"difference", num(diff)}, {"error", num(err)}};
+      const auto sa = ia != a.end() ? side_stat(ia->second) : slip::EnsembleStat{};
+      const auto sb = ib != b.end() ? side_stat(ib->second) : slip::EnsembleStat{};
+      double diff = c.b.empty() ? sa.mean : sa.mean - sb.mean;
+      double err = c.b.empty() ? sa.sem : std::hypot(sa.sem, sb.sem);
+      std::size_t n = c.b.empty() ? sa.n : std::min(sa.n, sb.n);
+      nlohmann::json g{{"n_a", sa.n}, {"a", num(sa.mean)}, {"a_err", num(sa.sem)}};
+      if (c.matched && ia != a.end() && ib != b.end()) {
+        const Matched m = matched_difference(ia->second, ib->second);
+        diff = m.stat.mean;
+        err = m.stat.sem;
+        n = m.stat.n;
+        g.update({{"n_pairs", m.stat.n}, {"unmatched", m.unmatched}, {"pair_sd", num(m.stat.sd)}});
+      } else if (c.matched) {
+        diff = err = NAN;
+        n = 0;
+      }
+      g.update({{"difference", num(diff)}, {"error", num(err)}});
       if (!c.per.empty()) g["at"] = at;
       if (!c.b.empty()) g.update({{"n_b", sb.n}, {"b", num(sb.mean)}, {"b_err", num(sb.sem)}});
       // Each point's own verdict: where the difference varies with `per`, the weighted mean hides it.
-      if (std::isfinite(c.thesis) && std::isfinite(diff) && err > 0) {
-        const std::size_t n_here = c.b.empty() ? sa.n : std::min(sa.n, sb.n);
-        g["verdict"] = n_here < 2 ? std::string("inconclusive (one realisation)") : slip::verdict(diff, err, c.thesis, c.tolerance);
-      }
+      if (std::isfinite(c.thesis) && std::isfinite(diff) && err > 0)
+        g["verdict"] = n < 2 ? std::string(c.matched ? "inconclusive (one pair)" : "inconclusive (one realisation)")
+                             : slip::verdict(diff, err, c.thesis, c.tolerance);
       groups.push_back(g);
       if (!std::isfinite(diff) || !(err > 0)) continue;
-      const std::size_t n = c.b.empty() ? sa.n : std::min(sa.n, sb.n);
       n_min = first ? n : std::min(n_min, n);
       first = false;
       d.emplace_back(diff, err);
@@ -218,9 +276,13 @@ nlohmann::json contrast_results(const std::vector<Contrast>& contrasts, const st
             }))
           unknown = k;
     std::string verdict = slip::verdict(value, error, c.thesis, c.tolerance);
-    if (!d.empty() && n_min < 2) verdict = "inconclusive (one realisation: no pile-to-pile scatter)";
+    if (!d.empty() && n_min < 2)
+      verdict = c.matched ? "inconclusive (one pair: no pile-to-pile scatter)" : "inconclusive (one realisation: no pile-to-pile scatter)";
+    const bool any_runs = !a.empty() && !b.empty();
     if (!std::isfinite(c.thesis)) verdict = d.empty() ? "no data" : "no thesis value (a measurement beside the thesis's)";
     if (!unknown.empty()) verdict = "no data: no run has a parameter '" + unknown + "'";
+    else if (c.matched && d.empty() && any_runs)
+      verdict = "no data: no run of a continues the same base pile as a run of b (matched = true pairs runs of one pile)";
     // A difference that changes with `per` far beyond its errors is not one number: the weighted mean's
     // verdict stands, with each point's beside it.
     else if (d.size() >= 3 && chi2 > kVariesChi2) verdict += " (the difference varies with " + c.per + ": see each point)";
@@ -231,7 +293,7 @@ nlohmann::json contrast_results(const std::vector<Contrast>& contrasts, const st
       if (std::find(c.a.begin(), c.a.end(), kv) == c.a.end()) b_own.push_back(kv);
     out.push_back({{"name", c.name}, {"figure", c.figure}, {"claim", c.claim}, {"observable", c.observable}, {"per", c.per},
                    {"a", label(c.b.empty() ? c.a : a_own)}, {"b", label(b_own)}, {"both", label(both)}, {"groups", groups}, {"value", num(value)}, {"error", num(error)},
-                   {"reduced_chi2", num(chi2)}, {"thesis", num(c.thesis)}, {"tolerance", num(c.tolerance)}, {"verdict", verdict},
+                   {"reduced_chi2", num(chi2)}, {"matched", c.matched}, {"thesis", num(c.thesis)}, {"tolerance", num(c.tolerance)}, {"verdict", verdict},
                    {"a_selects", selects(c.a)}, {"b_selects", selects(c.b)}});
   }
   return out;
@@ -256,6 +318,10 @@ std::string contrast_markdown(const nlohmann::json& results) {
     for (const auto& g : c["groups"]) {
       std::string n = std::to_string(g["n_a"].get<std::size_t>());
       if (g.contains("n_b")) n += "/" + std::to_string(g["n_b"].get<std::size_t>());
+      if (g.contains("n_pairs")) {
+        const auto pairs = g["n_pairs"].get<std::size_t>();
+        n = std::to_string(pairs) + (pairs == 1 ? " pair" : " pairs");
+      }
       each += std::string(each.empty() ? "" : "; ") + (g.contains("at") ? c["per"].get<std::string>() + " = " + shortest(g["at"].get<double>()) + ": " : "") +
               fmt(g["difference"], 2) + " ± " + fmt(g["error"], 2) + " (" + n + (g.contains("verdict") ? ", " + g["verdict"].get<std::string>() : "") + ")";
     }

@@ -21,8 +21,16 @@
 // present on both sides the difference of the realisation means, with the error sqrt(sem_a^2 + sem_b^2) (sems
 // from the realisations' scatter, never below the within-run errors: slipmodel/ensemble.hpp); the contrast
 // is their weighted mean, its error scaled by sqrt(chi^2/dof) where the points scatter more than their
-// errors. The two sides are separate piles (a model change regrows the base pile), so the difference is
-// unpaired. Each point also gets its own verdict; where the differences scatter about their mean with
+// errors. By default the two sides are taken as separate piles (a model change regrows the base pile): the
+// difference is unpaired. Where both sides are continued from the same base piles (a change of R, of MTS k, of the
+// field's direction: only the continuation differs),
+//   matched = true                              the difference is taken per pile: each run of a against the run of
+//                                               b continued from the same base (same base parameters, same
+//                                               realisation), and the differences' ensemble is the point's value
+//                                               (error: their sem, never below hypot of the two within-run errors).
+// What the base pile fixes (its packing, its slope when the continuation starts) then cancels; W = 3 d piles at
+// mu_w = 0 scatter by ~0.5 deg between realisations at R = 0 and R = 1.5 alike, by ~0.05 deg in their difference.
+// Runs without a partner are left out and counted ("unmatched"). Each point also gets its own verdict; where the differences scatter about their mean with
 // chi^2/dof > kVariesChi2 (three points or more), the contrast's verdict says that the difference varies with
 // `per` (a model change whose effect grows with R is not summed up by one number).
 #pragma once
@@ -42,6 +50,7 @@ struct Contrast {
   std::string name, figure, claim, observable = "alpha_r_deg", per;
   std::vector<std::pair<std::string, std::string>> a, b;  // b empty: a level, not a difference
   double thesis = 0, tolerance = 0;
+  bool matched = false;  // the difference per pile (see above), not of the two sides' means
 };
 
 // Whether a run's resolved parameters have each selected value (a number within 1e-12 relative, a text, a

@@ -224,3 +224,83 @@ TEST_CASE("contrast: each point's own verdict, and a difference that varies with
     }
   CHECK(studies::contrast_results({hertz_linear(1.5, 1.0)}, flat)[0]["verdict"] == "agrees");
 }
+
+namespace {
+
+// A pile continued from base pile `base` of realisation r at field R.
+nlohmann::json continued(double R, int r, double alpha, double within, const std::string& base = "b0") {
+  return {{"point", "magnet.R_" + std::to_string(R)},
+          {"realisation", r},
+          {"param_hash", "R" + std::to_string(R) + "r" + std::to_string(r) + base},
+          {"protocol", {{"kind", "continued"}, {"base_hash", base}, {"base_run", "base.r" + std::to_string(r)}}},
+          {"parameters", {{"magnet.R", R}}},
+          {"observables", {{"alpha_r_deg", alpha}, {"alpha_r_sem_deg", within}}}};
+}
+
+studies::Contrast dip(bool matched) {
+  studies::Contrast c;
+  c.name = "dip";
+  c.a = {{"magnet.R", "0"}};
+  c.b = {{"magnet.R", "1.5"}};
+  c.thesis = 0.0;
+  c.tolerance = 0.5;
+  c.matched = matched;
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("contrast: matched = true takes the difference per base pile", "[contrast]") {
+  // Three piles whose angles scatter by 1 deg between realisations at both R, their difference by 0.02 deg:
+  // 21, 22, 23 at R = 0 against 20.98, 22.0, 23.02 at R = 1.5 (differences 0.02, 0, -0.02).
+  const std::vector<nlohmann::json> recs{continued(0, 0, 21.0, 0.01), continued(0, 1, 22.0, 0.01), continued(0, 2, 23.0, 0.01),
+                                         continued(1.5, 0, 20.98, 0.01), continued(1.5, 1, 22.0, 0.01), continued(1.5, 2, 23.02, 0.01)};
+  const auto unpaired = studies::contrast_results({dip(false)}, recs)[0];
+  // Unpaired: the sides' sds are 1 and 1.02, the difference's error hypot(1, 1.02)/sqrt(3): too wide for +-0.5.
+  CHECK(unpaired["error"].get<double>() == Approx(std::hypot(1.0, 1.02) / std::sqrt(3.0)).epsilon(1e-9));
+  CHECK(unpaired["verdict"] == "inconclusive");
+  const auto m = studies::contrast_results({dip(true)}, recs)[0];
+  CHECK(m["matched"] == true);
+  REQUIRE(m["groups"].size() == 1);
+  CHECK(m["groups"][0]["n_pairs"] == 3);
+  CHECK(m["groups"][0]["unmatched"] == 0);
+  CHECK(m["value"].get<double>() == Approx(0.0).margin(1e-12));
+  // The differences' sd is 0.02, their sem 0.02/sqrt(3) (above the within-run floor sqrt(3 * 2e-4)/3 = 0.0082).
+  CHECK(m["groups"][0]["pair_sd"].get<double>() == Approx(0.02).epsilon(1e-9));
+  CHECK(m["error"].get<double>() == Approx(0.02 / std::sqrt(3.0)).epsilon(1e-9));
+  CHECK(m["verdict"] == "agrees");
+  CHECK(studies::contrast_markdown(studies::contrast_results({dip(true)}, recs)).find("3 pairs") != std::string::npos);
+
+  // A run without its partner (realisation 3 at R = 0 only) is left out and counted.
+  auto more = recs;
+  more.push_back(continued(0, 3, 30.0, 0.01));
+  const auto left = studies::contrast_results({dip(true)}, more)[0];
+  CHECK(left["groups"][0]["n_pairs"] == 3);
+  CHECK(left["groups"][0]["unmatched"] == 1);
+  CHECK(left["value"].get<double>() == Approx(0.0).margin(1e-12));
+
+  // One pair: its within-run errors alone, and a verdict that says so.
+  const auto one = studies::contrast_results({dip(true)}, {recs[0], recs[3]})[0];
+  CHECK(one["error"].get<double>() == Approx(0.01 * std::sqrt(2.0)).epsilon(1e-9));
+  CHECK(one["verdict"].get<std::string>().starts_with("inconclusive (one pair"));
+
+  // Sides continued from different base piles (a model change regrows the base): nothing to pair, said.
+  const auto none = studies::contrast_results({dip(true)}, {continued(0, 0, 21.0, 0.01, "bA"), continued(1.5, 0, 21.0, 0.01, "bB")})[0];
+  CHECK(none["value"].is_null());
+  CHECK(none["verdict"].get<std::string>().find("same base pile") != std::string::npos);
+}
+
+TEST_CASE("contrast: matched must be a boolean and needs a b side", "[contrast]") {
+  const fs::path dir = fs::temp_directory_path() / ("magpile_contrast_matched_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  auto study_with = [&](const std::string& body) {
+    const auto p = dir / "s.toml";
+    std::ofstream(p) << "[contrast.dip]\n" << body;
+    return p.string();
+  };
+  CHECK(studies::read_contrasts(study_with("a = { \"magnet.R\" = 0 }\nb = { \"magnet.R\" = 1.5 }\nmatched = true\n"))[0].matched);
+  CHECK_THROWS_WITH(studies::read_contrasts(study_with("a = { \"magnet.R\" = 0 }\nb = { \"magnet.R\" = 1.5 }\nmatched = \"yes\"\n")),
+                    Catch::Contains("[contrast.dip]: matched must be true or false"));
+  CHECK_THROWS_WITH(studies::read_contrasts(study_with("a = { \"magnet.R\" = 0 }\nmatched = true\n")), Catch::Contains("b = { ... } is required"));
+  fs::remove_all(dir);
+}
