@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/json_number.hpp"
 #include "core/errors.hpp"
 #include "core/h5.hpp"
 #include "slipmodel/ensemble.hpp"
@@ -10,7 +11,6 @@ namespace magpile::coupling {
 
 namespace {
 
-nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 }  // namespace
 
@@ -72,10 +72,10 @@ AvalancheStats avalanche_stats_of_run(const std::string& path, double t_from, do
 
 nlohmann::json avalanche_observables(const AvalancheStats& s) {
   const bool means = s.n >= 2;
-  auto m = [&](double x) { return means ? num(x) : nlohmann::json(nullptr); };
+  auto m = [&](double x) { return means ? json_number(x) : nlohmann::json(nullptr); };
   return {{"avalanche_count", s.n},
-          {"avalanche_rate_hz", num(s.rate_hz)},
-          {"avalanche_rate_err_hz", num(s.rate_err_hz)},
+          {"avalanche_rate_hz", json_number(s.rate_hz)},
+          {"avalanche_rate_err_hz", json_number(s.rate_err_hz)},
           {"avalanche_duration_s", m(s.duration_s)},
           {"avalanche_duration_err_s", m(s.duration_err_s)},
           {"avalanche_mass_grains", m(s.mass_grains)},

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "core/json_number.hpp"
 #include "continuum/feeding.hpp"
 #include "continuum/petsc_session.hpp"
 #include "continuum/procedures.hpp"
@@ -113,8 +114,7 @@ std::string verdict_of(const FedColumnRun& c, double col, const Measured& dem, d
   return slip::verdict(col, dem.err, dem.value, tol * std::fabs(dem.value));
 }
 
-nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-nlohmann::json measured(const Measured& m) { return {{"value", num(m.value)}, {"err", num(m.err)}}; }
+nlohmann::json measured(const Measured& m) { return {{"value", json_number(m.value)}, {"err", json_number(m.err)}}; }
 
 }  // namespace
 
@@ -174,15 +174,15 @@ nlohmann::json fed_avalanche_report(const std::vector<FedPilePoint>& points, con
       r.drop_verdict = verdict_of(r.column, r.column.drop_deg, p->drop_deg, o.tolerance);
       if (p == zero) r.critical_feed = critical_feed(*p, r.feed_rate, mu_s, mu_start, base, o);
       g["rows"].push_back({{"R", p->R}, {"n", p->n}, {"alpha_r_deg", p->alpha_r_deg}, {"feed_rate_m_s", r.feed_rate},
-                           {"foot_height_m", r.foot}, {"kappa", num(p->R > 0 ? p->kappa : NAN)},
+                           {"foot_height_m", r.foot}, {"kappa", json_number(p->R > 0 ? p->kappa : NAN)},
                            {"dem", {{"events", p->events}, {"rate_hz", measured(p->rate_hz)}, {"drop_deg", measured(p->drop_deg)},
                                     {"duration_s", measured(p->duration_s)}, {"depth_d", measured(p->depth_d)},
-                                    {"share", num(r.dem_share)}}},
-                           {"column", {{"cycles", r.column.cycles}, {"rate_hz", r.column.rate_hz}, {"drop_deg", num(r.column.drop_deg)},
-                                       {"duration_s", num(r.column.duration_s)}, {"share", r.column.share},
-                                       {"alpha_end_deg", num(r.column.alpha_end_deg)}}},
+                                    {"share", json_number(r.dem_share)}}},
+                           {"column", {{"cycles", r.column.cycles}, {"rate_hz", r.column.rate_hz}, {"drop_deg", json_number(r.column.drop_deg)},
+                                       {"duration_s", json_number(r.column.duration_s)}, {"share", r.column.share},
+                                       {"alpha_end_deg", json_number(r.column.alpha_end_deg)}}},
                            {"rate_verdict", r.rate_verdict}, {"drop_verdict", r.drop_verdict},
-                           {"critical_feed_m_s", num(r.critical_feed)}});
+                           {"critical_feed_m_s", json_number(r.critical_feed)}});
     }
     out["groups"].push_back(g);
   }

@@ -4,6 +4,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "core/json_number.hpp"
 #include "continuum/column_static.hpp"
 #include "core/errors.hpp"
 #include "coupling/predict.hpp"
@@ -17,7 +18,6 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 std::string fmt(double v, int digits = 2) {
   if (!std::isfinite(v)) return "-";
@@ -33,9 +33,9 @@ nlohmann::json curves(const Prediction& p) {
   nlohmann::json R = nlohmann::json::array(), a = R, l = R, f = R;
   for (const auto& q : p.points) {
     R.push_back(q.R);
-    a.push_back(num(q.alpha_deg));
-    l.push_back(num(q.lambda_d));
-    f.push_back(num(q.failure_d));
+    a.push_back(json_number(q.alpha_deg));
+    l.push_back(json_number(q.lambda_d));
+    f.push_back(json_number(q.failure_d));
   }
   return {{"R", R}, {"alpha_r_deg", a}, {"lambda_d", l}, {"failure_depth_d", f}};
 }
@@ -60,14 +60,14 @@ nlohmann::json summary(const Prediction& p, const std::string& name, const std::
     if (std::isfinite(q.failure_d) && std::isfinite(d.failure_d)) { fail += std::pow(q.failure_d - d.failure_d, 2); ++nf; }
     alpha += std::pow(q.alpha_deg - d.alpha_deg, 2);
   }
-  return {{"name", name}, {"what", what}, {"A", p.cal.A}, {"mu_s", num(p.cal.mu_s)}, {"xi0_d", num(p.cal.xi0_d)},
-          {"slope", num(p.slope)}, {"slope_err", num(p.slope_err)}, {"slope_verdict", p.slope_verdict},
+  return {{"name", name}, {"what", what}, {"A", p.cal.A}, {"mu_s", json_number(p.cal.mu_s)}, {"xi0_d", json_number(p.cal.xi0_d)},
+          {"slope", json_number(p.slope)}, {"slope_err", json_number(p.slope_err)}, {"slope_verdict", p.slope_verdict},
           {"lambda_verdicts", {{"agrees", la}, {"differs", ld}, {"inconclusive", li}}},
           {"failure_verdicts", {{"agrees", fa}, {"differs", fd}, {"inconclusive", fi}}},
-          {"lambda_rms_relative", num(nl ? std::sqrt(lam_rel / nl) : NAN)},
-          {"failure_rms_d", num(nf ? std::sqrt(fail / nf) : NAN)},
-          {"alpha_rms_deg", num(n ? std::sqrt(alpha / n) : NAN)}, {"points", n}, {"curves", curves(p)},
-          {"dip_deg", num(p.dip)}, {"dip_err", num(p.dip_err)}, {"dip_verdict", p.dip_verdict}};
+          {"lambda_rms_relative", json_number(nl ? std::sqrt(lam_rel / nl) : NAN)},
+          {"failure_rms_d", json_number(nf ? std::sqrt(fail / nf) : NAN)},
+          {"alpha_rms_deg", json_number(n ? std::sqrt(alpha / n) : NAN)}, {"points", n}, {"curves", curves(p)},
+          {"dip_deg", json_number(p.dip)}, {"dip_err", json_number(p.dip_err)}, {"dip_verdict", p.dip_verdict}};
 }
 
 bool has_side_walls(const std::vector<EnsemblePoint>& dem) {
@@ -102,11 +102,11 @@ nlohmann::json static_row(const Prediction& ref, const Grains& gr) {
   return {{"name", "static Mohr-Coulomb column"},
           {"what", "couple paired's column: mu = tan alpha_r(0), bulk kappa; " + std::to_string(base) + " of " + std::to_string(n) +
                        " points fail at the base, whose flow is a plug (no lambda: differs), the others are not compared"},
-          {"slope", num(slope)}, {"slope_err", 0.0},
+          {"slope", json_number(slope)}, {"slope_err", 0.0},
           {"slope_verdict", slip::verdict(slope, ref.dem_slope_err, ref.dem_slope, ref.opts.slope_tol)},
           {"lambda_verdicts", {{"agrees", 0}, {"differs", base}, {"inconclusive", n - base}}},
           {"failure_verdicts", nullptr}, {"lambda_rms_relative", nullptr}, {"failure_rms_d", nullptr},
-          {"alpha_rms_deg", num(n ? std::sqrt(rms / n) : NAN)}, {"points", n}};
+          {"alpha_rms_deg", json_number(n ? std::sqrt(rms / n) : NAN)}, {"points", n}};
 }
 
 }  // namespace
@@ -184,20 +184,20 @@ nlohmann::json to_json(const Prediction& p) {
     const auto& q = p.points[i];
     const auto& d = p.dem[i];
     pts.push_back({{"R", q.R}, {"realisations", d.n},
-                   {"dem", {{"alpha_r_deg", num(d.alpha_deg)}, {"alpha_r_err", num(d.alpha_err)}, {"lambda_d", num(d.lambda_d)},
-                            {"lambda_err", num(d.lambda_err)}, {"failure_depth_d", num(d.failure_d)},
-                            {"failure_depth_err", num(d.failure_err)}, {"H_d", d.H_d}, {"phi", d.phi}}},
-                   {"continuum", {{"alpha_r_deg", num(q.alpha_deg)}, {"alpha_r_err", num(q.alpha_err)}, {"lambda_d", num(q.lambda_d)},
-                                  {"lambda_err", num(q.lambda_err)}, {"lambda_note", q.lambda_note},
-                                  {"failure_depth_d", num(q.failure_d)}, {"failure_depth_err", num(q.failure_err)}}},
+                   {"dem", {{"alpha_r_deg", json_number(d.alpha_deg)}, {"alpha_r_err", json_number(d.alpha_err)}, {"lambda_d", json_number(d.lambda_d)},
+                            {"lambda_err", json_number(d.lambda_err)}, {"failure_depth_d", json_number(d.failure_d)},
+                            {"failure_depth_err", json_number(d.failure_err)}, {"H_d", d.H_d}, {"phi", d.phi}}},
+                   {"continuum", {{"alpha_r_deg", json_number(q.alpha_deg)}, {"alpha_r_err", json_number(q.alpha_err)}, {"lambda_d", json_number(q.lambda_d)},
+                                  {"lambda_err", json_number(q.lambda_err)}, {"lambda_note", q.lambda_note},
+                                  {"failure_depth_d", json_number(q.failure_d)}, {"failure_depth_err", json_number(q.failure_err)}}},
                    {"lambda_verdict", q.lambda_verdict}, {"failure_verdict", q.failure_verdict}});
   }
   const auto& c = p.cal;
   nlohmann::json conds = nlohmann::json::array();
   for (const auto& z : c.conditions)
-    conds.push_back({{"label", z.label}, {"alpha0_deg", z.alpha0_deg}, {"H0_d", z.H0_d}, {"dem_lambda_d", num(z.dem_lambda_d)},
-                     {"dem_lambda_err", num(z.dem_lambda_err)}, {"surface_fluidity_per_s", z.g_s},
-                     {"ln_surface_fluidity_err", num(z.ln_g_s_err)}, {"xi0_d", num(z.xi0_d)}, {"lambda_d", num(z.lambda_d)}});
+    conds.push_back({{"label", z.label}, {"alpha0_deg", z.alpha0_deg}, {"H0_d", z.H0_d}, {"dem_lambda_d", json_number(z.dem_lambda_d)},
+                     {"dem_lambda_err", json_number(z.dem_lambda_err)}, {"surface_fluidity_per_s", z.g_s},
+                     {"ln_surface_fluidity_err", json_number(z.ln_g_s_err)}, {"xi0_d", json_number(z.xi0_d)}, {"lambda_d", json_number(z.lambda_d)}});
   return {{"model", "nonlocal creep column beneath an agitated surface (continuum/creep_column.hpp)"},
           {"options", {{"A", p.opts.A}, {"b", p.opts.b}, {"depth_resolved_kappa", p.opts.depth_resolved_kappa},
                        {"flux_balance", p.opts.flux_balance}, {"lambda_tol_rel", p.opts.lambda_tol_rel},
@@ -211,11 +211,11 @@ nlohmann::json to_json(const Prediction& p) {
                            {"surface_fluidity_per_s", c.g_s}, {"ln_surface_fluidity_err", c.ln_g_s_err}, {"xi0_d", c.xi0_d},
                            {"reduced_chi2", c.reduced_chi2}, {"covariance_singular", c.singular}, {"points", c.points}, {"flux0_m2_per_s", c.flux0}}},
           {"points", pts},
-          {"dalpha_dR", {{"continuum", num(p.slope)}, {"continuum_err", num(p.slope_err)}, {"dem", num(p.dem_slope)},
-                         {"dem_err", num(p.dem_slope_err)}, {"dem_reduced_chi2", num(p.dem_slope_chi2)},
+          {"dalpha_dR", {{"continuum", json_number(p.slope)}, {"continuum_err", json_number(p.slope_err)}, {"dem", json_number(p.dem_slope)},
+                         {"dem_err", json_number(p.dem_slope_err)}, {"dem_reduced_chi2", json_number(p.dem_slope_chi2)},
                          {"verdict", p.slope_verdict}}},
-          {"dip", {{"R", num(p.dip_R)}, {"continuum_deg", num(p.dip)}, {"continuum_err", num(p.dip_err)}, {"dem_deg", num(p.dem_dip)},
-                   {"dem_err", num(p.dem_dip_err)}, {"verdict", p.dip_verdict}}}};
+          {"dip", {{"R", json_number(p.dip_R)}, {"continuum_deg", json_number(p.dip)}, {"continuum_err", json_number(p.dip_err)}, {"dem_deg", json_number(p.dem_dip)},
+                   {"dem_err", json_number(p.dem_dip_err)}, {"verdict", p.dip_verdict}}}};
 }
 
 std::string why_A_unidentified(const std::vector<const EnsemblePoint*>& conds) {

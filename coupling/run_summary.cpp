@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "core/json_number.hpp"
 #include "core/errors.hpp"
 #include "core/h5.hpp"
 #include "coupling/avalanche_stats.hpp"
@@ -33,7 +34,6 @@ nlohmann::json compact(const std::vector<double>& v) {
   return a;
 }
 
-nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 // The signed mean over the bulk, 0.2-0.8 of the height (Fig 4.12; the band bulk_kappa averages).
 double bulk_mean(const std::vector<double>& h, const std::vector<double>& f) {
@@ -66,22 +66,22 @@ nlohmann::json summarize_dem_bed(const std::string& path) {
   auto bed = [&](const char* k) { return r.has_attr("/bed", k) ? r.attr_double("/bed", k) : NAN; };
   // The same names as a pile's 3D wall forces where they are the same quantity; each with the bed's
   // grain-to-grain standard error (particles/static_bed.hpp).
-  obs["wall_attraction_Fa_Fv"] = num(bed("F_a_Fv"));
-  obs["wall_attraction_sem_Fv"] = num(bed("F_a_Fv_sem_grains"));
-  obs["wall_attraction_Fa_mg"] = num(bed("F_a_mg"));
-  obs["wall_attraction_sem_mg"] = num(bed("F_a_mg_sem_grains"));
-  obs["wall_normal_Fw_mg"] = num(bed("F_w_mg"));
-  obs["wall_normal_sem_mg"] = num(bed("F_w_mg_sem_grains"));
-  obs["wall_normal_Fw_Fv"] = num(bed("F_w_Fv"));
-  obs["wall_normal_sem_Fv"] = num(bed("F_w_Fv_sem_grains"));
-  obs["wall_sum_mg"] = num(bed("F_sum_mg"));
-  obs["wall_sum_sem_mg"] = num(bed("F_sum_mg_sem_grains"));
+  obs["wall_attraction_Fa_Fv"] = json_number(bed("F_a_Fv"));
+  obs["wall_attraction_sem_Fv"] = json_number(bed("F_a_Fv_sem_grains"));
+  obs["wall_attraction_Fa_mg"] = json_number(bed("F_a_mg"));
+  obs["wall_attraction_sem_mg"] = json_number(bed("F_a_mg_sem_grains"));
+  obs["wall_normal_Fw_mg"] = json_number(bed("F_w_mg"));
+  obs["wall_normal_sem_mg"] = json_number(bed("F_w_mg_sem_grains"));
+  obs["wall_normal_Fw_Fv"] = json_number(bed("F_w_Fv"));
+  obs["wall_normal_sem_Fv"] = json_number(bed("F_w_Fv_sem_grains"));
+  obs["wall_sum_mg"] = json_number(bed("F_sum_mg"));
+  obs["wall_sum_sem_mg"] = json_number(bed("F_sum_mg_sem_grains"));
   obs["bed_settled"] = bed("settled") != 0;
-  obs["bed_settle_time_s"] = num(bed("settle_time_s"));
-  obs["bed_ke_per_grain_mgd"] = num(bed("ke_per_grain_mgd"));
+  obs["bed_settle_time_s"] = json_number(bed("settle_time_s"));
+  obs["bed_ke_per_grain_mgd"] = json_number(bed("ke_per_grain_mgd"));
   obs["grains"] = r.doubles("/final/x").size();
   add_profiles_3d(r, prof);
-  const nlohmann::json cost{{"wall_s", num(bed("wall_s"))}, {"cpu_s", nullptr}};
+  const nlohmann::json cost{{"wall_s", json_number(bed("wall_s"))}, {"cpu_s", nullptr}};
   return {{"observables", obs}, {"profiles", prof}, {"cost", cost}};
 }
 
@@ -122,35 +122,35 @@ nlohmann::json summarize_dem_run(const std::string& path) {
     for (std::size_t k = from + first; k < t.size() && k < full.size(); ++k)
       if (std::isfinite(full[k])) af.push_back(full[k]);
     const auto fm = dem::mean_sem(af);
-    obs["alpha_r_full_deg"] = num(fm.mean);
-    obs["alpha_r_full_sem_deg"] = num(fm.sem);
+    obs["alpha_r_full_deg"] = json_number(fm.mean);
+    obs["alpha_r_full_sem_deg"] = json_number(fm.sem);
   }
-  obs["alpha_r_deg"] = num(am.mean);
-  obs["alpha_r_sem_deg"] = num(am.sem);
-  obs["alpha_tau_samples"] = num(am.tau_int);
+  obs["alpha_r_deg"] = json_number(am.mean);
+  obs["alpha_r_sem_deg"] = json_number(am.sem);
+  obs["alpha_tau_samples"] = json_number(am.tau_int);
   obs["alpha_samples"] = a.size();
-  obs["alpha_from_s"] = num(first < tail_t.size() ? tail_t[first] : NAN);
+  obs["alpha_from_s"] = json_number(first < tail_t.size() ? tail_t[first] : NAN);
   obs["alpha_settled"] = cut.settled;
-  obs["alpha_observer_mean_deg"] = num(run.alpha_deg);
-  obs["alpha_observer_sem_deg"] = num(run.alpha_sem_deg);
-  obs["average_start_s"] = num(avg_start);
-  obs["roughness_d"] = num(rm.mean);
-  obs["roughness_sem_d"] = num(rm.sem);
+  obs["alpha_observer_mean_deg"] = json_number(run.alpha_deg);
+  obs["alpha_observer_sem_deg"] = json_number(run.alpha_sem_deg);
+  obs["average_start_s"] = json_number(avg_start);
+  obs["roughness_d"] = json_number(rm.mean);
+  obs["roughness_sem_d"] = json_number(rm.sem);
 
   const double H = run.surface_height / run.physics.d_mean;
-  obs["pile_height_d"] = num(H);
-  obs["solid_fraction"] = num(run.solid_fraction);
+  obs["pile_height_d"] = json_number(H);
+  obs["solid_fraction"] = json_number(run.solid_fraction);
   const auto lam = slip::decay_length(run.profile, H);
-  obs["lambda_d"] = lam.found ? num(lam.lambda) : nlohmann::json(nullptr);
-  obs["lambda_err_d"] = lam.found ? num(lam.lambda_err) : nlohmann::json(nullptr);
-  obs["lambda_reduced_chi2"] = lam.found ? num(lam.reduced_chi2) : nlohmann::json(nullptr);
+  obs["lambda_d"] = lam.found ? json_number(lam.lambda) : nlohmann::json(nullptr);
+  obs["lambda_err_d"] = lam.found ? json_number(lam.lambda_err) : nlohmann::json(nullptr);
+  obs["lambda_reduced_chi2"] = lam.found ? json_number(lam.reduced_chi2) : nlohmann::json(nullptr);
   if (!lam.found) obs["lambda_reason"] = lam.reason;
   // The time-resampling error of lambda (block bootstrap, slipmodel/decay_bootstrap.hpp), beside the fit's.
   auto bootstrap = [&](const std::string& quantity, const std::string& key) {
     const auto blocks = read_profile_blocks(path, quantity);
     if (blocks.mean.empty()) return;  // a file written without /profile/blocks
     const auto b = slip::bootstrap_decay_length(blocks, H);
-    obs[key + "_boot_err_d"] = b.found ? num(b.sd) : nlohmann::json(nullptr);
+    obs[key + "_boot_err_d"] = b.found ? json_number(b.sd) : nlohmann::json(nullptr);
     obs[key + "_boot_blocks"] = b.blocks;
     if (!b.found) obs[key + "_boot_reason"] = b.reason;
   };
@@ -167,17 +167,17 @@ nlohmann::json summarize_dem_run(const std::string& path) {
       const auto f = slip::failure_depth_from_data(d, v, 0.1);
       if (f.found) fd = f.depth;
     }
-    obs["failure_depth_d"] = num(fd);  // where v first falls to 0.1 v(0), read off the data
+    obs["failure_depth_d"] = json_number(fd);  // where v first falls to 0.1 v(0), read off the data
   }
   if (r.exists("/magnetic/F_net")) {
     const auto h = r.doubles("/magnetic/height_norm");
-    obs["F_net_bulk_Fv"] = num(bulk_mean(h, r.doubles("/magnetic/F_net")));
-    obs["F_total_bulk_Fv"] = num(bulk_mean(h, r.doubles("/magnetic/F_total")));
+    obs["F_net_bulk_Fv"] = json_number(bulk_mean(h, r.doubles("/magnetic/F_net")));
+    obs["F_total_bulk_Fv"] = json_number(bulk_mean(h, r.doubles("/magnetic/F_total")));
     prof["height_norm"] = compact(h);
     prof["F_total_Fv"] = compact(r.doubles("/magnetic/F_total"));
     prof["F_net_Fv"] = compact(r.doubles("/magnetic/F_net"));
   }
-  if (run.physics.dim == 3) obs["wall_attraction_Fa_Fv"] = num(run.wall_attraction);
+  if (run.physics.dim == 3) obs["wall_attraction_Fa_Fv"] = json_number(run.wall_attraction);
   add_profiles_3d(r, prof);
   obs["grains"] = r.doubles("/final/x").size();
   // The kinetic-energy avalanche events over the window alpha_r averages (coupling/avalanche_stats.hpp).
@@ -197,8 +197,8 @@ nlohmann::json summarize_dem_run(const std::string& path) {
     prof["vx_m_s"] = compact(vx.speed);
     if (!vx.sem.empty()) prof["vx_sem_m_s"] = compact(vx.sem);
     const auto lvx = slip::decay_length(vx, H);
-    obs["lambda_vx_d"] = lvx.found ? num(lvx.lambda) : nlohmann::json(nullptr);
-    obs["lambda_vx_err_d"] = lvx.found ? num(lvx.lambda_err) : nlohmann::json(nullptr);
+    obs["lambda_vx_d"] = lvx.found ? json_number(lvx.lambda) : nlohmann::json(nullptr);
+    obs["lambda_vx_err_d"] = lvx.found ? json_number(lvx.lambda_err) : nlohmann::json(nullptr);
     bootstrap("vx", "lambda_vx");
   }
   prof["depth_d"] = compact(run.profile.depth);
@@ -211,7 +211,7 @@ nlohmann::json summarize_dem_run(const std::string& path) {
   cost["time_s"] = r.attr_double("/summary", "time_s");
   cost["ms_per_step"] = r.attr_double("/summary", "ms_per_step");
   cost["wall_s"] = r.has_attr("/summary", "total_wall_s") ? r.attr_double("/summary", "total_wall_s") : r.attr_double("/summary", "wall_s");
-  cost["cpu_s"] = r.has_attr("/summary", "total_cpu_s") ? num(r.attr_double("/summary", "total_cpu_s")) : nlohmann::json(nullptr);
+  cost["cpu_s"] = r.has_attr("/summary", "total_cpu_s") ? json_number(r.attr_double("/summary", "total_cpu_s")) : nlohmann::json(nullptr);
   return {{"observables", obs}, {"profiles", prof}, {"cost", cost}};
 }
 

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/json_number.hpp"
 #include "core/h5.hpp"
 #include "particles/dipole_kernel.hpp"
 
@@ -20,7 +21,6 @@ MeanSem finite_mean_sem(const std::vector<double>& x) {
   return mean_sem(f);
 }
 
-nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 }  // namespace
 
 void per_bin(const std::vector<double>& bin, const std::vector<double>& val, std::size_t nb, std::vector<double>& mean,
@@ -212,8 +212,8 @@ nlohmann::json Observer3d::summary() const {
   const WallForces w = wall_forces();
   nlohmann::json j;
   auto put = [&](const std::string& key, const MeanSem& m) {
-    j[key] = num(m.mean);
-    j[key + "_sem"] = num(m.sem);
+    j[key] = json_number(m.mean);
+    j[key + "_sem"] = json_number(m.sem);
   };
   put("F_a_Fv", w.fa_Fv);
   put("F_a_mg", w.fa_mg);
@@ -223,8 +223,8 @@ nlohmann::json Observer3d::summary() const {
   put("F_sum_mg", w.sum_mg);
   j["F_a_Fv_method"] = c_.R > 0 ? "dipole force" : "R -> 0 limit at the same configuration";
   j["wall_samples"] = t_.size();
-  j["wall_layer_grains"] = num(w.n_layer.mean);
-  j["wall_touching_grains"] = num(w.n_touch.mean);
+  j["wall_layer_grains"] = json_number(w.n_layer.mean);
+  j["wall_touching_grains"] = json_number(w.n_touch.mean);
   std::vector<double> m, e, n;
   per_bin(vb_bin_, vb_val_, nz_, m, e, n);
   double s = 0;

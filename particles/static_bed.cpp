@@ -6,6 +6,7 @@
 #include <map>
 #include <random>
 
+#include "core/json_number.hpp"
 #include "core/errors.hpp"
 #include "core/h5.hpp"
 #include "particles/dem.hpp"
@@ -43,7 +44,6 @@ struct PerGrain {
   }
 };
 
-nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 }  // namespace
 
@@ -170,12 +170,12 @@ nlohmann::json run_static_bed(const Params& p, const std::string& output, bool p
 
   nlohmann::json j = obs.summary();
   const MeanSem a = ga.between_grains(), am = gam.between_grains(), w = gw.between_grains();
-  j["F_a_Fv_sem_grains"] = num(a.sem);
-  j["F_a_mg_sem_grains"] = num(am.sem);
-  j["F_w_mg_sem_grains"] = num(w.sem);
-  j["F_w_Fv_sem_grains"] = cfg.R > 0 ? num(w.sem / cfg.R) : nlohmann::json(nullptr);
-  j["F_sum_Fv_sem_grains"] = cfg.R > 0 ? num(std::hypot(a.sem, w.sem / cfg.R)) : nlohmann::json(nullptr);
-  j["F_sum_mg_sem_grains"] = num(std::hypot(am.sem, w.sem));
+  j["F_a_Fv_sem_grains"] = json_number(a.sem);
+  j["F_a_mg_sem_grains"] = json_number(am.sem);
+  j["F_w_mg_sem_grains"] = json_number(w.sem);
+  j["F_w_Fv_sem_grains"] = cfg.R > 0 ? json_number(w.sem / cfg.R) : nlohmann::json(nullptr);
+  j["F_sum_Fv_sem_grains"] = cfg.R > 0 ? json_number(std::hypot(a.sem, w.sem / cfg.R)) : nlohmann::json(nullptr);
+  j["F_sum_mg_sem_grains"] = json_number(std::hypot(am.sem, w.sem));
   j["wall_layer_grains_distinct"] = a.n;
   j["wall_touching_grains_distinct"] = w.n;
   j["R"] = cfg.R;
@@ -200,16 +200,16 @@ nlohmann::json run_static_bed(const Params& p, const std::string& output, bool p
     h.attr("/bed", "ke_per_grain_mgd", ke);
     h.attr("/bed", "window_s", b.window);
     h.attr("/bed", "mobile_grains", std::int64_t(mobile));
-    auto num = [&](const std::string& k) {
+    auto value_of = [&](const std::string& k) {
       return !j.contains(k) || j[k].is_null() ? std::numeric_limits<double>::quiet_NaN() : j[k].get<double>();
     };
     // Each result X with its grain-to-grain standard error, the one that matters for a bed at rest, as
     // /bed@X_sem_grains and again as /bed@X + /bed@X_sem (the pair the study runner and plots read;
     // /walls@X_sem is the much smaller time-series error).
     for (const std::string k : {"F_a_Fv", "F_a_mg", "F_w_mg", "F_w_Fv", "F_sum_Fv", "F_sum_mg"}) {
-      h.attr("/bed", k + "_sem_grains", num(k + "_sem_grains"));
-      h.attr("/bed", k, num(k));
-      h.attr("/bed", k + "_sem", num(k + "_sem_grains"));
+      h.attr("/bed", k + "_sem_grains", value_of(k + "_sem_grains"));
+      h.attr("/bed", k, value_of(k));
+      h.attr("/bed", k + "_sem", value_of(k + "_sem_grains"));
     }
     h.attr("/bed", "wall_s", wall);
     h.commit();

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "core/json_number.hpp"
 #include "core/errors.hpp"
 #include "slipmodel/ensemble.hpp"
 
@@ -32,7 +33,6 @@ void smoothed(const std::vector<double>& t, const std::vector<double>& a, double
   }
 }
 
-nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 }  // namespace
 
@@ -92,10 +92,10 @@ SlopeDropStats slope_drops(const std::vector<double>& t, const std::vector<doubl
 
 nlohmann::json slope_drop_observables(const SlopeDropStats& s, const SlopeDropOptions& o) {
   const bool means = s.drops.size() >= 2;
-  auto m = [&](double x) { return means ? num(x) : nlohmann::json(nullptr); };
+  auto m = [&](double x) { return means ? json_number(x) : nlohmann::json(nullptr); };
   return {{"slope_drop_count", s.drops.size()},
-          {"slope_drop_rate_hz", num(s.rate_hz)},
-          {"slope_drop_rate_err_hz", num(s.rate_err_hz)},
+          {"slope_drop_rate_hz", json_number(s.rate_hz)},
+          {"slope_drop_rate_err_hz", json_number(s.rate_err_hz)},
           {"slope_drop_deg", m(s.drop_deg)},
           {"slope_drop_err_deg", m(s.drop_err_deg)},
           {"slope_drop_duration_s", m(s.duration_s)},

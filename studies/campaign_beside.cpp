@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "core/json_number.hpp"
 #include "core/errors.hpp"
 #include "slipmodel/ensemble.hpp"
 #include "studies/ensemble_table.hpp"
@@ -19,7 +20,6 @@ double margin_of(const std::string& observable) {
 }
 
 double number(const nlohmann::json& v) { return v.is_number() ? v.get<double>() : NAN; }
-nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 const nlohmann::json* point_at(const nlohmann::json& et, double x) {
   for (const auto& p : et["points"])
@@ -38,9 +38,9 @@ std::pair<double, double> thesis_at(const StudySpec& s, const std::string& obser
 nlohmann::json row(const std::string& what, double q, double qe, std::size_t qn, double c, double ce, std::size_t cn,
                    std::pair<double, double> thesis, double margin) {
   const double diff = q - c, err = std::hypot(qe, ce);
-  nlohmann::json r{{"quantity", what}, {"quick", num(q)}, {"quick_error", num(qe)}, {"quick_n", qn}, {"campaign", num(c)},
-                   {"campaign_error", num(ce)}, {"campaign_n", cn}, {"thesis", num(thesis.first)}, {"thesis_tolerance", num(thesis.second)},
-                   {"difference", num(diff)}, {"difference_error", num(err)}, {"margin", margin}};
+  nlohmann::json r{{"quantity", what}, {"quick", json_number(q)}, {"quick_error", json_number(qe)}, {"quick_n", qn}, {"campaign", json_number(c)},
+                   {"campaign_error", json_number(ce)}, {"campaign_n", cn}, {"thesis", json_number(thesis.first)}, {"thesis_tolerance", json_number(thesis.second)},
+                   {"difference", json_number(diff)}, {"difference_error", json_number(err)}, {"margin", margin}};
   r["verdict"] = !std::isfinite(c) ? std::string("no campaign value yet")
                  : qn < 2 || cn < 2 ? std::string("inconclusive (one realisation)")
                                     : slip::verdict(diff, err, 0.0, margin);

@@ -11,6 +11,7 @@
 
 #include <toml++/toml.h>
 
+#include "core/json_number.hpp"
 #include "core/errors.hpp"
 #include "slipmodel/ensemble.hpp"
 #include "studies/ensemble_table.hpp"
@@ -20,7 +21,6 @@ namespace magpile::studies {
 
 namespace {
 
-nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 std::string text_of(const toml::node& n) {
   if (auto s = n.value<std::string>()) return *s;
@@ -230,20 +230,20 @@ nlohmann::json contrast_results(const std::vector<Contrast>& contrasts, const st
       double diff = c.b.empty() ? sa.mean : sa.mean - sb.mean;
       double err = c.b.empty() ? sa.sem : std::hypot(sa.sem, sb.sem);
       std::size_t n = c.b.empty() ? sa.n : std::min(sa.n, sb.n);
-      nlohmann::json g{{"n_a", sa.n}, {"a", num(sa.mean)}, {"a_err", num(sa.sem)}};
+      nlohmann::json g{{"n_a", sa.n}, {"a", json_number(sa.mean)}, {"a_err", json_number(sa.sem)}};
       if (c.matched && ia != a.end() && ib != b.end()) {
         const Matched m = matched_difference(ia->second, ib->second);
         diff = m.stat.mean;
         err = m.stat.sem;
         n = m.stat.n;
-        g.update({{"n_pairs", m.stat.n}, {"unmatched", m.unmatched}, {"pair_sd", num(m.stat.sd)}});
+        g.update({{"n_pairs", m.stat.n}, {"unmatched", m.unmatched}, {"pair_sd", json_number(m.stat.sd)}});
       } else if (c.matched) {
         diff = err = NAN;
         n = 0;
       }
-      g.update({{"difference", num(diff)}, {"error", num(err)}});
+      g.update({{"difference", json_number(diff)}, {"error", json_number(err)}});
       if (!c.per.empty()) g["at"] = at;
-      if (!c.b.empty()) g.update({{"n_b", sb.n}, {"b", num(sb.mean)}, {"b_err", num(sb.sem)}});
+      if (!c.b.empty()) g.update({{"n_b", sb.n}, {"b", json_number(sb.mean)}, {"b_err", json_number(sb.sem)}});
       // Each point's own verdict: where the difference varies with `per`, the weighted mean hides it.
       if (std::isfinite(c.thesis) && std::isfinite(diff) && err > 0)
         g["verdict"] = n < 2 ? std::string(c.matched ? "inconclusive (one pair)" : "inconclusive (one realisation)")
@@ -292,8 +292,8 @@ nlohmann::json contrast_results(const std::vector<Contrast>& contrasts, const st
     for (const auto& kv : c.b)
       if (std::find(c.a.begin(), c.a.end(), kv) == c.a.end()) b_own.push_back(kv);
     out.push_back({{"name", c.name}, {"figure", c.figure}, {"claim", c.claim}, {"observable", c.observable}, {"per", c.per},
-                   {"a", label(c.b.empty() ? c.a : a_own)}, {"b", label(b_own)}, {"both", label(both)}, {"groups", groups}, {"value", num(value)}, {"error", num(error)},
-                   {"reduced_chi2", num(chi2)}, {"matched", c.matched}, {"thesis", num(c.thesis)}, {"tolerance", num(c.tolerance)}, {"verdict", verdict},
+                   {"a", label(c.b.empty() ? c.a : a_own)}, {"b", label(b_own)}, {"both", label(both)}, {"groups", groups}, {"value", json_number(value)}, {"error", json_number(error)},
+                   {"reduced_chi2", json_number(chi2)}, {"matched", c.matched}, {"thesis", json_number(c.thesis)}, {"tolerance", json_number(c.tolerance)}, {"verdict", verdict},
                    {"a_selects", selects(c.a)}, {"b_selects", selects(c.b)}});
   }
   return out;

@@ -5,6 +5,7 @@
 #include <map>
 #include <sstream>
 
+#include "core/json_number.hpp"
 #include "core/errors.hpp"
 #include "slipmodel/ensemble.hpp"
 #include "slipmodel/fit_line.hpp"
@@ -15,7 +16,6 @@ namespace magpile::studies {
 
 namespace {
 
-nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 double number(const nlohmann::json& v) { return v.is_number() ? v.get<double>() : NAN; }
 
 
@@ -41,7 +41,7 @@ nlohmann::json definition_comparison(const StudySpec& campaign, const std::vecto
   std::vector<double> x, y, s;
   for (const auto& [R, d] : diff) {
     const auto st = slip::ensemble(d);
-    rows.push_back({{"R", R}, {"n", st.n}, {"mean", num(st.mean)}, {"sd", num(st.sd)}, {"sem", num(st.sem)}});
+    rows.push_back({{"R", R}, {"n", st.n}, {"mean", json_number(st.mean)}, {"sd", json_number(st.sd)}, {"sem", json_number(st.sem)}});
     if (R >= x_min && st.n >= 2 && st.sem > 0) {
       x.push_back(R);
       y.push_back(st.mean);
@@ -62,10 +62,10 @@ nlohmann::json definition_comparison(const StudySpec& campaign, const std::vecto
   const double sum = cs + dslope, err = std::hypot(ce, dslope_err);
   const double thesis = number((*fit)["thesis"]), tol = number((*fit)["tolerance"]);
   return {{"campaign", campaign.name}, {"x_min", x_min}, {"differences", rows},
-          {"difference_slope", num(dslope)}, {"difference_slope_err", num(dslope_err)}, {"difference_reduced_chi2", num(chi2)},
-          {"campaign_slope", num(cs)}, {"campaign_slope_err", num(ce)},
-          {"thesis_definition_slope", num(sum)}, {"thesis_definition_slope_err", num(err)},
-          {"thesis", num(thesis)}, {"tolerance", num(tol)},
+          {"difference_slope", json_number(dslope)}, {"difference_slope_err", json_number(dslope_err)}, {"difference_reduced_chi2", json_number(chi2)},
+          {"campaign_slope", json_number(cs)}, {"campaign_slope_err", json_number(ce)},
+          {"thesis_definition_slope", json_number(sum)}, {"thesis_definition_slope_err", json_number(err)},
+          {"thesis", json_number(thesis)}, {"tolerance", json_number(tol)},
           {"verdict", slip::verdict(sum, err, thesis, tol)},
           {"campaign_verdict", (*fit).value("verdict", std::string("no data"))}};
 }

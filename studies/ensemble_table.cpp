@@ -5,6 +5,7 @@
 #include <map>
 #include <sstream>
 
+#include "core/json_number.hpp"
 #include "core/errors.hpp"
 #include "slipmodel/ensemble.hpp"
 #include "studies/contrast.hpp"
@@ -56,10 +57,9 @@ double get(const nlohmann::json& obj, const std::string& key) {
   return obj[key].get<double>();
 }
 
-nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 nlohmann::json stat_json(const slip::EnsembleStat& e) {
-  return {{"n", e.n}, {"mean", num(e.mean)}, {"sd", num(e.sd)}, {"sem", num(e.sem)}, {"sem_between", num(e.sem_between)}, {"within_sem", num(e.within_sem)},
+  return {{"n", e.n}, {"mean", json_number(e.mean)}, {"sd", json_number(e.sd)}, {"sem", json_number(e.sem)}, {"sem_between", json_number(e.sem_between)}, {"within_sem", json_number(e.within_sem)},
           {"dominant", e.dominant}};
 }
 
@@ -83,8 +83,8 @@ nlohmann::json mean_profiles(const std::vector<const nlohmann::json*>& recs) {
       for (const auto* r : recs)
         if (const auto& x = (*r)["profiles"][key][i]; x.is_number()) v.push_back(x.get<double>());
       const auto st = slip::ensemble(v);
-      mean.push_back(num(st.mean));
-      sem.push_back(num(st.sem));
+      mean.push_back(json_number(st.mean));
+      sem.push_back(json_number(st.sem));
     }
     out[key] = {{"mean", mean}, {"sem", sem}};
   }
@@ -121,7 +121,7 @@ nlohmann::json ensemble_table(const StudySpec& spec, const std::vector<nlohmann:
       pt.swept = sw;
       if (!xkey.empty() && sw.contains(xkey) && sw[xkey].is_number()) pt.x = sw[xkey].get<double>();
     }
-    pj["x"] = num(pt.x);
+    pj["x"] = json_number(pt.x);
     nlohmann::json obs;
     double cpu = 0;
     int ncpu = 0;
@@ -136,12 +136,12 @@ nlohmann::json ensemble_table(const StudySpec& spec, const std::vector<nlohmann:
       pt.s[col.name] = st;
       obs[col.name] = stat_json(st);
       nlohmann::json each = nlohmann::json::array();
-      for (double x : v) each.push_back(num(x));
+      for (double x : v) each.push_back(json_number(x));
       obs[col.name]["values"] = each;  // one per realisation (the figures draw them)
     }
     for (const auto* r : recs)
       if (const double c = get(r->value("cost", nlohmann::json::object()), "cpu_s"); std::isfinite(c)) { cpu += c; ++ncpu; }
-    pj["cpu_s_mean"] = ncpu ? num(cpu / ncpu) : nlohmann::json(nullptr);
+    pj["cpu_s_mean"] = ncpu ? json_number(cpu / ncpu) : nlohmann::json(nullptr);
     pj["observables"] = obs;
     pj["profiles"] = mean_profiles(recs);
     points.push_back(pj);
@@ -161,8 +161,8 @@ nlohmann::json ensemble_table(const StudySpec& spec, const std::vector<nlohmann:
       for (const auto& [id, p] : pts) {
         if (!(p.x >= cmp.x_min && p.x <= cmp.x_max) || (!cmp.select.empty() && !selection_matches(*p.params, cmp.select))) continue;
         const auto& st = p.s.at(obs);
-        fits.push_back({{"observable", obs}, {"kind", "mean"}, {"figure", cmp.figure}, {"point", id}, {"x", xkey}, {"x_min", p.x}, {"thesis", num(cmp.expected)},
-                        {"tolerance", cmp.tolerance}, {"value", num(st.mean)}, {"error", num(st.sem)}, {"points", st.n},
+        fits.push_back({{"observable", obs}, {"kind", "mean"}, {"figure", cmp.figure}, {"point", id}, {"x", xkey}, {"x_min", p.x}, {"thesis", json_number(cmp.expected)},
+                        {"tolerance", cmp.tolerance}, {"value", json_number(st.mean)}, {"error", json_number(st.sem)}, {"points", st.n},
                         {"verdict", st.n == 0  ? std::string("no data")
                                    : st.n < 2 ? std::string("inconclusive (one realisation: no pile-to-pile scatter)")
                                    : cmp.sign.empty() ? slip::verdict(st.mean, st.sem, cmp.expected, cmp.tolerance)

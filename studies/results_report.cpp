@@ -1,4 +1,5 @@
 #include "studies/results_report.hpp"
+#include "core/json_number.hpp"
 #include "studies/definition_report.hpp"
 #include "studies/fed_avalanche_inputs.hpp"
 #include "studies/prediction_inputs.hpp"
@@ -22,7 +23,6 @@ namespace fs = std::filesystem;
 namespace magpile::studies {
 namespace {
 
-nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 double get(const nlohmann::json& obj, const std::string& key) {
   if (!obj.contains(key) || !obj[key].is_number()) return NAN;
@@ -85,23 +85,23 @@ nlohmann::json protocol_comparison(const StudySpec& continued, const std::vector
     const double c_total = c_cpu + (points_per_base > 0 ? base_cpu / double(points_per_base) : NAN);
     rows.push_back({{"R", R},
                     {"grown", {{"study", R == 0 && g == bases ? continued.name + " (base piles)" : grown.name}, {"n", ge.n},
-                               {"mean", num(ge.mean)}, {"sd", num(ge.sd)}, {"sem", num(ge.sem)}, {"within_sem", num(ge.within_sem)}}},
-                    {"continued", {{"study", continued.name}, {"n", ce.n}, {"mean", num(ce.mean)}, {"sd", num(ce.sd)},
-                                   {"sem", num(ce.sem)}, {"within_sem", num(ce.within_sem)}}},
-                    {"difference", num(diff)},
-                    {"combined_sem", num(comb)},
-                    {"z", num(comb > 0 ? diff / comb : NAN)},
+                               {"mean", json_number(ge.mean)}, {"sd", json_number(ge.sd)}, {"sem", json_number(ge.sem)}, {"within_sem", json_number(ge.within_sem)}}},
+                    {"continued", {{"study", continued.name}, {"n", ce.n}, {"mean", json_number(ce.mean)}, {"sd", json_number(ce.sd)},
+                                   {"sem", json_number(ce.sem)}, {"within_sem", json_number(ce.within_sem)}}},
+                    {"difference", json_number(diff)},
+                    {"combined_sem", json_number(comb)},
+                    {"z", json_number(comb > 0 ? diff / comb : NAN)},
                     {"within_2_combined_sem", std::isfinite(diff) && std::isfinite(comb) ? nlohmann::json(std::abs(diff) <= 2 * comb) : nlohmann::json(nullptr)},
-                    {"welch_p", num(w.p_value)},
+                    {"welch_p", json_number(w.p_value)},
                     // One pile's error is its within-run error alone, several times smaller than the scatter
                     // between piles: no verdict rests on a single realisation of either protocol.
                     {"verdict", ce.n < 2 || ge.n < 2 ? std::string("inconclusive (one realisation: no pile-to-pile scatter yet)")
                                                      : slip::verdict(diff, comb, 0.0, margin)},
-                    {"cpu_s", {{"grown", num(g_cpu)}, {"continued", num(c_cpu)}, {"continued_with_base_share", num(c_total)},
-                               {"ratio", num(c_total / g_cpu)}}}});
+                    {"cpu_s", {{"grown", json_number(g_cpu)}, {"continued", json_number(c_cpu)}, {"continued_with_base_share", json_number(c_total)},
+                               {"ratio", json_number(c_total / g_cpu)}}}});
   }
   return {{"continued", continued.name}, {"grown", grown.name}, {"margin_deg", margin}, {"points_per_base", points_per_base},
-          {"base_cpu_s", num(base_cpu)}, {"rows", rows}};
+          {"base_cpu_s", json_number(base_cpu)}, {"rows", rows}};
 }
 
 std::string protocol_markdown(const nlohmann::json& cmp) {
@@ -143,8 +143,8 @@ nlohmann::json regression_check(const StudySpec& spec, const std::vector<nlohman
     if (!rv.count(point)) continue;
     for (const auto& o : obs) {
       const auto c = slip::ensemble(cobs.at(o)), r = slip::ensemble(rv.at(point).at(o));
-      nlohmann::json row{{"point", point}, {"observable", o}, {"candidate", num(c.mean)}, {"candidate_n", c.n}, {"reference", num(r.mean)},
-                         {"reference_sd", num(r.sd)}, {"reference_n", r.n}};
+      nlohmann::json row{{"point", point}, {"observable", o}, {"candidate", json_number(c.mean)}, {"candidate_n", c.n}, {"reference", json_number(r.mean)},
+                         {"reference_sd", json_number(r.sd)}, {"reference_n", r.n}};
       // Two-sample t test with the pooled spread (the candidate's own where it has two or more realisations).
       double t = NAN, dof = NAN, p = NAN;
       if (c.n >= 1 && r.n >= 2 && std::isfinite(c.mean)) {
@@ -157,9 +157,9 @@ nlohmann::json regression_check(const StudySpec& spec, const std::vector<nlohman
           p = slip::student_t_two_sided_p(t, dof);
         }
       }
-      row["t"] = num(t);
-      row["dof"] = num(dof);
-      row["p_value"] = num(p);
+      row["t"] = json_number(t);
+      row["dof"] = json_number(dof);
+      row["p_value"] = json_number(p);
       if (!std::isfinite(p)) row["result"] = "not compared (needs 2 reference realisations and finite values)";
       else tested.emplace_back(rows.size(), p);
       rows.push_back(row);

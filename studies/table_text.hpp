@@ -11,6 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/json_number.hpp"
+
 namespace magpile::studies {
 
 inline std::string fmt(const nlohmann::json& v, int digits) {
@@ -20,8 +22,6 @@ inline std::string fmt(const nlohmann::json& v, int digits) {
   return b;
 }
 
-// A double as a table's JSON holds it: null where it is not a number (no data).
-inline nlohmann::json json_number(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 // obj[key] where it is a number, else NaN.
 inline double number_in(const nlohmann::json& obj, const std::string& key) {

@@ -5,6 +5,7 @@
 #include <map>
 #include <sstream>
 
+#include "core/json_number.hpp"
 #include "slipmodel/ensemble.hpp"
 #include "studies/prediction_inputs.hpp"
 #include "studies/table_text.hpp"
@@ -20,8 +21,7 @@ double observable(const nlohmann::json& r, const char* key) {
 
 nlohmann::json stat(const std::vector<double>& v) {
   const auto s = slip::ensemble(v);
-  auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
-  return {{"mean", num(s.mean)}, {"sem", num(s.sem)}};
+  return {{"mean", json_number(s.mean)}, {"sem", json_number(s.sem)}};
 }
 
 }  // namespace
