@@ -111,13 +111,16 @@ commit() {
   trap 'rm -rf "$snap"' RETURN
   cp -a "$repo/results/." "$snap/"
   mkdir -p "$repo/docs/figures/results"
-  for s in fig4_5 fig4_6_9 fig4_10_12 fig4_13 fig4_15_16 fig4_18_21 fig4_22_23 dip3d horizontal_field; do
+  for s in fig4_5 fig4_6_9 fig4_10_12 fig4_13 fig4_15_16 fig4_18_21 fig4_22_23 dip3d horizontal_field mts3d_check; do
     "$bin" results plot $s --ledger "$snap" --studies "$repo/studies" -o "$repo/docs/figures/results/$s.png" > /dev/null 2>&1 || {
       echo "no figure of $s (no records yet?)"
       git -C "$repo" rm -q --cached --ignore-unmatch "docs/figures/results/$s.png"
       rm -f "$repo/docs/figures/results/$s.png"
     }
   done
+  # The dip's contrasts (each base pile's two runs joined), beside dip3d's grouped figure.
+  "$bin" results plot dip3d --script plot_contrasts.py --ledger "$snap" --studies "$repo/studies" \
+    -o "$repo/docs/figures/results/dip3d_contrasts.png" > /dev/null 2>&1 || rm -f "$repo/docs/figures/results/dip3d_contrasts.png"
   # The 3D piles' profiles across the width and up the central strip (Figs 4.31-4.36), from dip3d's records.
   "$bin" results plot dip3d --script plot_profiles3d.py --ledger "$snap" --studies "$repo/studies" \
     -o "$repo/docs/figures/results/dip3d_profiles.png" > /dev/null 2>&1 || {

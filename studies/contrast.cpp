@@ -59,21 +59,24 @@ slip::EnsembleStat side_stat(const std::vector<SideRun>& runs) {
 struct Matched {
   slip::EnsembleStat stat;
   std::size_t unmatched = 0;
+  nlohmann::json pairs = nlohmann::json::array();  // [a, b] of each pair, for the figures
 };
 Matched matched_difference(const std::vector<SideRun>& a, const std::vector<SideRun>& b) {
   std::map<std::string, const SideRun*> by_pile;
   for (const auto& r : b)
     if (!r.pile.empty()) by_pile.emplace(r.pile, &r);
   std::vector<double> d, e;
-  std::size_t paired = 0;
+  Matched m;
   for (const auto& r : a) {
     const auto it = r.pile.empty() ? by_pile.end() : by_pile.find(r.pile);
     if (it == by_pile.end()) continue;
     d.push_back(r.value - it->second->value);
     e.push_back(std::hypot(r.within, it->second->within));
-    ++paired;
+    m.pairs.push_back({json_number(r.value), json_number(it->second->value)});
   }
-  return {slip::ensemble(d, e), a.size() + b.size() - 2 * paired};
+  m.stat = slip::ensemble(d, e);
+  m.unmatched = a.size() + b.size() - 2 * m.pairs.size();
+  return m;
 }
 
 Side side_of(const Contrast& c, const std::vector<std::pair<std::string, std::string>>& sel, const std::vector<nlohmann::json>& records) {
@@ -236,7 +239,7 @@ nlohmann::json contrast_results(const std::vector<Contrast>& contrasts, const st
         diff = m.stat.mean;
         err = m.stat.sem;
         n = m.stat.n;
-        g.update({{"n_pairs", m.stat.n}, {"unmatched", m.unmatched}, {"pair_sd", json_number(m.stat.sd)}});
+        g.update({{"n_pairs", m.stat.n}, {"unmatched", m.unmatched}, {"pair_sd", json_number(m.stat.sd)}, {"pairs", m.pairs}});
       } else if (c.matched) {
         diff = err = NAN;
         n = 0;

@@ -187,8 +187,17 @@ nlohmann::json ensemble_table(const StudySpec& spec, const std::vector<nlohmann:
     }
     fits.push_back(f);
   }
+  // The grain diameter all records share (the figures give lengths in grain diameters); null where they differ.
+  double d = NAN;
+  bool one_d = true;
+  for (const auto& r : records) {
+    const double di = number_in(r.value("parameters", nlohmann::json::object()), "grain.diameter");
+    if (!std::isfinite(di)) continue;
+    if (!std::isfinite(d)) d = di;
+    else if (di != d) one_d = false;
+  }
   return {{"study", spec.name}, {"title", spec.title}, {"reproduces", spec.reproduces}, {"x", xkey},
-          {"records", records.size()}, {"points", points}, {"fits", fits}, {"contrasts", contrast_results(spec.contrasts, records)},
+          {"grain_diameter_m", json_number(one_d ? d : NAN)}, {"records", records.size()}, {"points", points}, {"fits", fits}, {"contrasts", contrast_results(spec.contrasts, records)},
           {"plot", spec.plot}};
 }
 

@@ -21,12 +21,14 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from plot_common import key_label, observable_label  # noqa: E402
+
 
 def short(text, width=48):
     return "\n".join(textwrap.wrap(text, width))
 
 
-def panel(ax, c):
+def panel(ax, c, t):
     groups = c["groups"]
     level = not c["b"]
     per = c.get("per") or ""
@@ -42,26 +44,32 @@ def panel(ax, c):
         if pts:
             ax.errorbar([p[0] for p in pts], [p[1] for p in pts], yerr=[p[2] for p in pts], fmt=fmt, color=colour,
                         capsize=3, label=short(label, 40))
+    # Matched contrasts: each pile's two runs joined by a thin line (parallel lines: the pile sets the level).
+    for x, g in zip(xs, groups):
+        for k, (va, vb) in enumerate(g.get("pairs") or []):
+            if va is not None and vb is not None:
+                ax.plot([x - off, x + off], [va, vb], "-", color="0.65", lw=0.8, zorder=1,
+                        label="one base pile's two runs" if k == 0 and x == xs[0] else None)
     draw("a", "a_err", -off if not level else 0.0, "o", "C0", c["a"])
     if not level:
         draw("b", "b_err", off, "s", "C1", c["b"])
     elif c.get("thesis") is not None:
-        t, tol = c["thesis"], c["tolerance"]
-        ax.axhspan(t - tol, t + tol, color="0.85", zorder=0, label="thesis %.2f $\\pm$ %.2f" % (t, tol))
-        ax.axhline(t, color="k", lw=0.8, ls="--")
+        th, tol = c["thesis"], c["tolerance"]
+        ax.axhspan(th - tol, th + tol, color="0.85", zorder=0, label="thesis %.2f $\\pm$ %.2f" % (th, tol))
+        ax.axhline(th, color="k", lw=0.8, ls="--")
     if not groups:
         ax.text(0.5, 0.5, "no runs yet", transform=ax.transAxes, ha="center", va="center")
     if per:
-        ax.set_xlabel(per)
+        ax.set_xlabel(key_label(t, per))
     else:
         ax.set_xticks([])
-    ax.set_ylabel(c["observable"])
+    ax.set_ylabel(observable_label(c["observable"]))
     ax.grid(alpha=0.3)
     if ax.get_legend_handles_labels()[0]:
         ax.legend(fontsize=7, loc="best")
     value, error = c.get("value"), c.get("error")
     mag = "-" if value is None else "%.2f $\\pm$ %.2f" % (value, error if error is not None else math.nan)
-    what = "value" if level else "difference"
+    what = "value" if level else ("difference per base pile" if c.get("matched") else "difference")
     ax.set_title("%s: %s" % (c.get("figure") or c["name"], c["verdict"]), fontsize=9)
     thesis = ("thesis %.2f $\\pm$ %.2f" % (c["thesis"], c["tolerance"])) if c.get("thesis") is not None else "no thesis value"
     ax.text(0.0, -0.2, short("%s: magpile %s, %s. Thesis: %s" % (what, mag, thesis, c.get("claim", "")), 70),
@@ -93,8 +101,8 @@ def sweep_panel(ax, t, key, figure):
             ax.errorbar([float(at)], [c["thesis"]], yerr=[c["tolerance"]], fmt="*",
                         color="k", ms=10, capsize=3, label="thesis (%s)" % (c.get("figure") or c["name"]))
             ax.legend(fontsize=7, loc="best")
-    ax.set_xlabel(key)
-    ax.set_ylabel("alpha_r at R = 0 [deg]")
+    ax.set_xlabel(key_label(t, key))
+    ax.set_ylabel("$\\alpha_r$ at R = 0 [deg]")
     ax.set_title("%salpha_r(0) against %s" % (figure + ": " if figure else "", key), fontsize=9)
     ax.grid(alpha=0.3)
 
@@ -111,7 +119,7 @@ def main(table_path, png):
     rows = (n + cols - 1) // cols
     fig, axes = plt.subplots(rows, cols, figsize=(5.2 * cols, 4.3 * rows), constrained_layout=True, squeeze=False)
     for ax, c in zip(axes.flat, cs):
-        panel(ax, c)
+        panel(ax, c, t)
     for ax, spec in zip(list(axes.flat)[len(cs):], sweeps):
         key, _, figure = spec.partition(":")
         sweep_panel(ax, t, key.strip(), figure.strip())

@@ -20,7 +20,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from plot_common import finish, load_points  # noqa: E402
+from plot_common import SYMBOLS, finish, in_d, key_label, load_points, observable_label, value_text  # noqa: E402
 
 
 def same(a, b):
@@ -58,7 +58,7 @@ def sweep_panel(ax, fit, pts, t):
         xs = [p["x"] for p in rows]
         ms = [p["observables"][obs]["mean"] for p in rows]
         es = [p["observables"][obs]["sem"] or 0.0 for p in rows]
-        label = "%s = %g" % (key, g["group_value"]) if key else "mean over realisations"
+        label = value_text(t, key, g["group_value"]) if key else "mean over realisations"
         ax.errorbar(xs, ms, yerr=es, fmt="o-", lw=0.6, color=colour, capsize=3, label=label)
         if fit["kind"] == "minimum":
             if g.get("value_min") is not None:
@@ -71,33 +71,35 @@ def sweep_panel(ax, fit, pts, t):
             y0 = sum(m for _, m in sel) / len(sel)
             lo, hi = min(x for x, _ in sel), max(x for x, _ in sel)
             ax.plot([lo, hi], [y0 + g["value"] * (lo - x0), y0 + g["value"] * (hi - x0)], "--", color=colour, lw=1.2)
-    ax.set_xlabel(t.get("x") or "x")
-    ax.set_ylabel(obs)
+    x, group = key_label(t, t.get("x")), SYMBOLS.get(key, key)
+    ax.set_xlabel(t.get("plot", {}).get("x_label") or x)
+    ax.set_ylabel(observable_label(obs))
     if fit["kind"] == "minimum":
-        ax.set_title(wrapped("%s against %s per %s (open triangles: the parabola's minimum through the lowest three)" % (obs, t.get("x"), key)),
+        ax.set_title(wrapped("%s against %s per %s (open triangles: the parabola's minimum through the lowest three)" % (observable_label(obs), x, group)),
                      fontsize=8)
     else:
-        ax.set_title(wrapped("%s against %s per %s (dashed: each group's fit over %s >= %g)" % (obs, t.get("x"), key, t.get("x"), fit["x_min"])),
+        ax.set_title(wrapped("%s against %s per %s (dashed: each group's fit over %s >= %g)" % (observable_label(obs), x, group, x, fit["x_min"])),
                      fontsize=8)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, loc="best")
 
 
-def slope_panel(ax, fit):
+def slope_panel(ax, fit, t):
     key = fit["group"]
     rows = [g for g in fit["groups"] if g.get("value") is not None and isinstance(g["group_value"], (int, float))]
     if not rows:
         ax.text(0.5, 0.5, "no slope yet (fewer than 3 points per group)", transform=ax.transAxes, ha="center")
         return
-    gs = [g["group_value"] for g in rows]
+    gs = [in_d(t, key, g["group_value"]) for g in rows]
+    scale = gs[0] / rows[0]["group_value"] if rows[0]["group_value"] else 1.0  # the law's scale is per unit of the key
     ax.errorbar(gs, [g["value"] for g in rows], yerr=[g["error"] or 0.0 for g in rows], fmt="o", color="C0", capsize=3,
                 label="fitted slope $\\pm$ its error (realisation sems, scatter-scaled)")
     lo, hi = min(gs), max(gs)
     span = [lo + (hi - lo) * k / 50.0 for k in range(51)] if hi > lo else [lo]
     law = fit.get("law")
     if law and law.get("scale") is not None and lo > 0:
-        ax.plot(span, [law["scale"] / g for g in span], "-", color="C1",
-                label="1/%s law: chi$^2$/dof %.2f (p %.2f)" % (key, law["reduced_chi2"], law["p_value"]))
+        ax.plot(span, [law["scale"] * scale / g for g in span], "-", color="C1",
+                label="1/%s law: chi$^2$/dof %.2f (p %.2f)" % (SYMBOLS.get(key, key), law["reduced_chi2"], law["p_value"]))
         c = law["constant"]
         ax.plot([lo, hi], [c["value"]] * 2, ":", color="0.4", label="constant: chi$^2$/dof %.2f (p %.2f)" % (c["reduced_chi2"], c["p_value"]))
     if fit.get("thesis") is not None:
@@ -105,23 +107,24 @@ def slope_panel(ax, fit):
                    label="thesis %.2f $\\pm$ %.2f" % (fit["thesis"], fit["tolerance"]))
     verdicts = []
     if fit.get("trend"):
-        verdicts.append("%s with %s: %s" % (fit["trend"]["claim"], key, fit["trend"]["verdict"]))
+        verdicts.append("%s with %s: %s" % (fit["trend"]["claim"], SYMBOLS.get(key, key), fit["trend"]["verdict"]))
     if law:
-        verdicts.append("1/%s law: %s" % (key, law["verdict"]))
+        verdicts.append("1/%s law: %s" % (SYMBOLS.get(key, key), law["verdict"]))
     ax.set_title(wrapped("; ".join(verdicts) or "slope per %s" % key), fontsize=8)
-    ax.set_xlabel(key)
-    ax.set_ylabel("d %s / d %s" % (fit["observable"], fit["x"]))
+    ax.set_xlabel(key_label(t, key))
+    symbol, _, unit = observable_label(fit["observable"]).partition(" [")
+    ax.set_ylabel("d%s / d%s%s" % (symbol, SYMBOLS.get(fit["x"], fit["x"]), " [" + unit if unit else ""))
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, loc="best")
 
 
-def minimum_panel(ax, fit):
+def minimum_panel(ax, fit, t):
     key = fit["group"]
     rows = [g for g in fit["groups"] if g.get("x_min_error") is not None]
     if not rows:
         ax.text(0.5, 0.5, "no minimum inside the sweep yet", transform=ax.transAxes, ha="center")
         return
-    gs = [g["group_value"] if key else 0 for g in rows]
+    gs = [in_d(t, key, g["group_value"]) if key else 0 for g in rows]
     ax.errorbar(gs, [g["x_min"] for g in rows], yerr=[g["x_min_error"] for g in rows], fmt="v", color="C0", capsize=3,
                 label="where the minimum lies")
     if rows[0].get("thesis") is not None:
@@ -130,13 +133,13 @@ def minimum_panel(ax, fit):
     depth = ax.twinx()
     depth.errorbar(gs, [g["depth"] for g in rows], yerr=[g["depth_error"] for g in rows], fmt="s", color="C3",
                    mfc="none", capsize=3, label="depth below the first point")
-    depth.set_ylabel("depth of the dip [%s units]" % fit["observable"], color="C3")
-    ax.set_title(wrapped("; ".join("%s = %g: %s" % (key, g["group_value"], g["verdict"]) if key else g["verdict"] for g in fit["groups"])),
+    depth.set_ylabel("depth of the dip: %s" % observable_label(fit["observable"]), color="C3")
+    ax.set_title(wrapped("; ".join("%s: %s" % (value_text(t, key, g["group_value"]), g["verdict"]) if key else g["verdict"] for g in fit["groups"])),
                  fontsize=8)
     if len(set(gs)) == 1:  # one group: a window round it, not a zero-width axis
         ax.set_xlim(gs[0] * 0.8 - 1e-12, gs[0] * 1.2 + 1e-12)
-    ax.set_xlabel(key or "-")
-    ax.set_ylabel("%s at the minimum" % fit["x"])
+    ax.set_xlabel(key_label(t, key))
+    ax.set_ylabel("%s at the minimum" % SYMBOLS.get(fit["x"], fit["x"]))
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, loc="upper left")
     depth.legend(fontsize=7, loc="upper right")
@@ -150,7 +153,7 @@ def main(table_path, png):
         axes[0][0].text(0.5, 0.5, "no grouped slope in this study", transform=axes[0][0].transAxes, ha="center")
     for row, fit in zip(axes, fits):
         sweep_panel(row[0], fit, pts, t)
-        (minimum_panel if fit["kind"] == "minimum" else slope_panel)(row[1], fit)
+        (minimum_panel if fit["kind"] == "minimum" else slope_panel)(row[1], fit, t)
     finish(fig, t, pts, png)
 
 

@@ -264,6 +264,7 @@ TEST_CASE("contrast: matched = true takes the difference per base pile", "[contr
   REQUIRE(m["groups"].size() == 1);
   CHECK(m["groups"][0]["n_pairs"] == 3);
   CHECK(m["groups"][0]["unmatched"] == 0);
+  CHECK(m["groups"][0]["pairs"].size() == 3);  // each pile's two values, for the figure
   CHECK(m["value"].get<double>() == Approx(0.0).margin(1e-12));
   // The differences' sd is 0.02, their sem 0.02/sqrt(3) (above the within-run floor sqrt(3 * 2e-4)/3 = 0.0082).
   CHECK(m["groups"][0]["pair_sd"].get<double>() == Approx(0.02).epsilon(1e-9));
