@@ -73,6 +73,7 @@ Matched matched_difference(const std::vector<SideRun>& a, const std::vector<Side
     d.push_back(r.value - it->second->value);
     e.push_back(std::hypot(r.within, it->second->within));
     m.pairs.push_back({json_number(r.value), json_number(it->second->value)});
+    by_pile.erase(it);  // one partner per run: a second a-run of the same pile stays unmatched
   }
   m.stat = slip::ensemble(d, e);
   m.unmatched = a.size() + b.size() - 2 * m.pairs.size();

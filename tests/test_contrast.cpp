@@ -280,6 +280,14 @@ TEST_CASE("contrast: matched = true takes the difference per base pile", "[contr
   CHECK(left["groups"][0]["unmatched"] == 1);
   CHECK(left["value"].get<double>() == Approx(0.0).margin(1e-12));
 
+  // Two a-runs of one pile (a selection that takes in two of its continuations): one pair, one unmatched.
+  auto twice = recs;
+  twice.push_back(continued(0, 0, 21.5, 0.01));
+  twice.back()["param_hash"] = "other continuation of pile 0";
+  const auto dup = studies::contrast_results({dip(true)}, twice)[0];
+  CHECK(dup["groups"][0]["n_pairs"] == 3);
+  CHECK(dup["groups"][0]["unmatched"] == 1);
+
   // One pair: its within-run errors alone, and a verdict that says so.
   const auto one = studies::contrast_results({dip(true)}, {recs[0], recs[3]})[0];
   CHECK(one["error"].get<double>() == Approx(0.01 * std::sqrt(2.0)).epsilon(1e-9));
