@@ -182,8 +182,10 @@ void set_dip(Prediction& res, const Outputs& mid, Err err) {
   }
   if (z == dem.size() || k == dem.size()) return;
   res.dip_R = dem[k].R;
-  res.dem_dip = dem[z].alpha_deg - dem[k].alpha_deg;
-  res.dem_dip_err = std::hypot(dem[z].alpha_err, dem[k].alpha_err);
+  // Per base pile where the points share their piles (the scatter between piles cancels), else unpaired.
+  const bool paired = std::isfinite(dem[k].drop_from_zero_deg) && std::isfinite(dem[k].drop_from_zero_err);
+  res.dem_dip = paired ? dem[k].drop_from_zero_deg : dem[z].alpha_deg - dem[k].alpha_deg;
+  res.dem_dip_err = paired ? dem[k].drop_from_zero_err : std::hypot(dem[z].alpha_err, dem[k].alpha_err);
   res.dip = dem[z].alpha_deg - mid.alpha_deg[k];
   res.dip_err = err([k](const Outputs& x) { return x.alpha_deg[k]; });
   res.dip_verdict = slip::verdict(res.dip, std::hypot(known(res.dip_err), res.dem_dip_err), res.dem_dip, res.opts.dip_tol_deg);

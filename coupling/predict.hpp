@@ -57,6 +57,9 @@ struct EnsemblePoint {
   // surface layer and the bulk, against the sweep's zero-field point's: the fraction of wall contacts left
   // (PredictOptions::wall_contacts). NaN: not measured.
   double wall_contact_surface = NAN, wall_contact_bulk = NAN;
+  // alpha_r(0) - alpha_r(R) taken per base pile (the zero-field and this point's runs continuing the same piles;
+  // the studies' matched contrasts): the DEM's dip without the scatter between base piles. NaN: not paired.
+  double drop_from_zero_deg = NAN, drop_from_zero_err = NAN;
 };
 
 // A 3D point whose side walls rub (a gap and wall friction): the column's wall terms act on it.

@@ -33,51 +33,18 @@ double number(const nlohmann::json& o, const std::string& key) {
   return o.contains(key) && o[key].is_number() ? o[key].get<double>() : NAN;
 }
 
-// One run of a side: its value, within-run error, and the pile it continues (base hash and realisation; empty
-// for a run grown from empty), which matches it with the other side's run of the same pile.
-struct SideRun {
-  double value = NAN, within = NAN;
-  std::string pile;
-};
 // per value -> the runs one side selects.
-using Side = std::map<double, std::vector<SideRun>>;
+using Side = std::map<double, std::vector<PileRun>>;
 
-std::vector<double> values_of(const std::vector<SideRun>& runs, double SideRun::*field) {
+std::vector<double> values_of(const std::vector<PileRun>& runs, double PileRun::*field) {
   std::vector<double> v;
   for (const auto& r : runs) v.push_back(r.*field);
   return v;
 }
 
 // The runs' ensemble (slip::ensemble) of one side at one point.
-slip::EnsembleStat side_stat(const std::vector<SideRun>& runs) {
-  return slip::ensemble(values_of(runs, &SideRun::value), values_of(runs, &SideRun::within));
-}
-
-// matched = true: each a-run against the b-run continued from the same base pile (same base parameters, same
-// realisation); the differences' ensemble, each with the error hypot(within_a, within_b). Runs without a
-// partner are left out and counted.
-struct Matched {
-  slip::EnsembleStat stat;
-  std::size_t unmatched = 0;
-  nlohmann::json pairs = nlohmann::json::array();  // [a, b] of each pair, for the figures
-};
-Matched matched_difference(const std::vector<SideRun>& a, const std::vector<SideRun>& b) {
-  std::map<std::string, const SideRun*> by_pile;
-  for (const auto& r : b)
-    if (!r.pile.empty()) by_pile.emplace(r.pile, &r);
-  std::vector<double> d, e;
-  Matched m;
-  for (const auto& r : a) {
-    const auto it = r.pile.empty() ? by_pile.end() : by_pile.find(r.pile);
-    if (it == by_pile.end()) continue;
-    d.push_back(r.value - it->second->value);
-    e.push_back(std::hypot(r.within, it->second->within));
-    m.pairs.push_back({json_number(r.value), json_number(it->second->value)});
-    by_pile.erase(it);  // one partner per run: a second a-run of the same pile stays unmatched
-  }
-  m.stat = slip::ensemble(d, e);
-  m.unmatched = a.size() + b.size() - 2 * m.pairs.size();
-  return m;
+slip::EnsembleStat side_stat(const std::vector<PileRun>& runs) {
+  return slip::ensemble(values_of(runs, &PileRun::value), values_of(runs, &PileRun::within));
 }
 
 Side side_of(const Contrast& c, const std::vector<std::pair<std::string, std::string>>& sel, const std::vector<nlohmann::json>& records) {
@@ -110,10 +77,7 @@ Side side_of(const Contrast& c, const std::vector<std::pair<std::string, std::st
       at = x;
     }
     const auto& o = r["observables"];
-    std::string pile;
-    if (r.contains("protocol") && r["protocol"].value("kind", std::string()) == "continued")
-      pile = r["protocol"].value("base_hash", std::string()) + "/r" + std::to_string(r.value("realisation", -1));
-    s[at].push_back({number(o, c.observable), within_of(o), pile});
+    s[at].push_back({number(o, c.observable), within_of(o), pile_of(r)});
   }
   return s;
 }
@@ -132,6 +96,30 @@ nlohmann::json selects(const std::vector<std::pair<std::string, std::string>>& s
   return j;
 }
 }  // namespace
+
+std::string pile_of(const nlohmann::json& record) {
+  if (!record.contains("protocol") || record["protocol"].value("kind", std::string()) != "continued") return "";
+  return record["protocol"].value("base_hash", std::string()) + "/r" + std::to_string(record.value("realisation", -1));
+}
+
+Matched matched_difference(const std::vector<PileRun>& a, const std::vector<PileRun>& b) {
+  std::map<std::string, const PileRun*> by_pile;
+  for (const auto& r : b)
+    if (!r.pile.empty()) by_pile.emplace(r.pile, &r);
+  std::vector<double> d, e;
+  Matched m;
+  for (const auto& r : a) {
+    const auto it = r.pile.empty() ? by_pile.end() : by_pile.find(r.pile);
+    if (it == by_pile.end()) continue;
+    d.push_back(r.value - it->second->value);
+    e.push_back(std::hypot(r.within, it->second->within));
+    m.pairs.push_back({json_number(r.value), json_number(it->second->value)});
+    by_pile.erase(it);  // one partner per run: a second a-run of the same pile stays unmatched
+  }
+  m.stat = slip::ensemble(d, e);
+  m.unmatched = a.size() + b.size() - 2 * m.pairs.size();
+  return m;
+}
 
 // The run's resolved value of each selected parameter (a number, a text or a boolean) is the selector's.
 bool selection_matches(const nlohmann::json& params, const std::vector<std::pair<std::string, std::string>>& sel) {

@@ -34,11 +34,15 @@
 // chi^2/dof > kVariesChi2 (three points or more), the contrast's verdict says that the difference varies with
 // `per` (a model change whose effect grows with R is not summed up by one number).
 #pragma once
+#include <cmath>
+#include <cstddef>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "slipmodel/ensemble.hpp"
 
 namespace magpile::studies {
 
@@ -52,6 +56,24 @@ struct Contrast {
   double thesis = 0, tolerance = 0;
   bool matched = false;  // the difference per pile (see above), not of the two sides' means
 };
+
+// One run in a matched comparison: its value, within-run error, and the pile it continues (pile_of).
+struct PileRun {
+  double value = NAN, within = NAN;
+  std::string pile;
+};
+// The pile a record's run continues: its base pile's hash and the realisation ("<hash>/r<k>"); empty for a
+// run grown from empty (it shares no pile with any other run).
+std::string pile_of(const nlohmann::json& record);
+// matched = true: each a-run against the b-run continued from the same pile; the differences' ensemble
+// (slip::ensemble), each difference with the error hypot(within_a, within_b). Runs without a partner (and a
+// second a-run of a pile already matched) are left out and counted.
+struct Matched {
+  slip::EnsembleStat stat;
+  std::size_t unmatched = 0;
+  nlohmann::json pairs = nlohmann::json::array();  // [a, b] of each pair, for the figures
+};
+Matched matched_difference(const std::vector<PileRun>& a, const std::vector<PileRun>& b);
 
 // Whether a run's resolved parameters have each selected value (a number within 1e-12 relative, a text, a
 // boolean, or a vector as "0,0,1"): the selections of contrasts and of [compare] select.

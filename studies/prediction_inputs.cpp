@@ -8,6 +8,7 @@
 #include "core/errors.hpp"
 #include "core/h5.hpp"
 #include "coupling/run_summary.hpp"
+#include "studies/contrast.hpp"
 #include "studies/ledger.hpp"
 #include "slipmodel/ensemble.hpp"
 #include "studies/table_text.hpp"
@@ -147,6 +148,22 @@ std::vector<coupling::EnsemblePoint> prediction_points(const std::vector<nlohman
     const bool ref = zero != pts.end() && zero->second.wall_contact_surface > 0 && zero->second.wall_contact_bulk > 0;
     p.wall_contact_surface = ref ? p.wall_contact_surface / zero->second.wall_contact_surface : NAN;
     p.wall_contact_bulk = ref ? p.wall_contact_bulk / zero->second.wall_contact_bulk : NAN;
+  }
+  // The drop from the zero-field point per base pile, where the runs continue the same piles (studies/contrast.hpp).
+  if (zero != pts.end()) {
+    auto runs_of = [&](const std::string& label) {
+      std::vector<PileRun> v;
+      for (const auto& r : by_point.at(label)) v.push_back({number(r["observables"], "alpha_r_deg"), number(r["observables"], "alpha_r_sem_deg"), pile_of(r)});
+      return v;
+    };
+    const auto z = runs_of(zero->first);
+    for (auto& [label, p] : pts) {
+      if (p.R == 0) continue;
+      const auto m = matched_difference(z, runs_of(label));
+      if (m.stat.n == 0) continue;
+      p.drop_from_zero_deg = m.stat.mean;
+      p.drop_from_zero_err = m.stat.sem;
+    }
   }
   std::vector<coupling::EnsemblePoint> out;
   for (auto& [label, p] : pts) {

@@ -305,6 +305,13 @@ TEST_CASE("with side walls the calibration recovers mu_s, the pull lowers the pr
   CHECK(with.dem_dip == Approx(2.0));
   CHECK(with.dip == Approx(25.0 - with.points[1].alpha_deg));
   CHECK((with.dip_verdict == "agrees" || with.dip_verdict == "differs" || with.dip_verdict == "inconclusive"));
+  // The DEM's dip taken per base pile, where the studies layer paired the runs: that value and error.
+  auto paired = sweep;
+  paired[1].drop_from_zero_deg = 2.3;
+  paired[1].drop_from_zero_err = 0.05;
+  const auto pd = coupling::predict(paired, coupling::Grains{}, o);
+  CHECK(pd.dem_dip == Approx(2.3));
+  CHECK(pd.dem_dip_err == Approx(0.05));
   // A 2D sweep has no dip to report.
   auto flat = sweep;
   for (auto& p : flat) p.wall_gap_d = 0;

@@ -11,6 +11,7 @@
 #include "core/errors.hpp"
 #include "studies/contrast.hpp"
 #include "studies/ensemble_table.hpp"
+#include "studies/prediction_inputs.hpp"
 #include "studies/table_text.hpp"
 #include "studies/study_spec.hpp"
 
@@ -312,4 +313,25 @@ TEST_CASE("contrast: matched must be a boolean and needs a b side", "[contrast]"
                     Catch::Contains("[contrast.dip]: matched must be true or false"));
   CHECK_THROWS_WITH(studies::read_contrasts(study_with("a = { \"magnet.R\" = 0 }\nmatched = true\n")), Catch::Contains("b = { ... } is required"));
   fs::remove_all(dir);
+}
+
+TEST_CASE("prediction points: the drop from R = 0 per base pile where the runs continue the same piles", "[contrast][predict]") {
+  // Two piles of a 3D sweep: 22 and 23 deg at R = 0, 21.9 and 22.95 at R = 1.5 (drops 0.1 and 0.05).
+  auto rec = [](double R, int r, double alpha) {
+    auto j = continued(R, r, alpha, 0.01);
+    j["point"] = "magnet.R_" + std::to_string(R);
+    j["parameters"] = {{"magnet.R", R}, {"grain.diameter", 8e-4}, {"grain.density", 7500.0}, {"gravity.g", 9.81}};
+    j["observables"]["lambda_d"] = 3.0;
+    j["observables"]["failure_depth_d"] = 5.0;
+    return j;
+  };
+  coupling::Grains g;
+  const auto pts = studies::prediction_points({rec(0, 0, 22.0), rec(0, 1, 23.0), rec(1.5, 0, 21.9), rec(1.5, 1, 22.95)}, g, nullptr);
+  REQUIRE(pts.size() == 2);
+  CHECK(std::isnan(pts[0].drop_from_zero_deg));
+  CHECK(pts[1].drop_from_zero_deg == Approx(0.075).epsilon(1e-9));
+  // The drops' sem (0.025) is above the within-run floor (sqrt(2) 0.01 / sqrt(2) = 0.01).
+  CHECK(pts[1].drop_from_zero_err == Approx(0.025).epsilon(1e-9));
+  // Unpaired (the sides' means) the scatter between piles would be in it: 0.5 deg per side.
+  CHECK(std::hypot(pts[0].alpha_err, pts[1].alpha_err) > 0.5);
 }
