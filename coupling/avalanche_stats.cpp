@@ -2,15 +2,14 @@
 
 #include <cmath>
 
-#include "core/json_number.hpp"
 #include "core/errors.hpp"
+#include "core/json_number.hpp"
 #include "core/h5.hpp"
 #include "slipmodel/ensemble.hpp"
 
 namespace magpile::coupling {
 
 namespace {
-
 
 }  // namespace
 

@@ -18,7 +18,6 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-
 std::string fmt(double v, int digits = 2) {
   if (!std::isfinite(v)) return "-";
   std::ostringstream s;

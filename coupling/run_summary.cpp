@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "core/json_number.hpp"
 #include "core/errors.hpp"
+#include "core/json_number.hpp"
 #include "core/h5.hpp"
 #include "coupling/avalanche_stats.hpp"
 #include "coupling/dem_run.hpp"
@@ -33,7 +33,6 @@ nlohmann::json compact(const std::vector<double>& v) {
   }
   return a;
 }
-
 
 // The signed mean over the bulk, 0.2-0.8 of the height (Fig 4.12; the band bulk_kappa averages).
 double bulk_mean(const std::vector<double>& h, const std::vector<double>& f) {

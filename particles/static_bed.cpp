@@ -6,8 +6,8 @@
 #include <map>
 #include <random>
 
-#include "core/json_number.hpp"
 #include "core/errors.hpp"
+#include "core/json_number.hpp"
 #include "core/h5.hpp"
 #include "particles/dem.hpp"
 #include "particles/dem_io.hpp"
@@ -43,7 +43,6 @@ struct PerGrain {
     return r;
   }
 };
-
 
 }  // namespace
 

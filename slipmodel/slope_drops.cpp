@@ -3,8 +3,8 @@
 #include <cmath>
 #include <string>
 
-#include "core/json_number.hpp"
 #include "core/errors.hpp"
+#include "core/json_number.hpp"
 #include "slipmodel/ensemble.hpp"
 
 namespace magpile::slip {
@@ -32,7 +32,6 @@ void smoothed(const std::vector<double>& t, const std::vector<double>& a, double
     as.push_back(sum / static_cast<double>(hi - lo));
   }
 }
-
 
 }  // namespace
 

@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <sstream>
 
-#include "core/json_number.hpp"
 #include "core/errors.hpp"
+#include "core/json_number.hpp"
 #include "slipmodel/ensemble.hpp"
 #include "studies/ensemble_table.hpp"
 

@@ -11,8 +11,8 @@
 
 #include <toml++/toml.h>
 
-#include "core/json_number.hpp"
 #include "core/errors.hpp"
+#include "core/json_number.hpp"
 #include "slipmodel/ensemble.hpp"
 #include "studies/ensemble_table.hpp"
 #include "studies/table_text.hpp"
@@ -20,7 +20,6 @@
 namespace magpile::studies {
 
 namespace {
-
 
 std::string text_of(const toml::node& n) {
   if (auto s = n.value<std::string>()) return *s;
@@ -87,7 +86,6 @@ std::string label(const std::vector<std::pair<std::string, std::string>>& sel) {
   for (const auto& [k, v] : sel) t += (t.empty() ? "" : ", ") + k + " = " + v;
   return t;
 }
-
 
 // A side's selection as {key: value text}, for the figures (the labels above are for reading).
 nlohmann::json selects(const std::vector<std::pair<std::string, std::string>>& side) {

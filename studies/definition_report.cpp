@@ -5,8 +5,8 @@
 #include <map>
 #include <sstream>
 
-#include "core/json_number.hpp"
 #include "core/errors.hpp"
+#include "core/json_number.hpp"
 #include "slipmodel/ensemble.hpp"
 #include "slipmodel/fit_line.hpp"
 #include "studies/ensemble_table.hpp"
@@ -17,7 +17,6 @@ namespace magpile::studies {
 namespace {
 
 double number(const nlohmann::json& v) { return v.is_number() ? v.get<double>() : NAN; }
-
 
 }  // namespace
 

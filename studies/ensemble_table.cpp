@@ -5,8 +5,8 @@
 #include <map>
 #include <sstream>
 
-#include "core/json_number.hpp"
 #include "core/errors.hpp"
+#include "core/json_number.hpp"
 #include "slipmodel/ensemble.hpp"
 #include "studies/contrast.hpp"
 #include "studies/minimum_fits.hpp"
@@ -56,7 +56,6 @@ double get(const nlohmann::json& obj, const std::string& key) {
   if (!obj.contains(key) || !obj[key].is_number()) return NAN;
   return obj[key].get<double>();
 }
-
 
 nlohmann::json stat_json(const slip::EnsembleStat& e) {
   return {{"n", e.n}, {"mean", json_number(e.mean)}, {"sd", json_number(e.sd)}, {"sem", json_number(e.sem)}, {"sem_between", json_number(e.sem_between)}, {"within_sem", json_number(e.within_sem)},

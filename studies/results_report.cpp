@@ -23,12 +23,10 @@ namespace fs = std::filesystem;
 namespace magpile::studies {
 namespace {
 
-
 double get(const nlohmann::json& obj, const std::string& key) {
   if (!obj.contains(key) || !obj[key].is_number()) return NAN;
   return obj[key].get<double>();
 }
-
 
 // The records at R (magnet.R) of a study, or its base piles when base is true.
 std::vector<const nlohmann::json*> at_R(const std::vector<nlohmann::json>& recs, double R, bool base) {

@@ -22,7 +22,6 @@ inline std::string fmt(const nlohmann::json& v, int digits) {
   return b;
 }
 
-
 // obj[key] where it is a number, else NaN.
 inline double number_in(const nlohmann::json& obj, const std::string& key) {
   return obj.contains(key) && obj[key].is_number() ? obj[key].get<double>() : std::numeric_limits<double>::quiet_NaN();
