@@ -30,7 +30,10 @@
 //                                               (error: their sem, never below hypot of the two within-run errors).
 // What the base pile fixes (its packing, its slope when the continuation starts) then cancels; W = 3 d piles at
 // mu_w = 0 scatter by ~0.5 deg between realisations at R = 0 and R = 1.5 alike, by ~0.05 deg in their difference.
-// Runs without a partner are left out and counted ("unmatched"). Each point also gets its own verdict; where the differences scatter about their mean with
+// Runs without a partner are left out and counted ("unmatched"). A pile is named by its base's parameter hash
+// and realisation (pile_of): the engine is deterministic at any thread count (tested), so two studies that grew
+// a base of the same parameters and seed grew the same pile (mts3d_check's and dip3d's W = 10 d bases agree to
+// every digit). Each point also gets its own verdict; where the differences scatter about their mean with
 // chi^2/dof > kVariesChi2 (three points or more), the contrast's verdict says that the difference varies with
 // `per` (a model change whose effect grows with R is not summed up by one number).
 #pragma once
