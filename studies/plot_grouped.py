@@ -60,6 +60,19 @@ def sweep_panel(ax, fit, pts, t):
         es = [p["observables"][obs]["sem"] or 0.0 for p in rows]
         label = value_text(t, key, g["group_value"]) if key else "mean over realisations"
         ax.errorbar(xs, ms, yerr=es, fmt="o-", lw=0.6, color=colour, capsize=3, label=label)
+        # The group's points that the selection leaves out (dip3d: mu_w = 0 beside mu_w = 0.5), dotted in the
+        # same colour, each set of other selected values its own line: the figure the thesis draws beside it.
+        others = {}
+        for p in pts:
+            sw = p.get("swept", {})
+            if (in_group(p, key, g["group_value"]) and fit.get("select") and p["observables"][obs]["mean"] is not None
+                    and not all(k in sw and selected(sw[k], v) for k, v in fit["select"].items())):
+                others.setdefault(tuple((k, sw.get(k)) for k in fit["select"]), []).append(p)
+        for sel_values, rows2 in sorted(others.items(), key=lambda kv: str(kv[0])):
+            ax.errorbar([p["x"] for p in rows2], [p["observables"][obs]["mean"] for p in rows2],
+                        yerr=[p["observables"][obs]["sem"] or 0.0 for p in rows2], fmt="s:", lw=0.9, ms=4, mfc="white",
+                        color=colour, capsize=2,
+                        label="%s, %s" % (label, ", ".join(value_text(t, k, v) for k, v in sel_values if v is not None)))
         if fit["kind"] == "minimum":
             if g.get("value_min") is not None:
                 ax.errorbar([g["x_min"]], [g["value_min"]], xerr=[g["x_min_error"] or 0], yerr=[g.get("value_min_error") or 0],
