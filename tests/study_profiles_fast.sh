@@ -51,6 +51,12 @@ PY
 ok '[ $? -eq 0 ]' "fig4_15_16's slopes per container length from the ledger"
 "$bin" results plot fig4_15_16 --ledger "$src/results" --studies "$src/studies" -o "$work/sizes.png" > /dev/null 2>&1
 ok '[ "$(head -c 8 "$work/sizes.png" 2>/dev/null | od -An -c | tr -d " ")" = "211PNG\r\n032\n" ]' "fig4_15_16's grouped figure from the ledger"
+# The 3D figures from the ledger: dip3d's minima with its frictionless-wall points, and a study of matched
+# contrasts (mts3d_check: each base pile's two runs joined).
+for s3 in dip3d mts3d_check; do
+  "$bin" results plot $s3 --ledger "$src/results" --studies "$src/studies" -o "$work/$s3.png" > /dev/null 2>&1
+  ok '[ "$(head -c 8 "$work/'$s3'.png" 2>/dev/null | od -An -c | tr -d " ")" = "211PNG\r\n032\n" ]' "$s3's figure from the ledger"
+done
 # A study without records has no figure: results plot refuses (exit 2, naming the study) and writes nothing.
 mkdir -p "$work/empty-ledger"
 "$bin" results plot fig4_18_21 --ledger "$work/empty-ledger" --studies "$src/studies" -o "$work/none.png" > "$work/none.out" 2>&1
