@@ -315,7 +315,11 @@ std::vector<RunPoint> expand_points(const StudySpec& s, bool fast) {
       for (const auto& r : runs)
         for (const auto& v : values) {
           RunPoint n = r;
-          n.overrides.emplace_back(key, v);
+          // A key the study's [set] sets too takes the sweep's value in place: one setting per key, so that
+          // what a run's overrides say is what it runs (the checkpoint and --only checks read them).
+          const auto same = std::find_if(n.overrides.begin(), n.overrides.end(), [&](const auto& kv) { return kv.first == key; });
+          if (same != n.overrides.end()) same->second = v;
+          else n.overrides.emplace_back(key, v);
           n.id += (n.id.empty() ? "" : "_") + sanitize(key + "=" + v);
           next.push_back(n);
         }

@@ -2,6 +2,11 @@
 // [set] sets and a sweep sets again has the sweep's value, as the command line's later --set wins.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
 #include "studies/launch_helpers.hpp"
 
 using namespace magpile::studies;
@@ -20,4 +25,35 @@ TEST_CASE("study run --only selects a point by its last setting of the key, not 
   CHECK_FALSE(detail::selected(o, r));
   r.is_base = true;  // base piles are selected through the points that continue them
   CHECK(detail::selected(o, r));
+}
+
+TEST_CASE("study expand: a swept key that [set] sets too has one setting, the sweep's", "[study]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("magpile_expand_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const auto path = (dir / "s.toml").string();
+  std::ofstream(path) << "[study]\nname = \"s\"\ncommand = [\"dem\", \"run\"]\npreset = \"3d\"\n"
+                         "[set]\n\"magnet.R\" = 5\n\"time.duration\" = 1.0\n"
+                         "[[sweeps]]\n\"magnet.mts_every\" = [1, 20]\n"
+                         "[[sweeps]]\n\"magnet.R\" = [1.5]\n\"magnet.mts_every\" = [1]\n";
+  const auto runs = expand(load_study(path), false);
+  bool seen = false;
+  for (const auto& r : runs) {
+    std::size_t n = 0;
+    std::string value;
+    for (const auto& [k, v] : r.overrides)
+      if (k == "magnet.R") {
+        ++n;
+        value = v;
+      }
+    CHECK(n == 1);
+    if (r.id.find("magnet.R") != std::string::npos) {
+      CHECK(value == "1.5");
+      seen = true;
+    } else {
+      CHECK(value == "5");
+    }
+  }
+  CHECK(seen);
+  fs::remove_all(dir);
 }
