@@ -35,10 +35,9 @@ void require_command(const StudySpec& spec, const std::string& exe) {
 bool selected(const RunnerOptions& opts, const RunPoint& r) {
   if (r.is_base) return true;
   for (const auto& [key, values] : opts.only) {
-    // The run's value of the key is its last setting (a sweep's value after the study's [set], as the command
-    // line's later --set wins): the first would select mts3d_check's R = 1.5 points by its [set] R = 5.
-    const auto it = std::find_if(r.overrides.rbegin(), r.overrides.rend(), [&](const auto& kv) { return kv.first == key; });
-    if (it == r.overrides.rend()) return false;
+    // One setting per key (expand: a swept key replaces the study's [set] value in place).
+    const auto it = std::find_if(r.overrides.begin(), r.overrides.end(), [&](const auto& kv) { return kv.first == key; });
+    if (it == r.overrides.end()) return false;
     if (std::none_of(values.begin(), values.end(), [&](const std::string& v) { return same_value(v, it->second); })) return false;
   }
   return true;

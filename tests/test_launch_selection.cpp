@@ -1,5 +1,5 @@
-// --only selects the points by the value each run has (studies/launch_helpers.hpp): a key that the study's
-// [set] sets and a sweep sets again has the sweep's value, as the command line's later --set wins.
+// A key that the study's [set] sets and a sweep sets again has one setting, the sweep's (studies/study_spec.hpp
+// expand), and --only (studies/launch_helpers.hpp) selects by it.
 #include <catch2/catch.hpp>
 
 #include <unistd.h>
@@ -10,22 +10,6 @@
 #include "studies/launch_helpers.hpp"
 
 using namespace magpile::studies;
-
-TEST_CASE("study run --only selects a point by its last setting of the key, not the study's [set] value", "[study]") {
-  RunPoint r;
-  r.overrides = {{"magnet.R", "5"}, {"container.width", "0.008"}, {"magnet.R", "1.5"}, {"magnet.mts_every", "1"}};
-  RunnerOptions o;
-  o.only = {{"magnet.R", {"1.5"}}};
-  CHECK(detail::selected(o, r));
-  o.only = {{"magnet.R", {"5"}}};
-  CHECK_FALSE(detail::selected(o, r));
-  o.only = {{"magnet.R", {"0", "1.5"}}, {"container.width", {"8e-3"}}};
-  CHECK(detail::selected(o, r));
-  o.only = {{"walls.mu", {"0.5"}}};  // a key the run does not set
-  CHECK_FALSE(detail::selected(o, r));
-  r.is_base = true;  // base piles are selected through the points that continue them
-  CHECK(detail::selected(o, r));
-}
 
 TEST_CASE("study expand: a swept key that [set] sets too has one setting, the sweep's", "[study]") {
   namespace fs = std::filesystem;
@@ -55,5 +39,18 @@ TEST_CASE("study expand: a swept key that [set] sets too has one setting, the sw
     }
   }
   CHECK(seen);
+  // --only selects by the value each run has: R = 1.5 picks the second sweep's point, R = 5 the first sweep's.
+  RunnerOptions o;
+  auto chosen = [&](const std::string& R) {
+    o.only = {{"magnet.R", {R}}};
+    std::size_t n = 0;
+    for (const auto& r : runs)
+      if (!r.is_base && detail::selected(o, r)) ++n;
+    return n;
+  };
+  CHECK(chosen("1.5") == 1);
+  CHECK(chosen("5") == 2);
+  o.only = {{"walls.mu", {"0.5"}}};  // a key no run sets
+  CHECK_FALSE(detail::selected(o, runs.front()));
   fs::remove_all(dir);
 }
